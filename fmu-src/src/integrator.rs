@@ -1,0 +1,106 @@
+//! Classical fourth-order Runge-Kutta with internal steps that end exactly on the
+//! communication point (no "hold the last value" grid).
+
+use nalgebra::SVector;
+
+/// Why an integration stopped early: the error of the right-hand side and the time and
+/// state of the last completed internal step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stopped<E, const N: usize> {
+    pub error: E,
+    pub time: f64,
+    pub state: SVector<f64, N>,
+}
+
+/// One RK4 step of size h from y.
+pub fn rk4_step<E, const N: usize>(
+    f: &impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    y: &SVector<f64, N>,
+    h: f64,
+) -> Result<SVector<f64, N>, E> {
+    let k1 = f(y)?;
+    let k2 = f(&(y + k1 * (h / 2.0)))?;
+    let k3 = f(&(y + k2 * (h / 2.0)))?;
+    let k4 = f(&(y + k3 * h))?;
+    Ok(y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
+}
+
+/// Number of equal internal steps of at most `max_step` that cover `span` (at least one).
+pub fn substeps(span: f64, max_step: f64) -> u64 {
+    // a step a hair longer than max_step (rounding in span) is not worth another substep
+    let n = (span / max_step * (1.0 - 1e-12)).ceil();
+    if n.is_finite() && n >= 1.0 {
+        n.min(u64::MAX as f64) as u64
+    } else {
+        1
+    }
+}
+
+/// Integrates the autonomous system `y' = f(y)` from `t0` over `span` in equal steps of at
+/// most `max_step`. Internal times are `t0 + i span / n`, so the last one is `t0 + span`.
+pub fn integrate<E, const N: usize>(
+    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    y0: SVector<f64, N>,
+    t0: f64,
+    span: f64,
+    max_step: f64,
+) -> Result<SVector<f64, N>, Stopped<E, N>> {
+    let n = substeps(span, max_step);
+    let h = span / n as f64;
+    let mut y = y0;
+    for i in 0..n {
+        match rk4_step(&f, &y, h) {
+            Ok(next) => y = next,
+            Err(error) => {
+                return Err(Stopped {
+                    error,
+                    time: t0 + span * (i as f64 / n as f64),
+                    state: y,
+                })
+            }
+        }
+    }
+    Ok(y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    /// Harmonic oscillator: RK4 global error scales as h^4.
+    #[test]
+    fn rk4_converges_with_fourth_order() {
+        let f = |y: &Vector2<f64>| Ok::<_, ()>(Vector2::new(y[1], -y[0]));
+        let err = |h: f64| {
+            let y = integrate(f, Vector2::new(1.0, 0.0), 0.0, 10.0, h).unwrap();
+            (y[0] - 10f64.cos()).abs()
+        };
+        let ratio = err(0.02) / err(0.01);
+        assert!((ratio - 16.0).abs() < 1.0, "error ratio {ratio}, expected 16");
+        assert!(err(0.001) < 1e-11);
+    }
+
+    #[test]
+    fn substeps_cover_the_span_with_steps_no_longer_than_max() {
+        assert_eq!(substeps(0.1, 1e-3), 100);
+        assert_eq!(substeps(0.30000000000000004 - 0.2, 0.1), 1);
+        assert_eq!(substeps(1e-4, 1e-3), 1);
+        assert_eq!(substeps(0.0105, 1e-3), 11);
+    }
+
+    #[test]
+    fn a_failing_right_hand_side_reports_the_last_completed_step() {
+        let f = |y: &Vector2<f64>| {
+            if y[0] > 0.52 {
+                Err("past")
+            } else {
+                Ok(Vector2::new(1.0, 0.0))
+            }
+        };
+        let s = integrate(f, Vector2::zeros(), 1.0, 1.0, 0.1).unwrap_err();
+        assert_eq!(s.error, "past");
+        assert!((s.time - 1.5).abs() < 1e-12, "{}", s.time);
+        assert!((s.state[0] - 0.5).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,186 @@
+//! The closed loop: plant (eq. 12), path projection (eq. 17, 20) and controller (eq. 22,
+//! 32, 33) as one autonomous ODE over the state `[x, y, theta, phi1', phi2', rho_hat]`.
+
+use nalgebra::{SVector, Vector2};
+
+use super::controller::{Control, Controller, Measurement};
+use super::dynamics::Plant;
+use super::path::{Path, Projection, Singular};
+use crate::integrator::{self, Stopped};
+
+pub type State = SVector<f64, 6>;
+
+/// Everything a user may want to see at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub v: f64,
+    pub omega: f64,
+    pub phi1_dot: f64,
+    pub phi2_dot: f64,
+    pub e_y: f64,
+    pub e_theta: f64,
+    pub rho_hat: f64,
+    pub control: Control,
+}
+
+/// The initial condition of Section 5, in error coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InitialErrors {
+    pub e_y: f64,
+    pub e_theta: f64,
+    /// e_omega(0) = omega(0) - omega_d(0)
+    pub e_omega: f64,
+    /// initial speed v(0)
+    pub v: f64,
+    /// a_hat(0) = 1 / rho_hat(0)
+    pub a_hat: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosedLoop {
+    pub plant: Plant,
+    pub path: Path,
+    pub controller: Controller,
+}
+
+impl ClosedLoop {
+    fn measure(&self, s: &State) -> Result<(Measurement, Vector2<f64>), Singular> {
+        let phi_dot = Vector2::new(s[3], s[4]);
+        let (v, omega) = self.plant.params.body_velocity(&phi_dot);
+        let projection: Projection = self.path.project(s[0], s[1], s[2])?;
+        Ok((Measurement { projection, v, omega }, phi_dot))
+    }
+
+    /// The state whose error posture is `init` at s = 0 of the path.
+    pub fn initial_state(&self, init: &InitialErrors) -> Result<State, String> {
+        for (name, value) in [
+            ("e_y_0", init.e_y),
+            ("e_theta_0", init.e_theta),
+            ("e_omega_0", init.e_omega),
+            ("v_ref", init.v),
+        ] {
+            if !value.is_finite() {
+                return Err(format!("{name} = {value} must be finite"));
+            }
+        }
+        if !(init.a_hat.is_finite() && init.a_hat > 0.0) {
+            return Err(format!("a_hat_0 = {} must be finite and > 0", init.a_hat));
+        }
+        let (x, y, theta) = self.path.pose_from_errors(init.e_y, init.e_theta);
+        // A pose past the centre projects to the far side of the path: check the request.
+        let projection = self
+            .path
+            .project(x, y, theta)
+            .ok()
+            .filter(|p| (p.e_y - init.e_y).abs() <= 1e-9 * (1.0 + init.e_y.abs()))
+            .ok_or_else(|| {
+                let c_r = self.path.curvature_at_start();
+                let singular = Singular { e_y: init.e_y, curvature: c_r };
+                format!("initial pose (e_y_0 = {}): {singular}", init.e_y)
+            })?;
+        let rho_hat = 1.0 / init.a_hat;
+        // omega_d(0) does not depend on omega itself (eq. 22)
+        let meas = Measurement { projection, v: init.v, omega: 0.0 };
+        let omega_d = self.controller.control(&meas, init.v, rho_hat).omega_d;
+        let phi = self.plant.params.wheel_speeds(init.v, omega_d + init.e_omega);
+        Ok(State::from([x, y, theta, phi[0], phi[1], rho_hat]))
+    }
+
+    /// The closed-loop right-hand side.
+    pub fn derivative(&self, s: &State, v_ref: f64) -> Result<State, Singular> {
+        let (meas, phi_dot) = self.measure(s)?;
+        let ctl = self.controller.control(&meas, v_ref, s[5]);
+        let r = self
+            .plant
+            .rates(s[2], &phi_dot, &Vector2::new(ctl.tau1, ctl.tau2));
+        Ok(State::from([
+            r.x_dot,
+            r.y_dot,
+            r.theta_dot,
+            r.phi_ddot[0],
+            r.phi_ddot[1],
+            ctl.rho_hat_dot,
+        ]))
+    }
+
+    pub fn outputs(&self, s: &State, v_ref: f64) -> Result<Outputs, Singular> {
+        let (meas, _) = self.measure(s)?;
+        let control = self.controller.control(&meas, v_ref, s[5]);
+        Ok(Outputs {
+            x: s[0],
+            y: s[1],
+            theta: s[2],
+            v: meas.v,
+            omega: meas.omega,
+            phi1_dot: s[3],
+            phi2_dot: s[4],
+            e_y: meas.projection.e_y,
+            e_theta: meas.projection.e_theta,
+            rho_hat: s[5],
+            control,
+        })
+    }
+
+    /// Advances `s` from `t0` over `span` with RK4 steps of at most `max_step`, `v_ref` held.
+    pub fn advance(
+        &self,
+        s: State,
+        v_ref: f64,
+        t0: f64,
+        span: f64,
+        max_step: f64,
+    ) -> Result<State, Stopped<Singular, 6>> {
+        integrator::integrate(|y| self.derivative(y, v_ref), s, t0, span, max_step)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::controller::Gains;
+    use crate::model::dynamics::RobotParams;
+
+    fn paper_loop(c: f64) -> ClosedLoop {
+        let params = RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c };
+        ClosedLoop {
+            plant: Plant::new(params).unwrap(),
+            path: Path::Circle { radius: 2.0 },
+            controller: Controller {
+                gains: Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 },
+                mass_times_radius: 0.9,
+            },
+        }
+    }
+
+    const PAPER: InitialErrors =
+        InitialErrors { e_y: 0.5, e_theta: 0.2, e_omega: 0.1, v: 1.0, a_hat: 1.0 };
+
+    #[test]
+    fn initial_state_reproduces_the_requested_errors() {
+        let cl = paper_loop(0.0);
+        let s = cl.initial_state(&PAPER).unwrap();
+        let o = cl.outputs(&s, 1.0).unwrap();
+        assert!((o.e_y - 0.5).abs() < 1e-15 && (o.e_theta - 0.2).abs() < 1e-15);
+        assert!((o.control.e_omega - 0.1).abs() < 1e-12);
+        assert!((o.v - 1.0).abs() < 1e-15 && (o.rho_hat - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn paper_scenario_converges_to_the_path() {
+        let cl = paper_loop(0.0);
+        let s = cl.advance(cl.initial_state(&PAPER).unwrap(), 1.0, 0.0, 20.0, 1e-3).unwrap();
+        let o = cl.outputs(&s, 1.0).unwrap();
+        assert!(o.e_y.abs() < 1e-3 && o.e_theta.abs() < 1e-3 && o.control.e_omega.abs() < 1e-3);
+        assert!((o.x.hypot(o.y) - 2.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn starting_past_the_centre_of_curvature_is_refused() {
+        let cl = paper_loop(0.0);
+        let err = cl.initial_state(&InitialErrors { e_y: 2.5, ..PAPER }).unwrap_err();
+        assert!(err.contains("e_y_0 = 2.5") && err.contains("1 - c_r e_y"), "{err}");
+    }
+}

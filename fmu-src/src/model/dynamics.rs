@@ -1,0 +1,207 @@
+//! Wheel-space dynamics of the differential-drive robot, eq. (5) and (12)-(16).
+//!
+//! The seed's eq. (14) has a dimensionally wrong coefficient (`m c r / b^2`, which gives
+//! kg/s^2 instead of N.m when multiplied by a wheel speed). Here `H` is derived from the
+//! body-frame equations (CoM `c` ahead of P, `J` about P):
+//!
+//! ```text
+//! m v' - m c omega^2   = u1 / r          u1 = tau1 + tau2
+//! J omega' + m c v omega = b u2 / (2 r)    u2 = tau1 - tau2
+//! ```
+//!
+//! Substituting eq. (5) gives `M` exactly as eq. (13) and
+//! `H = m c r^3 / b^2 (phi1' - phi2') [[0, 1], [-1, 0]]` (sign and `r^3` differ from the
+//! seed's (14)). `H` is skew-symmetric, so the kinetic energy is conserved at zero torque.
+
+use nalgebra::{Matrix2, Vector2};
+
+/// Physical parameters of the robot (Section 2). Wheel 1 is the right wheel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotParams {
+    /// total mass m [kg]
+    pub m: f64,
+    /// moment of inertia about the vertical axis through P, J [kg.m2]
+    pub j: f64,
+    /// wheel base (distance between the driving wheels) b [m]
+    pub b: f64,
+    /// wheel radius r [m]
+    pub r: f64,
+    /// distance of the centre of mass ahead of P, c [m]
+    pub c: f64,
+}
+
+impl RobotParams {
+    /// Checks that the parameters describe a physical robot; names the rule that fails.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, value) in [("m", self.m), ("J", self.j), ("b", self.b), ("r", self.r)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(format!("{name} = {value} must be finite and > 0"));
+            }
+        }
+        if !self.c.is_finite() {
+            return Err(format!("c = {} must be finite", self.c));
+        }
+        if self.j < self.m * self.c * self.c {
+            return Err(format!(
+                "J = {} must be at least m c^2 = {} (J is about P, the CoM is c ahead of P)",
+                self.j,
+                self.m * self.c * self.c
+            ));
+        }
+        Ok(())
+    }
+
+    /// Inertia matrix M of eq. (13).
+    pub fn mass_matrix(&self) -> Matrix2<f64> {
+        let d = self.m * self.r * self.r / 4.0;
+        let o = self.r * self.r * self.j / (self.b * self.b);
+        Matrix2::new(d + o, d - o, d - o, d + o)
+    }
+
+    /// Coriolis/centripetal matrix H(phi') of eq. (14), corrected (see module doc).
+    pub fn coriolis_matrix(&self, phi_dot: &Vector2<f64>) -> Matrix2<f64> {
+        let h = self.m * self.c * self.r.powi(3) / (self.b * self.b) * (phi_dot[0] - phi_dot[1]);
+        Matrix2::new(0.0, h, -h, 0.0)
+    }
+
+    /// Body velocities (v, omega) from wheel speeds, eq. (5).
+    pub fn body_velocity(&self, phi_dot: &Vector2<f64>) -> (f64, f64) {
+        (
+            self.r / 2.0 * (phi_dot[0] + phi_dot[1]),
+            self.r / self.b * (phi_dot[0] - phi_dot[1]),
+        )
+    }
+
+    /// Wheel speeds from body velocities, the inverse of eq. (5).
+    pub fn wheel_speeds(&self, v: f64, omega: f64) -> Vector2<f64> {
+        let half = self.b * omega / 2.0;
+        Vector2::new((v + half) / self.r, (v - half) / self.r)
+    }
+
+    /// Kinetic energy T = 1/2 phi'^T M phi' (= 1/2 m v^2 + 1/2 J omega^2).
+    pub fn kinetic_energy(&self, phi_dot: &Vector2<f64>) -> f64 {
+        0.5 * phi_dot.dot(&(self.mass_matrix() * phi_dot))
+    }
+}
+
+/// The plant with its inverted inertia matrix precomputed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plant {
+    pub params: RobotParams,
+    m_inv: Matrix2<f64>,
+}
+
+/// Time derivative of the plant state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantRates {
+    pub x_dot: f64,
+    pub y_dot: f64,
+    pub theta_dot: f64,
+    /// wheel accelerations phi''
+    pub phi_ddot: Vector2<f64>,
+}
+
+impl Plant {
+    pub fn new(params: RobotParams) -> Result<Self, String> {
+        params.validate()?;
+        let m_inv = params
+            .mass_matrix()
+            .try_inverse()
+            .ok_or_else(|| "the inertia matrix M of eq. (13) is singular".to_string())?;
+        Ok(Self { params, m_inv })
+    }
+
+    /// `phi'' = M^-1 (tau - H phi')` (eq. 12) and the pose kinematics `x' = v cos theta`,
+    /// `y' = v sin theta`, `theta' = omega`.
+    pub fn rates(&self, theta: f64, phi_dot: &Vector2<f64>, tau: &Vector2<f64>) -> PlantRates {
+        let (v, omega) = self.params.body_velocity(phi_dot);
+        let (s, c) = theta.sin_cos();
+        let h = self.params.coriolis_matrix(phi_dot);
+        PlantRates {
+            x_dot: v * c,
+            y_dot: v * s,
+            theta_dot: omega,
+            phi_ddot: self.m_inv * (tau - h * phi_dot),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn robot(c: f64) -> RobotParams {
+        RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c }
+    }
+
+    /// The wheel equations reproduce the body-frame equations of the module doc.
+    #[test]
+    fn wheel_dynamics_match_body_frame_equations() {
+        let p = robot(0.05);
+        let plant = Plant::new(p).unwrap();
+        let phi_dot = Vector2::new(12.0, 7.0);
+        let tau = Vector2::new(0.3, -0.2);
+        let rates = plant.rates(0.3, &phi_dot, &tau);
+        let (v, omega) = p.body_velocity(&phi_dot);
+        let (v_dot, omega_dot) = p.body_velocity(&rates.phi_ddot);
+        let (u1, u2) = (tau[0] + tau[1], tau[0] - tau[1]);
+        let lhs1 = p.m * v_dot - p.m * p.c * omega * omega;
+        let lhs2 = p.j * omega_dot + p.m * p.c * v * omega;
+        assert!((lhs1 - u1 / p.r).abs() < 1e-12, "{lhs1} vs {}", u1 / p.r);
+        assert!((lhs2 - p.b * u2 / (2.0 * p.r)).abs() < 1e-12);
+    }
+
+    /// M of eq. (13) is the Hessian of the kinetic energy 1/2 m v^2 + 1/2 J omega^2 in phi'.
+    #[test]
+    fn mass_matrix_equals_eq13_from_kinetic_energy() {
+        let p = robot(0.0);
+        let m = p.mass_matrix();
+        // T(phi') = 1/2 m (r/2 (p1+p2))^2 + 1/2 J (r/b (p1-p2))^2: exact second derivatives.
+        let a = p.m * p.r * p.r / 4.0;
+        let g = p.j * p.r * p.r / (p.b * p.b);
+        assert!((m[(0, 0)] - (a + g)).abs() < 1e-15);
+        assert!((m[(0, 1)] - (a - g)).abs() < 1e-15);
+        assert_eq!(m[(0, 1)], m[(1, 0)]);
+        let phi_dot = Vector2::new(3.0, -1.0);
+        let (v, omega) = p.body_velocity(&phi_dot);
+        let t = 0.5 * p.m * v * v + 0.5 * p.j * omega * omega;
+        assert!((p.kinetic_energy(&phi_dot) - t).abs() < 1e-12);
+    }
+
+    #[test]
+    fn coriolis_matrix_is_skew_symmetric_and_dimensionally_torque() {
+        let p = robot(0.1);
+        let phi_dot = Vector2::new(5.0, 2.0);
+        let h = p.coriolis_matrix(&phi_dot);
+        assert_eq!(h.transpose(), -h);
+        assert!(phi_dot.dot(&(h * phi_dot)).abs() < 1e-15);
+        // H phi' equals the centripetal torques of the body-frame equations at zero acceleration.
+        let (v, omega) = p.body_velocity(&phi_dot);
+        let u1 = -p.r * p.m * p.c * omega * omega;
+        let u2 = 2.0 * p.r / p.b * p.m * p.c * v * omega;
+        let hp = h * phi_dot;
+        assert!((hp[0] - (u1 + u2) / 2.0).abs() < 1e-12);
+        assert!((hp[1] - (u1 - u2) / 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wheel_speeds_invert_eq5() {
+        let p = robot(0.0);
+        let w = p.wheel_speeds(1.0, 0.5);
+        let (v, omega) = p.body_velocity(&w);
+        assert!((v - 1.0).abs() < 1e-15 && (omega - 0.5).abs() < 1e-15);
+        assert!(w[0] > w[1], "turning left (omega > 0) needs the right wheel (1) faster");
+    }
+
+    #[test]
+    fn nonphysical_parameters_are_refused_with_the_rule() {
+        let mut p = robot(0.0);
+        p.m = 0.0;
+        assert!(Plant::new(p).unwrap_err().contains("m = 0"));
+        let mut p = robot(0.0);
+        p.r = f64::NAN;
+        assert!(Plant::new(p).unwrap_err().contains("r = NaN"));
+        let p = robot(1.0);
+        assert!(Plant::new(p).unwrap_err().contains("m c^2"));
+    }
+}

@@ -1,0 +1,184 @@
+//! Reference paths and the path-following error posture of eq. (17) and (20).
+//!
+//! The error posture is taken at the projection R of P on the path (so `e_x = 0`, Section 3):
+//! `e_y` is the signed distance from R to P along the path's left normal (towards the centre of
+//! a counter-clockwise circle), `e_theta = theta - theta_r` wrapped to (-pi, pi].
+
+use std::f64::consts::PI;
+
+/// A smooth planar reference path, parameterised by arc length s (s = 0 at the start point).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Path {
+    /// Counter-clockwise circle centred at the origin; s = 0 at (radius, 0), heading +y.
+    Circle { radius: f64 },
+    /// Straight line along the x axis, s = 0 at the origin, heading +x.
+    Line,
+}
+
+/// Where P stands relative to the path (eq. 17 with e_x = 0) and the geometry at R.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Projection {
+    pub e_y: f64,
+    pub e_theta: f64,
+    /// curvature c_r at R (eq. 20), positive for a left turn
+    pub curvature: f64,
+    /// d c_r / d s at R
+    pub curvature_slope: f64,
+}
+
+impl Projection {
+    /// `1 - c_r e_y`, the denominator of eq. (20); > 0 while P is before the centre of curvature.
+    pub fn clearance(&self) -> f64 {
+        1.0 - self.curvature * self.e_y
+    }
+}
+
+/// P at or past the centre of curvature: the projection, and so eq. (20), is undefined.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Singular {
+    pub e_y: f64,
+    pub curvature: f64,
+}
+
+impl std::fmt::Display for Singular {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the robot is at or past the path's centre of curvature: 1 - c_r e_y = {} <= 0 \
+             (e_y = {} m, c_r = {} 1/m), eq. (20) is singular",
+            1.0 - self.curvature * self.e_y,
+            self.e_y,
+            self.curvature
+        )
+    }
+}
+
+/// Wraps an angle to (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    let w = a - 2.0 * PI * ((a + PI) / (2.0 * PI)).floor();
+    if w <= -PI {
+        w + 2.0 * PI
+    } else {
+        w
+    }
+}
+
+impl Path {
+    pub fn validate(&self) -> Result<(), String> {
+        match *self {
+            Path::Circle { radius } if !(radius.is_finite() && radius > 0.0) => {
+                Err(format!("path_radius = {radius} must be finite and > 0"))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Start point (x, y) and heading of the path at s = 0.
+    pub fn start(&self) -> (f64, f64, f64) {
+        match *self {
+            Path::Circle { radius } => (radius, 0.0, PI / 2.0),
+            Path::Line => (0.0, 0.0, 0.0),
+        }
+    }
+
+    /// Curvature c_r at s = 0.
+    pub fn curvature_at_start(&self) -> f64 {
+        match *self {
+            Path::Circle { radius } => 1.0 / radius,
+            Path::Line => 0.0,
+        }
+    }
+
+    /// The pose (x, y, theta) whose error posture at s = 0 is (e_y, e_theta).
+    pub fn pose_from_errors(&self, e_y: f64, e_theta: f64) -> (f64, f64, f64) {
+        let (x0, y0, heading) = self.start();
+        let (s, c) = heading.sin_cos();
+        // left normal of the heading is (-sin, cos)
+        (x0 - e_y * s, y0 + e_y * c, heading + e_theta)
+    }
+
+    /// Projects the pose on the path, eq. (17); refuses poses where `1 - c_r e_y <= 0`.
+    pub fn project(&self, x: f64, y: f64, theta: f64) -> Result<Projection, Singular> {
+        let p = match *self {
+            Path::Circle { radius } => {
+                let rho = x.hypot(y);
+                let curvature = 1.0 / radius;
+                let e_y = radius - rho;
+                if rho <= 0.0 || !(1.0 - curvature * e_y > 0.0) {
+                    return Err(Singular { e_y, curvature });
+                }
+                // tangent of a CCW circle at angle psi is psi + pi/2: theta - theta_r is the
+                // angle between heading and tangent, from cos and sin without atan2 of the pose.
+                let (cp, sp) = (x / rho, y / rho);
+                let (st, ct) = theta.sin_cos();
+                // heading in the path frame: cos e = t . h, sin e = t x h, t = (-sp, cp)
+                let cos_e = -sp * ct + cp * st;
+                let sin_e = -sp * st - cp * ct;
+                Projection {
+                    e_y,
+                    e_theta: sin_e.atan2(cos_e),
+                    curvature,
+                    curvature_slope: 0.0,
+                }
+            }
+            Path::Line => Projection {
+                e_y: y,
+                e_theta: wrap_angle(theta),
+                curvature: 0.0,
+                curvature_slope: 0.0,
+            },
+        };
+        Ok(p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn circle_projection_matches_eq17_rotation() {
+        let path = Path::Circle { radius: 2.0 };
+        let (x, y, theta) = (1.2, 0.9, 2.0);
+        let p = path.project(x, y, theta).unwrap();
+        // eq. (17) with R the radial projection and theta_r its tangent direction
+        let psi = y.atan2(x);
+        let (xr, yr, thr) = (2.0 * psi.cos(), 2.0 * psi.sin(), psi + PI / 2.0);
+        let e_y = -thr.sin() * (x - xr) + thr.cos() * (y - yr);
+        let e_x = thr.cos() * (x - xr) + thr.sin() * (y - yr);
+        assert!(e_x.abs() < 1e-15);
+        assert!((p.e_y - e_y).abs() < 1e-14 && e_y > 0.0, "inside the circle e_y > 0");
+        assert!((p.e_theta - wrap_angle(theta - thr)).abs() < 1e-14);
+        assert_eq!(p.curvature, 0.5);
+    }
+
+    #[test]
+    fn start_pose_lies_on_the_normal_with_the_requested_errors() {
+        let path = Path::Circle { radius: 2.0 };
+        let (x, y, theta) = path.pose_from_errors(0.5, 0.2);
+        assert!((x - 1.5).abs() < 1e-15 && y.abs() < 1e-15);
+        assert!((theta - (PI / 2.0 + 0.2)).abs() < 1e-15);
+        let p = path.project(x, y, theta).unwrap();
+        assert!((p.e_y - 0.5).abs() < 1e-15 && (p.e_theta - 0.2).abs() < 1e-15);
+        let line = Path::Line;
+        let (x, y, theta) = line.pose_from_errors(0.5, 0.2);
+        assert_eq!((x, y, theta), (0.0, 0.5, 0.2));
+    }
+
+    #[test]
+    fn pose_at_or_past_the_centre_of_curvature_is_singular() {
+        let path = Path::Circle { radius: 2.0 };
+        assert!(path.project(0.0, 0.0, 0.0).is_err());
+        let err = path.project(1e-300, 0.0, 0.0).unwrap_err();
+        assert!(err.to_string().contains("1 - c_r e_y"));
+        assert!(path.project(0.01, 0.0, 0.0).is_ok());
+        assert!(Path::Line.project(0.0, 1e9, 0.0).is_ok());
+    }
+
+    #[test]
+    fn wrap_angle_maps_to_half_open_interval() {
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(0.1 + 4.0 * PI) - 0.1).abs() < 1e-12);
+    }
+}
