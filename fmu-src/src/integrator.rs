@@ -77,7 +77,10 @@ mod tests {
             (y[0] - 10f64.cos()).abs()
         };
         let ratio = err(0.02) / err(0.01);
-        assert!((ratio - 16.0).abs() < 1.0, "error ratio {ratio}, expected 16");
+        assert!(
+            (ratio - 16.0).abs() < 1.0,
+            "error ratio {ratio}, expected 16"
+        );
         assert!(err(0.001) < 1e-11);
     }
 

@@ -1,0 +1,165 @@
+//! FMI 2.0 model description (standard, section 2.2): the types a model declares its
+//! interface with, the `modelDescription.xml` writer, and a checker that reads the XML back.
+//! Knows nothing of any particular model.
+
+mod check;
+mod write;
+
+pub use check::check;
+pub use write::to_xml;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// The type element of a ScalarVariable with its start value (section 2.2.7).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Type {
+    Real {
+        unit: Option<&'static str>,
+        start: Option<f64>,
+    },
+    Integer {
+        start: Option<i32>,
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+}
+
+impl Type {
+    pub fn xml_name(&self) -> &'static str {
+        match self {
+            Type::Real { .. } => "Real",
+            Type::Integer { .. } => "Integer",
+        }
+    }
+    pub fn has_start(&self) -> bool {
+        match self {
+            Type::Real { start, .. } => start.is_some(),
+            Type::Integer { start, .. } => start.is_some(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScalarVariable {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub description: &'static str,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// `None` leaves the standard's default for the causality/variability pair.
+    pub initial: Option<Initial>,
+    pub ty: Type,
+}
+
+impl ScalarVariable {
+    /// The effective `initial` (section 2.2.7, table of defaults).
+    pub fn effective_initial(&self) -> Option<Initial> {
+        self.initial.or(match self.causality {
+            Causality::Parameter => Some(Initial::Exact),
+            Causality::CalculatedParameter | Causality::Output => Some(Initial::Calculated),
+            Causality::Local if self.variability == Variability::Constant => Some(Initial::Exact),
+            Causality::Local => Some(Initial::Calculated),
+            Causality::Input => None,
+        })
+    }
+}
+
+/// Exponents of the SI base units of a unit (section 2.2.2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct BaseUnit {
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub rad: i32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Unit {
+    pub name: &'static str,
+    pub base: BaseUnit,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// Capability flags of the `<CoSimulation>` element (section 4.3.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CoSimulationCapabilities {
+    pub can_handle_variable_communication_step_size: bool,
+    pub can_interpolate_inputs: bool,
+    pub max_output_derivative_order: u32,
+    pub can_run_asynchronuously: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+    pub can_not_use_memory_management_functions: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelDescription {
+    pub model_name: &'static str,
+    pub model_identifier: &'static str,
+    pub guid: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    pub generation_tool: &'static str,
+    pub capabilities: CoSimulationCapabilities,
+    pub units: Vec<Unit>,
+    /// (name, description)
+    pub log_categories: Vec<(&'static str, &'static str)>,
+    pub default_experiment: DefaultExperiment,
+    /// ordered by value reference; the XML lists them in this order (1-based indices)
+    pub variables: Vec<ScalarVariable>,
+}
+
+impl ModelDescription {
+    /// 1-based indices of the outputs (ModelStructure/Outputs).
+    pub fn output_indices(&self) -> Vec<usize> {
+        self.indices_where(|v| v.causality == Causality::Output)
+    }
+
+    /// 1-based indices of the initial unknowns for co-simulation (section 2.2.8): outputs
+    /// with initial approx/calculated and calculated parameters.
+    pub fn initial_unknown_indices(&self) -> Vec<usize> {
+        self.indices_where(|v| match v.causality {
+            Causality::Output => v.effective_initial() != Some(Initial::Exact),
+            Causality::CalculatedParameter => true,
+            _ => false,
+        })
+    }
+
+    fn indices_where(&self, f: impl Fn(&ScalarVariable) -> bool) -> Vec<usize> {
+        (1..=self.variables.len())
+            .filter(|&i| f(&self.variables[i - 1]))
+            .collect()
+    }
+}

@@ -131,7 +131,13 @@ mod tests {
     use super::*;
 
     fn robot(c: f64) -> RobotParams {
-        RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c }
+        RobotParams {
+            m: 9.0,
+            j: 0.5,
+            b: 0.5,
+            r: 0.1,
+            c,
+        }
     }
 
     /// The wheel equations reproduce the body-frame equations of the module doc.
@@ -190,7 +196,10 @@ mod tests {
         let w = p.wheel_speeds(1.0, 0.5);
         let (v, omega) = p.body_velocity(&w);
         assert!((v - 1.0).abs() < 1e-15 && (omega - 0.5).abs() < 1e-15);
-        assert!(w[0] > w[1], "turning left (omega > 0) needs the right wheel (1) faster");
+        assert!(
+            w[0] > w[1],
+            "turning left (omega > 0) needs the right wheel (1) faster"
+        );
     }
 
     #[test]

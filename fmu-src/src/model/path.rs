@@ -147,7 +147,10 @@ mod tests {
         let e_y = -thr.sin() * (x - xr) + thr.cos() * (y - yr);
         let e_x = thr.cos() * (x - xr) + thr.sin() * (y - yr);
         assert!(e_x.abs() < 1e-15);
-        assert!((p.e_y - e_y).abs() < 1e-14 && e_y > 0.0, "inside the circle e_y > 0");
+        assert!(
+            (p.e_y - e_y).abs() < 1e-14 && e_y > 0.0,
+            "inside the circle e_y > 0"
+        );
         assert!((p.e_theta - wrap_angle(theta - thr)).abs() < 1e-14);
         assert_eq!(p.curvature, 0.5);
     }

@@ -1,0 +1,311 @@
+//! Reads a written `modelDescription.xml` back and checks it against the standard's rules
+//! (section 2.2) and against the declaration it was written from.
+
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::Reader;
+use std::collections::{HashMap, HashSet};
+
+use crate::{Causality, ModelDescription, Type, Variability};
+
+#[derive(Default, Debug)]
+struct ParsedVariable {
+    attrs: HashMap<String, String>,
+    type_name: String,
+    type_attrs: HashMap<String, String>,
+}
+
+#[derive(Default, Debug)]
+struct Parsed {
+    root: HashMap<String, String>,
+    cs: HashMap<String, String>,
+    units: HashSet<String>,
+    variables: Vec<ParsedVariable>,
+    outputs: Vec<usize>,
+    initial_unknowns: Vec<usize>,
+    categories: Vec<String>,
+    default_experiment: HashMap<String, String>,
+}
+
+fn attributes(e: &BytesStart) -> Result<HashMap<String, String>, String> {
+    e.attributes()
+        .map(|a| {
+            let a = a.map_err(|e| e.to_string())?;
+            let k = a.key.as_ref().to_string();
+            let v = a
+                .normalized_value(quick_xml::XmlVersion::Explicit1_0)
+                .map_err(|e| e.to_string())?
+                .into_owned();
+            Ok((k, v))
+        })
+        .collect()
+}
+
+fn parse(xml: &str) -> Result<Parsed, String> {
+    let mut reader = Reader::from_str(xml);
+    let mut p = Parsed::default();
+    let mut stack: Vec<String> = Vec::new();
+    loop {
+        let event = reader.read_event().map_err(|e| format!("XML: {e}"))?;
+        let (e, empty) = match &event {
+            Event::Start(e) => (e, false),
+            Event::Empty(e) => (e, true),
+            Event::End(_) => {
+                stack.pop();
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        let name = e.name().as_ref().to_string();
+        let attrs = attributes(e)?;
+        let parent = stack.last().map(String::as_str).unwrap_or("");
+        match (parent, name.as_str()) {
+            ("", "fmiModelDescription") => p.root = attrs,
+            ("fmiModelDescription", "CoSimulation") => p.cs = attrs,
+            ("fmiModelDescription", "DefaultExperiment") => p.default_experiment = attrs,
+            ("UnitDefinitions", "Unit") => {
+                p.units
+                    .insert(attrs.get("name").cloned().unwrap_or_default());
+            }
+            ("LogCategories", "Category") => p
+                .categories
+                .push(attrs.get("name").cloned().unwrap_or_default()),
+            ("ModelVariables", "ScalarVariable") => p.variables.push(ParsedVariable {
+                attrs,
+                ..Default::default()
+            }),
+            ("ScalarVariable", _) => {
+                if let Some(v) = p.variables.last_mut() {
+                    v.type_name = name.clone();
+                    v.type_attrs = attrs;
+                }
+            }
+            ("Outputs" | "InitialUnknowns", "Unknown") => {
+                let i = attrs
+                    .get("index")
+                    .and_then(|s| s.parse().ok())
+                    .ok_or("Unknown without a valid index")?;
+                if parent == "Outputs" {
+                    p.outputs.push(i)
+                } else {
+                    p.initial_unknowns.push(i)
+                }
+            }
+            _ => {}
+        }
+        if !empty {
+            stack.push(name);
+        }
+    }
+    Ok(p)
+}
+
+/// Every problem found in `xml`, empty when it is a faithful, valid description of `md`.
+pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
+    let p = match parse(xml) {
+        Ok(p) => p,
+        Err(e) => return vec![e],
+    };
+    let mut problems = Vec::new();
+    let mut expect = |what: &str, got: Option<&String>, want: &str| {
+        if got.map(String::as_str) != Some(want) {
+            problems.push(format!("{what}: found {got:?}, declared {want:?}"));
+        }
+    };
+    expect("fmiVersion", p.root.get("fmiVersion"), "2.0");
+    expect("guid", p.root.get("guid"), md.guid);
+    expect(
+        "modelIdentifier",
+        p.cs.get("modelIdentifier"),
+        md.model_identifier,
+    );
+    let de = &md.default_experiment;
+    for (k, v) in [
+        ("startTime", de.start_time),
+        ("stopTime", de.stop_time),
+        ("stepSize", de.step_size),
+    ] {
+        expect(k, p.default_experiment.get(k), &crate::write::real(v));
+    }
+    if p.variables.len() != md.variables.len() {
+        problems.push(format!(
+            "{} ScalarVariables written, {} declared",
+            p.variables.len(),
+            md.variables.len()
+        ));
+    }
+    let mut names = HashSet::new();
+    let mut vrs = HashSet::new();
+    for (pv, dv) in p.variables.iter().zip(&md.variables) {
+        let n = dv.name;
+        if !names.insert(n) {
+            problems.push(format!("{n}: duplicate name"));
+        }
+        if !vrs.insert((dv.ty.xml_name(), dv.value_reference)) {
+            problems.push(format!("{n}: duplicate value reference"));
+        }
+        if pv.attrs.get("name").map(String::as_str) != Some(n) {
+            problems.push(format!("{n}: written as {:?}", pv.attrs.get("name")));
+        }
+        let vr = dv.value_reference.to_string();
+        if pv.attrs.get("valueReference") != Some(&vr) {
+            problems.push(format!("{n}: valueReference differs from the declaration"));
+        }
+        if pv.attrs.get("description").is_none_or(|d| d.is_empty()) {
+            problems.push(format!("{n}: no description"));
+        }
+        if pv.type_name != dv.ty.xml_name() {
+            problems.push(format!(
+                "{n}: type {} written as {}",
+                dv.ty.xml_name(),
+                pv.type_name
+            ));
+        }
+        let start = pv.type_attrs.get("start");
+        match dv.ty {
+            Type::Real { unit, start: s } => {
+                if let Some(u) = unit {
+                    if !p.units.contains(u) {
+                        problems.push(format!("{n}: unit {u} not in UnitDefinitions"));
+                    }
+                }
+                let read = start.map(|s| s.parse::<f64>().map(f64::to_bits));
+                if read.map(|r| r.ok()) != s.map(|s| Some(s.to_bits())) {
+                    problems.push(format!("{n}: start {start:?} differs from {s:?}"));
+                }
+            }
+            Type::Integer { start: s, .. } => {
+                if start.map(|s| s.parse::<i32>().ok()) != s.map(Some) {
+                    problems.push(format!("{n}: start {start:?} differs from {s:?}"));
+                }
+                if dv.variability == Variability::Continuous {
+                    problems.push(format!("{n}: only Real variables may be continuous"));
+                }
+            }
+        }
+        let needs_start = matches!(dv.causality, Causality::Parameter | Causality::Input)
+            || matches!(
+                dv.effective_initial(),
+                Some(crate::Initial::Exact | crate::Initial::Approx)
+            );
+        if needs_start != dv.ty.has_start() {
+            problems.push(format!(
+                "{n}: start {} for {:?} {:?}",
+                if needs_start { "required" } else { "forbidden" },
+                dv.causality,
+                dv.effective_initial()
+            ));
+        }
+    }
+    if p.outputs != md.output_indices() {
+        problems.push(format!("ModelStructure/Outputs {:?}", p.outputs));
+    }
+    if p.initial_unknowns != md.initial_unknown_indices() {
+        problems.push(format!(
+            "ModelStructure/InitialUnknowns {:?}",
+            p.initial_unknowns
+        ));
+    }
+    let cats: Vec<&str> = md.log_categories.iter().map(|c| c.0).collect();
+    if p.categories != cats {
+        problems.push(format!("LogCategories {:?}", p.categories));
+    }
+    problems
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::*;
+
+    fn small() -> ModelDescription {
+        ModelDescription {
+            model_name: "M",
+            model_identifier: "M",
+            guid: "{g}",
+            description: "d",
+            author: "a",
+            version: "1",
+            generation_tool: "t",
+            capabilities: CoSimulationCapabilities {
+                can_handle_variable_communication_step_size: true,
+                can_interpolate_inputs: false,
+                max_output_derivative_order: 0,
+                can_run_asynchronuously: false,
+                can_be_instantiated_only_once_per_process: false,
+                can_not_use_memory_management_functions: true,
+                can_get_and_set_fmu_state: true,
+                can_serialize_fmu_state: false,
+                provides_directional_derivative: false,
+            },
+            units: vec![Unit {
+                name: "m",
+                base: BaseUnit {
+                    m: 1,
+                    ..Default::default()
+                },
+            }],
+            log_categories: vec![("logStatusError", "errors")],
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 1.0,
+                step_size: 0.1,
+            },
+            variables: vec![
+                ScalarVariable {
+                    name: "p",
+                    value_reference: 0,
+                    description: "a length",
+                    causality: Causality::Parameter,
+                    variability: Variability::Fixed,
+                    initial: None,
+                    ty: Type::Real {
+                        unit: Some("m"),
+                        start: Some(0.1),
+                    },
+                },
+                ScalarVariable {
+                    name: "y",
+                    value_reference: 1,
+                    description: "an output",
+                    causality: Causality::Output,
+                    variability: Variability::Continuous,
+                    initial: None,
+                    ty: Type::Real {
+                        unit: Some("m"),
+                        start: None,
+                    },
+                },
+            ],
+        }
+    }
+
+    #[test]
+    fn written_description_reads_back_without_problems() {
+        let md = small();
+        let xml = to_xml(&md);
+        assert_eq!(check(&xml, &md), Vec::<String>::new(), "{xml}");
+        assert!(xml.contains(r#"<Real unit="m" start="0.1"/>"#), "{xml}");
+    }
+
+    #[test]
+    fn undeclared_unit_and_missing_start_are_reported() {
+        let mut md = small();
+        md.variables[0].ty = Type::Real {
+            unit: Some("kg"),
+            start: None,
+        };
+        let problems = check(&to_xml(&md), &md);
+        assert!(problems
+            .iter()
+            .any(|p| p.contains("unit kg not in UnitDefinitions")));
+        assert!(problems.iter().any(|p| p.contains("start required")));
+    }
+
+    #[test]
+    fn xml_that_disagrees_with_the_declaration_is_reported() {
+        let md = small();
+        let xml = to_xml(&md).replace(r#"start="0.1""#, r#"start="0.2""#);
+        assert!(check(&xml, &md).iter().any(|p| p.contains("p: start")));
+    }
+}
