@@ -1,1 +1,90 @@
-fn main() {}
+//! `cargo run --release -p build-fmu`: builds the release library, writes and checks
+//! `modelDescription.xml`, and packs `target/fmu/DiffDriveRobot.fmu` (FMI 2.0, section 2.4:
+//! a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`).
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+use diffdrive_fmu::fmi::{self, Model};
+use diffdrive_fmu::robot::Robot;
+use zip::write::SimpleFileOptions;
+
+type Result<T> = std::result::Result<T, String>;
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// Builds the cdylib in release mode and returns the path of the shared library.
+fn build_library(root: &Path) -> Result<PathBuf> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(cargo)
+        .current_dir(root)
+        .args(["build", "--release", "--lib", "-p", "diffdrive-fmu"])
+        .status()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo build of the FMU library failed: {status}"));
+    }
+    let target = std::env::var("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|_| root.join("target"));
+    Ok(target.join("release").join("libdiffdrive_fmu.so"))
+}
+
+fn pack(fmu: &Path, xml: &str, library: &[u8], identifier: &str) -> Result<()> {
+    let file = fs::File::create(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    let entries: [(String, &[u8]); 2] = [
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        (format!("binaries/linux64/{identifier}.so"), library),
+    ];
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| e.to_string())?;
+        zip.write_all(bytes).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn run() -> Result<PathBuf> {
+    let root = workspace_root();
+    let description = fmi::description::<Robot>();
+    let xml = model_description::to_xml(&description);
+    let problems = model_description::check(&xml, &description);
+    if !problems.is_empty() {
+        return Err(format!(
+            "modelDescription.xml has problems:\n  {}",
+            problems.join("\n  ")
+        ));
+    }
+    let library_path = build_library(&root)?;
+    let library =
+        fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
+    let out = root.join("target").join("fmu");
+    fs::create_dir_all(&out).map_err(|e| e.to_string())?;
+    fs::write(out.join("modelDescription.xml"), &xml).map_err(|e| e.to_string())?;
+    let identifier = Robot::INFO.model_identifier;
+    let fmu = out.join(format!("{identifier}.fmu"));
+    pack(&fmu, &xml, &library, identifier)?;
+    Ok(fmu)
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(fmu) => {
+            println!("built {}", fmu.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("build-fmu: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

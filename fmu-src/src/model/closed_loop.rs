@@ -27,7 +27,7 @@ pub struct Outputs {
 }
 
 /// The initial condition of Section 5, in error coordinates.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct InitialErrors {
     pub e_y: f64,
     pub e_theta: f64,
@@ -39,7 +39,7 @@ pub struct InitialErrors {
     pub a_hat: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ClosedLoop {
     pub plant: Plant,
     pub path: Path,

@@ -11,7 +11,7 @@
 use super::path::Projection;
 
 /// Controller gains (Section 4) and the speed-loop gain.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Gains {
     pub k1: f64,
     pub k2: f64,
@@ -60,7 +60,7 @@ pub struct Control {
 }
 
 /// The controller: gains and what it assumes of the robot (m r for the speed loop).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Controller {
     pub gains: Gains,
     /// nominal m r [kg.m] of the speed loop

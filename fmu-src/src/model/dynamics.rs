@@ -16,7 +16,7 @@
 use nalgebra::{Matrix2, Vector2};
 
 /// Physical parameters of the robot (Section 2). Wheel 1 is the right wheel.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RobotParams {
     /// total mass m [kg]
     pub m: f64,
@@ -85,7 +85,7 @@ impl RobotParams {
 }
 
 /// The plant with its inverted inertia matrix precomputed.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Plant {
     pub params: RobotParams,
     m_inv: Matrix2<f64>,

@@ -7,11 +7,12 @@
 use std::f64::consts::PI;
 
 /// A smooth planar reference path, parameterised by arc length s (s = 0 at the start point).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Path {
     /// Counter-clockwise circle centred at the origin; s = 0 at (radius, 0), heading +y.
     Circle { radius: f64 },
     /// Straight line along the x axis, s = 0 at the origin, heading +x.
+    #[default]
     Line,
 }
 

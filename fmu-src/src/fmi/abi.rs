@@ -1,0 +1,626 @@
+//! The C ABI (FMI 2.0, section 2.1): the only module with `unsafe` code and raw pointers.
+//! [`export_fmi2!`](crate::export_fmi2) emits one `extern "C"` trampoline per FMI function;
+//! each delegates to a function here that checks its pointers, catches panics, and hands
+//! safe Rust types to [`Instance`].
+
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use super::instance::{Core, Fault, Instance, Status};
+use super::state::Func;
+use super::Model;
+
+pub type Component = *mut c_void;
+pub type FmuState = *mut c_void;
+
+/// fmi2CallbackLogger: (env, instanceName, status, category, message, ...).
+pub type LoggerFn =
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
+
+/// fmi2CallbackFunctions.
+#[repr(C)]
+pub struct CallbackFunctions {
+    pub logger: Option<LoggerFn>,
+    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
+    pub component_environment: *mut c_void,
+}
+
+/// The importer's logger, its componentEnvironment and a copy of the instance name.
+pub struct LogSink {
+    logger: Option<LoggerFn>,
+    env: *mut c_void,
+    name: CString,
+}
+
+fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', " ")).unwrap_or_default()
+}
+
+impl LogSink {
+    /// Sends one message; `%` is doubled because the message is the logger's format string.
+    pub fn emit(&self, status: c_int, category: &str, message: &str) {
+        if let Some(logger) = self.logger {
+            let category = c_string(category);
+            let message = c_string(&message.replace('%', "%%"));
+            // SAFETY: the importer promised a valid logger; every string is NUL-terminated
+            // and outlives the call.
+            unsafe {
+                logger(
+                    self.env,
+                    self.name.as_ptr(),
+                    status,
+                    category.as_ptr(),
+                    message.as_ptr(),
+                )
+            }
+        }
+    }
+}
+
+/// A borrowed C string; `None` for NULL or invalid UTF-8.
+unsafe fn str_arg<'a>(p: *const c_char) -> Option<&'a str> {
+    if p.is_null() {
+        None
+    } else {
+        CStr::from_ptr(p).to_str().ok()
+    }
+}
+
+/// `n` elements at `p`; `None` for a NULL or misaligned pointer with n > 0.
+unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if p.is_null() || !p.is_aligned() || n > isize::MAX as usize / size_of::<T>() {
+        None
+    } else {
+        Some(std::slice::from_raw_parts(p, n))
+    }
+}
+
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if p.is_null() || !p.is_aligned() || n > isize::MAX as usize / size_of::<T>() {
+        None
+    } else {
+        Some(std::slice::from_raw_parts_mut(p, n))
+    }
+}
+
+#[cold]
+fn null(what: &str) -> Fault {
+    Fault::Refused(format!("{what} is NULL, misaligned or too long"))
+}
+
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// Runs `f` on the instance behind `c`: NULL gives fmi2Error, a panic fmi2Fatal.
+unsafe fn call<M: Model>(
+    c: Component,
+    func: Func,
+    f: impl FnOnce(&mut Instance<M>) -> Result<(), Fault>,
+) -> c_int {
+    // SAFETY: a non-NULL component is one fmi2Instantiate returned and not yet freed.
+    let Some(inst) = (c as *mut Instance<M>).as_mut() else {
+        return Status::Error as c_int;
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let r = f(inst);
+        inst.finish(func, r)
+    }));
+    match result {
+        Ok(status) => status as c_int,
+        Err(payload) => {
+            let what = panic_text(payload.as_ref());
+            catch_unwind(AssertUnwindSafe(|| inst.panicked(func, &what))).unwrap_or(Status::Fatal)
+                as c_int
+        }
+    }
+}
+
+pub unsafe fn instantiate<M: Model>(
+    name: *const c_char,
+    fmu_type: c_int,
+    guid: *const c_char,
+    callbacks: *const CallbackFunctions,
+    logging_on: c_int,
+) -> Component {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let cb = callbacks.as_ref()?;
+        let instance_name = str_arg(name);
+        let log = LogSink {
+            logger: cb.logger,
+            env: cb.component_environment,
+            name: c_string(instance_name.unwrap_or("?")),
+        };
+        if instance_name.is_none_or(str::is_empty) {
+            log.emit(
+                Status::Error as c_int,
+                "logStatusError",
+                "fmi2Instantiate: instanceName is NULL or empty",
+            );
+            return None;
+        }
+        match Instance::<M>::new(log, fmu_type, str_arg(guid), logging_on != 0) {
+            Ok(inst) => Some(Box::into_raw(Box::new(inst)) as Component),
+            Err((log, msg)) => {
+                log.emit(
+                    Status::Error as c_int,
+                    "logStatusError",
+                    &format!("fmi2Instantiate: {msg}"),
+                );
+                None
+            }
+        }
+    }));
+    result.ok().flatten().unwrap_or(std::ptr::null_mut())
+}
+
+pub unsafe fn free_instance<M: Model>(c: Component) {
+    if !c.is_null() {
+        // SAFETY: c came from Box::into_raw in instantiate and is freed once.
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            drop(Box::from_raw(c as *mut Instance<M>))
+        }));
+    }
+}
+
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Component,
+    on: c_int,
+    n: usize,
+    categories: *const *const c_char,
+) -> c_int {
+    call::<M>(c, Func::SetDebugLogging, |inst| {
+        let cats = slice(categories, n).ok_or_else(|| null("categories[]"))?;
+        let names: Vec<Option<&str>> = cats.iter().map(|p| str_arg(*p)).collect();
+        inst.set_debug_logging(on != 0, &names)
+    })
+}
+
+pub unsafe fn setup_experiment<M: Model>(
+    c: Component,
+    start: f64,
+    stop_defined: c_int,
+    stop: f64,
+) -> c_int {
+    call::<M>(c, Func::SetupExperiment, |inst| {
+        inst.setup_experiment(start, (stop_defined != 0).then_some(stop))
+    })
+}
+
+pub unsafe fn simple<M: Model>(
+    c: Component,
+    func: Func,
+    f: fn(&mut Instance<M>) -> Result<(), Fault>,
+) -> c_int {
+    call::<M>(c, func, f)
+}
+
+pub unsafe fn get_real<M: Model>(c: Component, vr: *const u32, n: usize, v: *mut f64) -> c_int {
+    call::<M>(c, Func::GetReal, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice_mut(v, n).ok_or_else(|| null("value[]"))?;
+        inst.get_real(vr, v)
+    })
+}
+
+pub unsafe fn set_real<M: Model>(c: Component, vr: *const u32, n: usize, v: *const f64) -> c_int {
+    call::<M>(c, Func::SetReal, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice(v, n).ok_or_else(|| null("value[]"))?;
+        inst.set_real(vr, v)
+    })
+}
+
+pub unsafe fn get_integer<M: Model>(
+    c: Component,
+    vr: *const u32,
+    n: usize,
+    v: *mut c_int,
+) -> c_int {
+    call::<M>(c, Func::GetInteger, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice_mut(v, n).ok_or_else(|| null("value[]"))?;
+        inst.get_integer(vr, v)
+    })
+}
+
+pub unsafe fn set_integer<M: Model>(
+    c: Component,
+    vr: *const u32,
+    n: usize,
+    v: *const c_int,
+) -> c_int {
+    call::<M>(c, Func::SetInteger, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice(v, n).ok_or_else(|| null("value[]"))?;
+        inst.set_integer(vr, v)
+    })
+}
+
+/// Get/Set of Boolean and String: this glue's models have no such variables.
+pub unsafe fn no_such_type<M: Model, T>(
+    c: Component,
+    func: Func,
+    type_name: &'static str,
+    vr: *const u32,
+    n: usize,
+    values: *const T,
+) -> c_int {
+    call::<M>(c, func, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        slice(values, n).ok_or_else(|| null("value[]"))?;
+        inst.no_variables_of_type(func, type_name, vr)
+    })
+}
+
+pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_int {
+    call::<M>(c, Func::GetFMUstate, |inst| {
+        let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
+        let snapshot = inst.snapshot()?;
+        match (*slot as *mut Core<M>).as_mut() {
+            // SAFETY: a non-NULL *FMUstate is one this FMU handed out (section 2.1.8)
+            Some(old) => *old = snapshot,
+            None => *slot = Box::into_raw(Box::new(snapshot)) as FmuState,
+        }
+        Ok(())
+    })
+}
+
+pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> c_int {
+    call::<M>(c, Func::SetFMUstate, |inst| {
+        // SAFETY: a non-NULL FMUstate is one fmi2GetFMUstate handed out and not yet freed
+        let saved = (state as *const Core<M>)
+            .as_ref()
+            .ok_or_else(|| null("FMUstate"))?;
+        inst.restore(saved)
+    })
+}
+
+pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_int {
+    call::<M>(c, Func::FreeFMUstate, |inst| {
+        inst.require(Func::FreeFMUstate)?;
+        let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
+        if !slot.is_null() {
+            // SAFETY: from Box::into_raw in get_fmu_state, freed once, then cleared
+            drop(Box::from_raw(*slot as *mut Core<M>));
+            *slot = std::ptr::null_mut();
+        }
+        Ok(())
+    })
+}
+
+pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64) -> c_int {
+    call::<M>(c, Func::DoStep, |inst| inst.do_step(t, h))
+}
+
+pub unsafe fn unsupported<M: Model>(c: Component, func: Func, why: &'static str) -> c_int {
+    call::<M>(c, func, |inst| inst.unsupported(func, why))
+}
+
+pub unsafe fn get_status<M: Model>(
+    c: Component,
+    func: Func,
+    kind: c_int,
+    value: *mut c_void,
+) -> c_int {
+    call::<M>(c, func, |inst| {
+        if value.is_null() {
+            return Err(null("value"));
+        }
+        inst.status_kind_unavailable(func, kind)
+    })
+}
+
+pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> c_int {
+    call::<M>(c, Func::GetRealStatus, |inst| {
+        let out = value.as_mut().ok_or_else(|| null("value"))?;
+        *out = inst.real_status(kind)?;
+        Ok(())
+    })
+}
+
+pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> c_int {
+    call::<M>(c, Func::GetBooleanStatus, |inst| {
+        let out = value.as_mut().ok_or_else(|| null("value"))?;
+        *out = inst.boolean_status(kind)? as c_int;
+        Ok(())
+    })
+}
+
+/// Exports the 34 FMI 2.0 co-simulation functions (unprefixed) for a [`Model`] type.
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        mod fmi2_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            use std::ffi::{c_char, c_int, c_void};
+            use $crate::fmi::abi::{self, CallbackFunctions, Component, FmuState};
+            use $crate::fmi::state::Func;
+            type M = $model;
+
+            const NO_SERIALIZE: &str = "canSerializeFMUstate is false";
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                c"default".as_ptr()
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                c"2.0".as_ptr()
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Component,
+                on: c_int,
+                n: usize,
+                cats: *const *const c_char,
+            ) -> c_int {
+                abi::set_debug_logging::<M>(c, on, n, cats)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: *const c_char,
+                fmu_type: c_int,
+                guid: *const c_char,
+                _resources: *const c_char,
+                cb: *const CallbackFunctions,
+                _visible: c_int,
+                logging_on: c_int,
+            ) -> Component {
+                abi::instantiate::<M>(name, fmu_type, guid, cb, logging_on)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
+                abi::free_instance::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Component,
+                _tol_defined: c_int,
+                _tol: f64,
+                start: f64,
+                stop_defined: c_int,
+                stop: f64,
+            ) -> c_int {
+                abi::setup_experiment::<M>(c, start, stop_defined, stop)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::EnterInitializationMode, |i| {
+                    i.enter_initialization_mode()
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::ExitInitializationMode, |i| {
+                    i.exit_initialization_mode()
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Terminate(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::Terminate, |i| i.terminate())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Reset(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::Reset, |i| i.reset())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut f64,
+            ) -> c_int {
+                abi::get_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::get_integer::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::no_such_type::<M, c_int>(c, Func::GetBoolean, "Boolean", vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut *const c_char,
+            ) -> c_int {
+                abi::no_such_type::<M, *const c_char>(c, Func::GetString, "String", vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *const f64,
+            ) -> c_int {
+                abi::set_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *const c_int,
+            ) -> c_int {
+                abi::set_integer::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *const c_int,
+            ) -> c_int {
+                abi::no_such_type::<M, c_int>(c, Func::SetBoolean, "Boolean", vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *const *const c_char,
+            ) -> c_int {
+                abi::no_such_type::<M, *const c_char>(c, Func::SetString, "String", vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut FmuState) -> c_int {
+                abi::get_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: FmuState) -> c_int {
+                abi::set_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> c_int {
+                abi::free_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Component,
+                _s: FmuState,
+                _size: *mut usize,
+            ) -> c_int {
+                abi::unsupported::<M>(c, Func::SerializedFMUstateSize, NO_SERIALIZE)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Component,
+                _s: FmuState,
+                _bytes: *mut c_char,
+                _size: usize,
+            ) -> c_int {
+                abi::unsupported::<M>(c, Func::SerializeFMUstate, NO_SERIALIZE)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Component,
+                _bytes: *const c_char,
+                _size: usize,
+                _s: *mut FmuState,
+            ) -> c_int {
+                abi::unsupported::<M>(c, Func::DeSerializeFMUstate, NO_SERIALIZE)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: Component,
+                _u: *const u32,
+                _nu: usize,
+                _k: *const u32,
+                _nk: usize,
+                _dk: *const f64,
+                _du: *mut f64,
+            ) -> c_int {
+                abi::unsupported::<M>(
+                    c,
+                    Func::GetDirectionalDerivative,
+                    "providesDirectionalDerivative is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: Component,
+                _vr: *const u32,
+                _n: usize,
+                _order: *const c_int,
+                _v: *const f64,
+            ) -> c_int {
+                abi::unsupported::<M>(
+                    c,
+                    Func::SetRealInputDerivatives,
+                    "canInterpolateInputs is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Component,
+                _vr: *const u32,
+                _n: usize,
+                _order: *const c_int,
+                _v: *mut f64,
+            ) -> c_int {
+                abi::unsupported::<M>(
+                    c,
+                    Func::GetRealOutputDerivatives,
+                    "maxOutputDerivativeOrder is 0",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: Component,
+                t: f64,
+                h: f64,
+                _no_prior: c_int,
+            ) -> c_int {
+                abi::do_step::<M>(c, t, h)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> c_int {
+                abi::unsupported::<M>(c, Func::CancelStep, "fmi2DoStep never returns fmi2Pending")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::get_status::<M>(c, Func::GetStatus, kind, v as *mut c_void)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut f64,
+            ) -> c_int {
+                abi::get_real_status::<M>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::get_status::<M>(c, Func::GetIntegerStatus, kind, v as *mut c_void)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::get_boolean_status::<M>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut *const c_char,
+            ) -> c_int {
+                abi::get_status::<M>(c, Func::GetStringStatus, kind, v as *mut c_void)
+            }
+        }
+    };
+}

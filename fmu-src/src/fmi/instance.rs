@@ -1,0 +1,480 @@
+//! The safe implementation of every FMI 2.0 co-simulation function for a [`Model`].
+//! Each method checks the state machine first, then its arguments, and changes nothing when
+//! it refuses. [`Instance::finish`] is the one place a result becomes an fmi2Status.
+
+use super::state::{Func, State};
+use super::variables::{with_start_values, VariableKind};
+use super::{abi::LogSink, Model, LOG_CATEGORIES};
+
+/// fmi2Status (section 2.1.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[repr(i32)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+/// Why a call did not return fmi2OK.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Fault {
+    /// The call was refused before it did anything (wrong state, bad argument, unknown
+    /// value reference, unsupported function): fmi2Error, the instance is unchanged.
+    Refused(String),
+    /// DoStep could not reach the communication point (fmi2Discard).
+    Discard(String),
+    /// The model cannot go on (fmi2Error): the instance enters the error state, from which
+    /// fmi2Reset or fmi2SetFMUstate recover.
+    Error(String),
+    /// An internal bug (fmi2Fatal): only fmi2FreeInstance is left.
+    Fatal(String),
+}
+
+impl Fault {
+    pub fn status(&self) -> Status {
+        match self {
+            Fault::Refused(_) | Fault::Error(_) => Status::Error,
+            Fault::Discard(_) => Status::Discard,
+            Fault::Fatal(_) => Status::Fatal,
+        }
+    }
+}
+
+/// fmi2StatusKind (section 4.2.3).
+pub const DO_STEP_STATUS: i32 = 0;
+pub const PENDING_STATUS: i32 = 1;
+pub const LAST_SUCCESSFUL_TIME: i32 = 2;
+pub const TERMINATED: i32 = 3;
+
+const EVENTS: usize = 4;
+
+/// Everything an FMU state (fmi2GetFMUstate) holds: all but the logger.
+#[derive(Clone)]
+pub struct Core<M> {
+    model: M,
+    state: State,
+    time: f64,
+    stop_time: Option<f64>,
+    /// a Set happened since the model last updated
+    dirty: bool,
+    /// the model asked to end the simulation (GetBooleanStatus(fmi2Terminated))
+    wants_to_terminate: bool,
+}
+
+impl<M: Model> Core<M> {
+    fn fresh() -> Self {
+        Core {
+            model: with_start_values(),
+            state: State::Instantiated,
+            time: 0.0,
+            stop_time: None,
+            dirty: true,
+            wants_to_terminate: false,
+        }
+    }
+}
+
+pub struct Instance<M> {
+    core: Core<M>,
+    log: LogSink,
+    /// bit i enables LOG_CATEGORIES[i]
+    categories: u8,
+}
+
+const ALL_CATEGORIES: u8 = (1 << LOG_CATEGORIES.len()) - 1;
+
+#[cold]
+fn refused(msg: String) -> Fault {
+    Fault::Refused(msg)
+}
+
+impl<M: Model> Instance<M> {
+    /// fmi2Instantiate: refuses a foreign GUID or an interface type other than co-simulation.
+    pub fn new(
+        log: LogSink,
+        interface_type: i32,
+        guid: Option<&str>,
+        logging_on: bool,
+    ) -> Result<Self, (LogSink, String)> {
+        let want = M::INFO.guid;
+        if interface_type != 1 {
+            let msg = format!(
+                "fmuType = {interface_type}: this FMU implements co-simulation (fmi2CoSimulation = 1) only"
+            );
+            return Err((log, msg));
+        }
+        match guid {
+            Some(g) if g == want => {}
+            Some(g) => return Err((log, format!("GUID {g} does not match this FMU's {want}"))),
+            None => return Err((log, "fmuGUID is NULL".into())),
+        }
+        Ok(Instance {
+            core: Core::fresh(),
+            log,
+            categories: if logging_on { ALL_CATEGORIES } else { 0 },
+        })
+    }
+
+    pub fn state(&self) -> State {
+        self.core.state
+    }
+
+    /// Maps a result to fmi2Status, logs its message and moves to the error or fatal state.
+    pub fn finish(&mut self, func: Func, result: Result<(), Fault>) -> Status {
+        let fault = match result {
+            Ok(()) => return Status::Ok,
+            Err(f) => f,
+        };
+        let status = fault.status();
+        let (Fault::Refused(msg) | Fault::Discard(msg) | Fault::Error(msg) | Fault::Fatal(msg)) =
+            &fault;
+        self.log(status, &format!("{}: {msg}", func.name()));
+        match fault {
+            Fault::Error(_) if self.core.state != State::Fatal => self.core.state = State::Error,
+            Fault::Fatal(_) => self.core.state = State::Fatal,
+            _ => {}
+        }
+        status
+    }
+
+    /// A panic caught at the C boundary: the instance can only be freed now.
+    pub fn panicked(&mut self, func: Func, what: &str) -> Status {
+        self.core.state = State::Fatal;
+        let msg = format!(
+            "{}: internal error (panic: {what}); the instance is unusable",
+            func.name()
+        );
+        self.log(Status::Fatal, &msg);
+        Status::Fatal
+    }
+
+    fn log(&self, status: Status, msg: &str) {
+        let category = match status {
+            Status::Ok => EVENTS,
+            s => s as usize - 1,
+        };
+        if status >= Status::Error || self.categories & (1 << category) != 0 {
+            self.log
+                .emit(status as i32, LOG_CATEGORIES[category].0, msg);
+        }
+    }
+
+    fn event(&self, msg: impl FnOnce() -> String) {
+        if self.categories & (1 << EVENTS) != 0 {
+            self.log
+                .emit(Status::Ok as i32, LOG_CATEGORIES[EVENTS].0, &msg());
+        }
+    }
+
+    /// Refuses a call the current state does not allow (section 4.2.4).
+    pub fn require(&self, func: Func) -> Result<(), Fault> {
+        if func.allows(self.core.state) {
+            Ok(())
+        } else {
+            Err(refused(format!(
+                "not allowed in state {} (illegal call sequence)",
+                self.core.state.name()
+            )))
+        }
+    }
+
+    fn refresh(&mut self) -> Result<(), Fault> {
+        if self.core.dirty {
+            let initialized = !matches!(
+                self.core.state,
+                State::Instantiated | State::InitializationMode
+            );
+            self.core.model.update(initialized).map_err(Fault::Error)?;
+            self.core.dirty = false;
+        }
+        Ok(())
+    }
+
+    pub fn set_debug_logging(
+        &mut self,
+        on: bool,
+        categories: &[Option<&str>],
+    ) -> Result<(), Fault> {
+        self.require(Func::SetDebugLogging)?;
+        let mut bits = 0u8;
+        for c in categories {
+            let name = c.ok_or_else(|| refused("a category name is NULL".into()))?;
+            let i = LOG_CATEGORIES
+                .iter()
+                .position(|(n, _)| *n == name)
+                .ok_or_else(|| {
+                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+                    refused(format!(
+                        "unknown log category {name:?}; known: {}",
+                        known.join(", ")
+                    ))
+                })?;
+            bits |= 1 << i;
+        }
+        if categories.is_empty() {
+            bits = ALL_CATEGORIES;
+        }
+        if on {
+            self.categories |= bits;
+        } else {
+            self.categories &= !bits;
+        }
+        Ok(())
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), Fault> {
+        self.require(Func::SetupExperiment)?;
+        if !start.is_finite() {
+            return Err(refused(format!("startTime = {start} must be finite")));
+        }
+        if let Some(stop) = stop {
+            if !(stop >= start) {
+                return Err(refused(format!(
+                    "stopTime = {stop} must not be before startTime = {start}"
+                )));
+            }
+        }
+        self.core.time = start;
+        self.core.stop_time = stop;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<(), Fault> {
+        self.require(Func::EnterInitializationMode)?;
+        self.core.state = State::InitializationMode;
+        self.event(|| format!("initialization mode at t = {}", self.core.time));
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<(), Fault> {
+        self.require(Func::ExitInitializationMode)?;
+        self.core.dirty = true;
+        self.refresh()?;
+        self.core.state = State::StepComplete;
+        self.event(|| "initialization done".into());
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Result<(), Fault> {
+        self.require(Func::Terminate)?;
+        self.core.state = State::Terminated;
+        self.event(|| format!("terminated at t = {}", self.core.time));
+        Ok(())
+    }
+
+    /// fmi2Reset: every start value again, back to the instantiated state.
+    pub fn reset(&mut self) -> Result<(), Fault> {
+        self.require(Func::Reset)?;
+        self.core = Core::fresh();
+        self.event(|| "reset to start values".into());
+        Ok(())
+    }
+
+    fn variable(&self, vr: u32, type_name: &str) -> Result<&'static super::Variable<M>, Fault> {
+        match M::VARIABLES.get(vr as usize) {
+            Some(v) if v.type_name() == type_name => Ok(v),
+            Some(v) => Err(refused(format!(
+                "value reference {vr} is {} {}, not {type_name}",
+                v.type_name(),
+                v.name
+            ))),
+            None => Err(refused(format!("unknown value reference {vr}"))),
+        }
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Fault> {
+        self.require(Func::GetReal)?;
+        self.refresh()?;
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+            match M::VARIABLES.get(*vr as usize) {
+                Some(super::Variable {
+                    kind: VariableKind::Real { get, .. },
+                    ..
+                }) => *out = get(&self.core.model),
+                _ => return self.variable(*vr, "Real").map(|_| ()),
+            }
+        }
+        Ok(())
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), Fault> {
+        self.require(Func::GetInteger)?;
+        self.refresh()?;
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+            if let VariableKind::Integer { get, .. } = self.variable(*vr, "Integer")?.kind {
+                *out = get(&self.core.model);
+            }
+        }
+        Ok(())
+    }
+
+    /// Get/Set of a type this model has no variables of.
+    pub fn no_variables_of_type(
+        &self,
+        func: Func,
+        type_name: &str,
+        vrs: &[u32],
+    ) -> Result<(), Fault> {
+        self.require(func)?;
+        match vrs.first() {
+            Some(vr) => self.variable(*vr, type_name).map(|_| ()),
+            None => Ok(()),
+        }
+    }
+
+    fn check_settable(&self, v: &super::Variable<M>) -> Result<(), Fault> {
+        if v.settable_in(self.core.state) {
+            Ok(())
+        } else {
+            Err(refused(format!(
+                "{} ({:?}, {:?}) cannot be set in state {}",
+                v.name,
+                v.causality,
+                v.variability,
+                self.core.state.name()
+            )))
+        }
+    }
+
+    /// fmi2SetReal: all values are checked before any is applied.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fault> {
+        self.require(Func::SetReal)?;
+        for (vr, x) in vrs.iter().zip(values) {
+            let v = self.variable(*vr, "Real")?;
+            self.check_settable(v)?;
+            if !x.is_finite() {
+                return Err(refused(format!("{} = {x} is not a finite number", v.name)));
+            }
+        }
+        for (vr, x) in vrs.iter().zip(values) {
+            if let VariableKind::Real { set: Some(set), .. } = M::VARIABLES[*vr as usize].kind {
+                set(&mut self.core.model, *x);
+            }
+        }
+        self.core.dirty |= !vrs.is_empty();
+        Ok(())
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Fault> {
+        self.require(Func::SetInteger)?;
+        for (vr, x) in vrs.iter().zip(values) {
+            let v = self.variable(*vr, "Integer")?;
+            self.check_settable(v)?;
+            if let VariableKind::Integer { min, max, .. } = v.kind {
+                if min.is_some_and(|m| *x < m) || max.is_some_and(|m| *x > m) {
+                    return Err(refused(format!(
+                        "{} = {x} is outside [{}, {}]",
+                        v.name,
+                        min.unwrap_or(i32::MIN),
+                        max.unwrap_or(i32::MAX)
+                    )));
+                }
+            }
+        }
+        for (vr, x) in vrs.iter().zip(values) {
+            if let VariableKind::Integer { set: Some(set), .. } = M::VARIABLES[*vr as usize].kind {
+                set(&mut self.core.model, *x);
+            }
+        }
+        self.core.dirty |= !vrs.is_empty();
+        Ok(())
+    }
+
+    /// fmi2DoStep (section 4.2.2).
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Fault> {
+        self.require(Func::DoStep)?;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(refused(format!(
+                "communicationStepSize = {h} must be finite and > 0"
+            )));
+        }
+        // importers accumulate t += h: compare relative to the step, not with ==
+        let tol = 1e-6 * h + 8.0 * f64::EPSILON * t.abs();
+        if !((t - self.core.time).abs() <= tol) {
+            return Err(refused(format!(
+                "currentCommunicationPoint = {t} but the FMU is at t = {}",
+                self.core.time
+            )));
+        }
+        if let Some(stop) = self.core.stop_time {
+            if t + h > stop + tol {
+                return Err(refused(format!(
+                    "a step from {t} by {h} passes the stop time {stop} set in fmi2SetupExperiment"
+                )));
+            }
+        }
+        self.refresh()?;
+        match self.core.model.step(h) {
+            Ok(()) => {
+                self.core.time = t + h;
+                Ok(())
+            }
+            Err(failure) => {
+                self.core.time = t + failure.advanced;
+                self.core.state = State::StepFailed;
+                self.core.wants_to_terminate = true;
+                Err(Fault::Discard(format!(
+                    "{}; the state at t = {} is valid (fmi2LastSuccessfulTime)",
+                    failure.message, self.core.time
+                )))
+            }
+        }
+    }
+
+    /// fmi2GetStatus and friends: only the kinds this FMU can answer (section 4.2.3).
+    pub fn status_kind_unavailable(&self, func: Func, kind: i32) -> Result<(), Fault> {
+        self.require(func)?;
+        let why = match kind {
+            DO_STEP_STATUS | PENDING_STATUS => "fmi2DoStep never returns fmi2Pending here",
+            LAST_SUCCESSFUL_TIME => "fmi2LastSuccessfulTime is a Real status",
+            TERMINATED => "fmi2Terminated is a Boolean status",
+            _ => "unknown fmi2StatusKind",
+        };
+        Err(Fault::Discard(format!(
+            "status kind {kind} not available: {why}"
+        )))
+    }
+
+    pub fn real_status(&self, kind: i32) -> Result<f64, Fault> {
+        match kind {
+            LAST_SUCCESSFUL_TIME => self.require(Func::GetRealStatus).map(|_| self.core.time),
+            k => self
+                .status_kind_unavailable(Func::GetRealStatus, k)
+                .map(|_| 0.0),
+        }
+    }
+
+    pub fn boolean_status(&self, kind: i32) -> Result<bool, Fault> {
+        match kind {
+            TERMINATED => self
+                .require(Func::GetBooleanStatus)
+                .map(|_| self.core.wants_to_terminate),
+            k => self
+                .status_kind_unavailable(Func::GetBooleanStatus, k)
+                .map(|_| false),
+        }
+    }
+
+    /// fmi2GetFMUstate: a copy of everything but the logger.
+    pub fn snapshot(&self) -> Result<Core<M>, Fault> {
+        self.require(Func::GetFMUstate)?;
+        self.event(|| format!("FMU state saved at t = {}", self.core.time));
+        Ok(self.core.clone())
+    }
+
+    /// fmi2SetFMUstate: also leaves the error state (section 2.1.3).
+    pub fn restore(&mut self, saved: &Core<M>) -> Result<(), Fault> {
+        self.require(Func::SetFMUstate)?;
+        self.core = saved.clone();
+        self.event(|| format!("FMU state restored to t = {}", self.core.time));
+        Ok(())
+    }
+
+    /// A function whose capability flag is false.
+    pub fn unsupported(&self, func: Func, why: &str) -> Result<(), Fault> {
+        self.require(func)?;
+        Err(refused(format!("not supported: {why}")))
+    }
+}

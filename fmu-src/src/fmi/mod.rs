@@ -1,0 +1,110 @@
+//! Generic FMI 2.0 co-simulation glue (standard, chapters 2 and 4). Knows nothing of robots:
+//! a model plugs in through [`Model`] and a table of [`Variable`]s.
+//!
+//! - [`state`]: the co-simulation state machine and each function's mask of allowed states.
+//! - [`variables`]: the one table of variables a model declares (names, causality, units,
+//!   start values and accessors); value references are positions in that table.
+//! - [`instance`]: the safe implementation of every FMI function.
+//! - [`abi`]: the `extern "C"` trampolines; all `unsafe` and raw pointers live there.
+
+pub mod abi;
+pub mod instance;
+pub mod state;
+pub mod variables;
+
+pub use instance::{Fault, Instance};
+pub use variables::{Variable, VariableKind};
+
+use model_description::{CoSimulationCapabilities, DefaultExperiment, ModelDescription, Unit};
+
+/// How a model's step can end short of the communication point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepFailure {
+    /// how far the model got, in seconds from the step's start; its state is valid there
+    pub advanced: f64,
+    pub message: String,
+}
+
+/// The static facts of a model that go into its description.
+pub struct ModelInfo {
+    pub model_name: &'static str,
+    pub model_identifier: &'static str,
+    pub guid: &'static str,
+    pub description: &'static str,
+    pub units: &'static [Unit],
+    pub default_experiment: DefaultExperiment,
+}
+
+/// What a model provides to the glue.
+pub trait Model: Default + Clone + 'static {
+    const INFO: ModelInfo;
+    /// Every variable; the value reference of a variable is its index here.
+    const VARIABLES: &'static [Variable<Self>];
+
+    /// Recomputes what depends on the variables after a Set: before initialization is done
+    /// also the initial state. An error names the variable and the rule it breaks.
+    fn update(&mut self, initialized: bool) -> Result<(), String>;
+
+    /// Advances the model by `h` seconds, inputs held.
+    fn step(&mut self, h: f64) -> Result<(), StepFailure>;
+}
+
+/// Log categories (`<LogCategories>`); errors and fatal errors always reach the logger.
+pub const LOG_CATEGORIES: [(&str, &str); 5] = [
+    (
+        "logStatusWarning",
+        "Messages of calls that return fmi2Warning",
+    ),
+    (
+        "logStatusDiscard",
+        "Messages of calls that return fmi2Discard",
+    ),
+    (
+        "logStatusError",
+        "Messages of calls that return fmi2Error (always logged)",
+    ),
+    (
+        "logStatusFatal",
+        "Messages of calls that return fmi2Fatal (always logged)",
+    ),
+    (
+        "logEvents",
+        "Initialization, reset, termination and FMU-state operations",
+    ),
+];
+
+/// The capability flags this glue makes true (section 4.3.1).
+pub const CAPABILITIES: CoSimulationCapabilities = CoSimulationCapabilities {
+    can_handle_variable_communication_step_size: true,
+    can_interpolate_inputs: false,
+    max_output_derivative_order: 0,
+    can_run_asynchronuously: false,
+    can_be_instantiated_only_once_per_process: false,
+    can_not_use_memory_management_functions: true,
+    can_get_and_set_fmu_state: true,
+    can_serialize_fmu_state: false,
+    provides_directional_derivative: false,
+};
+
+/// The model description of `M`, ready for [`model_description::to_xml`].
+pub fn description<M: Model>() -> ModelDescription {
+    let info = &M::INFO;
+    ModelDescription {
+        model_name: info.model_name,
+        model_identifier: info.model_identifier,
+        guid: info.guid,
+        description: info.description,
+        author: "DiffDriveRobot developers",
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: concat!("build-fmu ", env!("CARGO_PKG_VERSION")),
+        capabilities: CAPABILITIES,
+        units: info.units.to_vec(),
+        log_categories: LOG_CATEGORIES.to_vec(),
+        default_experiment: info.default_experiment,
+        variables: M::VARIABLES
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v.scalar_variable(i as u32))
+            .collect(),
+    }
+}

@@ -1,0 +1,173 @@
+//! DiffDriveRobot: the closed loop of [`crate::model`] bound to the FMI glue. This table is
+//! the one declaration of the FMU's variables; the model description is written from it.
+
+use model_description::{BaseUnit, DefaultExperiment, Unit};
+
+use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
+use crate::model::closed_loop::{ClosedLoop, InitialErrors, Outputs, State};
+use crate::model::controller::{Controller, Gains};
+use crate::model::dynamics::{Plant, RobotParams};
+use crate::model::path::Path;
+
+/// Parameters, input and simulated state of one robot.
+#[derive(Clone, Debug, Default)]
+pub struct Robot {
+    robot: RobotParams,
+    gains: Gains,
+    init: InitialErrors,
+    path_radius: f64,
+    path_type: i32,
+    max_step: f64,
+    v_ref: f64,
+    closed_loop: ClosedLoop,
+    state: State,
+    out: Outputs,
+}
+
+impl Robot {
+    fn build(&self) -> Result<ClosedLoop, String> {
+        let path = match self.path_type {
+            0 => Path::Circle {
+                radius: self.path_radius,
+            },
+            1 => Path::Line,
+            k => return Err(format!("path_type = {k} must be 0 (circle) or 1 (line)")),
+        };
+        path.validate()?;
+        self.gains.validate()?;
+        if !(self.max_step.is_finite() && self.max_step > 0.0) {
+            return Err(format!("h_max = {} must be finite and > 0", self.max_step));
+        }
+        Ok(ClosedLoop {
+            plant: Plant::new(self.robot)?,
+            path,
+            controller: Controller {
+                gains: self.gains,
+                mass_times_radius: self.robot.m * self.robot.r,
+            },
+        })
+    }
+}
+
+const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
+    Unit {
+        name,
+        base: BaseUnit { kg, m, s, rad },
+    }
+}
+
+impl Model for Robot {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "DiffDriveRobot",
+        model_identifier: "DiffDriveRobot",
+        guid: "{8c4e1b7a-3f2d-4c59-9a61-d1f0b2e7c4a3}",
+        description: "Differential-drive mobile robot (Boltzmann-Hamel dynamics) following a \
+                      path under a two-layer adaptive controller that estimates its inertia",
+        units: &[
+            u("m", 0, 1, 0, 0),
+            u("rad", 0, 0, 0, 1),
+            u("s", 0, 0, 1, 0),
+            u("1/s", 0, 0, -1, 0),
+            u("kg", 1, 0, 0, 0),
+            u("m/s", 0, 1, -1, 0),
+            u("rad/s", 0, 0, -1, 1),
+            u("N.m", 1, 2, -2, 0),
+            u("kg.m2", 1, 2, 0, 0),
+            u("1/(kg.m2)", -1, -2, 0, 0),
+            u("kg.m2.s2", 1, 2, 2, 0),
+        ],
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 20.0,
+            step_size: 0.01,
+        },
+    };
+
+    const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
+
+    fn update(&mut self, initialized: bool) -> Result<(), String> {
+        self.closed_loop = self.build()?;
+        if !initialized {
+            let init = InitialErrors {
+                v: self.v_ref,
+                ..self.init
+            };
+            self.state = self.closed_loop.initial_state(&init)?;
+        }
+        self.out = self
+            .closed_loop
+            .outputs(&self.state, self.v_ref)
+            .map_err(|e| e.to_string())?;
+        Ok(())
+    }
+
+    fn step(&mut self, h: f64) -> Result<(), StepFailure> {
+        let cl = &self.closed_loop;
+        let result = cl.advance(self.state, self.v_ref, 0.0, h, self.max_step);
+        let (state, failure) = match result {
+            Ok(s) => (s, None),
+            Err(stop) => {
+                let message = stop.error.to_string();
+                (
+                    stop.state,
+                    Some(StepFailure {
+                        advanced: stop.time,
+                        message,
+                    }),
+                )
+            }
+        };
+        self.state = state;
+        match cl.outputs(&state, self.v_ref) {
+            Ok(out) => self.out = out,
+            Err(e) => {
+                return Err(StepFailure {
+                    advanced: 0.0,
+                    message: e.to_string(),
+                });
+            }
+        }
+        failure.map_or(Ok(()), Err)
+    }
+}
+
+type V = Variable<Robot>;
+
+/// The FMU's variables; a value reference is the index here (append only).
+static VARIABLES: [V; 33] = [
+    V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX", |r| r.robot.m, |r, x| r.robot.m = x),
+    V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P", |r| r.robot.j, |r, x| r.robot.j = x),
+    V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels", |r| r.robot.b, |r, x| r.robot.b = x),
+    V::parameter("r", Some("m"), 0.1, "Wheel radius", |r| r.robot.r, |r, x| r.robot.r = x),
+    V::parameter("c", Some("m"), 0.0, "Distance of the centre of mass ahead of P (0: the paper's linearized case)", |r| r.robot.c, |r, x| r.robot.c = x),
+    V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)", |r| r.gains.k1, |r, x| r.gains.k1 = x).tunable(),
+    V::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)", |r| r.gains.k2, |r, x| r.gains.k2 = x).tunable(),
+    V::parameter("gamma_rho", Some("kg.m2.s2"), 2.0, "Adaptation gain gamma_rho of eq. (33)", |r| r.gains.gamma_rho, |r, x| r.gains.gamma_rho = x).tunable(),
+    V::parameter("k_v", Some("1/s"), 5.0, "Gain of the speed loop u1 = m r k_v (v_ref - v)", |r| r.gains.k_v, |r, x| r.gains.k_v = x).tunable(),
+    V::parameter("a_hat_0", Some("1/(kg.m2)"), 1.0, "Initial estimate a_hat(0) = 1/rho_hat(0) of a = b/(2 r J)", |r| r.init.a_hat, |r, x| r.init.a_hat = x),
+    V::parameter("path_radius", Some("m"), 2.0, "Radius of the counter-clockwise circular path centred at the origin", |r| r.path_radius, |r, x| r.path_radius = x),
+    V::parameter("e_y_0", Some("m"), 0.5, "Initial lateral error e_y(0), positive towards the circle's centre", |r| r.init.e_y, |r, x| r.init.e_y = x),
+    V::parameter("e_theta_0", Some("rad"), 0.2, "Initial heading error e_theta(0)", |r| r.init.e_theta, |r, x| r.init.e_theta = x),
+    V::parameter("e_omega_0", Some("rad/s"), 0.1, "Initial angular-velocity error e_omega(0) = omega(0) - omega_d(0)", |r| r.init.e_omega, |r, x| r.init.e_omega = x),
+    V::parameter("h_max", Some("s"), 1e-3, "Longest internal RK4 step; each communication step is split into equal steps no longer than this", |r| r.max_step, |r, x| r.max_step = x),
+    V::integer_parameter("path_type", (0, 0, 1), "Reference path: 0 circle of radius path_radius, 1 straight line along x", |r| r.path_type, |r, k| r.path_type = k),
+    V::input("v_ref", Some("m/s"), 1.0, "Reference forward speed held by the speed loop; v(0) = v_ref", |r| r.v_ref, |r, x| r.v_ref = x),
+    V::output("x", Some("m"), "x position of P", |r| r.out.x),
+    V::output("y", Some("m"), "y position of P", |r| r.out.y),
+    V::output("theta", Some("rad"), "Heading angle theta (continuous, not wrapped)", |r| r.out.theta),
+    V::output("v", Some("m/s"), "Forward speed of P, eq. (5)", |r| r.out.v),
+    V::output("omega", Some("rad/s"), "Angular velocity, eq. (5)", |r| r.out.omega),
+    V::output("e_y", Some("m"), "Lateral path error, eq. (17)", |r| r.out.e_y),
+    V::output("e_theta", Some("rad"), "Heading path error, eq. (17)", |r| r.out.e_theta),
+    V::output("e_omega", Some("rad/s"), "Angular-velocity error omega - omega_d", |r| r.out.control.e_omega),
+    V::output("omega_d", Some("rad/s"), "Desired angular velocity, eq. (22)", |r| r.out.control.omega_d),
+    V::output("u1", Some("N.m"), "Sum of the wheel torques tau1 + tau2, eq. (26)", |r| r.out.control.u1),
+    V::output("u2", Some("N.m"), "Difference of the wheel torques tau1 - tau2, eq. (32)", |r| r.out.control.u2),
+    V::output("tau1", Some("N.m"), "Torque of the right wheel", |r| r.out.control.tau1),
+    V::output("tau2", Some("N.m"), "Torque of the left wheel", |r| r.out.control.tau2),
+    V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a = 2 r J / b, eq. (33)", |r| r.out.rho_hat),
+    V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat", |r| 1.0 / r.out.rho_hat),
+    V::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)", |r| r.out.control.omega_r),
+];
+
+crate::export_fmi2!(crate::robot::Robot);
