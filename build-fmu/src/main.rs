@@ -45,8 +45,7 @@ fn pack(fmu: &Path, xml: &str, library: &[u8], identifier: &str) -> Result<()> {
         (format!("binaries/linux64/{identifier}.so"), library),
     ];
     for (name, bytes) in entries {
-        zip.start_file(name.as_str(), options)
-            .map_err(|e| e.to_string())?;
+        zip.start_file(name.as_str(), options).map_err(|e| e.to_string())?;
         zip.write_all(bytes).map_err(|e| e.to_string())?;
     }
     zip.finish().map_err(|e| e.to_string())?;
@@ -59,10 +58,7 @@ fn run() -> Result<PathBuf> {
     let xml = model_description::to_xml(&description);
     let problems = model_description::check(&xml, &description);
     if !problems.is_empty() {
-        return Err(format!(
-            "modelDescription.xml has problems:\n  {}",
-            problems.join("\n  ")
-        ));
+        return Err(format!("modelDescription.xml has problems:\n  {}", problems.join("\n  ")));
     }
     let library_path = build_library(&root)?;
     let library =

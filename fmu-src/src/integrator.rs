@@ -52,11 +52,7 @@ pub fn integrate<E, const N: usize>(
         match rk4_step(&f, &y, h) {
             Ok(next) => y = next,
             Err(error) => {
-                return Err(Stopped {
-                    error,
-                    time: t0 + span * (i as f64 / n as f64),
-                    state: y,
-                })
+                return Err(Stopped { error, time: t0 + span * (i as f64 / n as f64), state: y })
             }
         }
     }
@@ -77,10 +73,7 @@ mod tests {
             (y[0] - 10f64.cos()).abs()
         };
         let ratio = err(0.02) / err(0.01);
-        assert!(
-            (ratio - 16.0).abs() < 1.0,
-            "error ratio {ratio}, expected 16"
-        );
+        assert!((ratio - 16.0).abs() < 1.0, "error ratio {ratio}, expected 16");
         assert!(err(0.001) < 1e-11);
     }
 

@@ -27,9 +27,7 @@ pub struct Robot {
 impl Robot {
     fn build(&self) -> Result<ClosedLoop, String> {
         let path = match self.path_type {
-            0 => Path::Circle {
-                radius: self.path_radius,
-            },
+            0 => Path::Circle { radius: self.path_radius },
             1 => Path::Line,
             k => return Err(format!("path_type = {k} must be 0 (circle) or 1 (line)")),
         };
@@ -50,10 +48,7 @@ impl Robot {
 }
 
 const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
-    Unit {
-        name,
-        base: BaseUnit { kg, m, s, rad },
-    }
+    Unit { name, base: BaseUnit { kg, m, s, rad } }
 }
 
 impl Model for Robot {
@@ -76,11 +71,7 @@ impl Model for Robot {
             u("1/(kg.m2)", -1, -2, 0, 0),
             u("kg.m2.s2", 1, 2, 2, 0),
         ],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 20.0,
-            step_size: 0.01,
-        },
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 },
     };
 
     const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
@@ -88,16 +79,10 @@ impl Model for Robot {
     fn update(&mut self, initialized: bool) -> Result<(), String> {
         self.closed_loop = self.build()?;
         if !initialized {
-            let init = InitialErrors {
-                v: self.v_ref,
-                ..self.init
-            };
+            let init = InitialErrors { v: self.v_ref, ..self.init };
             self.state = self.closed_loop.initial_state(&init)?;
         }
-        self.out = self
-            .closed_loop
-            .outputs(&self.state, self.v_ref)
-            .map_err(|e| e.to_string())?;
+        self.out = self.closed_loop.outputs(&self.state, self.v_ref).map_err(|e| e.to_string())?;
         Ok(())
     }
 
@@ -108,23 +93,14 @@ impl Model for Robot {
             Ok(s) => (s, None),
             Err(stop) => {
                 let message = stop.error.to_string();
-                (
-                    stop.state,
-                    Some(StepFailure {
-                        advanced: stop.time,
-                        message,
-                    }),
-                )
+                (stop.state, Some(StepFailure { advanced: stop.time, message }))
             }
         };
         self.state = state;
         match cl.outputs(&state, self.v_ref) {
             Ok(out) => self.out = out,
             Err(e) => {
-                return Err(StepFailure {
-                    advanced: 0.0,
-                    message: e.to_string(),
-                });
+                return Err(StepFailure { advanced: 0.0, message: e.to_string() });
             }
         }
         failure.map_or(Ok(()), Err)

@@ -64,16 +64,14 @@ fn parse(xml: &str) -> Result<Parsed, String> {
             ("fmiModelDescription", "CoSimulation") => p.cs = attrs,
             ("fmiModelDescription", "DefaultExperiment") => p.default_experiment = attrs,
             ("UnitDefinitions", "Unit") => {
-                p.units
-                    .insert(attrs.get("name").cloned().unwrap_or_default());
+                p.units.insert(attrs.get("name").cloned().unwrap_or_default());
             }
-            ("LogCategories", "Category") => p
-                .categories
-                .push(attrs.get("name").cloned().unwrap_or_default()),
-            ("ModelVariables", "ScalarVariable") => p.variables.push(ParsedVariable {
-                attrs,
-                ..Default::default()
-            }),
+            ("LogCategories", "Category") => {
+                p.categories.push(attrs.get("name").cloned().unwrap_or_default())
+            }
+            ("ModelVariables", "ScalarVariable") => {
+                p.variables.push(ParsedVariable { attrs, ..Default::default() })
+            }
             ("ScalarVariable", _) => {
                 if let Some(v) = p.variables.last_mut() {
                     v.type_name = name.clone();
@@ -114,17 +112,11 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
     };
     expect("fmiVersion", p.root.get("fmiVersion"), "2.0");
     expect("guid", p.root.get("guid"), md.guid);
-    expect(
-        "modelIdentifier",
-        p.cs.get("modelIdentifier"),
-        md.model_identifier,
-    );
+    expect("modelIdentifier", p.cs.get("modelIdentifier"), md.model_identifier);
     let de = &md.default_experiment;
-    for (k, v) in [
-        ("startTime", de.start_time),
-        ("stopTime", de.stop_time),
-        ("stepSize", de.step_size),
-    ] {
+    for (k, v) in
+        [("startTime", de.start_time), ("stopTime", de.stop_time), ("stepSize", de.step_size)]
+    {
         expect(k, p.default_experiment.get(k), &crate::write::real(v));
     }
     if p.variables.len() != md.variables.len() {
@@ -155,11 +147,7 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
             problems.push(format!("{n}: no description"));
         }
         if pv.type_name != dv.ty.xml_name() {
-            problems.push(format!(
-                "{n}: type {} written as {}",
-                dv.ty.xml_name(),
-                pv.type_name
-            ));
+            problems.push(format!("{n}: type {} written as {}", dv.ty.xml_name(), pv.type_name));
         }
         let start = pv.type_attrs.get("start");
         match dv.ty {
@@ -201,10 +189,7 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
         problems.push(format!("ModelStructure/Outputs {:?}", p.outputs));
     }
     if p.initial_unknowns != md.initial_unknown_indices() {
-        problems.push(format!(
-            "ModelStructure/InitialUnknowns {:?}",
-            p.initial_unknowns
-        ));
+        problems.push(format!("ModelStructure/InitialUnknowns {:?}", p.initial_unknowns));
     }
     let cats: Vec<&str> = md.log_categories.iter().map(|c| c.0).collect();
     if p.categories != cats {
@@ -238,13 +223,7 @@ mod tests {
                 can_serialize_fmu_state: false,
                 provides_directional_derivative: false,
             },
-            units: vec![Unit {
-                name: "m",
-                base: BaseUnit {
-                    m: 1,
-                    ..Default::default()
-                },
-            }],
+            units: vec![Unit { name: "m", base: BaseUnit { m: 1, ..Default::default() } }],
             log_categories: vec![("logStatusError", "errors")],
             default_experiment: DefaultExperiment {
                 start_time: 0.0,
@@ -259,10 +238,7 @@ mod tests {
                     causality: Causality::Parameter,
                     variability: Variability::Fixed,
                     initial: None,
-                    ty: Type::Real {
-                        unit: Some("m"),
-                        start: Some(0.1),
-                    },
+                    ty: Type::Real { unit: Some("m"), start: Some(0.1) },
                 },
                 ScalarVariable {
                     name: "y",
@@ -271,10 +247,7 @@ mod tests {
                     causality: Causality::Output,
                     variability: Variability::Continuous,
                     initial: None,
-                    ty: Type::Real {
-                        unit: Some("m"),
-                        start: None,
-                    },
+                    ty: Type::Real { unit: Some("m"), start: None },
                 },
             ],
         }
@@ -291,14 +264,9 @@ mod tests {
     #[test]
     fn undeclared_unit_and_missing_start_are_reported() {
         let mut md = small();
-        md.variables[0].ty = Type::Real {
-            unit: Some("kg"),
-            start: None,
-        };
+        md.variables[0].ty = Type::Real { unit: Some("kg"), start: None };
         let problems = check(&to_xml(&md), &md);
-        assert!(problems
-            .iter()
-            .any(|p| p.contains("unit kg not in UnitDefinitions")));
+        assert!(problems.iter().any(|p| p.contains("unit kg not in UnitDefinitions")));
         assert!(problems.iter().any(|p| p.contains("start required")));
     }
 

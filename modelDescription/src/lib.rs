@@ -36,15 +36,8 @@ pub enum Initial {
 /// The type element of a ScalarVariable with its start value (section 2.2.7).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Type {
-    Real {
-        unit: Option<&'static str>,
-        start: Option<f64>,
-    },
-    Integer {
-        start: Option<i32>,
-        min: Option<i32>,
-        max: Option<i32>,
-    },
+    Real { unit: Option<&'static str>, start: Option<f64> },
+    Integer { start: Option<i32>, min: Option<i32>, max: Option<i32> },
 }
 
 impl Type {
@@ -158,8 +151,6 @@ impl ModelDescription {
     }
 
     fn indices_where(&self, f: impl Fn(&ScalarVariable) -> bool) -> Vec<usize> {
-        (1..=self.variables.len())
-            .filter(|&i| f(&self.variables[i - 1]))
-            .collect()
+        (1..=self.variables.len()).filter(|&i| f(&self.variables[i - 1])).collect()
     }
 }

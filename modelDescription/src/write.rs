@@ -147,28 +147,27 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
                     flag(caps.provides_directional_derivative),
                 ))
                 .write_empty()?;
-            w.create_element("UnitDefinitions")
-                .write_inner_content(|w| {
-                    for u in &md.units {
-                        w.create_element("Unit")
-                            .with_attribute(("name", u.name))
-                            .write_inner_content(|w| {
-                                let mut b = w.create_element("BaseUnit");
-                                let exps = [("kg", u.base.kg), ("m", u.base.m), ("s", u.base.s)];
-                                let exps = exps.into_iter().chain([("rad", u.base.rad)]);
-                                let text: Vec<(&str, String)> = exps
-                                    .filter(|(_, e)| *e != 0)
-                                    .map(|(k, e)| (k, e.to_string()))
-                                    .collect();
-                                for (k, e) in &text {
-                                    b = b.with_attribute((*k, e.as_str()));
-                                }
-                                b.write_empty()?;
-                                Ok(())
-                            })?;
-                    }
-                    Ok(())
-                })?;
+            w.create_element("UnitDefinitions").write_inner_content(|w| {
+                for u in &md.units {
+                    w.create_element("Unit").with_attribute(("name", u.name)).write_inner_content(
+                        |w| {
+                            let mut b = w.create_element("BaseUnit");
+                            let exps = [("kg", u.base.kg), ("m", u.base.m), ("s", u.base.s)];
+                            let exps = exps.into_iter().chain([("rad", u.base.rad)]);
+                            let text: Vec<(&str, String)> = exps
+                                .filter(|(_, e)| *e != 0)
+                                .map(|(k, e)| (k, e.to_string()))
+                                .collect();
+                            for (k, e) in &text {
+                                b = b.with_attribute((*k, e.as_str()));
+                            }
+                            b.write_empty()?;
+                            Ok(())
+                        },
+                    )?;
+                }
+                Ok(())
+            })?;
             w.create_element("LogCategories").write_inner_content(|w| {
                 for (name, desc) in &md.log_categories {
                     w.create_element("Category")
@@ -184,19 +183,17 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
                 .with_attribute(("stopTime", real(de.stop_time).as_str()))
                 .with_attribute(("stepSize", real(de.step_size).as_str()))
                 .write_empty()?;
-            w.create_element("ModelVariables")
-                .write_inner_content(|w| {
-                    for v in &md.variables {
-                        write_variable(w, v)?;
-                    }
-                    Ok(())
-                })?;
-            w.create_element("ModelStructure")
-                .write_inner_content(|w| {
-                    index_list(w, "Outputs", &md.output_indices())?;
-                    index_list(w, "InitialUnknowns", &md.initial_unknown_indices())?;
-                    Ok(())
-                })?;
+            w.create_element("ModelVariables").write_inner_content(|w| {
+                for v in &md.variables {
+                    write_variable(w, v)?;
+                }
+                Ok(())
+            })?;
+            w.create_element("ModelStructure").write_inner_content(|w| {
+                index_list(w, "Outputs", &md.output_indices())?;
+                index_list(w, "InitialUnknowns", &md.initial_unknown_indices())?;
+                Ok(())
+            })?;
             Ok(())
         })?;
     Ok(())

@@ -47,13 +47,7 @@ impl LogSink {
             // SAFETY: the importer promised a valid logger; every string is NUL-terminated
             // and outlives the call.
             unsafe {
-                logger(
-                    self.env,
-                    self.name.as_ptr(),
-                    status,
-                    category.as_ptr(),
-                    message.as_ptr(),
-                )
+                logger(self.env, self.name.as_ptr(), status, category.as_ptr(), message.as_ptr())
             }
         }
     }
@@ -167,9 +161,7 @@ pub unsafe fn instantiate<M: Model>(
 pub unsafe fn free_instance<M: Model>(c: Component) {
     if !c.is_null() {
         // SAFETY: c came from Box::into_raw in instantiate and is freed once.
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            drop(Box::from_raw(c as *mut Instance<M>))
-        }));
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance<M>))));
     }
 }
 
@@ -279,9 +271,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_i
 pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> c_int {
     call::<M>(c, Func::SetFMUstate, |inst| {
         // SAFETY: a non-NULL FMUstate is one fmi2GetFMUstate handed out and not yet freed
-        let saved = (state as *const Core<M>)
-            .as_ref()
-            .ok_or_else(|| null("FMUstate"))?;
+        let saved = (state as *const Core<M>).as_ref().ok_or_else(|| null("FMUstate"))?;
         inst.restore(saved)
     })
 }
@@ -402,9 +392,7 @@ macro_rules! export_fmi2 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> c_int {
-                abi::simple::<M>(c, Func::ExitInitializationMode, |i| {
-                    i.exit_initialization_mode()
-                })
+                abi::simple::<M>(c, Func::ExitInitializationMode, |i| i.exit_initialization_mode())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Terminate(c: Component) -> c_int {

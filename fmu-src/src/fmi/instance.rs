@@ -142,10 +142,8 @@ impl<M: Model> Instance<M> {
     /// A panic caught at the C boundary: the instance can only be freed now.
     pub fn panicked(&mut self, func: Func, what: &str) -> Status {
         self.core.state = State::Fatal;
-        let msg = format!(
-            "{}: internal error (panic: {what}); the instance is unusable",
-            func.name()
-        );
+        let msg =
+            format!("{}: internal error (panic: {what}); the instance is unusable", func.name());
         self.log(Status::Fatal, &msg);
         Status::Fatal
     }
@@ -156,15 +154,13 @@ impl<M: Model> Instance<M> {
             s => s as usize - 1,
         };
         if status >= Status::Error || self.categories & (1 << category) != 0 {
-            self.log
-                .emit(status as i32, LOG_CATEGORIES[category].0, msg);
+            self.log.emit(status as i32, LOG_CATEGORIES[category].0, msg);
         }
     }
 
     fn event(&self, msg: impl FnOnce() -> String) {
         if self.categories & (1 << EVENTS) != 0 {
-            self.log
-                .emit(Status::Ok as i32, LOG_CATEGORIES[EVENTS].0, &msg());
+            self.log.emit(Status::Ok as i32, LOG_CATEGORIES[EVENTS].0, &msg());
         }
     }
 
@@ -182,10 +178,8 @@ impl<M: Model> Instance<M> {
 
     fn refresh(&mut self) -> Result<(), Fault> {
         if self.core.dirty {
-            let initialized = !matches!(
-                self.core.state,
-                State::Instantiated | State::InitializationMode
-            );
+            let initialized =
+                !matches!(self.core.state, State::Instantiated | State::InitializationMode);
             self.core.model.update(initialized).map_err(Fault::Error)?;
             self.core.dirty = false;
         }
@@ -201,16 +195,10 @@ impl<M: Model> Instance<M> {
         let mut bits = 0u8;
         for c in categories {
             let name = c.ok_or_else(|| refused("a category name is NULL".into()))?;
-            let i = LOG_CATEGORIES
-                .iter()
-                .position(|(n, _)| *n == name)
-                .ok_or_else(|| {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
-                    refused(format!(
-                        "unknown log category {name:?}; known: {}",
-                        known.join(", ")
-                    ))
-                })?;
+            let i = LOG_CATEGORIES.iter().position(|(n, _)| *n == name).ok_or_else(|| {
+                let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+                refused(format!("unknown log category {name:?}; known: {}", known.join(", ")))
+            })?;
             bits |= 1 << i;
         }
         if categories.is_empty() {
@@ -289,10 +277,9 @@ impl<M: Model> Instance<M> {
         self.refresh()?;
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             match M::VARIABLES.get(*vr as usize) {
-                Some(super::Variable {
-                    kind: VariableKind::Real { get, .. },
-                    ..
-                }) => *out = get(&self.core.model),
+                Some(super::Variable { kind: VariableKind::Real { get, .. }, .. }) => {
+                    *out = get(&self.core.model)
+                }
                 _ => return self.variable(*vr, "Real").map(|_| ()),
             }
         }
@@ -386,9 +373,7 @@ impl<M: Model> Instance<M> {
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Fault> {
         self.require(Func::DoStep)?;
         if !(h.is_finite() && h > 0.0) {
-            return Err(refused(format!(
-                "communicationStepSize = {h} must be finite and > 0"
-            )));
+            return Err(refused(format!("communicationStepSize = {h} must be finite and > 0")));
         }
         // importers accumulate t += h: compare relative to the step, not with ==
         let tol = 1e-6 * h + 8.0 * f64::EPSILON * t.abs();
@@ -432,28 +417,22 @@ impl<M: Model> Instance<M> {
             TERMINATED => "fmi2Terminated is a Boolean status",
             _ => "unknown fmi2StatusKind",
         };
-        Err(Fault::Discard(format!(
-            "status kind {kind} not available: {why}"
-        )))
+        Err(Fault::Discard(format!("status kind {kind} not available: {why}")))
     }
 
     pub fn real_status(&self, kind: i32) -> Result<f64, Fault> {
         match kind {
             LAST_SUCCESSFUL_TIME => self.require(Func::GetRealStatus).map(|_| self.core.time),
-            k => self
-                .status_kind_unavailable(Func::GetRealStatus, k)
-                .map(|_| 0.0),
+            k => self.status_kind_unavailable(Func::GetRealStatus, k).map(|_| 0.0),
         }
     }
 
     pub fn boolean_status(&self, kind: i32) -> Result<bool, Fault> {
         match kind {
-            TERMINATED => self
-                .require(Func::GetBooleanStatus)
-                .map(|_| self.core.wants_to_terminate),
-            k => self
-                .status_kind_unavailable(Func::GetBooleanStatus, k)
-                .map(|_| false),
+            TERMINATED => {
+                self.require(Func::GetBooleanStatus).map(|_| self.core.wants_to_terminate)
+            }
+            k => self.status_kind_unavailable(Func::GetBooleanStatus, k).map(|_| false),
         }
     }
 

@@ -51,26 +51,11 @@ pub trait Model: Default + Clone + 'static {
 
 /// Log categories (`<LogCategories>`); errors and fatal errors always reach the logger.
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
-    (
-        "logStatusWarning",
-        "Messages of calls that return fmi2Warning",
-    ),
-    (
-        "logStatusDiscard",
-        "Messages of calls that return fmi2Discard",
-    ),
-    (
-        "logStatusError",
-        "Messages of calls that return fmi2Error (always logged)",
-    ),
-    (
-        "logStatusFatal",
-        "Messages of calls that return fmi2Fatal (always logged)",
-    ),
-    (
-        "logEvents",
-        "Initialization, reset, termination and FMU-state operations",
-    ),
+    ("logStatusWarning", "Messages of calls that return fmi2Warning"),
+    ("logStatusDiscard", "Messages of calls that return fmi2Discard"),
+    ("logStatusError", "Messages of calls that return fmi2Error (always logged)"),
+    ("logStatusFatal", "Messages of calls that return fmi2Fatal (always logged)"),
+    ("logEvents", "Initialization, reset, termination and FMU-state operations"),
 ];
 
 /// The capability flags this glue makes true (section 4.3.1).

@@ -46,12 +46,7 @@ impl<M> Variable<M> {
             description,
             causality: Causality::Parameter,
             variability: Variability::Fixed,
-            kind: VariableKind::Real {
-                unit,
-                start: Some(start),
-                get,
-                set: Some(set),
-            },
+            kind: VariableKind::Real { unit, start: Some(start), get, set: Some(set) },
         }
     }
 
@@ -98,12 +93,7 @@ impl<M> Variable<M> {
             description,
             causality: Causality::Input,
             variability: Variability::Continuous,
-            kind: VariableKind::Real {
-                unit,
-                start: Some(start),
-                get,
-                set: Some(set),
-            },
+            kind: VariableKind::Real { unit, start: Some(start), get, set: Some(set) },
         }
     }
 
@@ -119,12 +109,7 @@ impl<M> Variable<M> {
             description,
             causality: Causality::Output,
             variability: Variability::Continuous,
-            kind: VariableKind::Real {
-                unit,
-                start: None,
-                get,
-                set: None,
-            },
+            kind: VariableKind::Real { unit, start: None, get, set: None },
         }
     }
 
@@ -151,9 +136,7 @@ impl<M> Variable<M> {
     pub fn scalar_variable(&self, value_reference: u32) -> ScalarVariable {
         let ty = match self.kind {
             VariableKind::Real { unit, start, .. } => Type::Real { unit, start },
-            VariableKind::Integer {
-                start, min, max, ..
-            } => Type::Integer { start, min, max },
+            VariableKind::Integer { start, min, max, .. } => Type::Integer { start, min, max },
         };
         ScalarVariable {
             name: self.name,
@@ -172,16 +155,8 @@ pub fn with_start_values<M: super::Model>() -> M {
     let mut m = M::default();
     for v in M::VARIABLES {
         match v.kind {
-            VariableKind::Real {
-                start: Some(s),
-                set: Some(set),
-                ..
-            } => set(&mut m, s),
-            VariableKind::Integer {
-                start: Some(s),
-                set: Some(set),
-                ..
-            } => set(&mut m, s),
+            VariableKind::Real { start: Some(s), set: Some(set), .. } => set(&mut m, s),
+            VariableKind::Integer { start: Some(s), set: Some(set), .. } => set(&mut m, s),
             _ => {}
         }
     }

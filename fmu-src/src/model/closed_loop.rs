@@ -51,14 +51,7 @@ impl ClosedLoop {
         let phi_dot = Vector2::new(s[3], s[4]);
         let (v, omega) = self.plant.params.body_velocity(&phi_dot);
         let projection: Projection = self.path.project(s[0], s[1], s[2])?;
-        Ok((
-            Measurement {
-                projection,
-                v,
-                omega,
-            },
-            phi_dot,
-        ))
+        Ok((Measurement { projection, v, omega }, phi_dot))
     }
 
     /// The state whose error posture is `init` at s = 0 of the path.
@@ -78,31 +71,25 @@ impl ClosedLoop {
         }
         let (x, y, theta) = self.path.pose_from_errors(init.e_y, init.e_theta);
         // A pose past the centre projects to the far side of the path: check the request.
+        let c_r = self.path.curvature_at_start();
+        let refuse = || {
+            let singular = Singular { e_y: init.e_y, curvature: c_r };
+            format!("initial pose (e_y_0 = {}): {singular}", init.e_y)
+        };
+        if !(1.0 - c_r * init.e_y > 0.0) {
+            return Err(refuse());
+        }
         let projection = self
             .path
             .project(x, y, theta)
             .ok()
             .filter(|p| (p.e_y - init.e_y).abs() <= 1e-9 * (1.0 + init.e_y.abs()))
-            .ok_or_else(|| {
-                let c_r = self.path.curvature_at_start();
-                let singular = Singular {
-                    e_y: init.e_y,
-                    curvature: c_r,
-                };
-                format!("initial pose (e_y_0 = {}): {singular}", init.e_y)
-            })?;
+            .ok_or_else(refuse)?;
         let rho_hat = 1.0 / init.a_hat;
         // omega_d(0) does not depend on omega itself (eq. 22)
-        let meas = Measurement {
-            projection,
-            v: init.v,
-            omega: 0.0,
-        };
+        let meas = Measurement { projection, v: init.v, omega: 0.0 };
         let omega_d = self.controller.control(&meas, init.v, rho_hat).omega_d;
-        let phi = self
-            .plant
-            .params
-            .wheel_speeds(init.v, omega_d + init.e_omega);
+        let phi = self.plant.params.wheel_speeds(init.v, omega_d + init.e_omega);
         Ok(State::from([x, y, theta, phi[0], phi[1], rho_hat]))
     }
 
@@ -110,9 +97,7 @@ impl ClosedLoop {
     pub fn derivative(&self, s: &State, v_ref: f64) -> Result<State, Singular> {
         let (meas, phi_dot) = self.measure(s)?;
         let ctl = self.controller.control(&meas, v_ref, s[5]);
-        let r = self
-            .plant
-            .rates(s[2], &phi_dot, &Vector2::new(ctl.tau1, ctl.tau2));
+        let r = self.plant.rates(s[2], &phi_dot, &Vector2::new(ctl.tau1, ctl.tau2));
         Ok(State::from([
             r.x_dot,
             r.y_dot,
@@ -161,35 +146,19 @@ mod tests {
     use crate::model::dynamics::RobotParams;
 
     fn paper_loop(c: f64) -> ClosedLoop {
-        let params = RobotParams {
-            m: 9.0,
-            j: 0.5,
-            b: 0.5,
-            r: 0.1,
-            c,
-        };
+        let params = RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c };
         ClosedLoop {
             plant: Plant::new(params).unwrap(),
             path: Path::Circle { radius: 2.0 },
             controller: Controller {
-                gains: Gains {
-                    k1: 2.0,
-                    k2: 2.0,
-                    gamma_rho: 2.0,
-                    k_v: 5.0,
-                },
+                gains: Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 },
                 mass_times_radius: 0.9,
             },
         }
     }
 
-    const PAPER: InitialErrors = InitialErrors {
-        e_y: 0.5,
-        e_theta: 0.2,
-        e_omega: 0.1,
-        v: 1.0,
-        a_hat: 1.0,
-    };
+    const PAPER: InitialErrors =
+        InitialErrors { e_y: 0.5, e_theta: 0.2, e_omega: 0.1, v: 1.0, a_hat: 1.0 };
 
     #[test]
     fn initial_state_reproduces_the_requested_errors() {
@@ -204,9 +173,7 @@ mod tests {
     #[test]
     fn paper_scenario_converges_to_the_path() {
         let cl = paper_loop(0.0);
-        let s = cl
-            .advance(cl.initial_state(&PAPER).unwrap(), 1.0, 0.0, 20.0, 1e-3)
-            .unwrap();
+        let s = cl.advance(cl.initial_state(&PAPER).unwrap(), 1.0, 0.0, 20.0, 1e-3).unwrap();
         let o = cl.outputs(&s, 1.0).unwrap();
         assert!(o.e_y.abs() < 1e-3 && o.e_theta.abs() < 1e-3 && o.control.e_omega.abs() < 1e-3);
         assert!((o.x.hypot(o.y) - 2.0).abs() < 1e-3);
@@ -215,12 +182,10 @@ mod tests {
     #[test]
     fn starting_past_the_centre_of_curvature_is_refused() {
         let cl = paper_loop(0.0);
-        let err = cl
-            .initial_state(&InitialErrors { e_y: 2.5, ..PAPER })
-            .unwrap_err();
-        assert!(
-            err.contains("e_y_0 = 2.5") && err.contains("1 - c_r e_y"),
-            "{err}"
-        );
+        for e_y in [2.0, 2.5, 1e9] {
+            let err = cl.initial_state(&InitialErrors { e_y, ..PAPER }).unwrap_err();
+            assert!(err.contains("1 - c_r e_y"), "{err}");
+        }
+        assert!(cl.initial_state(&InitialErrors { e_y: -3.0, ..PAPER }).is_ok());
     }
 }

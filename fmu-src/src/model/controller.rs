@@ -28,10 +28,7 @@ impl Gains {
             }
         }
         if !(self.gamma_rho.is_finite() && self.gamma_rho >= 0.0) {
-            return Err(format!(
-                "gamma_rho = {} must be finite and >= 0",
-                self.gamma_rho
-            ));
+            return Err(format!("gamma_rho = {} must be finite and >= 0", self.gamma_rho));
         }
         Ok(())
     }
@@ -70,12 +67,7 @@ pub struct Controller {
 impl Controller {
     /// The control law at one instant; `rho_hat` is the adaptive estimate.
     pub fn control(&self, meas: &Measurement, v_ref: f64, rho_hat: f64) -> Control {
-        let Gains {
-            k1,
-            k2,
-            gamma_rho,
-            k_v,
-        } = self.gains;
+        let Gains { k1, k2, gamma_rho, k_v } = self.gains;
         let p = &meas.projection;
         let (v, omega) = (meas.v, meas.omega);
         let (sin_e, cos_e) = p.e_theta.sin_cos();
@@ -125,24 +117,14 @@ mod tests {
 
     fn controller() -> Controller {
         Controller {
-            gains: Gains {
-                k1: 2.0,
-                k2: 2.0,
-                gamma_rho: 2.0,
-                k_v: 5.0,
-            },
+            gains: Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 },
             mass_times_radius: 0.9,
         }
     }
 
     fn measurement(e_y: f64, e_theta: f64, v: f64, omega: f64) -> Measurement {
         Measurement {
-            projection: Projection {
-                e_y,
-                e_theta,
-                curvature: 0.5,
-                curvature_slope: 0.0,
-            },
+            projection: Projection { e_y, e_theta, curvature: 0.5, curvature_slope: 0.0 },
             v,
             omega,
         }
@@ -165,11 +147,7 @@ mod tests {
             ctl.control(&m, v_ref, 1.0).omega_d
         };
         let fd = (at(h) - at(-h)) / (2.0 * h);
-        assert!(
-            (fd - c.omega_d_dot).abs() < 1e-7,
-            "{fd} vs {}",
-            c.omega_d_dot
-        );
+        assert!((fd - c.omega_d_dot).abs() < 1e-7, "{fd} vs {}", c.omega_d_dot);
     }
 
     /// With (32)-(33) the Lyapunov function (29) has V2' = -k2 e_omega^2 (eq. 34).

@@ -66,10 +66,7 @@ impl RobotParams {
 
     /// Body velocities (v, omega) from wheel speeds, eq. (5).
     pub fn body_velocity(&self, phi_dot: &Vector2<f64>) -> (f64, f64) {
-        (
-            self.r / 2.0 * (phi_dot[0] + phi_dot[1]),
-            self.r / self.b * (phi_dot[0] - phi_dot[1]),
-        )
+        (self.r / 2.0 * (phi_dot[0] + phi_dot[1]), self.r / self.b * (phi_dot[0] - phi_dot[1]))
     }
 
     /// Wheel speeds from body velocities, the inverse of eq. (5).
@@ -131,13 +128,7 @@ mod tests {
     use super::*;
 
     fn robot(c: f64) -> RobotParams {
-        RobotParams {
-            m: 9.0,
-            j: 0.5,
-            b: 0.5,
-            r: 0.1,
-            c,
-        }
+        RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c }
     }
 
     /// The wheel equations reproduce the body-frame equations of the module doc.
@@ -196,10 +187,7 @@ mod tests {
         let w = p.wheel_speeds(1.0, 0.5);
         let (v, omega) = p.body_velocity(&w);
         assert!((v - 1.0).abs() < 1e-15 && (omega - 0.5).abs() < 1e-15);
-        assert!(
-            w[0] > w[1],
-            "turning left (omega > 0) needs the right wheel (1) faster"
-        );
+        assert!(w[0] > w[1], "turning left (omega > 0) needs the right wheel (1) faster");
     }
 
     #[test]

@@ -115,12 +115,7 @@ impl Path {
                 // heading in the path frame: cos e = t . h, sin e = t x h, t = (-sp, cp)
                 let cos_e = -sp * ct + cp * st;
                 let sin_e = -sp * st - cp * ct;
-                Projection {
-                    e_y,
-                    e_theta: sin_e.atan2(cos_e),
-                    curvature,
-                    curvature_slope: 0.0,
-                }
+                Projection { e_y, e_theta: sin_e.atan2(cos_e), curvature, curvature_slope: 0.0 }
             }
             Path::Line => Projection {
                 e_y: y,
@@ -148,10 +143,7 @@ mod tests {
         let e_y = -thr.sin() * (x - xr) + thr.cos() * (y - yr);
         let e_x = thr.cos() * (x - xr) + thr.sin() * (y - yr);
         assert!(e_x.abs() < 1e-15);
-        assert!(
-            (p.e_y - e_y).abs() < 1e-14 && e_y > 0.0,
-            "inside the circle e_y > 0"
-        );
+        assert!((p.e_y - e_y).abs() < 1e-14 && e_y > 0.0, "inside the circle e_y > 0");
         assert!((p.e_theta - wrap_angle(theta - thr)).abs() < 1e-14);
         assert_eq!(p.curvature, 0.5);
     }
