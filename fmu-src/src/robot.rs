@@ -147,3 +147,104 @@ static VARIABLES: [V; 33] = [
 ];
 
 crate::export_fmi2!(crate::robot::Robot);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::abi::LogSink;
+    use crate::fmi::state::{Func, State};
+    use crate::fmi::{description, Fault, Instance};
+
+    fn vr(name: &str) -> u32 {
+        VARIABLES.iter().position(|v| v.name == name).unwrap() as u32
+    }
+
+    fn initialized() -> Instance<Robot> {
+        let mut i =
+            Instance::new(LogSink::silent(), 1, Some(Robot::INFO.guid), false).ok().unwrap();
+        i.setup_experiment(0.0, Some(20.0)).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i
+    }
+
+    fn outputs(i: &mut Instance<Robot>) -> Vec<f64> {
+        let vrs: Vec<u32> = (0..VARIABLES.len() as u32).filter(|&v| v != vr("path_type")).collect();
+        let mut out = vec![0.0; vrs.len()];
+        i.get_real(&vrs, &mut out).unwrap();
+        out
+    }
+
+    #[test]
+    fn model_description_written_from_the_table_has_no_problems() {
+        let md = description::<Robot>();
+        let xml = model_description::to_xml(&md);
+        assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
+        assert_eq!(md.output_indices().len(), 16);
+    }
+
+    #[test]
+    fn foreign_guid_and_model_exchange_are_refused() {
+        let guid = Some(Robot::INFO.guid);
+        assert!(Instance::<Robot>::new(LogSink::silent(), 0, guid, false).is_err());
+        let err = Instance::<Robot>::new(LogSink::silent(), 1, Some("{x}"), false).err().unwrap();
+        assert!(err.1.contains("does not match"));
+        assert!(Instance::<Robot>::new(LogSink::silent(), 1, None, false).is_err());
+    }
+
+    #[test]
+    fn snapshot_rollback_continues_bit_identically() {
+        let mut i = initialized();
+        i.do_step(0.0, 0.5).unwrap();
+        let saved = i.snapshot().unwrap();
+        i.do_step(0.5, 0.25).unwrap();
+        let first = outputs(&mut i);
+        i.restore(&saved).unwrap();
+        i.do_step(0.5, 0.25).unwrap();
+        assert_eq!(outputs(&mut i), first);
+        assert_eq!(i.real_status(crate::fmi::instance::LAST_SUCCESSFUL_TIME), Ok(0.75));
+    }
+
+    #[test]
+    fn refused_calls_change_nothing() {
+        let mut i = initialized();
+        let before = outputs(&mut i);
+        assert!(matches!(i.enter_initialization_mode(), Err(Fault::Refused(_))));
+        assert!(matches!(i.do_step(0.1, 0.1), Err(Fault::Refused(_))), "t off the FMU time");
+        assert!(matches!(i.do_step(0.0, -0.1), Err(Fault::Refused(_))));
+        assert!(matches!(i.do_step(0.0, f64::NAN), Err(Fault::Refused(_))));
+        assert!(matches!(i.do_step(0.0, 21.0), Err(Fault::Refused(_))), "past the stop time");
+        let r = i.set_real(&[vr("v_ref"), vr("k1")], &[0.5, f64::NAN]);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("k1 = NaN")));
+        assert!(matches!(i.set_real(&[vr("m")], &[1.0]), Err(Fault::Refused(_))), "fixed");
+        assert_eq!(i.state(), State::StepComplete);
+        assert_eq!(outputs(&mut i), before, "v_ref of the refused SetReal was not applied");
+        i.do_step(0.0, 0.1).unwrap();
+    }
+
+    #[test]
+    fn importer_time_accumulation_is_accepted() {
+        let mut i = initialized();
+        let mut t = 0.0;
+        for _ in 0..1000 {
+            i.do_step(t, 0.01).unwrap();
+            t += 0.01;
+        }
+        assert!(i.require(Func::DoStep).is_ok());
+    }
+
+    #[test]
+    fn tunable_gain_and_input_take_effect_while_stepping() {
+        let mut i = initialized();
+        i.do_step(0.0, 1.0).unwrap();
+        i.set_real(&[vr("v_ref")], &[1.5]).unwrap();
+        i.do_step(1.0, 2.0).unwrap();
+        let mut v = [0.0];
+        i.get_real(&[vr("v")], &mut v).unwrap();
+        assert!((v[0] - 1.5).abs() < 1e-3, "speed loop follows v_ref: v = {}", v[0]);
+        i.set_real(&[vr("k1")], &[3.0]).unwrap();
+        let mut k1 = [0.0];
+        i.get_real(&[vr("k1")], &mut k1).unwrap();
+        assert_eq!(k1[0], 3.0);
+    }
+}

@@ -2,6 +2,13 @@
 //! [`export_fmi2!`](crate::export_fmi2) emits one `extern "C"` trampoline per FMI function;
 //! each delegates to a function here that checks its pointers, catches panics, and hands
 //! safe Rust types to [`Instance`].
+//!
+//! # Safety
+//! Every `pub unsafe fn` here has the contract of the FMI function it implements (FMI 2.0,
+//! section 2.1): a non-NULL component is one `fmi2Instantiate` returned and not yet freed,
+//! non-NULL arrays hold at least `n` elements, non-NULL strings are NUL-terminated, and a
+//! non-NULL FMU state is one `fmi2GetFMUstate` returned. NULL is always checked.
+#![allow(clippy::missing_safety_doc)]
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -39,6 +46,11 @@ fn c_string(s: &str) -> CString {
 }
 
 impl LogSink {
+    /// A sink without a logger (messages are dropped), for tests of the safe layer.
+    pub fn silent() -> Self {
+        LogSink { logger: None, env: std::ptr::null_mut(), name: CString::default() }
+    }
+
     /// Sends one message; `%` is doubled because the message is the logger's format string.
     pub fn emit(&self, status: c_int, category: &str, message: &str) {
         if let Some(logger) = self.logger {

@@ -218,7 +218,7 @@ impl<M: Model> Instance<M> {
             return Err(refused(format!("startTime = {start} must be finite")));
         }
         if let Some(stop) = stop {
-            if !(stop >= start) {
+            if stop.is_nan() || stop < start {
                 return Err(refused(format!(
                     "stopTime = {stop} must not be before startTime = {start}"
                 )));
@@ -377,7 +377,8 @@ impl<M: Model> Instance<M> {
         }
         // importers accumulate t += h: compare relative to the step, not with ==
         let tol = 1e-6 * h + 8.0 * f64::EPSILON * t.abs();
-        if !((t - self.core.time).abs() <= tol) {
+        let offset = (t - self.core.time).abs();
+        if offset.is_nan() || offset > tol {
             return Err(refused(format!(
                 "currentCommunicationPoint = {t} but the FMU is at t = {}",
                 self.core.time

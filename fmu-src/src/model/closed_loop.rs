@@ -76,7 +76,7 @@ impl ClosedLoop {
             let singular = Singular { e_y: init.e_y, curvature: c_r };
             format!("initial pose (e_y_0 = {}): {singular}", init.e_y)
         };
-        if !(1.0 - c_r * init.e_y > 0.0) {
+        if 1.0 - c_r * init.e_y <= 0.0 {
             return Err(refuse());
         }
         let projection = self

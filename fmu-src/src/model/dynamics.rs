@@ -181,6 +181,36 @@ mod tests {
         assert!((hp[1] - (u1 - u2) / 2.0).abs() < 1e-12);
     }
 
+    /// Zero torque: the kinetic energy stays constant (H is skew-symmetric), also with c != 0.
+    #[test]
+    fn plant_alone_conserves_kinetic_energy_at_zero_torque() {
+        for c in [0.0, 0.05, -0.08] {
+            let p = robot(c);
+            let plant = Plant::new(p).unwrap();
+            let rhs = |s: &nalgebra::SVector<f64, 5>| {
+                let r = plant.rates(s[2], &Vector2::new(s[3], s[4]), &Vector2::zeros());
+                Ok::<_, ()>(nalgebra::SVector::<f64, 5>::from([
+                    r.x_dot,
+                    r.y_dot,
+                    r.theta_dot,
+                    r.phi_ddot[0],
+                    r.phi_ddot[1],
+                ]))
+            };
+            let w0 = p.wheel_speeds(1.0, 0.8);
+            let s0 = nalgebra::SVector::<f64, 5>::from([0.0, 0.0, 0.0, w0[0], w0[1]]);
+            let s = crate::integrator::integrate(rhs, s0, 0.0, 100.0, 1e-3).unwrap();
+            let e0 = p.kinetic_energy(&w0);
+            let e1 = p.kinetic_energy(&Vector2::new(s[3], s[4]));
+            let drift = ((e1 - e0) / e0).abs();
+            assert!(drift <= 1e-9, "c = {c}: relative energy drift {drift:e}");
+            if c != 0.0 {
+                let (v, _) = p.body_velocity(&Vector2::new(s[3], s[4]));
+                assert!((v - 1.0).abs() > 1e-3, "with c != 0 energy moves between v and omega");
+            }
+        }
+    }
+
     #[test]
     fn wheel_speeds_invert_eq5() {
         let p = robot(0.0);

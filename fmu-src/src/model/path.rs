@@ -105,7 +105,7 @@ impl Path {
                 let rho = x.hypot(y);
                 let curvature = 1.0 / radius;
                 let e_y = radius - rho;
-                if rho <= 0.0 || !(1.0 - curvature * e_y > 0.0) {
+                if rho.is_nan() || rho <= 0.0 || 1.0 - curvature * e_y <= 0.0 {
                     return Err(Singular { e_y, curvature });
                 }
                 // tangent of a CCW circle at angle psi is psi + pi/2: theta - theta_r is the
