@@ -14,7 +14,8 @@ use zip::write::SimpleFileOptions;
 type Result<T> = std::result::Result<T, String>;
 
 fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    root.canonicalize().unwrap_or(root)
 }
 
 /// Builds the cdylib in release mode and returns the path of the shared library.
