@@ -12,16 +12,16 @@ pub struct Stopped<E, const N: usize> {
     pub state: SVector<f64, N>,
 }
 
-/// One RK4 step of size h from y.
+/// One RK4 step of size h from y; an error carries the index (0-3) of the failing stage.
 pub fn rk4_step<E, const N: usize>(
     f: &impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
     y: &SVector<f64, N>,
     h: f64,
-) -> Result<SVector<f64, N>, E> {
-    let k1 = f(y)?;
-    let k2 = f(&(y + k1 * (h / 2.0)))?;
-    let k3 = f(&(y + k2 * (h / 2.0)))?;
-    let k4 = f(&(y + k3 * h))?;
+) -> Result<SVector<f64, N>, (u8, E)> {
+    let k1 = f(y).map_err(|e| (0, e))?;
+    let k2 = f(&(y + k1 * (h / 2.0))).map_err(|e| (1, e))?;
+    let k3 = f(&(y + k2 * (h / 2.0))).map_err(|e| (2, e))?;
+    let k4 = f(&(y + k3 * h)).map_err(|e| (3, e))?;
     Ok(y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
 }
 
@@ -37,26 +37,37 @@ pub fn substeps(span: f64, max_step: f64) -> u64 {
 }
 
 /// Integrates the autonomous system `y' = f(y)` from `t0` over `span` in equal steps of at
-/// most `max_step`. Internal times are `t0 + i span / n`, so the last one is `t0 + span`.
-pub fn integrate<E, const N: usize>(
+/// most `max_step`; internal times are `t0 + i span / n`, so the last one is `t0 + span`.
+/// `finish` checks the final state and computes what the caller reads from it.
+///
+/// A state is valid when `f` (or `finish`) accepts it. On failure the result is the last
+/// valid state and its time.
+pub fn integrate<E, T, const N: usize>(
     f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    finish: impl Fn(&SVector<f64, N>) -> Result<T, E>,
     y0: SVector<f64, N>,
     t0: f64,
     span: f64,
     max_step: f64,
-) -> Result<SVector<f64, N>, Stopped<E, N>> {
+) -> Result<(SVector<f64, N>, T), Stopped<E, N>> {
     let n = substeps(span, max_step);
     let h = span / n as f64;
-    let mut y = y0;
+    let time = |i: u64| t0 + span * (i as f64 / n as f64);
+    let (mut previous, mut y) = (y0, y0);
     for i in 0..n {
         match rk4_step(&f, &y, h) {
-            Ok(next) => y = next,
-            Err(error) => {
-                return Err(Stopped { error, time: t0 + span * (i as f64 / n as f64), state: y })
+            Ok(next) => (previous, y) = (y, next),
+            Err((stage, error)) => {
+                // the first stage evaluates y itself: then y is not valid, the one before is
+                let (i, state) = if stage == 0 && i > 0 { (i - 1, previous) } else { (i, y) };
+                return Err(Stopped { error, time: time(i), state });
             }
         }
     }
-    Ok(y)
+    match finish(&y) {
+        Ok(read) => Ok((y, read)),
+        Err(error) => Err(Stopped { error, time: time(n - 1), state: previous }),
+    }
 }
 
 #[cfg(test)]
@@ -69,7 +80,7 @@ mod tests {
     fn rk4_converges_with_fourth_order() {
         let f = |y: &Vector2<f64>| Ok::<_, ()>(Vector2::new(y[1], -y[0]));
         let err = |h: f64| {
-            let y = integrate(f, Vector2::new(1.0, 0.0), 0.0, 10.0, h).unwrap();
+            let (y, _) = integrate(f, |_| Ok(()), Vector2::new(1.0, 0.0), 0.0, 10.0, h).unwrap();
             (y[0] - 10f64.cos()).abs()
         };
         let ratio = err(0.02) / err(0.01);
@@ -85,18 +96,32 @@ mod tests {
         assert_eq!(substeps(0.0105, 1e-3), 11);
     }
 
+    fn past(y: &Vector2<f64>, limit: f64) -> Result<Vector2<f64>, &'static str> {
+        if y[0] > limit {
+            Err("past")
+        } else {
+            Ok(Vector2::new(1.0, 0.0))
+        }
+    }
+
     #[test]
-    fn a_failing_right_hand_side_reports_the_last_completed_step() {
-        let f = |y: &Vector2<f64>| {
-            if y[0] > 0.52 {
-                Err("past")
-            } else {
-                Ok(Vector2::new(1.0, 0.0))
-            }
-        };
-        let s = integrate(f, Vector2::zeros(), 1.0, 1.0, 0.1).unwrap_err();
+    fn a_failing_stage_reports_the_last_valid_state() {
+        // steps of 0.1 from 0: the step from 0.5 has its second stage at 0.55 > 0.52
+        let s =
+            integrate(|y| past(y, 0.52), |_| Ok(()), Vector2::zeros(), 1.0, 1.0, 0.1).unwrap_err();
         assert_eq!(s.error, "past");
         assert!((s.time - 1.5).abs() < 1e-12, "{}", s.time);
         assert!((s.state[0] - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_final_state_that_fails_its_check_is_not_reported_valid() {
+        // the last stage of the step from 0.4 is at 0.5 > 0.499
+        let s =
+            integrate(|y| past(y, 0.499), |_| Ok(()), Vector2::zeros(), 0.0, 1.0, 0.1).unwrap_err();
+        assert!((s.time - 0.4).abs() < 1e-12 && (s.state[0] - 0.4).abs() < 1e-12, "{s:?}");
+        let finish = |y: &Vector2<f64>| if y[0] > 0.95 { Err("past") } else { Ok(()) };
+        let s = integrate(|y| past(y, 2.0), finish, Vector2::zeros(), 0.0, 1.0, 0.1).unwrap_err();
+        assert!((s.time - 0.9).abs() < 1e-12 && (s.state[0] - 0.9).abs() < 1e-12, "{s:?}");
     }
 }

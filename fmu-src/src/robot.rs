@@ -88,29 +88,27 @@ impl Model for Robot {
 
     fn step(&mut self, h: f64) -> Result<(), StepFailure> {
         let cl = &self.closed_loop;
-        let result = cl.advance(self.state, self.v_ref, 0.0, h, self.max_step);
-        let (state, failure) = match result {
-            Ok(s) => (s, None),
-            Err(stop) => {
-                let message = stop.error.to_string();
-                (stop.state, Some(StepFailure { advanced: stop.time, message }))
+        match cl.advance(self.state, self.v_ref, 0.0, h, self.max_step) {
+            Ok((state, out)) => {
+                (self.state, self.out) = (state, out);
+                Ok(())
             }
-        };
-        self.state = state;
-        match cl.outputs(&state, self.v_ref) {
-            Ok(out) => self.out = out,
-            Err(e) => {
-                return Err(StepFailure { advanced: 0.0, message: e.to_string() });
+            Err(stop) => {
+                // the stopped state passed the projection, so its outputs exist
+                if let Ok(out) = cl.outputs(&stop.state, self.v_ref) {
+                    (self.state, self.out) = (stop.state, out);
+                }
+                let advanced = if self.state == stop.state { stop.time } else { 0.0 };
+                Err(StepFailure { advanced, message: stop.error.to_string() })
             }
         }
-        failure.map_or(Ok(()), Err)
     }
 }
 
 type V = Variable<Robot>;
 
 /// The FMU's variables; a value reference is the index here (append only).
-static VARIABLES: [V; 33] = [
+static VARIABLES: [V; 34] = [
     V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX", |r| r.robot.m, |r, x| r.robot.m = x),
     V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P", |r| r.robot.j, |r, x| r.robot.j = x),
     V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels", |r| r.robot.b, |r, x| r.robot.b = x),
@@ -144,6 +142,7 @@ static VARIABLES: [V; 33] = [
     V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a = 2 r J / b, eq. (33)", |r| r.out.rho_hat),
     V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat", |r| 1.0 / r.out.rho_hat),
     V::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)", |r| r.out.control.omega_r),
+    V::output("s", Some("m"), "Arc length of the projection point R travelled since the start", |r| r.out.s),
 ];
 
 crate::export_fmi2!(crate::robot::Robot);
@@ -180,7 +179,7 @@ mod tests {
         let md = description::<Robot>();
         let xml = model_description::to_xml(&md);
         assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
-        assert_eq!(md.output_indices().len(), 16);
+        assert_eq!(md.output_indices().len(), 17);
     }
 
     #[test]

@@ -1,5 +1,7 @@
 //! The closed loop: plant (eq. 12), path projection (eq. 17, 20) and controller (eq. 22,
-//! 32, 33) as one autonomous ODE over the state `[x, y, theta, phi1', phi2', rho_hat]`.
+//! 32, 33) as one autonomous ODE over the state `[x, y, theta, phi1', phi2', rho_hat, s]`,
+//! s the arc length of the projection point, tracked so that the projection stays on its
+//! branch and a pass through the centre of curvature is seen (eq. 20 singular).
 
 use nalgebra::{SVector, Vector2};
 
@@ -8,7 +10,7 @@ use super::dynamics::Plant;
 use super::path::{Path, Projection, Singular};
 use crate::integrator::{self, Stopped};
 
-pub type State = SVector<f64, 6>;
+pub type State = SVector<f64, 7>;
 
 /// Everything a user may want to see at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -23,6 +25,8 @@ pub struct Outputs {
     pub e_y: f64,
     pub e_theta: f64,
     pub rho_hat: f64,
+    /// arc length of the projection point travelled since t = 0
+    pub s: f64,
     pub control: Control,
 }
 
@@ -50,7 +54,7 @@ impl ClosedLoop {
     fn measure(&self, s: &State) -> Result<(Measurement, Vector2<f64>), Singular> {
         let phi_dot = Vector2::new(s[3], s[4]);
         let (v, omega) = self.plant.params.body_velocity(&phi_dot);
-        let projection: Projection = self.path.project(s[0], s[1], s[2])?;
+        let projection: Projection = self.path.project(s[0], s[1], s[2], s[6])?;
         Ok((Measurement { projection, v, omega }, phi_dot))
     }
 
@@ -81,7 +85,7 @@ impl ClosedLoop {
         }
         let projection = self
             .path
-            .project(x, y, theta)
+            .project(x, y, theta, 0.0)
             .ok()
             .filter(|p| (p.e_y - init.e_y).abs() <= 1e-9 * (1.0 + init.e_y.abs()))
             .ok_or_else(refuse)?;
@@ -90,7 +94,7 @@ impl ClosedLoop {
         let meas = Measurement { projection, v: init.v, omega: 0.0 };
         let omega_d = self.controller.control(&meas, init.v, rho_hat).omega_d;
         let phi = self.plant.params.wheel_speeds(init.v, omega_d + init.e_omega);
-        Ok(State::from([x, y, theta, phi[0], phi[1], rho_hat]))
+        Ok(State::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0]))
     }
 
     /// The closed-loop right-hand side.
@@ -105,6 +109,7 @@ impl ClosedLoop {
             r.phi_ddot[0],
             r.phi_ddot[1],
             ctl.rho_hat_dot,
+            ctl.s_dot,
         ]))
     }
 
@@ -122,11 +127,13 @@ impl ClosedLoop {
             e_y: meas.projection.e_y,
             e_theta: meas.projection.e_theta,
             rho_hat: s[5],
+            s: s[6],
             control,
         })
     }
 
-    /// Advances `s` from `t0` over `span` with RK4 steps of at most `max_step`, `v_ref` held.
+    /// Advances `s` from `t0` over `span` with RK4 steps of at most `max_step`, `v_ref` held;
+    /// returns the new state and its outputs, or where a singularity stopped it.
     pub fn advance(
         &self,
         s: State,
@@ -134,8 +141,15 @@ impl ClosedLoop {
         t0: f64,
         span: f64,
         max_step: f64,
-    ) -> Result<State, Stopped<Singular, 6>> {
-        integrator::integrate(|y| self.derivative(y, v_ref), s, t0, span, max_step)
+    ) -> Result<(State, Outputs), Stopped<Singular, 7>> {
+        integrator::integrate(
+            |y| self.derivative(y, v_ref),
+            |y| self.outputs(y, v_ref),
+            s,
+            t0,
+            span,
+            max_step,
+        )
     }
 }
 
@@ -173,10 +187,31 @@ mod tests {
     #[test]
     fn paper_scenario_converges_to_the_path() {
         let cl = paper_loop(0.0);
-        let s = cl.advance(cl.initial_state(&PAPER).unwrap(), 1.0, 0.0, 20.0, 1e-3).unwrap();
-        let o = cl.outputs(&s, 1.0).unwrap();
+        let (_, o) = cl.advance(cl.initial_state(&PAPER).unwrap(), 1.0, 0.0, 20.0, 1e-3).unwrap();
         assert!(o.e_y.abs() < 1e-3 && o.e_theta.abs() < 1e-3 && o.control.e_omega.abs() < 1e-3);
         assert!((o.x.hypot(o.y) - 2.0).abs() < 1e-3);
+    }
+
+    /// A heavy robot aimed at the centre of the circle: the step that would cross it stops
+    /// at the last internal step before, with a valid state.
+    #[test]
+    fn a_pass_through_the_centre_of_curvature_stops_the_integration_before_it() {
+        let mut cl = paper_loop(0.0);
+        cl.plant = Plant::new(RobotParams { m: 9.0, j: 1e6, b: 0.5, r: 0.1, c: 0.0 }).unwrap();
+        cl.controller.gains.k1 = 1e-9;
+        let init = InitialErrors {
+            e_y: 1.5,
+            e_theta: std::f64::consts::FRAC_PI_2,
+            e_omega: 1.5,
+            v: 1.0,
+            a_hat: 1.0,
+        };
+        let s0 = cl.initial_state(&init).unwrap();
+        let stop = cl.advance(s0, 1.0, 0.0, 1.0, 1e-3).unwrap_err();
+        assert!(stop.time > 0.45 && stop.time <= 0.5, "stopped at {}", stop.time);
+        let o = cl.outputs(&stop.state, 1.0).unwrap();
+        assert!(o.e_y < 2.0 && o.x >= 0.0 && o.x < 0.06, "{o:?}");
+        assert!(stop.error.to_string().contains("1 - c_r e_y"));
     }
 
     #[test]

@@ -7,6 +7,8 @@
 //! `omega' = b u2 / (2 r J)`, so the unknown parameter of eq. (28) is `a = b / (2 r J)` and
 //! `rho = 1/a`. The speed loop the paper assumes is `u1 = m r k_v (v_ref - v)`, which makes
 //! `v' = k_v (v_ref - v)` for c = 0. Torques invert eq. (26).
+//! Eq. (22) adds `-e_y v` (m^2/s) to an angular velocity: the paper's implicit gain of
+//! 1 1/m^2 is kept.
 
 use super::path::Projection;
 
@@ -45,6 +47,8 @@ pub struct Measurement {
 /// Everything the control law computes at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Control {
+    /// speed of the projection point along the path, s' = v cos e_theta / (1 - c_r e_y)
+    pub s_dot: f64,
     pub omega_r: f64,
     pub omega_d: f64,
     pub omega_d_dot: f64,
@@ -98,6 +102,7 @@ impl Controller {
         let u1 = self.mass_times_radius * v_dot;
         // inverse of eq. (26)
         Control {
+            s_dot,
             omega_r,
             omega_d,
             omega_d_dot,

@@ -98,14 +98,19 @@ impl Path {
         (x0 - e_y * s, y0 + e_y * c, heading + e_theta)
     }
 
-    /// Projects the pose on the path, eq. (17); refuses poses where `1 - c_r e_y <= 0`.
-    pub fn project(&self, x: f64, y: f64, theta: f64) -> Result<Projection, Singular> {
+    /// Projects the pose on the path, eq. (17), on the branch of the tracked arc length `s`
+    /// (the projection point followed continuously, s' of eq. 20); refuses poses where
+    /// `1 - c_r e_y <= 0` on that branch, i.e. at or past the centre of curvature.
+    pub fn project(&self, x: f64, y: f64, theta: f64, s: f64) -> Result<Projection, Singular> {
         let p = match *self {
             Path::Circle { radius } => {
                 let rho = x.hypot(y);
                 let curvature = 1.0 / radius;
-                let e_y = radius - rho;
-                if rho.is_nan() || rho <= 0.0 || 1.0 - curvature * e_y <= 0.0 {
+                // P seen from the tracked point: on its side of the centre, or past it
+                let (su, cu) = (s * curvature).sin_cos();
+                let ahead = x * cu + y * su;
+                let e_y = if ahead > 0.0 { radius - rho } else { radius + rho };
+                if !(ahead > 0.0 && 1.0 - curvature * e_y > 0.0) {
                     return Err(Singular { e_y, curvature });
                 }
                 // tangent of a CCW circle at angle psi is psi + pi/2: theta - theta_r is the
@@ -136,7 +141,7 @@ mod tests {
     fn circle_projection_matches_eq17_rotation() {
         let path = Path::Circle { radius: 2.0 };
         let (x, y, theta) = (1.2, 0.9, 2.0);
-        let p = path.project(x, y, theta).unwrap();
+        let p = path.project(x, y, theta, 0.0).unwrap();
         // eq. (17) with R the radial projection and theta_r its tangent direction
         let psi = y.atan2(x);
         let (xr, yr, thr) = (2.0 * psi.cos(), 2.0 * psi.sin(), psi + PI / 2.0);
@@ -154,7 +159,7 @@ mod tests {
         let (x, y, theta) = path.pose_from_errors(0.5, 0.2);
         assert!((x - 1.5).abs() < 1e-15 && y.abs() < 1e-15);
         assert!((theta - (PI / 2.0 + 0.2)).abs() < 1e-15);
-        let p = path.project(x, y, theta).unwrap();
+        let p = path.project(x, y, theta, 0.0).unwrap();
         assert!((p.e_y - 0.5).abs() < 1e-15 && (p.e_theta - 0.2).abs() < 1e-15);
         let line = Path::Line;
         let (x, y, theta) = line.pose_from_errors(0.5, 0.2);
@@ -164,11 +169,15 @@ mod tests {
     #[test]
     fn pose_at_or_past_the_centre_of_curvature_is_singular() {
         let path = Path::Circle { radius: 2.0 };
-        assert!(path.project(0.0, 0.0, 0.0).is_err());
-        let err = path.project(1e-300, 0.0, 0.0).unwrap_err();
+        assert!(path.project(0.0, 0.0, 0.0, 0.0).is_err());
+        assert!(path.project(0.01, 0.0, 0.0, 0.0).is_ok());
+        // just past the centre, seen from the tracked point at s = 0
+        let err = path.project(-0.01, 0.0, 0.0, 0.0).unwrap_err();
+        assert!((err.e_y - 2.01).abs() < 1e-15);
         assert!(err.to_string().contains("1 - c_r e_y"));
-        assert!(path.project(0.01, 0.0, 0.0).is_ok());
-        assert!(Path::Line.project(0.0, 1e9, 0.0).is_ok());
+        // the same point is fine when the tracked point is on its side (s = pi R)
+        assert!(path.project(-0.01, 0.0, 0.0, PI * 2.0).is_ok());
+        assert!(Path::Line.project(0.0, 1e9, 0.0, 5.0).is_ok());
     }
 
     #[test]
