@@ -86,6 +86,18 @@ impl Model for Robot {
         Ok(())
     }
 
+    fn continuous_state(&self) -> &[f64] {
+        self.state.as_slice()
+    }
+
+    fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
+        if x.len() != self.state.len() {
+            return Err(format!("{} state values, the robot has {}", x.len(), self.state.len()));
+        }
+        self.state.copy_from_slice(x);
+        Ok(())
+    }
+
     fn step(&mut self, h: f64) -> Result<(), StepFailure> {
         let cl = &self.closed_loop;
         match cl.advance(self.state, self.v_ref, 0.0, h, self.max_step) {
@@ -245,5 +257,55 @@ mod tests {
         let mut k1 = [0.0];
         i.get_real(&[vr("k1")], &mut k1).unwrap();
         assert_eq!(k1[0], 3.0);
+    }
+
+    #[test]
+    fn serialized_state_restores_into_a_fresh_instance_bit_identically() {
+        let mut a = initialized();
+        a.set_real(&[vr("v_ref"), vr("k2")], &[1.2, 2.5]).unwrap();
+        a.do_step(0.0, 0.3).unwrap();
+        let saved = a.snapshot().unwrap();
+        let bytes = saved.to_bytes();
+        assert_eq!(a.serialized_size(&saved), Ok(bytes.len()));
+        a.do_step(0.3, 0.7).unwrap();
+        let expected = outputs(&mut a);
+
+        let mut b =
+            Instance::new(LogSink::silent(), 1, Some(Robot::INFO.guid), false).ok().unwrap();
+        let restored = b.deserialize(&bytes).unwrap();
+        b.restore(&restored).unwrap();
+        assert_eq!(b.state(), State::StepComplete);
+        b.do_step(0.3, 0.7).unwrap();
+        assert_eq!(outputs(&mut b), expected);
+    }
+
+    #[test]
+    fn truncated_corrupted_or_foreign_buffers_are_refused() {
+        let i = initialized();
+        let bytes = i.snapshot().unwrap().to_bytes();
+        let refused = |b: &[u8]| match i.deserialize(b) {
+            Err(Fault::Refused(m)) => m,
+            _ => panic!("accepted a bad buffer"),
+        };
+        assert!(refused(&bytes[..bytes.len() - 1]).contains("truncated"));
+        assert!(refused(&bytes[..10]).contains("header"));
+        assert!(refused(&[]).contains("header"));
+        let mut flipped = bytes.clone();
+        flipped[40] ^= 0x10;
+        assert!(refused(&flipped).contains("checksum"));
+        let mut version = bytes.clone();
+        version[8] = 9;
+        assert!(refused(&version).contains("version 9"));
+        assert!(refused(b"PK\x03\x04 not a state at all, just some bytes").contains("header"));
+        // every single-byte truncation and corruption is refused, never accepted or panicking
+        for n in 0..bytes.len() {
+            assert!(i.deserialize(&bytes[..n]).is_err(), "prefix of {n} bytes accepted");
+            let mut c = bytes.clone();
+            c[n] = c[n].wrapping_add(1);
+            assert!(i.deserialize(&c).is_err(), "byte {n} changed and accepted");
+        }
+        let mut longer = bytes.clone();
+        longer.extend_from_slice(&[0; 16]);
+        assert!(i.deserialize(&longer).is_ok(), "bytes past the state's length are ignored");
     }
 }

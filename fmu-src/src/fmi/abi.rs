@@ -301,6 +301,50 @@ pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_
     })
 }
 
+pub unsafe fn serialized_size<M: Model>(c: Component, state: FmuState, size: *mut usize) -> c_int {
+    call::<M>(c, Func::SerializedFMUstateSize, |inst| {
+        inst.require(Func::SerializedFMUstateSize)?;
+        let saved = (state as *const Core<M>).as_ref().ok_or_else(|| null("FMUstate"))?;
+        let out = size.as_mut().ok_or_else(|| null("size"))?;
+        *out = inst.serialized_size(saved)?;
+        Ok(())
+    })
+}
+
+pub unsafe fn serialize<M: Model>(
+    c: Component,
+    state: FmuState,
+    bytes: *mut c_char,
+    size: usize,
+) -> c_int {
+    call::<M>(c, Func::SerializeFMUstate, |inst| {
+        inst.require(Func::SerializeFMUstate)?;
+        let saved = (state as *const Core<M>).as_ref().ok_or_else(|| null("FMUstate"))?;
+        let out = slice_mut(bytes as *mut u8, size).ok_or_else(|| null("serializedState"))?;
+        inst.serialize(saved, out)
+    })
+}
+
+pub unsafe fn deserialize<M: Model>(
+    c: Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut FmuState,
+) -> c_int {
+    call::<M>(c, Func::DeSerializeFMUstate, |inst| {
+        inst.require(Func::DeSerializeFMUstate)?;
+        let bytes = slice(bytes as *const u8, size).ok_or_else(|| null("serializedState"))?;
+        let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
+        let restored = inst.deserialize(bytes)?;
+        match (*slot as *mut Core<M>).as_mut() {
+            // SAFETY: a non-NULL *FMUstate is one this FMU handed out
+            Some(old) => *old = restored,
+            None => *slot = Box::into_raw(Box::new(restored)) as FmuState,
+        }
+        Ok(())
+    })
+}
+
 pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64) -> c_int {
     call::<M>(c, Func::DoStep, |inst| inst.do_step(t, h))
 }
@@ -349,8 +393,6 @@ macro_rules! export_fmi2 {
             use $crate::fmi::abi::{self, CallbackFunctions, Component, FmuState};
             use $crate::fmi::state::Func;
             type M = $model;
-
-            const NO_SERIALIZE: &str = "canSerializeFMUstate is false";
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -501,28 +543,28 @@ macro_rules! export_fmi2 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: Component,
-                _s: FmuState,
-                _size: *mut usize,
+                s: FmuState,
+                size: *mut usize,
             ) -> c_int {
-                abi::unsupported::<M>(c, Func::SerializedFMUstateSize, NO_SERIALIZE)
+                abi::serialized_size::<M>(c, s, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: Component,
-                _s: FmuState,
-                _bytes: *mut c_char,
-                _size: usize,
+                s: FmuState,
+                bytes: *mut c_char,
+                size: usize,
             ) -> c_int {
-                abi::unsupported::<M>(c, Func::SerializeFMUstate, NO_SERIALIZE)
+                abi::serialize::<M>(c, s, bytes, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: Component,
-                _bytes: *const c_char,
-                _size: usize,
-                _s: *mut FmuState,
+                bytes: *const c_char,
+                size: usize,
+                s: *mut FmuState,
             ) -> c_int {
-                abi::unsupported::<M>(c, Func::DeSerializeFMUstate, NO_SERIALIZE)
+                abi::deserialize::<M>(c, bytes, size, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(

@@ -53,18 +53,18 @@ const EVENTS: usize = 4;
 /// Everything an FMU state (fmi2GetFMUstate) holds: all but the logger.
 #[derive(Clone)]
 pub struct Core<M> {
-    model: M,
-    state: State,
-    time: f64,
-    stop_time: Option<f64>,
+    pub(super) model: M,
+    pub(super) state: State,
+    pub(super) time: f64,
+    pub(super) stop_time: Option<f64>,
     /// a Set happened since the model last updated
-    dirty: bool,
+    pub(super) dirty: bool,
     /// the model asked to end the simulation (GetBooleanStatus(fmi2Terminated))
-    wants_to_terminate: bool,
+    pub(super) wants_to_terminate: bool,
 }
 
 impl<M: Model> Core<M> {
-    fn fresh() -> Self {
+    pub(super) fn fresh() -> Self {
         Core {
             model: with_start_values(),
             state: State::Instantiated,
@@ -450,6 +450,30 @@ impl<M: Model> Instance<M> {
         self.core = saved.clone();
         self.event(|| format!("FMU state restored to t = {}", self.core.time));
         Ok(())
+    }
+
+    /// fmi2SerializedFMUstateSize.
+    pub fn serialized_size(&self, saved: &Core<M>) -> Result<usize, Fault> {
+        self.require(Func::SerializedFMUstateSize)?;
+        Ok(saved.to_bytes().len())
+    }
+
+    /// fmi2SerializeFMUstate into a buffer of at least the serialized size.
+    pub fn serialize(&self, saved: &Core<M>, out: &mut [u8]) -> Result<(), Fault> {
+        self.require(Func::SerializeFMUstate)?;
+        let bytes = saved.to_bytes();
+        if out.len() < bytes.len() {
+            let msg = format!("buffer of {} bytes, the state needs {}", out.len(), bytes.len());
+            return Err(refused(msg));
+        }
+        out[..bytes.len()].copy_from_slice(&bytes);
+        Ok(())
+    }
+
+    /// fmi2DeSerializeFMUstate: refuses truncated, corrupted or foreign buffers.
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Core<M>, Fault> {
+        self.require(Func::DeSerializeFMUstate)?;
+        Core::from_bytes(bytes).map_err(refused)
     }
 
     /// A function whose capability flag is false.

@@ -9,6 +9,7 @@
 
 pub mod abi;
 pub mod instance;
+pub mod serialize;
 pub mod state;
 pub mod variables;
 
@@ -47,6 +48,12 @@ pub trait Model: Default + Clone + 'static {
 
     /// Advances the model by `h` seconds, inputs held.
     fn step(&mut self, h: f64) -> Result<(), StepFailure>;
+
+    /// The continuous state; with the settable variables it is all an FMU state holds.
+    fn continuous_state(&self) -> &[f64];
+
+    /// Restores a continuous state taken by [`Model::continuous_state`].
+    fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String>;
 }
 
 /// Log categories (`<LogCategories>`); errors and fatal errors always reach the logger.
@@ -67,7 +74,7 @@ pub const CAPABILITIES: CoSimulationCapabilities = CoSimulationCapabilities {
     can_be_instantiated_only_once_per_process: false,
     can_not_use_memory_management_functions: true,
     can_get_and_set_fmu_state: true,
-    can_serialize_fmu_state: false,
+    can_serialize_fmu_state: true,
     provides_directional_derivative: false,
 };
 

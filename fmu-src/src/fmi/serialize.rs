@@ -1,0 +1,176 @@
+//! The serialized FMU state (fmi2SerializeFMUstate, section 2.1.8): a versioned,
+//! self-checking little-endian byte format.
+//!
+//! ```text
+//! magic "RSFMU2ST" | version u32 | total length u64 | GUID (u32 length + bytes)
+//! | FMI state u8 | flags u8 (stop time defined, dirty, wants to terminate)
+//! | time f64 | stop time f64 | n u32 + n settable values f64 | m u32 + m state values f64
+//! | FNV-1a 64 checksum of everything before it
+//! ```
+//! Values are bit copies, so a restored instance continues bit-identically.
+
+use super::instance::Core;
+use super::state::State;
+use super::variables::VariableKind;
+use super::Model;
+
+const MAGIC: &[u8; 8] = b"RSFMU2ST";
+const VERSION: u32 = 1;
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
+}
+
+/// The settable variables' values (parameters and inputs), in table order.
+fn settable_values<M: Model>(model: &M) -> Vec<f64> {
+    M::VARIABLES
+        .iter()
+        .filter_map(|v| match v.kind {
+            VariableKind::Real { get, set: Some(_), .. } => Some(get(model)),
+            VariableKind::Integer { get, set: Some(_), .. } => Some(get(model) as f64),
+            _ => None,
+        })
+        .collect()
+}
+
+impl<M: Model> Core<M> {
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let guid = M::INFO.guid.as_bytes();
+        let values = settable_values(&self.model);
+        let x = self.model.continuous_state();
+        let mut b = Vec::with_capacity(64 + guid.len() + 8 * (values.len() + x.len()));
+        b.extend_from_slice(MAGIC);
+        b.extend_from_slice(&VERSION.to_le_bytes());
+        b.extend_from_slice(&0u64.to_le_bytes()); // length, patched below
+        b.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+        b.extend_from_slice(guid);
+        b.push(self.state as u8);
+        let flags = self.stop_time.is_some() as u8
+            | (self.dirty as u8) << 1
+            | (self.wants_to_terminate as u8) << 2;
+        b.push(flags);
+        b.extend_from_slice(&self.time.to_le_bytes());
+        b.extend_from_slice(&self.stop_time.unwrap_or(0.0).to_le_bytes());
+        for list in [&values[..], x] {
+            b.extend_from_slice(&(list.len() as u32).to_le_bytes());
+            for v in list {
+                b.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        let total = (b.len() + 8) as u64;
+        b[12..20].copy_from_slice(&total.to_le_bytes());
+        let sum = fnv1a(&b);
+        b.extend_from_slice(&sum.to_le_bytes());
+        b
+    }
+
+    /// Reads a buffer written by [`Core::to_bytes`] (bytes past its length are ignored);
+    /// anything else is refused with the reason.
+    pub fn from_bytes(buffer: &[u8]) -> Result<Self, String> {
+        if buffer.len() < 20 + 8 || &buffer[..8] != MAGIC {
+            return Err("not a serialized state of this FMU (no RSFMU2ST header)".into());
+        }
+        let version = u32::from_le_bytes(buffer[8..12].try_into().expect("4 bytes"));
+        if version != VERSION {
+            return Err(format!("serialization version {version}, this FMU reads {VERSION}"));
+        }
+        let total = u64::from_le_bytes(buffer[12..20].try_into().expect("8 bytes"));
+        if total > buffer.len() as u64 || total < 28 {
+            return Err(format!(
+                "buffer of {} bytes, the state says {total} (truncated or corrupted)",
+                buffer.len()
+            ));
+        }
+        let bytes = &buffer[..total as usize];
+        let mut r = Reader { bytes, at: 20 };
+        let (body, sum) = bytes.split_at(bytes.len() - 8);
+        if fnv1a(body) != u64::from_le_bytes(sum.try_into().expect("8 bytes")) {
+            return Err("checksum mismatch: the buffer is corrupted".into());
+        }
+        let guid_len = r.u32()? as usize;
+        let guid = r.take(guid_len)?;
+        if guid != M::INFO.guid.as_bytes() {
+            return Err("the state belongs to another FMU (GUID differs)".into());
+        }
+        let code = r.take(1)?[0];
+        let state = State::ALL
+            .into_iter()
+            .find(|s| *s as u8 == code && *s != State::Fatal)
+            .ok_or_else(|| format!("invalid FMI state code {code}"))?;
+        let flags = r.take(1)?[0];
+        let time = r.f64()?;
+        let stop = r.f64()?;
+        let mut core = Core::<M>::fresh();
+        let values = r.list()?;
+        let setters: Vec<&super::Variable<M>> = M::VARIABLES
+            .iter()
+            .filter(|v| match v.kind {
+                VariableKind::Real { set, .. } => set.is_some(),
+                VariableKind::Integer { set, .. } => set.is_some(),
+            })
+            .collect();
+        if values.len() != setters.len() {
+            return Err(format!("{} values, this FMU has {}", values.len(), setters.len()));
+        }
+        for (v, x) in setters.iter().zip(&values) {
+            if !x.is_finite() {
+                return Err(format!("{} = {x} in the state is not finite", v.name));
+            }
+            match v.kind {
+                VariableKind::Real { set: Some(set), .. } => set(&mut core.model, *x),
+                VariableKind::Integer { set: Some(set), .. } => {
+                    if x.fract() != 0.0 || x.abs() > i32::MAX as f64 {
+                        return Err(format!("{} = {x} in the state is not an Integer", v.name));
+                    }
+                    set(&mut core.model, *x as i32)
+                }
+                _ => {}
+            }
+        }
+        let x = r.list()?;
+        if x.iter().any(|v| !v.is_finite()) || !time.is_finite() {
+            return Err("the state holds a non-finite number".into());
+        }
+        core.model.set_continuous_state(&x)?;
+        if r.at != body.len() {
+            return Err(format!("{} bytes after the state's end", body.len() - r.at));
+        }
+        core.state = state;
+        core.time = time;
+        core.stop_time = (flags & 1 != 0).then_some(stop);
+        core.dirty = true; // derived quantities are recomputed from what was restored
+        core.wants_to_terminate = flags & 4 != 0;
+        Ok(core)
+    }
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        let end = self.at.checked_add(n).filter(|e| *e <= self.bytes.len() - 8);
+        let end = end.ok_or("the buffer ends inside the state (truncated)")?;
+        let s = &self.bytes[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")))
+    }
+    fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
+    }
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_bits(self.u64()?))
+    }
+    fn list(&mut self) -> Result<Vec<f64>, String> {
+        let n = self.u32()? as usize;
+        if n > (self.bytes.len() - self.at) / 8 {
+            return Err("the buffer ends inside the state (truncated)".into());
+        }
+        (0..n).map(|_| self.f64()).collect()
+    }
+}
