@@ -257,6 +257,12 @@ mod tests {
         let mut k1 = [0.0];
         i.get_real(&[vr("k1")], &mut k1).unwrap();
         assert_eq!(k1[0], 3.0);
+        let r = i.set_real(&[vr("k2"), vr("k1")], &[7.0, -1.0]);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("k1 = -1 must be")));
+        let mut k = [0.0; 2];
+        i.get_real(&[vr("k1"), vr("k2")], &mut k).unwrap();
+        assert_eq!(k, [3.0, 2.0], "the refused call applied nothing");
+        assert_eq!(i.state(), State::StepComplete);
     }
 
     #[test]

@@ -325,22 +325,34 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// fmi2SetReal: all values are checked before any is applied.
+    /// fmi2SetReal: all values are checked before any is applied. While stepping, a tunable
+    /// parameter the model refuses is rolled back with the others and the call refused.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fault> {
         self.require(Func::SetReal)?;
+        let mut tunes = false;
         for (vr, x) in vrs.iter().zip(values) {
             let v = self.variable(*vr, "Real")?;
             self.check_settable(v)?;
             if !x.is_finite() {
                 return Err(refused(format!("{} = {x} is not a finite number", v.name)));
             }
+            tunes |= v.causality == model_description::Causality::Parameter;
         }
+        let before =
+            (tunes && self.core.state == State::StepComplete).then(|| self.core.model.clone());
         for (vr, x) in vrs.iter().zip(values) {
             if let VariableKind::Real { set: Some(set), .. } = M::VARIABLES[*vr as usize].kind {
                 set(&mut self.core.model, *x);
             }
         }
         self.core.dirty |= !vrs.is_empty();
+        if let Some(before) = before {
+            if let Err(rule) = self.core.model.update(true) {
+                self.core.model = before;
+                return Err(refused(format!("{rule}; the values were not applied")));
+            }
+            self.core.dirty = false;
+        }
         Ok(())
     }
 
