@@ -222,6 +222,7 @@ mod tests {
     /// function the states it may be called in. Columns this FMU never reaches
     /// (stepInProgress, stepCanceled: no asynchronous steps) are left out. The fatal column
     /// allows only fmi2FreeInstance (section 2.1.3: no other call after fmi2Fatal).
+    #[rustfmt::skip]
     const STANDARD: [(&str, &[&str]); 31] = [
         ("fmi2SetDebugLogging", &["instantiated", "initializationMode", "stepComplete", "stepFailed", "terminated", "error"]),
         ("fmi2FreeInstance", &["instantiated", "initializationMode", "stepComplete", "stepFailed", "terminated", "error", "fatal"]),
@@ -261,7 +262,8 @@ mod tests {
         assert_eq!(Func::ALL.len(), STANDARD.len());
         for (f, (name, states)) in Func::ALL.iter().zip(STANDARD) {
             assert_eq!(f.name(), name);
-            let ours: Vec<&str> = State::ALL.iter().filter(|s| f.allows(**s)).map(|s| s.name()).collect();
+            let ours: Vec<&str> =
+                State::ALL.iter().filter(|s| f.allows(**s)).map(|s| s.name()).collect();
             assert_eq!(ours, states, "{name}");
         }
     }
