@@ -120,6 +120,7 @@ impl Model for Robot {
 type V = Variable<Robot>;
 
 /// The FMU's variables; a value reference is the index here (append only).
+#[rustfmt::skip]
 static VARIABLES: [V; 34] = [
     V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX", |r| r.robot.m, |r, x| r.robot.m = x),
     V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P", |r| r.robot.j, |r, x| r.robot.j = x),

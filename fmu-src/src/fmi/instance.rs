@@ -61,6 +61,8 @@ pub struct Core<M> {
     pub(super) dirty: bool,
     /// the model asked to end the simulation (GetBooleanStatus(fmi2Terminated))
     pub(super) wants_to_terminate: bool,
+    /// fmi2ExitInitializationMode succeeded: the state evolves, parameters no longer set it
+    pub(super) initialized: bool,
 }
 
 impl<M: Model> Core<M> {
@@ -72,6 +74,7 @@ impl<M: Model> Core<M> {
             stop_time: None,
             dirty: true,
             wants_to_terminate: false,
+            initialized: false,
         }
     }
 }
@@ -176,11 +179,11 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Brings derived values up to date after a Set; in the error state getters show the
+    /// values as they are, for debugging.
     fn refresh(&mut self) -> Result<(), Fault> {
-        if self.core.dirty {
-            let initialized =
-                !matches!(self.core.state, State::Instantiated | State::InitializationMode);
-            self.core.model.update(initialized).map_err(Fault::Error)?;
+        if self.core.dirty && self.core.state != State::Error {
+            self.core.model.update(self.core.initialized).map_err(Fault::Error)?;
             self.core.dirty = false;
         }
         Ok(())
@@ -241,6 +244,7 @@ impl<M: Model> Instance<M> {
         self.core.dirty = true;
         self.refresh()?;
         self.core.state = State::StepComplete;
+        self.core.initialized = true;
         self.event(|| "initialization done".into());
         Ok(())
     }

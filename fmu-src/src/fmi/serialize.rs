@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! magic "RSFMU2ST" | version u32 | total length u64 | GUID (u32 length + bytes)
-//! | FMI state u8 | flags u8 (stop time defined, dirty, wants to terminate)
+//! | FMI state u8 | flags u8 (stop time defined, dirty, wants to terminate, initialized)
 //! | time f64 | stop time f64 | n u32 + n settable values f64 | m u32 + m state values f64
 //! | FNV-1a 64 checksum of everything before it
 //! ```
@@ -47,7 +47,8 @@ impl<M: Model> Core<M> {
         b.push(self.state as u8);
         let flags = self.stop_time.is_some() as u8
             | (self.dirty as u8) << 1
-            | (self.wants_to_terminate as u8) << 2;
+            | (self.wants_to_terminate as u8) << 2
+            | (self.initialized as u8) << 3;
         b.push(flags);
         b.extend_from_slice(&self.time.to_le_bytes());
         b.extend_from_slice(&self.stop_time.unwrap_or(0.0).to_le_bytes());
@@ -140,6 +141,7 @@ impl<M: Model> Core<M> {
         core.stop_time = (flags & 1 != 0).then_some(stop);
         core.dirty = true; // derived quantities are recomputed from what was restored
         core.wants_to_terminate = flags & 4 != 0;
+        core.initialized = flags & 8 != 0;
         Ok(core)
     }
 }

@@ -1,0 +1,146 @@
+"""The FMU's shared library through plain ctypes, the way a careless or hostile importer
+calls it: every argument can be chosen, NULL included. Statuses are returned, never raised."""
+import ctypes as C
+import pathlib
+import tempfile
+import zipfile
+
+from fmpy import read_model_description
+
+OK, WARNING, DISCARD, ERROR, FATAL = range(5)
+CO_SIMULATION, MODEL_EXCHANGE = 1, 0
+LAST_SUCCESSFUL_TIME, TERMINATED = 2, 3
+
+LOGGER = C.CFUNCTYPE(None, C.c_void_p, C.c_char_p, C.c_int, C.c_char_p, C.c_char_p)
+
+
+class Callbacks(C.Structure):
+    _fields_ = [("logger", LOGGER), ("allocateMemory", C.c_void_p),
+                ("freeMemory", C.c_void_p), ("stepFinished", C.c_void_p),
+                ("componentEnvironment", C.c_void_p)]
+
+
+P, VR, U = C.c_void_p, C.POINTER(C.c_uint), C.c_size_t
+SIGNATURES = {
+    "fmi2GetTypesPlatform": (C.c_char_p, []),
+    "fmi2GetVersion": (C.c_char_p, []),
+    "fmi2SetDebugLogging": (C.c_int, [P, C.c_int, U, C.POINTER(C.c_char_p)]),
+    "fmi2Instantiate": (P, [C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, C.POINTER(Callbacks),
+                            C.c_int, C.c_int]),
+    "fmi2FreeInstance": (None, [P]),
+    "fmi2SetupExperiment": (C.c_int, [P, C.c_int, C.c_double, C.c_double, C.c_int, C.c_double]),
+    "fmi2EnterInitializationMode": (C.c_int, [P]),
+    "fmi2ExitInitializationMode": (C.c_int, [P]),
+    "fmi2Terminate": (C.c_int, [P]),
+    "fmi2Reset": (C.c_int, [P]),
+    "fmi2GetReal": (C.c_int, [P, VR, U, C.POINTER(C.c_double)]),
+    "fmi2GetInteger": (C.c_int, [P, VR, U, C.POINTER(C.c_int)]),
+    "fmi2GetBoolean": (C.c_int, [P, VR, U, C.POINTER(C.c_int)]),
+    "fmi2GetString": (C.c_int, [P, VR, U, C.POINTER(C.c_char_p)]),
+    "fmi2SetReal": (C.c_int, [P, VR, U, C.POINTER(C.c_double)]),
+    "fmi2SetInteger": (C.c_int, [P, VR, U, C.POINTER(C.c_int)]),
+    "fmi2SetBoolean": (C.c_int, [P, VR, U, C.POINTER(C.c_int)]),
+    "fmi2SetString": (C.c_int, [P, VR, U, C.POINTER(C.c_char_p)]),
+    "fmi2GetFMUstate": (C.c_int, [P, C.POINTER(P)]),
+    "fmi2SetFMUstate": (C.c_int, [P, P]),
+    "fmi2FreeFMUstate": (C.c_int, [P, C.POINTER(P)]),
+    "fmi2SerializedFMUstateSize": (C.c_int, [P, P, C.POINTER(C.c_size_t)]),
+    "fmi2SerializeFMUstate": (C.c_int, [P, P, C.c_char_p, U]),
+    "fmi2DeSerializeFMUstate": (C.c_int, [P, C.c_char_p, U, C.POINTER(P)]),
+    "fmi2GetDirectionalDerivative": (C.c_int, [P, VR, U, VR, U, C.POINTER(C.c_double),
+                                               C.POINTER(C.c_double)]),
+    "fmi2SetRealInputDerivatives": (C.c_int, [P, VR, U, C.POINTER(C.c_int),
+                                              C.POINTER(C.c_double)]),
+    "fmi2GetRealOutputDerivatives": (C.c_int, [P, VR, U, C.POINTER(C.c_int),
+                                               C.POINTER(C.c_double)]),
+    "fmi2DoStep": (C.c_int, [P, C.c_double, C.c_double, C.c_int]),
+    "fmi2CancelStep": (C.c_int, [P]),
+    "fmi2GetStatus": (C.c_int, [P, C.c_int, C.POINTER(C.c_int)]),
+    "fmi2GetRealStatus": (C.c_int, [P, C.c_int, C.POINTER(C.c_double)]),
+    "fmi2GetIntegerStatus": (C.c_int, [P, C.c_int, C.POINTER(C.c_int)]),
+    "fmi2GetBooleanStatus": (C.c_int, [P, C.c_int, C.POINTER(C.c_int)]),
+    "fmi2GetStringStatus": (C.c_int, [P, C.c_int, C.POINTER(C.c_char_p)]),
+}
+
+
+def vrs(*values):
+    return (C.c_uint * len(values))(*values)
+
+
+def reals(*values):
+    return (C.c_double * len(values))(*values)
+
+
+class Library:
+    """The extracted FMU: its model description and its shared library."""
+
+    def __init__(self, fmu_path):
+        self.dir = pathlib.Path(tempfile.mkdtemp())
+        zipfile.ZipFile(fmu_path).extractall(self.dir)
+        self.md = read_model_description(fmu_path)
+        so = self.dir / "binaries" / "linux64" / f"{self.md.coSimulation.modelIdentifier}.so"
+        self.dll = C.CDLL(str(so))
+        for name, (res, args) in SIGNATURES.items():
+            f = getattr(self.dll, name)
+            f.restype, f.argtypes = res, args
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.messages = []
+        self.logger = LOGGER(self._log)
+
+    def _log(self, env, name, status, category, message):
+        self.messages.append((env, name, status, category and category.decode(),
+                              message and message.decode()))
+
+    def text(self):
+        return "\n".join(m[4] or "" for m in self.messages)
+
+    def callbacks(self, env=None, logger=True):
+        cb = Callbacks()
+        if logger:
+            cb.logger = self.logger
+        cb.componentEnvironment = env
+        return cb
+
+    def instantiate(self, name=b"robot", guid=None, kind=CO_SIMULATION, logging_on=0):
+        self._cb = self.callbacks()
+        guid = self.md.guid.encode() if guid is None else guid
+        return self.dll.fmi2Instantiate(name, kind, guid, None, C.byref(self._cb), 0, logging_on)
+
+
+class Instance:
+    """One instance with shorthand calls; `s.f("fmi2Reset")` calls with the component first."""
+
+    def __init__(self, lib, name=b"robot", logging_on=0):
+        self.lib, self.dll = lib, lib.dll
+        self.c = lib.instantiate(name=name, logging_on=logging_on)
+        assert self.c, lib.text()
+
+    def f(self, name, *args):
+        return getattr(self.dll, name)(self.c, *args)
+
+    def get(self, *names):
+        out = (C.c_double * len(names))()
+        status = self.f("fmi2GetReal", vrs(*[self.lib.vr[n] for n in names]), len(names), out)
+        assert status == OK, (status, self.lib.text())
+        return list(out)
+
+    def set(self, **values):
+        names = list(values)
+        return self.f("fmi2SetReal", vrs(*[self.lib.vr[n] for n in names]), len(names),
+                      reals(*[values[n] for n in names]))
+
+    def initialize(self, stop=None, **values):
+        assert self.f("fmi2SetupExperiment", 0, 0.0, 0.0, stop is not None,
+                      stop or 0.0) == OK
+        if values:
+            assert self.set(**values) == OK, self.lib.text()
+        assert self.f("fmi2EnterInitializationMode") == OK
+        status = self.f("fmi2ExitInitializationMode")
+        assert status == OK, self.lib.text()
+
+    def step(self, t, h):
+        return self.f("fmi2DoStep", t, h, 1)
+
+    def free(self):
+        self.dll.fmi2FreeInstance(self.c)
+        self.c = None
