@@ -51,7 +51,7 @@ def test_capability_flags_are_only_the_implemented_ones(model_description):
     cs = model_description.coSimulation
     assert cs.canHandleVariableCommunicationStepSize
     assert cs.canGetAndSetFMUstate
-    assert not cs.canSerializeFMUstate
+    assert cs.canSerializeFMUstate
     assert not cs.providesDirectionalDerivative
     assert not cs.canInterpolateInputs
     assert not cs.canBeInstantiatedOnlyOncePerProcess

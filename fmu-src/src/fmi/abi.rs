@@ -666,3 +666,34 @@ macro_rules! export_fmi2 {
         }
     };
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::Robot;
+
+    /// No panic crosses the C boundary: it becomes fmi2Fatal, after which only
+    /// fmi2FreeInstance is accepted.
+    #[test]
+    fn a_panic_inside_a_call_becomes_fatal_and_only_free_instance_remains() {
+        let guid = CString::new(Robot::INFO.guid).unwrap();
+        let name = CString::new("panicky").unwrap();
+        let cb = CallbackFunctions {
+            logger: None,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        };
+        // SAFETY: valid strings and callbacks; the component is used until freed below
+        unsafe {
+            let c = instantiate::<Robot>(name.as_ptr(), 1, guid.as_ptr(), &cb, 0);
+            assert!(!c.is_null());
+            let status = call::<Robot>(c, Func::DoStep, |_| panic!("a bug"));
+            assert_eq!(status, Status::Fatal as c_int);
+            assert_eq!(do_step::<Robot>(c, 0.0, 0.1), Status::Error as c_int);
+            assert_eq!(simple::<Robot>(c, Func::Reset, |i| i.reset()), Status::Error as c_int);
+            free_instance::<Robot>(c);
+        }
+    }
+}

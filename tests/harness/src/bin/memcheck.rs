@@ -1,0 +1,272 @@
+//! Drives DiffDriveRobot.so through a full simulation and through the hostile calls of the
+//! Python suite, natively, so that valgrind memcheck can watch every byte:
+//! `memcheck <DiffDriveRobot.so> <modelDescription.xml>`. Exits non-zero on a wrong status.
+
+use std::ffi::{c_char, c_int, c_void, CString};
+use std::ptr::{null, null_mut};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use fmu_harness::{scan_model_description, Callbacks, Component, Library, DISCARD, ERROR, OK};
+
+static MESSAGES: AtomicUsize = AtomicUsize::new(0);
+
+extern "C" fn logger(
+    _: *mut c_void,
+    _: *const c_char,
+    _: c_int,
+    _: *const c_char,
+    _: *const c_char,
+) {
+    MESSAGES.fetch_add(1, Ordering::Relaxed);
+}
+
+macro_rules! expect {
+    ($status:expr, $want:expr) => {{
+        let got = $status;
+        if got != $want {
+            eprintln!(
+                "{}:{}: {} returned {got}, expected {}",
+                file!(),
+                line!(),
+                stringify!($status),
+                $want
+            );
+            std::process::exit(1);
+        }
+    }};
+}
+
+struct Run<'a> {
+    lib: &'a Library,
+    guid: CString,
+    vr: Vec<(String, u32)>,
+    callbacks: Callbacks,
+}
+
+impl Run<'_> {
+    fn vr(&self, name: &str) -> u32 {
+        self.vr.iter().find(|(n, _)| n == name).map(|(_, v)| *v).expect("variable")
+    }
+
+    unsafe fn instantiate(&self, name: &str) -> Component {
+        let name = CString::new(name).unwrap();
+        let c = (self.lib.f.fmi2Instantiate)(
+            name.as_ptr(),
+            1,
+            self.guid.as_ptr(),
+            null(),
+            &self.callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        c
+    }
+
+    unsafe fn set(&self, c: Component, name: &str, value: f64) -> c_int {
+        (self.lib.f.fmi2SetReal)(c, &self.vr(name), 1, &value)
+    }
+
+    unsafe fn initialize(&self, c: Component, values: &[(&str, f64)]) -> c_int {
+        let f = &self.lib.f;
+        expect!((f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, 20.0), OK);
+        for (n, v) in values {
+            expect!(self.set(c, n, *v), OK);
+        }
+        expect!((f.fmi2EnterInitializationMode)(c), OK);
+        (f.fmi2ExitInitializationMode)(c)
+    }
+
+    /// The paper's scenario at 1 ms, reading every variable at every step.
+    unsafe fn full_simulation(&self) {
+        let f = &self.lib.f;
+        let c = self.instantiate("full");
+        expect!(self.initialize(c, &[]), OK);
+        let all: Vec<u32> =
+            self.vr.iter().map(|(_, v)| *v).filter(|v| *v != self.vr("path_type")).collect();
+        let mut out = vec![0.0; all.len()];
+        let mut t = 0.0;
+        for _ in 0..20_000 {
+            expect!((f.fmi2DoStep)(c, t, 1e-3, 1), OK);
+            expect!((f.fmi2GetReal)(c, all.as_ptr(), all.len(), out.as_mut_ptr()), OK);
+            t += 1e-3;
+        }
+        let e_y = self.vr.iter().position(|(n, _)| n == "e_y").unwrap();
+        assert!(out[all.iter().position(|v| *v == self.vr[e_y].1).unwrap()].abs() < 1e-3);
+        expect!((f.fmi2Terminate)(c), OK);
+        (f.fmi2FreeInstance)(c);
+    }
+
+    unsafe fn hostile(&self) {
+        let f = &self.lib.f;
+        // NULL instance everywhere
+        expect!((f.fmi2DoStep)(null_mut(), 0.0, 0.1, 1), ERROR);
+        expect!((f.fmi2GetReal)(null_mut(), null(), 3, null_mut()), ERROR);
+        expect!((f.fmi2SetFMUstate)(null_mut(), null_mut()), ERROR);
+        expect!((f.fmi2Reset)(null_mut()), ERROR);
+        (f.fmi2FreeInstance)(null_mut());
+        // instantiation refusals
+        let name = CString::new("r").unwrap();
+        let bad = CString::new("{bad}").unwrap();
+        assert!((f.fmi2Instantiate)(null(), 1, self.guid.as_ptr(), null(), &self.callbacks, 0, 0)
+            .is_null());
+        assert!((f.fmi2Instantiate)(name.as_ptr(), 1, bad.as_ptr(), null(), &self.callbacks, 0, 0)
+            .is_null());
+        assert!((f.fmi2Instantiate)(
+            name.as_ptr(),
+            0,
+            self.guid.as_ptr(),
+            null(),
+            &self.callbacks,
+            0,
+            0
+        )
+        .is_null());
+        assert!((f.fmi2Instantiate)(name.as_ptr(), 1, self.guid.as_ptr(), null(), null(), 0, 0)
+            .is_null());
+
+        let c = self.instantiate("hostile");
+        expect!((f.fmi2DoStep)(c, 0.0, 0.1, 1), ERROR);
+        expect!(self.set(c, "m", f64::NAN), ERROR);
+        expect!(self.set(c, "x", 1.0), ERROR);
+        let unknown = 10_000u32;
+        let mut v = 0.0;
+        expect!((f.fmi2SetReal)(c, &unknown, 1, &v), ERROR);
+        let cats = [CString::new("nope").unwrap()];
+        let cat_ptrs: Vec<*const c_char> = cats.iter().map(|c| c.as_ptr()).collect();
+        expect!((f.fmi2SetDebugLogging)(c, 1, 1, cat_ptrs.as_ptr()), ERROR);
+        expect!(self.initialize(c, &[("J", -1.0)]), ERROR);
+        expect!((f.fmi2GetReal)(c, &self.vr("J"), 1, &mut v), OK);
+        expect!((f.fmi2Reset)(c), OK);
+        expect!(self.initialize(c, &[]), OK);
+        expect!((f.fmi2GetReal)(c, &unknown, 1, &mut v), ERROR);
+        expect!((f.fmi2GetReal)(c, null(), 1, &mut v), ERROR);
+        let mut i: c_int = 0;
+        expect!((f.fmi2GetInteger)(c, &self.vr("x"), 1, &mut i), ERROR);
+        expect!((f.fmi2GetBoolean)(c, &0, 1, &mut i), ERROR);
+        let mut s: *const c_char = null();
+        expect!((f.fmi2GetString)(c, &0, 1, &mut s), ERROR);
+        expect!((f.fmi2DoStep)(c, 0.0, f64::NAN, 1), ERROR);
+        expect!((f.fmi2DoStep)(c, 1.0, 0.1, 1), ERROR);
+        expect!(
+            (f.fmi2GetDirectionalDerivative)(c, null(), 0, null(), 0, null(), null_mut()),
+            ERROR
+        );
+
+        // FMU states: get, serialize, refuse bad buffers, restore
+        let mut state: *mut c_void = null_mut();
+        expect!((f.fmi2DoStep)(c, 0.0, 0.5, 1), OK);
+        expect!((f.fmi2GetFMUstate)(c, &mut state), OK);
+        expect!((f.fmi2GetFMUstate)(c, &mut state), OK); // overwrite in place
+        let mut size = 0usize;
+        expect!((f.fmi2SerializedFMUstateSize)(c, state, &mut size), OK);
+        let mut bytes = vec![0 as c_char; size];
+        expect!((f.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr(), size - 1), ERROR);
+        expect!((f.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr(), size), OK);
+        let mut other: *mut c_void = null_mut();
+        for n in [0, 1, 27, size / 2, size - 1] {
+            expect!((f.fmi2DeSerializeFMUstate)(c, bytes.as_ptr(), n, &mut other), ERROR);
+        }
+        let mut corrupt = bytes.clone();
+        corrupt[size / 2] ^= 1;
+        expect!((f.fmi2DeSerializeFMUstate)(c, corrupt.as_ptr(), size, &mut other), ERROR);
+        assert!(other.is_null());
+        expect!((f.fmi2DeSerializeFMUstate)(c, bytes.as_ptr(), size, &mut other), OK);
+        expect!((f.fmi2DoStep)(c, 0.5, 0.5, 1), OK);
+        expect!((f.fmi2SetFMUstate)(c, other), OK);
+        expect!((f.fmi2DoStep)(c, 0.5, 0.5, 1), OK);
+        expect!((f.fmi2SetFMUstate)(c, null_mut()), ERROR);
+        expect!((f.fmi2FreeFMUstate)(c, &mut state), OK);
+        expect!((f.fmi2FreeFMUstate)(c, &mut other), OK);
+        expect!((f.fmi2FreeFMUstate)(c, &mut other), OK); // NULL again: no-op
+        (f.fmi2FreeInstance)(c);
+
+        // a singularity during a step: Discard, a valid state, recovery by reset
+        let c = self.instantiate("discard");
+        let aim = [
+            ("J", 1e6),
+            ("k1", 1e-9),
+            ("e_y_0", 1.5),
+            ("e_theta_0", std::f64::consts::FRAC_PI_2),
+            ("e_omega_0", 1.5),
+        ];
+        expect!(self.initialize(c, &aim), OK);
+        expect!((f.fmi2DoStep)(c, 0.0, 1.0, 1), DISCARD);
+        let mut last = 0.0;
+        expect!((f.fmi2GetRealStatus)(c, 2, &mut last), OK);
+        assert!(last > 0.45 && last <= 0.5);
+        expect!((f.fmi2GetReal)(c, &self.vr("tau1"), 1, &mut v), OK);
+        assert!(v.is_finite());
+        expect!((f.fmi2DoStep)(c, last, 0.1, 1), ERROR);
+        expect!((f.fmi2Terminate)(c), OK);
+        expect!((f.fmi2Reset)(c), OK);
+        (f.fmi2FreeInstance)(c);
+    }
+
+    /// Several instances stepped in turn must give the same numbers as one alone.
+    unsafe fn many_instances(&self) {
+        let f = &self.lib.f;
+        let x = self.vr("x");
+        let cs: Vec<Component> = (0..4).map(|k| self.instantiate(&format!("robot{k}"))).collect();
+        for c in &cs {
+            expect!(self.initialize(*c, &[]), OK);
+        }
+        let mut t = 0.0;
+        for _ in 0..1000 {
+            for c in &cs {
+                expect!((f.fmi2DoStep)(*c, t, 1e-3, 1), OK);
+            }
+            t += 1e-3;
+        }
+        let xs: Vec<f64> = cs
+            .iter()
+            .map(|c| {
+                let mut v = 0.0;
+                expect!((f.fmi2GetReal)(*c, &x, 1, &mut v), OK);
+                v
+            })
+            .collect();
+        assert!(xs.iter().all(|v| *v == xs[0]));
+        for c in cs {
+            (f.fmi2FreeInstance)(c);
+        }
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() != 3 {
+        eprintln!("usage: memcheck <DiffDriveRobot.so> <modelDescription.xml>");
+        std::process::exit(2);
+    }
+    let lib = Library::open(&args[1]).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2)
+    });
+    let xml = std::fs::read_to_string(&args[2]).expect("modelDescription.xml");
+    let (guid, vr) = scan_model_description(&xml);
+    let run = Run {
+        lib: &lib,
+        guid: CString::new(guid).unwrap(),
+        vr,
+        callbacks: Callbacks {
+            logger: Some(logger),
+            allocate_memory: null_mut(),
+            free_memory: null_mut(),
+            step_finished: null_mut(),
+            component_environment: null_mut(),
+        },
+    };
+    // SAFETY: the library implements the FMI 2.0 signatures the harness declares.
+    unsafe {
+        run.full_simulation();
+        run.hostile();
+        run.many_instances();
+    }
+    drop(run);
+    drop(lib);
+    println!(
+        "memcheck driver: all calls answered as expected ({} log messages)",
+        MESSAGES.load(Ordering::Relaxed)
+    );
+}

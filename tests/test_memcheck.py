@@ -1,0 +1,30 @@
+"""valgrind memcheck over the native driver (tests/harness/src/bin/memcheck.rs): a full
+simulation and the hostile calls, with the library taken from the built FMU. No leak, no
+invalid access."""
+import pathlib
+import shutil
+import subprocess
+import zipfile
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DRIVER = ROOT / "target" / "release" / "memcheck"
+
+
+def test_valgrind_finds_no_leak_and_no_invalid_access(fmu_path, tmp_path):
+    assert shutil.which("valgrind"), "valgrind is missing (scripts/test installs it)"
+    assert DRIVER.exists(), "build it with cargo build --release -p fmu-harness"
+    zipfile.ZipFile(fmu_path).extractall(tmp_path)
+    so = tmp_path / "binaries" / "linux64" / "DiffDriveRobot.so"
+    proc = subprocess.run(
+        ["valgrind", "--error-exitcode=99", "--leak-check=full", "--show-leak-kinds=all",
+         "--errors-for-leak-kinds=definite,indirect,possible", str(DRIVER), str(so),
+         str(tmp_path / "modelDescription.xml")],
+        capture_output=True, text=True, timeout=600)
+    report = proc.stderr
+    assert proc.returncode == 0, report[-4000:]
+    assert "all calls answered as expected" in proc.stdout
+    assert "ERROR SUMMARY: 0 errors" in report
+    for kind in ("definitely lost", "indirectly lost", "possibly lost"):
+        assert f"{kind}: 0 bytes" in report or kind not in report, report[-2000:]
