@@ -225,6 +225,19 @@ def case_singularity_during_a_step_is_a_discard_with_a_valid_state(lib):
     s.free()
 
 
+def case_overflow_during_a_step_is_a_discard_not_nan(lib):
+    s = Instance(lib, logging_on=1)
+    s.initialize()
+    assert s.step(0.0, 0.5) == OK
+    assert s.set(v_ref=1e300) == OK
+    assert s.step(0.5, 0.5) == DISCARD
+    assert "no longer finite" in lib.messages[-1][4]
+    t = (C.c_double * 1)()
+    assert s.f("fmi2GetRealStatus", LAST_SUCCESSFUL_TIME, t) == OK and 0.5 <= t[0] < 1.0
+    assert all(math.isfinite(v) for v in s.get(*OUTPUTS)), s.get(*OUTPUTS)
+    s.free()
+
+
 def case_fmu_state_pointers_and_buffers(lib):
     s = Instance(lib)
     s.initialize()

@@ -155,7 +155,8 @@ pub unsafe fn instantiate<M: Model>(
             );
             return None;
         }
-        match Instance::<M>::new(log, fmu_type, str_arg(guid), logging_on != 0) {
+        let guid = (!guid.is_null()).then(|| str_arg(guid).unwrap_or("<not UTF-8>"));
+        match Instance::<M>::new(log, fmu_type, guid, logging_on != 0) {
             Ok(inst) => Some(Box::into_raw(Box::new(inst)) as Component),
             Err((log, msg)) => {
                 log.emit(
@@ -387,7 +388,8 @@ pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mu
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
-        mod fmi2_exports {
+        /// The exported FMI functions (also callable from Rust, e.g. by the fuzz target).
+        pub mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use std::ffi::{c_char, c_int, c_void};
             use $crate::fmi::abi::{self, CallbackFunctions, Component, FmuState};

@@ -12,6 +12,30 @@ use crate::integrator::{self, Stopped};
 
 pub type State = SVector<f64, 7>;
 
+/// Why the closed loop cannot be evaluated at a state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Breakdown {
+    /// at or past the path's centre of curvature (eq. 20)
+    Singular(Singular),
+    /// the state overflowed (parameters far outside the physical range)
+    NonFinite,
+}
+
+impl From<Singular> for Breakdown {
+    fn from(s: Singular) -> Self {
+        Breakdown::Singular(s)
+    }
+}
+
+impl std::fmt::Display for Breakdown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Breakdown::Singular(s) => s.fmt(f),
+            Breakdown::NonFinite => write!(f, "the state is no longer finite (overflow)"),
+        }
+    }
+}
+
 /// Everything a user may want to see at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
@@ -51,7 +75,10 @@ pub struct ClosedLoop {
 }
 
 impl ClosedLoop {
-    fn measure(&self, s: &State) -> Result<(Measurement, Vector2<f64>), Singular> {
+    fn measure(&self, s: &State) -> Result<(Measurement, Vector2<f64>), Breakdown> {
+        if !s.iter().all(|v| v.is_finite()) {
+            return Err(Breakdown::NonFinite);
+        }
         let phi_dot = Vector2::new(s[3], s[4]);
         let (v, omega) = self.plant.params.body_velocity(&phi_dot);
         let projection: Projection = self.path.project(s[0], s[1], s[2], s[6])?;
@@ -98,7 +125,7 @@ impl ClosedLoop {
     }
 
     /// The closed-loop right-hand side.
-    pub fn derivative(&self, s: &State, v_ref: f64) -> Result<State, Singular> {
+    pub fn derivative(&self, s: &State, v_ref: f64) -> Result<State, Breakdown> {
         let (meas, phi_dot) = self.measure(s)?;
         let ctl = self.controller.control(&meas, v_ref, s[5]);
         let r = self.plant.rates(s[2], &phi_dot, &Vector2::new(ctl.tau1, ctl.tau2));
@@ -113,9 +140,13 @@ impl ClosedLoop {
         ]))
     }
 
-    pub fn outputs(&self, s: &State, v_ref: f64) -> Result<Outputs, Singular> {
+    pub fn outputs(&self, s: &State, v_ref: f64) -> Result<Outputs, Breakdown> {
         let (meas, _) = self.measure(s)?;
         let control = self.controller.control(&meas, v_ref, s[5]);
+        let c = &control;
+        if ![c.omega_d, c.omega_d_dot, c.u1, c.u2, c.rho_hat_dot].iter().all(|v| v.is_finite()) {
+            return Err(Breakdown::NonFinite);
+        }
         Ok(Outputs {
             x: s[0],
             y: s[1],
@@ -141,7 +172,7 @@ impl ClosedLoop {
         t0: f64,
         span: f64,
         max_step: f64,
-    ) -> Result<(State, Outputs), Stopped<Singular, 7>> {
+    ) -> Result<(State, Outputs), Stopped<Breakdown, 7>> {
         integrator::integrate(
             |y| self.derivative(y, v_ref),
             |y| self.outputs(y, v_ref),

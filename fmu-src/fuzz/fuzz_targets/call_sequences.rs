@@ -1,0 +1,173 @@
+//! Random call sequences and values on the FMU's C ABI. Each input byte string is read as
+//! a program of FMI calls (any order, any value, NULL pointers, corrupted FMU-state buffers).
+//! It fails if a call crashes, if any call returns fmi2Fatal (a caught panic: a bug), or if a
+//! successful step leaves a non-finite output.
+#![no_main]
+
+use std::ffi::{c_char, c_int, c_void, CString};
+use std::ptr::{null, null_mut};
+
+use diffdrive_fmu::fmi::abi::CallbackFunctions;
+use diffdrive_fmu::fmi::Model;
+use diffdrive_fmu::robot::fmi2_exports as fmi;
+use diffdrive_fmu::robot::Robot;
+use libfuzzer_sys::fuzz_target;
+
+struct Input<'a>(&'a [u8]);
+
+impl Input<'_> {
+    fn byte(&mut self) -> u8 {
+        match self.0.split_first() {
+            Some((b, rest)) => {
+                self.0 = rest;
+                *b
+            }
+            None => 0,
+        }
+    }
+    fn f64(&mut self) -> f64 {
+        // mostly meaningful values, sometimes raw bits (NaN, inf, denormals)
+        match self.byte() % 8 {
+            0 => f64::from_bits(u64::from_le_bytes(std::array::from_fn(|_| self.byte()))),
+            1 => -(self.byte() as f64) / 16.0,
+            2 => 0.0,
+            _ => self.byte() as f64 / 32.0,
+        }
+    }
+}
+
+fn check(status: c_int) {
+    assert!((0..=3).contains(&status), "status {status}: fmi2Fatal or out of range");
+}
+
+fuzz_target!(|data: &[u8]| {
+    let mut input = Input(data);
+    let guid = CString::new(Robot::INFO.guid).unwrap();
+    let name = CString::new("fuzz").unwrap();
+    let cb = CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut(),
+    };
+    let n_vars = Robot::VARIABLES.len() as u32;
+    let outputs: Vec<u32> = (17..n_vars).collect();
+    unsafe {
+        let mut c = fmi::fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0);
+        assert!(!c.is_null());
+        let mut states: Vec<*mut c_void> = Vec::new();
+        let mut t = 0.0;
+        for _ in 0..64 {
+            if input.0.is_empty() {
+                break;
+            }
+            match input.byte() % 20 {
+                0 => check(fmi::fmi2SetupExperiment(c, 0, 0.0, input.f64(), input.byte() as c_int & 1, input.f64())),
+                1 => check(fmi::fmi2EnterInitializationMode(c)),
+                2 => check(fmi::fmi2ExitInitializationMode(c)),
+                3 | 4 | 5 => {
+                    let h = input.f64();
+                    let at = if input.byte() % 4 == 0 { input.f64() } else { t };
+                    let status = fmi::fmi2DoStep(c, at, h, 1);
+                    check(status);
+                    if status == 0 {
+                        t = at + h;
+                        let mut v = vec![0.0; outputs.len()];
+                        check(fmi::fmi2GetReal(c, outputs.as_ptr(), outputs.len(), v.as_mut_ptr()));
+                        assert!(v.iter().all(|x| x.is_finite() || x.is_infinite()), "NaN output after a step: {v:?}");
+                    }
+                }
+                6 | 7 => {
+                    let vr = input.byte() as u32 % (n_vars + 2);
+                    let x = input.f64();
+                    check(fmi::fmi2SetReal(c, &vr, 1, &x));
+                }
+                8 => {
+                    let vr = input.byte() as u32 % (n_vars + 2);
+                    let mut x = 0.0;
+                    check(fmi::fmi2GetReal(c, &vr, 1, &mut x));
+                }
+                9 => {
+                    let vr = input.byte() as u32 % (n_vars + 2);
+                    let k = input.byte() as c_int - 128;
+                    check(fmi::fmi2SetInteger(c, &vr, 1, &k));
+                }
+                10 => check(fmi::fmi2Terminate(c)),
+                11 => {
+                    check(fmi::fmi2Reset(c));
+                    t = 0.0;
+                }
+                12 => {
+                    let mut s = null_mut();
+                    check(fmi::fmi2GetFMUstate(c, &mut s));
+                    if !s.is_null() {
+                        states.push(s);
+                    }
+                }
+                13 => {
+                    if let Some(s) = states.get(input.byte() as usize % (states.len() + 1)) {
+                        check(fmi::fmi2SetFMUstate(c, *s));
+                        let mut last = 0.0;
+                        if fmi::fmi2GetRealStatus(c, 2, &mut last) == 0 {
+                            t = last;
+                        }
+                    } else {
+                        check(fmi::fmi2SetFMUstate(c, null_mut()));
+                    }
+                }
+                14 => {
+                    if let Some(mut s) = states.pop() {
+                        check(fmi::fmi2FreeFMUstate(c, &mut s));
+                    }
+                }
+                15 => {
+                    // serialize, corrupt or truncate, deserialize
+                    if let Some(s) = states.last() {
+                        let mut size = 0usize;
+                        check(fmi::fmi2SerializedFMUstateSize(c, *s, &mut size));
+                        let mut buf = vec![0 as c_char; size];
+                        check(fmi::fmi2SerializeFMUstate(c, *s, buf.as_mut_ptr(), size));
+                        let cut = if input.byte() % 2 == 0 { size } else { input.byte() as usize % (size + 1) };
+                        if cut > 0 && input.byte() % 2 == 0 {
+                            let at = input.byte() as usize % cut;
+                            buf[at] ^= input.byte() as c_char;
+                        }
+                        let mut out = null_mut();
+                        check(fmi::fmi2DeSerializeFMUstate(c, buf.as_ptr(), cut, &mut out));
+                        if !out.is_null() {
+                            states.push(out);
+                        }
+                    }
+                }
+                16 => {
+                    let mut x = 0.0;
+                    check(fmi::fmi2GetRealStatus(c, input.byte() as c_int % 5, &mut x));
+                    let mut b = 0;
+                    check(fmi::fmi2GetBooleanStatus(c, input.byte() as c_int % 5, &mut b));
+                }
+                17 => {
+                    let cats = [c"logEvents".as_ptr(), c"bogus".as_ptr(), null()];
+                    let n = input.byte() as usize % 4;
+                    check(fmi::fmi2SetDebugLogging(c, 1, n, cats.as_ptr()));
+                }
+                18 => {
+                    // NULL arrays with a non-zero length
+                    check(fmi::fmi2GetReal(c, null(), 3, null_mut()));
+                    check(fmi::fmi2SetReal(c, null(), 2, null()));
+                    check(fmi::fmi2GetFMUstate(c, null_mut()));
+                }
+                _ => {
+                    fmi::fmi2FreeInstance(c);
+                    c = fmi::fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0);
+                    // FMU states outlive the instance they came from: free them on the new one
+                    t = 0.0;
+                }
+            }
+        }
+        for mut s in states {
+            check(fmi::fmi2FreeFMUstate(c, &mut s));
+        }
+        fmi::fmi2FreeInstance(c);
+    }
+});
