@@ -1,0 +1,237 @@
+//! Benchmark of co-simulation stepping: `bench <DiffDriveRobot.so> <modelDescription.xml>`.
+//!
+//! Over the paper's 20 s scenario, for communication steps 1e-4, 1e-3, 1e-2 s:
+//! - ns per fmi2DoStep + fmi2GetReal of every output, through the library loaded with dlopen;
+//! - ns per step of the same closed loop through the model's own step function (no FMI
+//!   layer), in the same run, interleaved, and the ratio of the two;
+//! - heap allocations per fmi2DoStep and per fmi2GetReal (a counting allocator around the
+//!   same FMI functions linked into this process);
+//! - the cost of fmi2Instantiate..fmi2ExitInitializationMode and of FMU-state operations.
+//!
+//! Lines starting with `result` are machine-readable (examples/benchmark.py reads them).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::ffi::{c_char, c_int, c_void, CString};
+use std::hint::black_box;
+use std::ptr::{null, null_mut};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use diffdrive_fmu::fmi::variables::{with_start_values, VariableKind};
+use diffdrive_fmu::fmi::Model;
+use diffdrive_fmu::robot::{fmi2_exports as linked, Robot};
+use fmu_harness::{scan_model_description, Callbacks, Component, Library, OK};
+
+struct Counting;
+static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+extern "C" fn quiet(_: *mut c_void, _: *const c_char, _: c_int, _: *const c_char, _: *const c_char) {}
+
+const STOP: f64 = 20.0;
+
+struct Bench {
+    lib: Library,
+    guid: CString,
+    outputs: Vec<u32>,
+    callbacks: Callbacks,
+}
+
+impl Bench {
+    unsafe fn instantiate(&self) -> Component {
+        let f = &self.lib.f;
+        let name = c"bench".as_ptr();
+        let c = (f.fmi2Instantiate)(name, 1, self.guid.as_ptr(), null(), &self.callbacks, 0, 0);
+        assert!(!c.is_null());
+        assert_eq!((f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, STOP), OK);
+        assert_eq!((f.fmi2EnterInitializationMode)(c), OK);
+        assert_eq!((f.fmi2ExitInitializationMode)(c), OK);
+        c
+    }
+
+    /// Seconds for the whole scenario through the C ABI; the final e_y as a check.
+    unsafe fn run_fmu(&self, h: f64) -> (f64, f64) {
+        let f = &self.lib.f;
+        let c = self.instantiate();
+        let n = (STOP / h).round() as usize;
+        let mut out = vec![0.0; self.outputs.len()];
+        let start = Instant::now();
+        let mut t = 0.0;
+        for _ in 0..n {
+            (f.fmi2DoStep)(c, t, h, 1);
+            (f.fmi2GetReal)(c, self.outputs.as_ptr(), self.outputs.len(), out.as_mut_ptr());
+            t += h;
+        }
+        let secs = start.elapsed().as_secs_f64();
+        black_box(&out);
+        (f.fmi2FreeInstance)(c);
+        (secs, out[5])
+    }
+}
+
+/// The same closed loop through the model's step function, outputs read from the model.
+fn run_direct(h: f64) -> (f64, f64) {
+    let mut robot: Robot = with_start_values();
+    robot.update(false).unwrap();
+    let getters: Vec<fn(&Robot) -> f64> = Robot::VARIABLES
+        .iter()
+        .filter_map(|v| match v.kind {
+            VariableKind::Real { get, set: None, .. } => Some(get),
+            _ => None,
+        })
+        .collect();
+    let n = (STOP / h).round() as usize;
+    let mut out = vec![0.0; getters.len()];
+    let start = Instant::now();
+    for _ in 0..n {
+        let _ = robot.step(h);
+        for (o, g) in out.iter_mut().zip(&getters) {
+            *o = g(&robot);
+        }
+    }
+    let secs = start.elapsed().as_secs_f64();
+    black_box(&out);
+    (secs, out[5])
+}
+
+/// Allocations per call of fmi2DoStep and of fmi2GetReal (all outputs), linked in-process.
+unsafe fn allocations(guid: &CString, outputs: &[u32]) -> (f64, f64) {
+    let cb = diffdrive_fmu::fmi::abi::CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut(),
+    };
+    let c = linked::fmi2Instantiate(c"alloc".as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0);
+    linked::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
+    linked::fmi2EnterInitializationMode(c);
+    linked::fmi2ExitInitializationMode(c);
+    let mut out = vec![0.0; outputs.len()];
+    let n = 10_000;
+    let (mut in_step, mut in_get) = (0, 0);
+    let mut t = 0.0;
+    for _ in 0..n {
+        let a = ALLOCATIONS.load(Ordering::Relaxed);
+        linked::fmi2DoStep(c, t, 1e-3, 1);
+        let b = ALLOCATIONS.load(Ordering::Relaxed);
+        linked::fmi2GetReal(c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr());
+        let d = ALLOCATIONS.load(Ordering::Relaxed);
+        in_step += b - a;
+        in_get += d - b;
+        t += 1e-3;
+    }
+    linked::fmi2FreeInstance(c);
+    (in_step as f64 / n as f64, in_get as f64 / n as f64)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() != 3 {
+        eprintln!("usage: bench <DiffDriveRobot.so> <modelDescription.xml>");
+        std::process::exit(2);
+    }
+    let xml = std::fs::read_to_string(&args[2]).expect("modelDescription.xml");
+    let (guid, vars) = scan_model_description(&xml);
+    let outputs: Vec<u32> = Robot::VARIABLES
+        .iter()
+        .filter(|v| v.causality == model_description_causality_output())
+        .map(|v| vars.iter().find(|(n, _)| n == v.name).expect("in the XML").1)
+        .collect();
+    let bench = Bench {
+        lib: Library::open(&args[1]).unwrap_or_else(|e| panic!("{e}")),
+        guid: CString::new(guid).unwrap(),
+        outputs,
+        callbacks: Callbacks {
+            logger: Some(quiet),
+            allocate_memory: null_mut(),
+            free_memory: null_mut(),
+            step_finished: null_mut(),
+            component_environment: null_mut(),
+        },
+    };
+    println!("DiffDriveRobot benchmark: paper scenario 0..20 s, every output read at every step");
+    println!("{:>8} {:>8} {:>14} {:>14} {:>10}", "step", "steps", "FMU ns/step", "direct ns/step", "FMU/direct");
+    for h in [1e-4, 1e-3, 1e-2] {
+        let n = (STOP / h).round();
+        let reps = if h < 1e-3 { 5 } else { 15 };
+        let (mut fmu, mut direct) = (Vec::new(), Vec::new());
+        for _ in 0..reps {
+            // interleaved, so that machine noise hits both alike
+            let (a, e_fmu) = unsafe { bench.run_fmu(h) };
+            let (b, e_direct) = run_direct(h);
+            assert_eq!(e_fmu, e_direct, "FMU and direct runs must compute the same numbers");
+            fmu.push(a / n * 1e9);
+            direct.push(b / n * 1e9);
+        }
+        let (fm, dm) = (median(fmu), median(direct));
+        println!("{h:>8} {n:>8} {fm:>14.1} {dm:>14.1} {:>10.3}", fm / dm);
+        println!("result step={h} fmu_ns={fm:.2} direct_ns={dm:.2} ratio={:.4}", fm / dm);
+    }
+
+    let f = &bench.lib.f;
+    let reps = 2000;
+    let start = Instant::now();
+    for _ in 0..reps {
+        unsafe { (f.fmi2FreeInstance)(bench.instantiate()) };
+    }
+    let init_us = start.elapsed().as_secs_f64() / reps as f64 * 1e6;
+    let c = unsafe { bench.instantiate() };
+    let mut state = null_mut();
+    let start = Instant::now();
+    for _ in 0..reps {
+        unsafe {
+            (f.fmi2GetFMUstate)(c, &mut state);
+            (f.fmi2SetFMUstate)(c, state);
+        }
+    }
+    let state_ns = start.elapsed().as_secs_f64() / reps as f64 * 1e9;
+    let mut size = 0;
+    unsafe { (f.fmi2SerializedFMUstateSize)(c, state, &mut size) };
+    let mut buf = vec![0 as c_char; size];
+    let start = Instant::now();
+    for _ in 0..reps {
+        unsafe {
+            (f.fmi2SerializeFMUstate)(c, state, buf.as_mut_ptr(), size);
+            (f.fmi2DeSerializeFMUstate)(c, buf.as_ptr(), size, &mut state);
+        }
+    }
+    let ser_ns = start.elapsed().as_secs_f64() / reps as f64 * 1e9;
+    unsafe {
+        (f.fmi2FreeFMUstate)(c, &mut state);
+        (f.fmi2FreeInstance)(c);
+    }
+    println!("fmi2Instantiate .. fmi2ExitInitializationMode (and free): {init_us:.2} us");
+    println!("fmi2GetFMUstate (overwriting) + fmi2SetFMUstate: {state_ns:.0} ns");
+    println!("fmi2SerializeFMUstate + fmi2DeSerializeFMUstate ({size} bytes): {ser_ns:.0} ns");
+    println!("result init_us={init_us:.3} state_ns={state_ns:.1} serialize_ns={ser_ns:.1} state_bytes={size}");
+
+    let (per_step, per_get) = unsafe { allocations(&bench.guid, &bench.outputs) };
+    println!("heap allocations per fmi2DoStep: {per_step}, per fmi2GetReal of all outputs: {per_get}");
+    println!("result alloc_per_step={per_step} alloc_per_get={per_get}");
+}
+
+fn model_description_causality_output() -> model_description::Causality {
+    model_description::Causality::Output
+}
