@@ -1,16 +1,18 @@
 //! The closed loop: plant (eq. 12), path projection (eq. 17, 20) and controller (eq. 22,
-//! 32, 33) as one autonomous ODE over the state `[x, y, theta, phi1', phi2', rho_hat, s]`,
-//! s the arc length of the projection point, tracked so that the projection stays on its
-//! branch and a pass through the centre of curvature is seen (eq. 20 singular).
+//! 32, 33) as one autonomous ODE over the state
+//! `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y]`: s is the arc length of the projection
+//! point and b the unit vector from the centre of curvature to it, both followed along
+//! eq. (20), so that the projection stays on its branch and a pass through the centre of
+//! curvature is seen (eq. 20 singular) without trigonometry.
 
 use nalgebra::{SVector, Vector2};
 
 use super::controller::{Control, Controller, Measurement};
 use super::dynamics::Plant;
-use super::path::{Path, Projection, Singular};
+use super::path::{Heading, Path, Singular};
 use crate::integrator::{self, Stopped};
 
-pub type State = SVector<f64, 7>;
+pub type State = SVector<f64, 9>;
 
 /// Why the closed loop cannot be evaluated at a state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,14 +77,16 @@ pub struct ClosedLoop {
 }
 
 impl ClosedLoop {
-    fn measure(&self, s: &State) -> Result<(Measurement, Vector2<f64>), Breakdown> {
-        if !s.iter().all(|v| v.is_finite()) {
+    fn measure(&self, s: &State) -> Result<(Measurement, Vector2<f64>, Heading), Breakdown> {
+        // NaN and infinities survive a sum (a finite overflow to inf is an overflow too)
+        if !s.sum().is_finite() {
             return Err(Breakdown::NonFinite);
         }
         let phi_dot = Vector2::new(s[3], s[4]);
         let (v, omega) = self.plant.params.body_velocity(&phi_dot);
-        let projection: Projection = self.path.project(s[0], s[1], s[2], s[6])?;
-        Ok((Measurement { projection, v, omega }, phi_dot))
+        let heading = Heading::new(s[2]);
+        let projection = self.path.project(s[0], s[1], &heading, (s[7], s[8]))?;
+        Ok((Measurement { projection, v, omega }, phi_dot, heading))
     }
 
     /// The state whose error posture is `init` at s = 0 of the path.
@@ -112,7 +116,7 @@ impl ClosedLoop {
         }
         let projection = self
             .path
-            .project(x, y, theta, 0.0)
+            .project(x, y, &Heading::new(theta), self.path.start_branch())
             .ok()
             .filter(|p| (p.e_y - init.e_y).abs() <= 1e-9 * (1.0 + init.e_y.abs()))
             .ok_or_else(refuse)?;
@@ -121,14 +125,16 @@ impl ClosedLoop {
         let meas = Measurement { projection, v: init.v, omega: 0.0 };
         let omega_d = self.controller.control(&meas, init.v, rho_hat).omega_d;
         let phi = self.plant.params.wheel_speeds(init.v, omega_d + init.e_omega);
-        Ok(State::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0]))
+        let (bx, by) = self.path.start_branch();
+        Ok(State::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0, bx, by]))
     }
 
     /// The closed-loop right-hand side.
     pub fn derivative(&self, s: &State, v_ref: f64) -> Result<State, Breakdown> {
-        let (meas, phi_dot) = self.measure(s)?;
+        let (meas, phi_dot, heading) = self.measure(s)?;
         let ctl = self.controller.control(&meas, v_ref, s[5]);
-        let r = self.plant.rates(s[2], &phi_dot, &Vector2::new(ctl.tau1, ctl.tau2));
+        let tau = Vector2::new(ctl.tau1, ctl.tau2);
+        let r = self.plant.rates((heading.sin, heading.cos), &phi_dot, &tau);
         Ok(State::from([
             r.x_dot,
             r.y_dot,
@@ -137,11 +143,13 @@ impl ClosedLoop {
             r.phi_ddot[1],
             ctl.rho_hat_dot,
             ctl.s_dot,
+            -ctl.omega_r * s[8],
+            ctl.omega_r * s[7],
         ]))
     }
 
     pub fn outputs(&self, s: &State, v_ref: f64) -> Result<Outputs, Breakdown> {
-        let (meas, _) = self.measure(s)?;
+        let (meas, _, _) = self.measure(s)?;
         let control = self.controller.control(&meas, v_ref, s[5]);
         let c = &control;
         if ![c.omega_d, c.omega_d_dot, c.u1, c.u2, c.rho_hat_dot].iter().all(|v| v.is_finite()) {
@@ -172,7 +180,7 @@ impl ClosedLoop {
         t0: f64,
         span: f64,
         max_step: f64,
-    ) -> Result<(State, Outputs), Stopped<Breakdown, 7>> {
+    ) -> Result<(State, Outputs), Stopped<Breakdown, 9>> {
         integrator::integrate(
             |y| self.derivative(y, v_ref),
             |y| self.outputs(y, v_ref),

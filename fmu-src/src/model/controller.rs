@@ -74,7 +74,7 @@ impl Controller {
         let Gains { k1, k2, gamma_rho, k_v } = self.gains;
         let p = &meas.projection;
         let (v, omega) = (meas.v, meas.omega);
-        let (sin_e, cos_e) = p.e_theta.sin_cos();
+        let (sin_e, cos_e) = (p.sin_e, p.cos_e);
         let c_r = p.curvature;
 
         // eq. (20): omega_r = c_r s', s' = v cos e_theta / (1 - c_r e_y)
@@ -129,7 +129,14 @@ mod tests {
 
     fn measurement(e_y: f64, e_theta: f64, v: f64, omega: f64) -> Measurement {
         Measurement {
-            projection: Projection { e_y, e_theta, curvature: 0.5, curvature_slope: 0.0 },
+            projection: Projection {
+                e_y,
+                e_theta,
+                sin_e: e_theta.sin(),
+                cos_e: e_theta.cos(),
+                curvature: 0.5,
+                curvature_slope: 0.0,
+            },
             v,
             omega,
         }

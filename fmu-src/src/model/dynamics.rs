@@ -109,10 +109,14 @@ impl Plant {
     }
 
     /// `phi'' = M^-1 (tau - H phi')` (eq. 12) and the pose kinematics `x' = v cos theta`,
-    /// `y' = v sin theta`, `theta' = omega`.
-    pub fn rates(&self, theta: f64, phi_dot: &Vector2<f64>, tau: &Vector2<f64>) -> PlantRates {
+    /// `y' = v sin theta`, `theta' = omega`, given `(sin theta, cos theta)`.
+    pub fn rates(
+        &self,
+        (s, c): (f64, f64),
+        phi_dot: &Vector2<f64>,
+        tau: &Vector2<f64>,
+    ) -> PlantRates {
         let (v, omega) = self.params.body_velocity(phi_dot);
-        let (s, c) = theta.sin_cos();
         let h = self.params.coriolis_matrix(phi_dot);
         PlantRates {
             x_dot: v * c,
@@ -138,7 +142,7 @@ mod tests {
         let plant = Plant::new(p).unwrap();
         let phi_dot = Vector2::new(12.0, 7.0);
         let tau = Vector2::new(0.3, -0.2);
-        let rates = plant.rates(0.3, &phi_dot, &tau);
+        let rates = plant.rates(0.3f64.sin_cos(), &phi_dot, &tau);
         let (v, omega) = p.body_velocity(&phi_dot);
         let (v_dot, omega_dot) = p.body_velocity(&rates.phi_ddot);
         let (u1, u2) = (tau[0] + tau[1], tau[0] - tau[1]);
@@ -188,7 +192,7 @@ mod tests {
             let p = robot(c);
             let plant = Plant::new(p).unwrap();
             let rhs = |s: &nalgebra::SVector<f64, 5>| {
-                let r = plant.rates(s[2], &Vector2::new(s[3], s[4]), &Vector2::zeros());
+                let r = plant.rates(s[2].sin_cos(), &Vector2::new(s[3], s[4]), &Vector2::zeros());
                 Ok::<_, ()>(nalgebra::SVector::<f64, 5>::from([
                     r.x_dot,
                     r.y_dot,

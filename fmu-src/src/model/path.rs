@@ -21,6 +21,9 @@ pub enum Path {
 pub struct Projection {
     pub e_y: f64,
     pub e_theta: f64,
+    /// sin and cos of e_theta
+    pub sin_e: f64,
+    pub cos_e: f64,
     /// curvature c_r at R (eq. 20), positive for a left turn
     pub curvature: f64,
     /// d c_r / d s at R
@@ -98,38 +101,74 @@ impl Path {
         (x0 - e_y * s, y0 + e_y * c, heading + e_theta)
     }
 
-    /// Projects the pose on the path, eq. (17), on the branch of the tracked arc length `s`
-    /// (the projection point followed continuously, s' of eq. 20); refuses poses where
-    /// `1 - c_r e_y <= 0` on that branch, i.e. at or past the centre of curvature.
-    pub fn project(&self, x: f64, y: f64, theta: f64, s: f64) -> Result<Projection, Singular> {
+    /// Unit vector from the centre of curvature to the start point: the initial branch of
+    /// [`Path::project`]. (For the line, which has no centre, it is never read.)
+    pub fn start_branch(&self) -> (f64, f64) {
+        match *self {
+            Path::Circle { .. } => (1.0, 0.0),
+            Path::Line => (0.0, 1.0),
+        }
+    }
+
+    /// Projects the pose on the path, eq. (17). `branch` points from the centre of curvature
+    /// to the projection point as followed continuously (it turns at omega_r of eq. 20); a
+    /// pose on the far side of the centre from it, or where `1 - c_r e_y <= 0`, is refused.
+    /// The heading comes with its sine and cosine, so no trigonometry is repeated here.
+    pub fn project(
+        &self,
+        x: f64,
+        y: f64,
+        heading: &Heading,
+        branch: (f64, f64),
+    ) -> Result<Projection, Singular> {
         let p = match *self {
             Path::Circle { radius } => {
-                let rho = x.hypot(y);
+                let rho = (x * x + y * y).sqrt();
                 let curvature = 1.0 / radius;
-                // P seen from the tracked point: on its side of the centre, or past it
-                let (su, cu) = (s * curvature).sin_cos();
-                let ahead = x * cu + y * su;
+                let ahead = x * branch.0 + y * branch.1;
                 let e_y = if ahead > 0.0 { radius - rho } else { radius + rho };
                 if !(ahead > 0.0 && 1.0 - curvature * e_y > 0.0) {
                     return Err(Singular { e_y, curvature });
                 }
-                // tangent of a CCW circle at angle psi is psi + pi/2: theta - theta_r is the
-                // angle between heading and tangent, from cos and sin without atan2 of the pose.
+                // the tangent at the radial direction (cp, sp) is t = (-sp, cp); the heading
+                // h in the path frame: cos e_theta = t . h, sin e_theta = t x h (unit vectors)
                 let (cp, sp) = (x / rho, y / rho);
-                let (st, ct) = theta.sin_cos();
-                // heading in the path frame: cos e = t . h, sin e = t x h, t = (-sp, cp)
-                let cos_e = -sp * ct + cp * st;
-                let sin_e = -sp * st - cp * ct;
-                Projection { e_y, e_theta: sin_e.atan2(cos_e), curvature, curvature_slope: 0.0 }
+                let cos_e = -sp * heading.cos + cp * heading.sin;
+                let sin_e = -sp * heading.sin - cp * heading.cos;
+                Projection {
+                    e_y,
+                    e_theta: sin_e.atan2(cos_e),
+                    sin_e,
+                    cos_e,
+                    curvature,
+                    curvature_slope: 0.0,
+                }
             }
             Path::Line => Projection {
                 e_y: y,
-                e_theta: wrap_angle(theta),
+                e_theta: wrap_angle(heading.angle),
+                sin_e: heading.sin,
+                cos_e: heading.cos,
                 curvature: 0.0,
                 curvature_slope: 0.0,
             },
         };
         Ok(p)
+    }
+}
+
+/// A heading angle with its sine and cosine, computed once per evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Heading {
+    pub angle: f64,
+    pub sin: f64,
+    pub cos: f64,
+}
+
+impl Heading {
+    pub fn new(angle: f64) -> Self {
+        let (sin, cos) = angle.sin_cos();
+        Heading { angle, sin, cos }
     }
 }
 
@@ -141,7 +180,7 @@ mod tests {
     fn circle_projection_matches_eq17_rotation() {
         let path = Path::Circle { radius: 2.0 };
         let (x, y, theta) = (1.2, 0.9, 2.0);
-        let p = path.project(x, y, theta, 0.0).unwrap();
+        let p = path.project(x, y, &Heading::new(theta), (1.0, 0.0)).unwrap();
         // eq. (17) with R the radial projection and theta_r its tangent direction
         let psi = y.atan2(x);
         let (xr, yr, thr) = (2.0 * psi.cos(), 2.0 * psi.sin(), psi + PI / 2.0);
@@ -159,7 +198,7 @@ mod tests {
         let (x, y, theta) = path.pose_from_errors(0.5, 0.2);
         assert!((x - 1.5).abs() < 1e-15 && y.abs() < 1e-15);
         assert!((theta - (PI / 2.0 + 0.2)).abs() < 1e-15);
-        let p = path.project(x, y, theta, 0.0).unwrap();
+        let p = path.project(x, y, &Heading::new(theta), (1.0, 0.0)).unwrap();
         assert!((p.e_y - 0.5).abs() < 1e-15 && (p.e_theta - 0.2).abs() < 1e-15);
         let line = Path::Line;
         let (x, y, theta) = line.pose_from_errors(0.5, 0.2);
@@ -169,15 +208,16 @@ mod tests {
     #[test]
     fn pose_at_or_past_the_centre_of_curvature_is_singular() {
         let path = Path::Circle { radius: 2.0 };
-        assert!(path.project(0.0, 0.0, 0.0, 0.0).is_err());
-        assert!(path.project(0.01, 0.0, 0.0, 0.0).is_ok());
+        let h = Heading::new(0.0);
+        assert!(path.project(0.0, 0.0, &h, (1.0, 0.0)).is_err());
+        assert!(path.project(0.01, 0.0, &h, (1.0, 0.0)).is_ok());
         // just past the centre, seen from the tracked point at s = 0
-        let err = path.project(-0.01, 0.0, 0.0, 0.0).unwrap_err();
+        let err = path.project(-0.01, 0.0, &h, (1.0, 0.0)).unwrap_err();
         assert!((err.e_y - 2.01).abs() < 1e-15);
         assert!(err.to_string().contains("1 - c_r e_y"));
-        // the same point is fine when the tracked point is on its side (s = pi R)
-        assert!(path.project(-0.01, 0.0, 0.0, PI * 2.0).is_ok());
-        assert!(Path::Line.project(0.0, 1e9, 0.0, 5.0).is_ok());
+        // the same point is fine when the tracked point is on its side
+        assert!(path.project(-0.01, 0.0, &h, (-1.0, 0.0)).is_ok());
+        assert!(Path::Line.project(0.0, 1e9, &h, (0.0, 1.0)).is_ok());
     }
 
     #[test]
