@@ -4,7 +4,7 @@
 use nalgebra::SVector;
 
 /// Why an integration stopped early: the error of the right-hand side and the time and
-/// state of the last completed internal step.
+/// state of the last valid state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stopped<E, const N: usize> {
     pub error: E,
@@ -12,16 +12,31 @@ pub struct Stopped<E, const N: usize> {
     pub state: SVector<f64, N>,
 }
 
-/// One RK4 step of size h from y; an error carries the index (0-3) of the failing stage.
-pub fn rk4_step<E, const N: usize>(
-    f: &impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+/// Where an integration ended: the state, its derivative (to start the next integration
+/// with) and what the caller reads there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reached<T, const N: usize> {
+    pub state: SVector<f64, N>,
+    pub rate: SVector<f64, N>,
+    pub read: T,
+}
+
+/// One RK4 step of size h from y, whose derivative `k1` may already be known; an error
+/// carries the index (0-3) of the failing stage.
+pub fn rk4_step<E, T, const N: usize>(
+    f: &impl Fn(&SVector<f64, N>) -> Result<(SVector<f64, N>, T), E>,
     y: &SVector<f64, N>,
+    k1: Option<SVector<f64, N>>,
     h: f64,
 ) -> Result<SVector<f64, N>, (u8, E)> {
-    let k1 = f(y).map_err(|e| (0, e))?;
-    let k2 = f(&(y + k1 * (h / 2.0))).map_err(|e| (1, e))?;
-    let k3 = f(&(y + k2 * (h / 2.0))).map_err(|e| (2, e))?;
-    let k4 = f(&(y + k3 * h)).map_err(|e| (3, e))?;
+    let rate = |stage: u8, y: &SVector<f64, N>| f(y).map(|r| r.0).map_err(|e| (stage, e));
+    let k1 = match k1 {
+        Some(k) => k,
+        None => rate(0, y)?,
+    };
+    let k2 = rate(1, &(y + k1 * (h / 2.0)))?;
+    let k3 = rate(2, &(y + k2 * (h / 2.0)))?;
+    let k4 = rate(3, &(y + k3 * h))?;
     Ok(y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
 }
 
@@ -36,26 +51,28 @@ pub fn substeps(span: f64, max_step: f64) -> u64 {
     }
 }
 
-/// Integrates the autonomous system `y' = f(y)` from `t0` over `span` in equal steps of at
+/// Integrates the autonomous system `y' = f(y).0` from `t0` over `span` in equal steps of at
 /// most `max_step`; internal times are `t0 + i span / n`, so the last one is `t0 + span`.
-/// `finish` checks the final state and computes what the caller reads from it.
+/// `k0` is `f(y0).0` when the caller has it from the previous integration (saving one
+/// evaluation); `f` also returns what the caller reads at a state, which is kept for the end.
 ///
-/// A state is valid when `f` (or `finish`) accepts it. On failure the result is the last
-/// valid state and its time.
+/// A state is valid when `f` accepts it. On failure the result is the last valid state and
+/// its time.
+#[inline]
 pub fn integrate<E, T, const N: usize>(
-    f: impl Fn(&SVector<f64, N>) -> Result<SVector<f64, N>, E>,
-    finish: impl Fn(&SVector<f64, N>) -> Result<T, E>,
+    f: impl Fn(&SVector<f64, N>) -> Result<(SVector<f64, N>, T), E>,
     y0: SVector<f64, N>,
+    k0: Option<SVector<f64, N>>,
     t0: f64,
     span: f64,
     max_step: f64,
-) -> Result<(SVector<f64, N>, T), Stopped<E, N>> {
+) -> Result<Reached<T, N>, Stopped<E, N>> {
     let n = substeps(span, max_step);
     let h = span / n as f64;
     let time = |i: u64| t0 + span * (i as f64 / n as f64);
-    let (mut previous, mut y) = (y0, y0);
+    let (mut previous, mut y, mut k1) = (y0, y0, k0);
     for i in 0..n {
-        match rk4_step(&f, &y, h) {
+        match rk4_step(&f, &y, k1.take(), h) {
             Ok(next) => (previous, y) = (y, next),
             Err((stage, error)) => {
                 // the first stage evaluates y itself: then y is not valid, the one before is
@@ -64,8 +81,8 @@ pub fn integrate<E, T, const N: usize>(
             }
         }
     }
-    match finish(&y) {
-        Ok(read) => Ok((y, read)),
+    match f(&y) {
+        Ok((rate, read)) => Ok(Reached { state: y, rate, read }),
         Err(error) => Err(Stopped { error, time: time(n - 1), state: previous }),
     }
 }
@@ -78,10 +95,10 @@ mod tests {
     /// Harmonic oscillator: RK4 global error scales as h^4.
     #[test]
     fn rk4_converges_with_fourth_order() {
-        let f = |y: &Vector2<f64>| Ok::<_, ()>(Vector2::new(y[1], -y[0]));
+        let f = |y: &Vector2<f64>| Ok::<_, ()>((Vector2::new(y[1], -y[0]), ()));
         let err = |h: f64| {
-            let (y, _) = integrate(f, |_| Ok(()), Vector2::new(1.0, 0.0), 0.0, 10.0, h).unwrap();
-            (y[0] - 10f64.cos()).abs()
+            let end = integrate(f, Vector2::new(1.0, 0.0), None, 0.0, 10.0, h).unwrap();
+            (end.state[0] - 10f64.cos()).abs()
         };
         let ratio = err(0.02) / err(0.01);
         assert!((ratio - 16.0).abs() < 1.0, "error ratio {ratio}, expected 16");
@@ -96,19 +113,18 @@ mod tests {
         assert_eq!(substeps(0.0105, 1e-3), 11);
     }
 
-    fn past(y: &Vector2<f64>, limit: f64) -> Result<Vector2<f64>, &'static str> {
+    fn past(y: &Vector2<f64>, limit: f64) -> Result<(Vector2<f64>, ()), &'static str> {
         if y[0] > limit {
             Err("past")
         } else {
-            Ok(Vector2::new(1.0, 0.0))
+            Ok((Vector2::new(1.0, 0.0), ()))
         }
     }
 
     #[test]
     fn a_failing_stage_reports_the_last_valid_state() {
         // steps of 0.1 from 0: the step from 0.5 has its second stage at 0.55 > 0.52
-        let s =
-            integrate(|y| past(y, 0.52), |_| Ok(()), Vector2::zeros(), 1.0, 1.0, 0.1).unwrap_err();
+        let s = integrate(|y| past(y, 0.52), Vector2::zeros(), None, 1.0, 1.0, 0.1).unwrap_err();
         assert_eq!(s.error, "past");
         assert!((s.time - 1.5).abs() < 1e-12, "{}", s.time);
         assert!((s.state[0] - 0.5).abs() < 1e-12);
@@ -117,11 +133,25 @@ mod tests {
     #[test]
     fn a_final_state_that_fails_its_check_is_not_reported_valid() {
         // the last stage of the step from 0.4 is at 0.5 > 0.499
-        let s =
-            integrate(|y| past(y, 0.499), |_| Ok(()), Vector2::zeros(), 0.0, 1.0, 0.1).unwrap_err();
+        let s = integrate(|y| past(y, 0.499), Vector2::zeros(), None, 0.0, 1.0, 0.1).unwrap_err();
         assert!((s.time - 0.4).abs() < 1e-12 && (s.state[0] - 0.4).abs() < 1e-12, "{s:?}");
-        let finish = |y: &Vector2<f64>| if y[0] > 0.95 { Err("past") } else { Ok(()) };
-        let s = integrate(|y| past(y, 2.0), finish, Vector2::zeros(), 0.0, 1.0, 0.1).unwrap_err();
-        assert!((s.time - 0.9).abs() < 1e-12 && (s.state[0] - 0.9).abs() < 1e-12, "{s:?}");
+        // the step to 1.0 fails at its last stage: 0.75 is the last valid state
+        let s = integrate(|y| past(y, 0.95), Vector2::zeros(), None, 0.0, 1.0, 0.25).unwrap_err();
+        assert!((s.time - 0.75).abs() < 1e-12 && (s.state[0] - 0.75).abs() < 1e-12, "{s:?}");
+    }
+
+    #[test]
+    fn a_known_first_derivative_is_used_instead_of_evaluated() {
+        let calls = std::cell::Cell::new(0);
+        let f = |y: &Vector2<f64>| {
+            calls.set(calls.get() + 1);
+            Ok::<_, ()>((Vector2::new(y[1], -y[0]), ()))
+        };
+        let y0 = Vector2::new(1.0, 0.0);
+        let a = integrate(f, y0, None, 0.0, 0.1, 0.1).unwrap();
+        assert_eq!(calls.replace(0), 5);
+        let b = integrate(f, y0, Some(Vector2::new(0.0, -1.0)), 0.0, 0.1, 0.1).unwrap();
+        assert_eq!(calls.get(), 4);
+        assert_eq!(a, b);
     }
 }

@@ -1,49 +1,111 @@
-//! DiffDriveRobot: the closed loop of [`crate::model`] bound to the FMI glue. This table is
-//! the one declaration of the FMU's variables; the model description is written from it.
+//! DiffDriveRobot: the closed loop of [`crate::model`] bound to the FMI glue. The table
+//! [`VARIABLES`] is the one declaration of the FMU's variables; the model description is
+//! written from it, and the model keeps every value in one array indexed by value reference.
 
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
+use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
 use crate::model::closed_loop::{ClosedLoop, InitialErrors, Outputs, State};
 use crate::model::controller::{Controller, Gains};
 use crate::model::dynamics::{Plant, RobotParams};
 use crate::model::path::Path;
 
-/// Parameters, input and simulated state of one robot.
-#[derive(Clone, Debug, Default)]
+const N: usize = VARIABLES.len();
+
+/// Value array, closed loop and simulated state of one robot.
+#[derive(Clone, Debug)]
 pub struct Robot {
-    robot: RobotParams,
-    gains: Gains,
-    init: InitialErrors,
-    path_radius: f64,
-    path_type: i32,
-    max_step: f64,
-    v_ref: f64,
+    /// every variable's value, indexed by value reference
+    values: [f64; N],
     closed_loop: ClosedLoop,
     state: State,
-    out: Outputs,
+    /// the derivative at `state`, for the next step's first stage (dropped by any change)
+    rate: Option<State>,
+}
+
+impl Default for Robot {
+    fn default() -> Self {
+        Robot {
+            values: [0.0; N],
+            closed_loop: ClosedLoop::default(),
+            state: State::zeros(),
+            rate: None,
+        }
+    }
+}
+
+/// The value reference of a variable, checked at compile time.
+const fn at(name: &str) -> usize {
+    index_of(&VARIABLES, name)
 }
 
 impl Robot {
     fn build(&self) -> Result<ClosedLoop, String> {
-        let path = match self.path_type {
-            0 => Path::Circle { radius: self.path_radius },
+        let v = &self.values;
+        let path = match v[const { at("path_type") }] as i32 {
+            0 => Path::Circle { radius: v[const { at("path_radius") }] },
             1 => Path::Line,
             k => return Err(format!("path_type = {k} must be 0 (circle) or 1 (line)")),
         };
         path.validate()?;
-        self.gains.validate()?;
-        if !(self.max_step.is_finite() && self.max_step > 0.0) {
-            return Err(format!("h_max = {} must be finite and > 0", self.max_step));
+        let gains = Gains {
+            k1: v[const { at("k1") }],
+            k2: v[const { at("k2") }],
+            gamma_rho: v[const { at("gamma_rho") }],
+            k_v: v[const { at("k_v") }],
+        };
+        gains.validate()?;
+        let h_max = v[const { at("h_max") }];
+        if !(h_max.is_finite() && h_max > 0.0) {
+            return Err(format!("h_max = {h_max} must be finite and > 0"));
         }
+        let robot = RobotParams {
+            m: v[const { at("m") }],
+            j: v[const { at("J") }],
+            b: v[const { at("b") }],
+            r: v[const { at("r") }],
+            c: v[const { at("c") }],
+        };
         Ok(ClosedLoop {
-            plant: Plant::new(self.robot)?,
+            plant: Plant::new(robot)?,
             path,
-            controller: Controller {
-                gains: self.gains,
-                mass_times_radius: self.robot.m * self.robot.r,
-            },
+            controller: Controller { gains, mass_times_radius: robot.m * robot.r },
         })
+    }
+
+    fn initial_errors(&self) -> InitialErrors {
+        let v = &self.values;
+        InitialErrors {
+            e_y: v[const { at("e_y_0") }],
+            e_theta: v[const { at("e_theta_0") }],
+            e_omega: v[const { at("e_omega_0") }],
+            v: v[const { at("v_ref") }],
+            a_hat: v[const { at("a_hat_0") }],
+        }
+    }
+
+    /// Writes the outputs into their slots of the value array.
+    fn store(&mut self, o: &Outputs) {
+        let c = &o.control;
+        let v = &mut self.values;
+        v[const { at("x") }] = o.x;
+        v[const { at("y") }] = o.y;
+        v[const { at("theta") }] = o.theta;
+        v[const { at("v") }] = o.v;
+        v[const { at("omega") }] = o.omega;
+        v[const { at("e_y") }] = o.e_y;
+        v[const { at("e_theta") }] = o.e_theta;
+        v[const { at("e_omega") }] = c.e_omega;
+        v[const { at("omega_d") }] = c.omega_d;
+        v[const { at("u1") }] = c.u1;
+        v[const { at("u2") }] = c.u2;
+        v[const { at("tau1") }] = c.tau1;
+        v[const { at("tau2") }] = c.tau2;
+        v[const { at("rho_hat") }] = o.rho_hat;
+        v[const { at("a_hat") }] = 1.0 / o.rho_hat;
+        v[const { at("omega_r") }] = c.omega_r;
+        v[const { at("s") }] = o.s;
     }
 }
 
@@ -74,16 +136,49 @@ impl Model for Robot {
         default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 },
     };
 
-    const VARIABLES: &'static [Variable<Self>] = &VARIABLES;
+    const VARIABLES: &'static [Variable] = &VARIABLES;
+
+    fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
 
     fn update(&mut self, initialized: bool) -> Result<(), String> {
         self.closed_loop = self.build()?;
         if !initialized {
-            let init = InitialErrors { v: self.v_ref, ..self.init };
-            self.state = self.closed_loop.initial_state(&init)?;
+            self.state = self.closed_loop.initial_state(&self.initial_errors())?;
         }
-        self.out = self.closed_loop.outputs(&self.state, self.v_ref).map_err(|e| e.to_string())?;
+        let v_ref = self.values[const { at("v_ref") }];
+        let (rate, out) =
+            self.closed_loop.evaluate(&self.state, v_ref).map_err(|e| e.to_string())?;
+        self.rate = Some(rate);
+        self.store(&out);
         Ok(())
+    }
+
+    fn step(&mut self, h: f64) -> Result<(), StepFailure> {
+        let (v_ref, h_max) =
+            (self.values[const { at("v_ref") }], self.values[const { at("h_max") }]);
+        let cl = self.closed_loop;
+        match cl.advance(self.state, self.rate.take(), v_ref, (0.0, h), h_max) {
+            Ok(end) => {
+                (self.state, self.rate) = (end.state, Some(end.rate));
+                self.store(&end.read);
+                Ok(())
+            }
+            Err(stop) => {
+                // the stopped state passed its evaluation, so its outputs exist
+                if let Ok((rate, out)) = cl.evaluate(&stop.state, v_ref) {
+                    (self.state, self.rate) = (stop.state, Some(rate));
+                    self.store(&out);
+                }
+                let advanced = if self.state == stop.state { stop.time } else { 0.0 };
+                Err(StepFailure { advanced, message: stop.error.to_string() })
+            }
+        }
     }
 
     fn continuous_state(&self) -> &[f64] {
@@ -95,67 +190,50 @@ impl Model for Robot {
             return Err(format!("{} state values, the robot has {}", x.len(), self.state.len()));
         }
         self.state.copy_from_slice(x);
+        self.rate = None;
         Ok(())
-    }
-
-    fn step(&mut self, h: f64) -> Result<(), StepFailure> {
-        let cl = &self.closed_loop;
-        match cl.advance(self.state, self.v_ref, 0.0, h, self.max_step) {
-            Ok((state, out)) => {
-                (self.state, self.out) = (state, out);
-                Ok(())
-            }
-            Err(stop) => {
-                // the stopped state passed the projection, so its outputs exist
-                if let Ok(out) = cl.outputs(&stop.state, self.v_ref) {
-                    (self.state, self.out) = (stop.state, out);
-                }
-                let advanced = if self.state == stop.state { stop.time } else { 0.0 };
-                Err(StepFailure { advanced, message: stop.error.to_string() })
-            }
-        }
     }
 }
 
-type V = Variable<Robot>;
+type V = Variable;
 
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-static VARIABLES: [V; 34] = [
-    V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX", |r| r.robot.m, |r, x| r.robot.m = x),
-    V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P", |r| r.robot.j, |r, x| r.robot.j = x),
-    V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels", |r| r.robot.b, |r, x| r.robot.b = x),
-    V::parameter("r", Some("m"), 0.1, "Wheel radius", |r| r.robot.r, |r, x| r.robot.r = x),
-    V::parameter("c", Some("m"), 0.0, "Distance of the centre of mass ahead of P (0: the paper's linearized case)", |r| r.robot.c, |r, x| r.robot.c = x),
-    V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)", |r| r.gains.k1, |r, x| r.gains.k1 = x).tunable(),
-    V::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)", |r| r.gains.k2, |r, x| r.gains.k2 = x).tunable(),
-    V::parameter("gamma_rho", Some("kg.m2.s2"), 2.0, "Adaptation gain gamma_rho of eq. (33)", |r| r.gains.gamma_rho, |r, x| r.gains.gamma_rho = x).tunable(),
-    V::parameter("k_v", Some("1/s"), 5.0, "Gain of the speed loop u1 = m r k_v (v_ref - v)", |r| r.gains.k_v, |r, x| r.gains.k_v = x).tunable(),
-    V::parameter("a_hat_0", Some("1/(kg.m2)"), 1.0, "Initial estimate a_hat(0) = 1/rho_hat(0) of a = b/(2 r J)", |r| r.init.a_hat, |r, x| r.init.a_hat = x),
-    V::parameter("path_radius", Some("m"), 2.0, "Radius of the counter-clockwise circular path centred at the origin", |r| r.path_radius, |r, x| r.path_radius = x),
-    V::parameter("e_y_0", Some("m"), 0.5, "Initial lateral error e_y(0), positive towards the circle's centre", |r| r.init.e_y, |r, x| r.init.e_y = x),
-    V::parameter("e_theta_0", Some("rad"), 0.2, "Initial heading error e_theta(0)", |r| r.init.e_theta, |r, x| r.init.e_theta = x),
-    V::parameter("e_omega_0", Some("rad/s"), 0.1, "Initial angular-velocity error e_omega(0) = omega(0) - omega_d(0)", |r| r.init.e_omega, |r, x| r.init.e_omega = x),
-    V::parameter("h_max", Some("s"), 1e-3, "Longest internal RK4 step; each communication step is split into equal steps no longer than this", |r| r.max_step, |r, x| r.max_step = x),
-    V::integer_parameter("path_type", (0, 0, 1), "Reference path: 0 circle of radius path_radius, 1 straight line along x", |r| r.path_type, |r, k| r.path_type = k),
-    V::input("v_ref", Some("m/s"), 1.0, "Reference forward speed held by the speed loop; v(0) = v_ref", |r| r.v_ref, |r, x| r.v_ref = x),
-    V::output("x", Some("m"), "x position of P", |r| r.out.x),
-    V::output("y", Some("m"), "y position of P", |r| r.out.y),
-    V::output("theta", Some("rad"), "Heading angle theta (continuous, not wrapped)", |r| r.out.theta),
-    V::output("v", Some("m/s"), "Forward speed of P, eq. (5)", |r| r.out.v),
-    V::output("omega", Some("rad/s"), "Angular velocity, eq. (5)", |r| r.out.omega),
-    V::output("e_y", Some("m"), "Lateral path error, eq. (17)", |r| r.out.e_y),
-    V::output("e_theta", Some("rad"), "Heading path error, eq. (17)", |r| r.out.e_theta),
-    V::output("e_omega", Some("rad/s"), "Angular-velocity error omega - omega_d", |r| r.out.control.e_omega),
-    V::output("omega_d", Some("rad/s"), "Desired angular velocity, eq. (22)", |r| r.out.control.omega_d),
-    V::output("u1", Some("N.m"), "Sum of the wheel torques tau1 + tau2, eq. (26)", |r| r.out.control.u1),
-    V::output("u2", Some("N.m"), "Difference of the wheel torques tau1 - tau2, eq. (32)", |r| r.out.control.u2),
-    V::output("tau1", Some("N.m"), "Torque of the right wheel", |r| r.out.control.tau1),
-    V::output("tau2", Some("N.m"), "Torque of the left wheel", |r| r.out.control.tau2),
-    V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a = 2 r J / b, eq. (33)", |r| r.out.rho_hat),
-    V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat", |r| 1.0 / r.out.rho_hat),
-    V::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)", |r| r.out.control.omega_r),
-    V::output("s", Some("m"), "Arc length of the projection point R travelled since the start", |r| r.out.s),
+const VARIABLES: [V; 34] = [
+    V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX"),
+    V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P"),
+    V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels"),
+    V::parameter("r", Some("m"), 0.1, "Wheel radius"),
+    V::parameter("c", Some("m"), 0.0, "Distance of the centre of mass ahead of P (0: the paper's linearized case)"),
+    V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)").tunable(),
+    V::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)").tunable(),
+    V::parameter("gamma_rho", Some("kg.m2.s2"), 2.0, "Adaptation gain gamma_rho of eq. (33)").tunable(),
+    V::parameter("k_v", Some("1/s"), 5.0, "Gain of the speed loop u1 = m r k_v (v_ref - v)").tunable(),
+    V::parameter("a_hat_0", Some("1/(kg.m2)"), 1.0, "Initial estimate a_hat(0) = 1/rho_hat(0) of a = b/(2 r J)"),
+    V::parameter("path_radius", Some("m"), 2.0, "Radius of the counter-clockwise circular path centred at the origin"),
+    V::parameter("e_y_0", Some("m"), 0.5, "Initial lateral error e_y(0), positive towards the circle's centre"),
+    V::parameter("e_theta_0", Some("rad"), 0.2, "Initial heading error e_theta(0)"),
+    V::parameter("e_omega_0", Some("rad/s"), 0.1, "Initial angular-velocity error e_omega(0) = omega(0) - omega_d(0)"),
+    V::parameter("h_max", Some("s"), 1e-3, "Longest internal RK4 step; each communication step is split into equal steps no longer than this"),
+    V::integer_parameter("path_type", (0, 0, 1), "Reference path: 0 circle of radius path_radius, 1 straight line along x"),
+    V::input("v_ref", Some("m/s"), 1.0, "Reference forward speed held by the speed loop; v(0) = v_ref"),
+    V::output("x", Some("m"), "x position of P"),
+    V::output("y", Some("m"), "y position of P"),
+    V::output("theta", Some("rad"), "Heading angle theta (continuous, not wrapped)"),
+    V::output("v", Some("m/s"), "Forward speed of P, eq. (5)"),
+    V::output("omega", Some("rad/s"), "Angular velocity, eq. (5)"),
+    V::output("e_y", Some("m"), "Lateral path error, eq. (17)"),
+    V::output("e_theta", Some("rad"), "Heading path error, eq. (17)"),
+    V::output("e_omega", Some("rad/s"), "Angular-velocity error omega - omega_d"),
+    V::output("omega_d", Some("rad/s"), "Desired angular velocity, eq. (22)"),
+    V::output("u1", Some("N.m"), "Sum of the wheel torques tau1 + tau2, eq. (26)"),
+    V::output("u2", Some("N.m"), "Difference of the wheel torques tau1 - tau2, eq. (32)"),
+    V::output("tau1", Some("N.m"), "Torque of the right wheel"),
+    V::output("tau2", Some("N.m"), "Torque of the left wheel"),
+    V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a = 2 r J / b, eq. (33)"),
+    V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat"),
+    V::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)"),
+    V::output("s", Some("m"), "Arc length of the projection point R travelled since the start"),
 ];
 
 crate::export_fmi2!(crate::robot::Robot);
@@ -166,6 +244,7 @@ mod tests {
     use crate::fmi::abi::LogSink;
     use crate::fmi::state::{Func, State};
     use crate::fmi::{description, Fault, Instance};
+    use crate::model::closed_loop::State as Continuous;
 
     fn vr(name: &str) -> u32 {
         VARIABLES.iter().position(|v| v.name == name).unwrap() as u32
@@ -185,6 +264,24 @@ mod tests {
         let mut out = vec![0.0; vrs.len()];
         i.get_real(&vrs, &mut out).unwrap();
         out
+    }
+
+    /// Every output slot of the value array is written by the model, at initialization and
+    /// after a step: none keeps the NaN it was filled with.
+    #[test]
+    fn the_model_writes_every_output_of_the_table() {
+        let mut robot: Robot = crate::fmi::variables::with_start_values();
+        for (slot, v) in robot.values.iter_mut().zip(&VARIABLES) {
+            if v.causality == model_description::Causality::Output {
+                *slot = f64::NAN;
+            }
+        }
+        robot.update(false).unwrap();
+        assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
+        robot.values.iter_mut().skip(vr("x") as usize).for_each(|x| *x = f64::NAN);
+        robot.step(0.01).unwrap();
+        assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
+        assert_eq!(robot.continuous_state().len(), Continuous::zeros().len());
     }
 
     #[test]

@@ -3,7 +3,9 @@
 //! it refuses. [`Instance::finish`] is the one place a result becomes an fmi2Status.
 
 use super::state::{Func, State};
-use super::variables::{with_start_values, VariableKind};
+use model_description::Causality;
+
+use super::variables::{with_start_values, Variable, VariableKind};
 use super::{abi::LogSink, Model, LOG_CATEGORIES};
 
 /// fmi2Status (section 2.1.3).
@@ -125,11 +127,17 @@ impl<M: Model> Instance<M> {
     }
 
     /// Maps a result to fmi2Status, logs its message and moves to the error or fatal state.
+    #[inline]
     pub fn finish(&mut self, func: Func, result: Result<(), Fault>) -> Status {
-        let fault = match result {
-            Ok(()) => return Status::Ok,
-            Err(f) => f,
-        };
+        match result {
+            Ok(()) => Status::Ok,
+            Err(fault) => self.fail(func, fault),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn fail(&mut self, func: Func, fault: Fault) -> Status {
         let status = fault.status();
         let (Fault::Refused(msg) | Fault::Discard(msg) | Fault::Error(msg) | Fault::Fatal(msg)) =
             &fault;
@@ -264,7 +272,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    fn variable(&self, vr: u32, type_name: &str) -> Result<&'static super::Variable<M>, Fault> {
+    fn variable(&self, vr: u32, type_name: &str) -> Result<&'static Variable, Fault> {
         match M::VARIABLES.get(vr as usize) {
             Some(v) if v.type_name() == type_name => Ok(v),
             Some(v) => Err(refused(format!(
@@ -276,14 +284,15 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// fmi2GetReal: array reads, after the model brought derived values up to date.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Fault> {
         self.require(Func::GetReal)?;
         self.refresh()?;
+        let store = self.core.model.values();
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            match M::VARIABLES.get(*vr as usize) {
-                Some(super::Variable { kind: VariableKind::Real { get, .. }, .. }) => {
-                    *out = get(&self.core.model)
-                }
+            let i = *vr as usize;
+            match (M::VARIABLES.get(i), store.get(i)) {
+                (Some(v), Some(x)) if v.is_real() => *out = *x,
                 _ => return self.variable(*vr, "Real").map(|_| ()),
             }
         }
@@ -294,9 +303,8 @@ impl<M: Model> Instance<M> {
         self.require(Func::GetInteger)?;
         self.refresh()?;
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            if let VariableKind::Integer { get, .. } = self.variable(*vr, "Integer")?.kind {
-                *out = get(&self.core.model);
-            }
+            self.variable(*vr, "Integer")?;
+            *out = self.core.model.values()[*vr as usize] as i32;
         }
         Ok(())
     }
@@ -315,41 +323,39 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn check_settable(&self, v: &super::Variable<M>) -> Result<(), Fault> {
-        if v.settable_in(self.core.state) {
-            Ok(())
-        } else {
-            Err(refused(format!(
+    /// Checks that `vr` names a variable of `type_name` settable now and `x` obeys its rule.
+    fn check_set(&self, vr: u32, type_name: &str, x: f64) -> Result<&'static Variable, Fault> {
+        let v = self.variable(vr, type_name)?;
+        if !v.settable_in(self.core.state) {
+            return Err(refused(format!(
                 "{} ({:?}, {:?}) cannot be set in state {}",
                 v.name,
                 v.causality,
                 v.variability,
                 self.core.state.name()
-            )))
+            )));
+        }
+        match v.kind {
+            VariableKind::Real { .. } if !x.is_finite() => {
+                Err(refused(format!("{} = {x} is not a finite number", v.name)))
+            }
+            VariableKind::Integer { min, max, .. } if x < min as f64 || x > max as f64 => {
+                Err(refused(format!("{} = {x} is outside [{min}, {max}]", v.name)))
+            }
+            _ => Ok(v),
         }
     }
 
-    /// fmi2SetReal: all values are checked before any is applied. While stepping, a tunable
-    /// parameter the model refuses is rolled back with the others and the call refused.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fault> {
-        self.require(Func::SetReal)?;
-        let mut tunes = false;
-        for (vr, x) in vrs.iter().zip(values) {
-            let v = self.variable(*vr, "Real")?;
-            self.check_settable(v)?;
-            if !x.is_finite() {
-                return Err(refused(format!("{} = {x} is not a finite number", v.name)));
-            }
-            tunes |= v.causality == model_description::Causality::Parameter;
-        }
+    /// Stores checked values. While stepping, a tunable parameter the model refuses is
+    /// rolled back with the others of the call, and the call refused.
+    fn store(&mut self, pairs: impl Iterator<Item = (u32, f64)>, tunes: bool) -> Result<(), Fault> {
         let before =
             (tunes && self.core.state == State::StepComplete).then(|| self.core.model.clone());
-        for (vr, x) in vrs.iter().zip(values) {
-            if let VariableKind::Real { set: Some(set), .. } = M::VARIABLES[*vr as usize].kind {
-                set(&mut self.core.model, *x);
-            }
+        let store = self.core.model.values_mut();
+        for (vr, x) in pairs {
+            store[vr as usize] = x;
+            self.core.dirty = true;
         }
-        self.core.dirty |= !vrs.is_empty();
         if let Some(before) = before {
             if let Err(rule) = self.core.model.update(true) {
                 self.core.model = before;
@@ -360,29 +366,23 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// fmi2SetReal: all values are checked before any is stored.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fault> {
+        self.require(Func::SetReal)?;
+        let mut tunes = false;
+        for (vr, x) in vrs.iter().zip(values) {
+            tunes |= self.check_set(*vr, "Real", *x)?.causality == Causality::Parameter;
+        }
+        self.store(vrs.iter().copied().zip(values.iter().copied()), tunes)
+    }
+
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Fault> {
         self.require(Func::SetInteger)?;
+        let mut tunes = false;
         for (vr, x) in vrs.iter().zip(values) {
-            let v = self.variable(*vr, "Integer")?;
-            self.check_settable(v)?;
-            if let VariableKind::Integer { min, max, .. } = v.kind {
-                if min.is_some_and(|m| *x < m) || max.is_some_and(|m| *x > m) {
-                    return Err(refused(format!(
-                        "{} = {x} is outside [{}, {}]",
-                        v.name,
-                        min.unwrap_or(i32::MIN),
-                        max.unwrap_or(i32::MAX)
-                    )));
-                }
-            }
+            tunes |= self.check_set(*vr, "Integer", *x as f64)?.causality == Causality::Parameter;
         }
-        for (vr, x) in vrs.iter().zip(values) {
-            if let VariableKind::Integer { set: Some(set), .. } = M::VARIABLES[*vr as usize].kind {
-                set(&mut self.core.model, *x);
-            }
-        }
-        self.core.dirty |= !vrs.is_empty();
-        Ok(())
+        self.store(vrs.iter().copied().zip(values.iter().map(|x| *x as f64)), tunes)
     }
 
     /// fmi2DoStep (section 4.2.2).

@@ -40,7 +40,14 @@ pub struct ModelInfo {
 pub trait Model: Default + Clone + 'static {
     const INFO: ModelInfo;
     /// Every variable; the value reference of a variable is its index here.
-    const VARIABLES: &'static [Variable<Self>];
+    const VARIABLES: &'static [Variable];
+
+    /// The value of every variable, indexed by value reference (Integers stored exactly).
+    fn values(&self) -> &[f64];
+
+    /// The same, for the glue to store values it has checked; it then calls
+    /// [`Model::update`] before anything is read that depends on them.
+    fn values_mut(&mut self) -> &mut [f64];
 
     /// Recomputes what depends on the variables after a Set: before initialization is done
     /// also the initial state. An error names the variable and the rule it breaks.
@@ -49,7 +56,7 @@ pub trait Model: Default + Clone + 'static {
     /// Advances the model by `h` seconds, inputs held.
     fn step(&mut self, h: f64) -> Result<(), StepFailure>;
 
-    /// The continuous state; with the settable variables it is all an FMU state holds.
+    /// The continuous state; with the settable values it is all an FMU state holds.
     fn continuous_state(&self) -> &[f64];
 
     /// Restores a continuous state taken by [`Model::continuous_state`].

@@ -11,7 +11,6 @@
 
 use super::instance::Core;
 use super::state::State;
-use super::variables::VariableKind;
 use super::Model;
 
 const MAGIC: &[u8; 8] = b"RSFMU2ST";
@@ -23,14 +22,8 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 
 /// The settable variables' values (parameters and inputs), in table order.
 fn settable_values<M: Model>(model: &M) -> Vec<f64> {
-    M::VARIABLES
-        .iter()
-        .filter_map(|v| match v.kind {
-            VariableKind::Real { get, set: Some(_), .. } => Some(get(model)),
-            VariableKind::Integer { get, set: Some(_), .. } => Some(get(model) as f64),
-            _ => None,
-        })
-        .collect()
+    let values = model.values();
+    (0..M::VARIABLES.len()).filter(|i| M::VARIABLES[*i].is_settable()).map(|i| values[i]).collect()
 }
 
 impl<M: Model> Core<M> {
@@ -103,30 +96,20 @@ impl<M: Model> Core<M> {
         let stop = r.f64()?;
         let mut core = Core::<M>::fresh();
         let values = r.list()?;
-        let setters: Vec<&super::Variable<M>> = M::VARIABLES
-            .iter()
-            .filter(|v| match v.kind {
-                VariableKind::Real { set, .. } => set.is_some(),
-                VariableKind::Integer { set, .. } => set.is_some(),
-            })
-            .collect();
-        if values.len() != setters.len() {
-            return Err(format!("{} values, this FMU has {}", values.len(), setters.len()));
+        let settable: Vec<usize> =
+            (0..M::VARIABLES.len()).filter(|i| M::VARIABLES[*i].is_settable()).collect();
+        if values.len() != settable.len() {
+            return Err(format!("{} values, this FMU has {}", values.len(), settable.len()));
         }
-        for (v, x) in setters.iter().zip(&values) {
+        for (i, x) in settable.iter().zip(&values) {
+            let v = &M::VARIABLES[*i];
             if !x.is_finite() {
                 return Err(format!("{} = {x} in the state is not finite", v.name));
             }
-            match v.kind {
-                VariableKind::Real { set: Some(set), .. } => set(&mut core.model, *x),
-                VariableKind::Integer { set: Some(set), .. } => {
-                    if x.fract() != 0.0 || x.abs() > i32::MAX as f64 {
-                        return Err(format!("{} = {x} in the state is not an Integer", v.name));
-                    }
-                    set(&mut core.model, *x as i32)
-                }
-                _ => {}
+            if !v.is_real() && (x.fract() != 0.0 || x.abs() > i32::MAX as f64) {
+                return Err(format!("{} = {x} in the state is not an Integer", v.name));
             }
+            core.model.values_mut()[*i] = *x;
         }
         let x = r.list()?;
         if x.iter().any(|v| !v.is_finite()) || !time.is_finite() {

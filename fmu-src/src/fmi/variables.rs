@@ -1,52 +1,52 @@
-//! The one declaration of a model's variables: name, causality, variability, unit, start value,
-//! description and accessors together. The model description and the accessors are both
-//! derived from it, and a variable's value reference is its index in the table.
+//! The one declaration of a model's variables: name, causality, variability, unit, start value
+//! and description. The model description is written from it; a variable's value reference
+//! is its index in the table, and the model keeps every value in one array indexed the same
+//! way ([`super::Model::values`]), so a Get is an array read.
 
 use model_description::{Causality, ScalarVariable, Type, Variability};
 
 use super::state::State;
 
-/// Type, start value and accessors of a variable.
-pub enum VariableKind<M> {
+/// Type and start value of a variable (an explicit tag: the type check of fmi2GetReal is
+/// one byte compare).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(u8)]
+pub enum VariableKind {
     Real {
         unit: Option<&'static str>,
         start: Option<f64>,
-        get: fn(&M) -> f64,
-        set: Option<fn(&mut M, f64)>,
     },
+    /// stored exactly in the model's f64 value array
     Integer {
         start: Option<i32>,
-        min: Option<i32>,
-        max: Option<i32>,
-        get: fn(&M) -> i32,
-        set: Option<fn(&mut M, i32)>,
+        min: i32,
+        max: i32,
     },
 }
 
-pub struct Variable<M> {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variable {
     pub name: &'static str,
     pub description: &'static str,
     pub causality: Causality,
     pub variability: Variability,
-    pub kind: VariableKind<M>,
+    pub kind: VariableKind,
 }
 
-impl<M> Variable<M> {
-    /// A fixed parameter (set before initialization ends).
+impl Variable {
+    /// A fixed Real parameter (set before initialization ends).
     pub const fn parameter(
         name: &'static str,
         unit: Option<&'static str>,
         start: f64,
         description: &'static str,
-        get: fn(&M) -> f64,
-        set: fn(&mut M, f64),
     ) -> Self {
         Self {
             name,
             description,
             causality: Causality::Parameter,
             variability: Variability::Fixed,
-            kind: VariableKind::Real { unit, start: Some(start), get, set: Some(set) },
+            kind: VariableKind::Real { unit, start: Some(start) },
         }
     }
 
@@ -61,21 +61,13 @@ impl<M> Variable<M> {
         name: &'static str,
         (start, min, max): (i32, i32, i32),
         description: &'static str,
-        get: fn(&M) -> i32,
-        set: fn(&mut M, i32),
     ) -> Self {
         Self {
             name,
             description,
             causality: Causality::Parameter,
             variability: Variability::Fixed,
-            kind: VariableKind::Integer {
-                start: Some(start),
-                min: Some(min),
-                max: Some(max),
-                get,
-                set: Some(set),
-            },
+            kind: VariableKind::Integer { start: Some(start), min, max },
         }
     }
 
@@ -85,15 +77,13 @@ impl<M> Variable<M> {
         unit: Option<&'static str>,
         start: f64,
         description: &'static str,
-        get: fn(&M) -> f64,
-        set: fn(&mut M, f64),
     ) -> Self {
         Self {
             name,
             description,
             causality: Causality::Input,
             variability: Variability::Continuous,
-            kind: VariableKind::Real { unit, start: Some(start), get, set: Some(set) },
+            kind: VariableKind::Real { unit, start: Some(start) },
         }
     }
 
@@ -102,15 +92,23 @@ impl<M> Variable<M> {
         name: &'static str,
         unit: Option<&'static str>,
         description: &'static str,
-        get: fn(&M) -> f64,
     ) -> Self {
         Self {
             name,
             description,
             causality: Causality::Output,
             variability: Variability::Continuous,
-            kind: VariableKind::Real { unit, start: None, get, set: None },
+            kind: VariableKind::Real { unit, start: None },
         }
+    }
+
+    pub const fn is_real(&self) -> bool {
+        matches!(self.kind, VariableKind::Real { .. })
+    }
+
+    /// Parameters and inputs: the values an importer sets and an FMU state must carry.
+    pub fn is_settable(&self) -> bool {
+        matches!(self.causality, Causality::Parameter | Causality::Input)
     }
 
     /// May this variable be set in state `s`? (sections 2.2.7 and 4.2.4): parameters before
@@ -133,10 +131,19 @@ impl<M> Variable<M> {
         }
     }
 
+    pub fn start(&self) -> Option<f64> {
+        match self.kind {
+            VariableKind::Real { start, .. } => start,
+            VariableKind::Integer { start, .. } => start.map(f64::from),
+        }
+    }
+
     pub fn scalar_variable(&self, value_reference: u32) -> ScalarVariable {
         let ty = match self.kind {
-            VariableKind::Real { unit, start, .. } => Type::Real { unit, start },
-            VariableKind::Integer { start, min, max, .. } => Type::Integer { start, min, max },
+            VariableKind::Real { unit, start } => Type::Real { unit, start },
+            VariableKind::Integer { start, min, max } => {
+                Type::Integer { start, min: Some(min), max: Some(max) }
+            }
         };
         ScalarVariable {
             name: self.name,
@@ -150,14 +157,32 @@ impl<M> Variable<M> {
     }
 }
 
-/// Applies every start value to a default model (instantiation and fmi2Reset).
+/// The index of the variable called `name` in `table`, at compile time: a misspelt name
+/// does not compile.
+pub const fn index_of(table: &[Variable], name: &str) -> usize {
+    let mut i = 0;
+    while i < table.len() {
+        let (a, b) = (table[i].name.as_bytes(), name.as_bytes());
+        if a.len() == b.len() {
+            let mut k = 0;
+            while k < a.len() && a[k] == b[k] {
+                k += 1;
+            }
+            if k == a.len() {
+                return i;
+            }
+        }
+        i += 1;
+    }
+    panic!("no variable of that name in the table")
+}
+
+/// A default model with every start value applied (instantiation and fmi2Reset).
 pub fn with_start_values<M: super::Model>() -> M {
     let mut m = M::default();
-    for v in M::VARIABLES {
-        match v.kind {
-            VariableKind::Real { start: Some(s), set: Some(set), .. } => set(&mut m, s),
-            VariableKind::Integer { start: Some(s), set: Some(set), .. } => set(&mut m, s),
-            _ => {}
+    for (slot, v) in m.values_mut().iter_mut().zip(M::VARIABLES) {
+        if let Some(s) = v.start() {
+            *slot = s;
         }
     }
     m

@@ -10,7 +10,7 @@ use nalgebra::{SVector, Vector2};
 use super::controller::{Control, Controller, Measurement};
 use super::dynamics::Plant;
 use super::path::{Heading, Path, Singular};
-use crate::integrator::{self, Stopped};
+use crate::integrator::{self, Reached, Stopped};
 
 pub type State = SVector<f64, 9>;
 
@@ -129,33 +129,28 @@ impl ClosedLoop {
         Ok(State::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0, bx, by]))
     }
 
-    /// The closed-loop right-hand side.
-    pub fn derivative(&self, s: &State, v_ref: f64) -> Result<State, Breakdown> {
+    /// The closed-loop right-hand side and the outputs at one state, from one evaluation.
+    pub fn evaluate(&self, s: &State, v_ref: f64) -> Result<(State, Outputs), Breakdown> {
         let (meas, phi_dot, heading) = self.measure(s)?;
-        let ctl = self.controller.control(&meas, v_ref, s[5]);
-        let tau = Vector2::new(ctl.tau1, ctl.tau2);
-        let r = self.plant.rates((heading.sin, heading.cos), &phi_dot, &tau);
-        Ok(State::from([
-            r.x_dot,
-            r.y_dot,
-            r.theta_dot,
-            r.phi_ddot[0],
-            r.phi_ddot[1],
-            ctl.rho_hat_dot,
-            ctl.s_dot,
-            -ctl.omega_r * s[8],
-            ctl.omega_r * s[7],
-        ]))
-    }
-
-    pub fn outputs(&self, s: &State, v_ref: f64) -> Result<Outputs, Breakdown> {
-        let (meas, _, _) = self.measure(s)?;
         let control = self.controller.control(&meas, v_ref, s[5]);
         let c = &control;
         if ![c.omega_d, c.omega_d_dot, c.u1, c.u2, c.rho_hat_dot].iter().all(|v| v.is_finite()) {
             return Err(Breakdown::NonFinite);
         }
-        Ok(Outputs {
+        let tau = Vector2::new(c.tau1, c.tau2);
+        let r = self.plant.rates((heading.sin, heading.cos), &phi_dot, &tau);
+        let rate = State::from([
+            r.x_dot,
+            r.y_dot,
+            r.theta_dot,
+            r.phi_ddot[0],
+            r.phi_ddot[1],
+            c.rho_hat_dot,
+            c.s_dot,
+            -c.omega_r * s[8],
+            c.omega_r * s[7],
+        ]);
+        let outputs = Outputs {
             x: s[0],
             y: s[1],
             theta: s[2],
@@ -168,27 +163,23 @@ impl ClosedLoop {
             rho_hat: s[5],
             s: s[6],
             control,
-        })
+        };
+        Ok((rate, outputs))
     }
 
     /// Advances `s` from `t0` over `span` with RK4 steps of at most `max_step`, `v_ref` held;
-    /// returns the new state and its outputs, or where a singularity stopped it.
+    /// `rate` is the derivative at `s` if known from the previous advance. Returns the new
+    /// state with its derivative and outputs, or where a breakdown stopped it.
+    #[inline]
     pub fn advance(
         &self,
         s: State,
+        rate: Option<State>,
         v_ref: f64,
-        t0: f64,
-        span: f64,
+        (t0, span): (f64, f64),
         max_step: f64,
-    ) -> Result<(State, Outputs), Stopped<Breakdown, 9>> {
-        integrator::integrate(
-            |y| self.derivative(y, v_ref),
-            |y| self.outputs(y, v_ref),
-            s,
-            t0,
-            span,
-            max_step,
-        )
+    ) -> Result<Reached<Outputs, 9>, Stopped<Breakdown, 9>> {
+        integrator::integrate(|y| self.evaluate(y, v_ref), s, rate, t0, span, max_step)
     }
 }
 
@@ -217,7 +208,7 @@ mod tests {
     fn initial_state_reproduces_the_requested_errors() {
         let cl = paper_loop(0.0);
         let s = cl.initial_state(&PAPER).unwrap();
-        let o = cl.outputs(&s, 1.0).unwrap();
+        let (_, o) = cl.evaluate(&s, 1.0).unwrap();
         assert!((o.e_y - 0.5).abs() < 1e-15 && (o.e_theta - 0.2).abs() < 1e-15);
         assert!((o.control.e_omega - 0.1).abs() < 1e-12);
         assert!((o.v - 1.0).abs() < 1e-15 && (o.rho_hat - 1.0).abs() < 1e-15);
@@ -226,7 +217,8 @@ mod tests {
     #[test]
     fn paper_scenario_converges_to_the_path() {
         let cl = paper_loop(0.0);
-        let (_, o) = cl.advance(cl.initial_state(&PAPER).unwrap(), 1.0, 0.0, 20.0, 1e-3).unwrap();
+        let s0 = cl.initial_state(&PAPER).unwrap();
+        let o = cl.advance(s0, None, 1.0, (0.0, 20.0), 1e-3).unwrap().read;
         assert!(o.e_y.abs() < 1e-3 && o.e_theta.abs() < 1e-3 && o.control.e_omega.abs() < 1e-3);
         assert!((o.x.hypot(o.y) - 2.0).abs() < 1e-3);
     }
@@ -246,9 +238,9 @@ mod tests {
             a_hat: 1.0,
         };
         let s0 = cl.initial_state(&init).unwrap();
-        let stop = cl.advance(s0, 1.0, 0.0, 1.0, 1e-3).unwrap_err();
+        let stop = cl.advance(s0, None, 1.0, (0.0, 1.0), 1e-3).unwrap_err();
         assert!(stop.time > 0.45 && stop.time <= 0.5, "stopped at {}", stop.time);
-        let o = cl.outputs(&stop.state, 1.0).unwrap();
+        let (_, o) = cl.evaluate(&stop.state, 1.0).unwrap();
         assert!(o.e_y < 2.0 && o.x >= 0.0 && o.x < 0.06, "{o:?}");
         assert!(stop.error.to_string().contains("1 - c_r e_y"));
     }

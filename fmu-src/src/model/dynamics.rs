@@ -193,18 +193,12 @@ mod tests {
             let plant = Plant::new(p).unwrap();
             let rhs = |s: &nalgebra::SVector<f64, 5>| {
                 let r = plant.rates(s[2].sin_cos(), &Vector2::new(s[3], s[4]), &Vector2::zeros());
-                Ok::<_, ()>(nalgebra::SVector::<f64, 5>::from([
-                    r.x_dot,
-                    r.y_dot,
-                    r.theta_dot,
-                    r.phi_ddot[0],
-                    r.phi_ddot[1],
-                ]))
+                let rate = [r.x_dot, r.y_dot, r.theta_dot, r.phi_ddot[0], r.phi_ddot[1]];
+                Ok::<_, ()>((nalgebra::SVector::<f64, 5>::from(rate), ()))
             };
             let w0 = p.wheel_speeds(1.0, 0.8);
             let s0 = nalgebra::SVector::<f64, 5>::from([0.0, 0.0, 0.0, w0[0], w0[1]]);
-            let (s, _) =
-                crate::integrator::integrate(rhs, |_| Ok(()), s0, 0.0, 100.0, 1e-3).unwrap();
+            let s = crate::integrator::integrate(rhs, s0, None, 0.0, 100.0, 1e-3).unwrap().state;
             let e0 = p.kinetic_energy(&w0);
             let e1 = p.kinetic_energy(&Vector2::new(s[3], s[4]));
             let drift = ((e1 - e0) / e0).abs();

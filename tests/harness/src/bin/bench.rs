@@ -17,7 +17,7 @@ use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use diffdrive_fmu::fmi::variables::{with_start_values, VariableKind};
+use diffdrive_fmu::fmi::variables::with_start_values;
 use diffdrive_fmu::fmi::Model;
 use diffdrive_fmu::robot::{fmi2_exports as linked, Robot};
 use fmu_harness::{scan_model_description, Callbacks, Component, Library, OK};
@@ -42,7 +42,14 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-extern "C" fn quiet(_: *mut c_void, _: *const c_char, _: c_int, _: *const c_char, _: *const c_char) {}
+extern "C" fn quiet(
+    _: *mut c_void,
+    _: *const c_char,
+    _: c_int,
+    _: *const c_char,
+    _: *const c_char,
+) {
+}
 
 const STOP: f64 = 20.0;
 
@@ -85,25 +92,17 @@ impl Bench {
     }
 }
 
-/// The same closed loop through the model's step function, outputs read from the model.
-fn run_direct(h: f64) -> (f64, f64) {
+/// The same closed loop through the model's step function, outputs copied from the model.
+fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
     let mut robot: Robot = with_start_values();
     robot.update(false).unwrap();
-    let getters: Vec<fn(&Robot) -> f64> = Robot::VARIABLES
-        .iter()
-        .filter_map(|v| match v.kind {
-            VariableKind::Real { get, set: None, .. } => Some(get),
-            _ => None,
-        })
-        .collect();
+    let first = outputs[0] as usize;
     let n = (STOP / h).round() as usize;
-    let mut out = vec![0.0; getters.len()];
+    let mut out = vec![0.0; outputs.len()];
     let start = Instant::now();
     for _ in 0..n {
         let _ = robot.step(h);
-        for (o, g) in out.iter_mut().zip(&getters) {
-            *o = g(&robot);
-        }
+        out.copy_from_slice(&robot.values()[first..first + outputs.len()]);
     }
     let secs = start.elapsed().as_secs_f64();
     black_box(&out);
@@ -148,8 +147,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if args.len() != 3 {
-        eprintln!("usage: bench <DiffDriveRobot.so> <modelDescription.xml>");
+    if args.len() != 3 && args.len() != 5 {
+        eprintln!("usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP]");
         std::process::exit(2);
     }
     let xml = std::fs::read_to_string(&args[2]).expect("modelDescription.xml");
@@ -159,6 +158,7 @@ fn main() {
         .filter(|v| v.causality == model_description_causality_output())
         .map(|v| vars.iter().find(|(n, _)| n == v.name).expect("in the XML").1)
         .collect();
+    assert!(outputs.windows(2).all(|w| w[1] == w[0] + 1), "outputs are contiguous");
     let bench = Bench {
         lib: Library::open(&args[1]).unwrap_or_else(|e| panic!("{e}")),
         guid: CString::new(guid).unwrap(),
@@ -171,8 +171,21 @@ fn main() {
             component_environment: null_mut(),
         },
     };
+    if args.len() == 5 {
+        // one run of one path, for instruction counting under callgrind
+        let h: f64 = args[4].parse().expect("STEP");
+        let (_, e_y) = match args[3].as_str() {
+            "fmu" => unsafe { bench.run_fmu(h) },
+            _ => run_direct(h, &bench.outputs),
+        };
+        println!("{} {h}: final e_y {e_y:e}", args[3]);
+        return;
+    }
     println!("DiffDriveRobot benchmark: paper scenario 0..20 s, every output read at every step");
-    println!("{:>8} {:>8} {:>14} {:>14} {:>10}", "step", "steps", "FMU ns/step", "direct ns/step", "FMU/direct");
+    println!(
+        "{:>8} {:>8} {:>14} {:>14} {:>10}",
+        "step", "steps", "FMU ns/step", "direct ns/step", "FMU/direct"
+    );
     for h in [1e-4, 1e-3, 1e-2] {
         let n = (STOP / h).round();
         let reps = if h < 1e-3 { 5 } else { 15 };
@@ -180,7 +193,7 @@ fn main() {
         for _ in 0..reps {
             // interleaved, so that machine noise hits both alike
             let (a, e_fmu) = unsafe { bench.run_fmu(h) };
-            let (b, e_direct) = run_direct(h);
+            let (b, e_direct) = run_direct(h, &bench.outputs);
             assert_eq!(e_fmu, e_direct, "FMU and direct runs must compute the same numbers");
             fmu.push(a / n * 1e9);
             direct.push(b / n * 1e9);
@@ -228,7 +241,9 @@ fn main() {
     println!("result init_us={init_us:.3} state_ns={state_ns:.1} serialize_ns={ser_ns:.1} state_bytes={size}");
 
     let (per_step, per_get) = unsafe { allocations(&bench.guid, &bench.outputs) };
-    println!("heap allocations per fmi2DoStep: {per_step}, per fmi2GetReal of all outputs: {per_get}");
+    println!(
+        "heap allocations per fmi2DoStep: {per_step}, per fmi2GetReal of all outputs: {per_get}"
+    );
     println!("result alloc_per_step={per_step} alloc_per_get={per_get}");
 }
 
