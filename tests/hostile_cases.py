@@ -127,7 +127,8 @@ RULES = [
     ({"gamma_rho": -1.0}, "gamma_rho = -1 must be finite and >= 0"),
     ({"k_v": -5.0}, "k_v = -5 must be finite and > 0"),
     ({"a_hat_0": 0.0}, "a_hat_0 = 0 must be finite and > 0"),
-    ({"h_max": 0.0}, "h_max = 0 must be finite and > 0"),
+    ({"h_max": 0.0}, "h_max = 0.0 must be finite and >= 1e-9 s"),
+    ({"h_max": 1e-300}, "h_max = 1e-300 must be finite and >= 1e-9 s"),
     ({"c": 1.0}, "must be at least m c^2"),
     ({"e_y_0": 2.0}, "1 - c_r e_y = 0 <= 0"),
     ({"e_y_0": 3.0}, "e_y_0 = 3"),
@@ -235,6 +236,22 @@ def case_overflow_during_a_step_is_a_discard_not_nan(lib):
     t = (C.c_double * 1)()
     assert s.f("fmi2GetRealStatus", LAST_SUCCESSFUL_TIME, t) == OK and 0.5 <= t[0] < 1.0
     assert all(math.isfinite(v) for v in s.get(*OUTPUTS)), s.get(*OUTPUTS)
+    s.free()
+
+
+def case_a_step_too_long_for_h_max_is_a_quick_discard(lib):
+    s = Instance(lib, logging_on=1)
+    s.initialize(h_max=1e-9)
+    before = s.get(*OUTPUTS)
+    assert s.step(0.0, 1e3) == DISCARD
+    assert "more than 10000000" in lib.messages[-1][4]
+    t = (C.c_double * 1)()
+    assert s.f("fmi2GetRealStatus", LAST_SUCCESSFUL_TIME, t) == OK and t[0] == 0.0
+    assert s.get(*OUTPUTS) == before
+    s.free()
+    s = Instance(lib)
+    s.initialize()
+    assert s.step(0.0, 1e300) == DISCARD, "no endless loop for a huge step"
     s.free()
 
 

@@ -13,6 +13,13 @@ use crate::model::path::Path;
 
 const N: usize = VARIABLES.len();
 
+/// The shortest internal step a user may ask for.
+const MIN_STEP: f64 = 1e-9;
+/// The most internal steps one fmi2DoStep may take (about 10 s of computing): a longer
+/// communication step ends with fmi2Discard at its start, so the importer can take shorter
+/// ones.
+const MAX_SUBSTEPS: u64 = 10_000_000;
+
 /// Value array, closed loop and simulated state of one robot.
 #[derive(Clone, Debug)]
 pub struct Robot {
@@ -57,8 +64,8 @@ impl Robot {
         };
         gains.validate()?;
         let h_max = v[const { at("h_max") }];
-        if !(h_max.is_finite() && h_max > 0.0) {
-            return Err(format!("h_max = {h_max} must be finite and > 0"));
+        if !(h_max.is_finite() && h_max >= MIN_STEP) {
+            return Err(format!("h_max = {h_max:?} must be finite and >= {MIN_STEP:e} s"));
         }
         let robot = RobotParams {
             m: v[const { at("m") }],
@@ -162,6 +169,14 @@ impl Model for Robot {
     fn step(&mut self, h: f64) -> Result<(), StepFailure> {
         let (v_ref, h_max) =
             (self.values[const { at("v_ref") }], self.values[const { at("h_max") }]);
+        let n = crate::integrator::substeps(h, h_max);
+        if n > MAX_SUBSTEPS {
+            let message = format!(
+                "a step of {h} s needs {n} internal steps of h_max = {h_max} s, more than \
+                 {MAX_SUBSTEPS}: take shorter communication steps"
+            );
+            return Err(StepFailure { advanced: 0.0, message });
+        }
         let cl = self.closed_loop;
         match cl.advance(self.state, self.rate.take(), v_ref, (0.0, h), h_max) {
             Ok(end) => {
