@@ -83,7 +83,7 @@ impl ClosedLoop {
             return Err(Breakdown::NonFinite);
         }
         let phi_dot = Vector2::new(s[3], s[4]);
-        let (v, omega) = self.plant.params.body_velocity(&phi_dot);
+        let (v, omega) = self.plant.body_velocity(&phi_dot);
         let heading = Heading::new(s[2]);
         let projection = self.path.project(s[0], s[1], &heading, (s[7], s[8]))?;
         Ok((Measurement { projection, v, omega }, phi_dot, heading))

@@ -86,6 +86,10 @@ impl RobotParams {
 pub struct Plant {
     pub params: RobotParams,
     m_inv: Matrix2<f64>,
+    /// eq. (5) as a matrix: (v, omega) = W phi'
+    wheels_to_body: Matrix2<f64>,
+    /// m c r^3 / b^2, the coefficient of H
+    coriolis: f64,
 }
 
 /// Time derivative of the plant state.
@@ -105,7 +109,16 @@ impl Plant {
             .mass_matrix()
             .try_inverse()
             .ok_or_else(|| "the inertia matrix M of eq. (13) is singular".to_string())?;
-        Ok(Self { params, m_inv })
+        let (r, b) = (params.r, params.b);
+        let wheels_to_body = Matrix2::new(r / 2.0, r / 2.0, r / b, -r / b);
+        let coriolis = params.m * params.c * r * r * r / (b * b);
+        Ok(Self { params, m_inv, wheels_to_body, coriolis })
+    }
+
+    /// (v, omega) from the wheel speeds, eq. (5), with the constants precomputed.
+    pub fn body_velocity(&self, phi_dot: &Vector2<f64>) -> (f64, f64) {
+        let w = self.wheels_to_body * phi_dot;
+        (w[0], w[1])
     }
 
     /// `phi'' = M^-1 (tau - H phi')` (eq. 12) and the pose kinematics `x' = v cos theta`,
@@ -116,13 +129,15 @@ impl Plant {
         phi_dot: &Vector2<f64>,
         tau: &Vector2<f64>,
     ) -> PlantRates {
-        let (v, omega) = self.params.body_velocity(phi_dot);
-        let h = self.params.coriolis_matrix(phi_dot);
+        let (v, omega) = self.body_velocity(phi_dot);
+        // H phi' with H = h [[0, 1], [-1, 0]] (module doc)
+        let h = self.coriolis * (phi_dot[0] - phi_dot[1]);
+        let h_phi = Vector2::new(h * phi_dot[1], -h * phi_dot[0]);
         PlantRates {
             x_dot: v * c,
             y_dot: v * s,
             theta_dot: omega,
-            phi_ddot: self.m_inv * (tau - h * phi_dot),
+            phi_ddot: self.m_inv * (tau - h_phi),
         }
     }
 }
@@ -208,6 +223,19 @@ mod tests {
                 assert!((v - 1.0).abs() > 1e-3, "with c != 0 energy moves between v and omega");
             }
         }
+    }
+
+    #[test]
+    fn plant_uses_the_same_eq5_and_h_as_the_parameters() {
+        let p = robot(0.07);
+        let plant = Plant::new(p).unwrap();
+        let phi_dot = Vector2::new(4.0, -1.5);
+        let (v, w) = plant.body_velocity(&phi_dot);
+        let (v0, w0) = p.body_velocity(&phi_dot);
+        assert!((v - v0).abs() < 1e-15 && (w - w0).abs() < 1e-15);
+        let r = plant.rates((0.0, 1.0), &phi_dot, &Vector2::zeros());
+        let expected = plant.m_inv * -(p.coriolis_matrix(&phi_dot) * phi_dot);
+        assert!((r.phi_ddot - expected).norm() < 1e-12);
     }
 
     #[test]

@@ -132,7 +132,8 @@ impl Path {
                 }
                 // the tangent at the radial direction (cp, sp) is t = (-sp, cp); the heading
                 // h in the path frame: cos e_theta = t . h, sin e_theta = t x h (unit vectors)
-                let (cp, sp) = (x / rho, y / rho);
+                let inv_rho = 1.0 / rho;
+                let (cp, sp) = (x * inv_rho, y * inv_rho);
                 let cos_e = -sp * heading.cos + cp * heading.sin;
                 let sin_e = -sp * heading.sin - cp * heading.cos;
                 Projection {

@@ -1,0 +1,104 @@
+"""Benchmark of DiffDriveRobot.fmu: stepping cost through the C ABI against the model's own
+step function, instruction counts, accuracy per communication step, and the share of an
+fmpy run spent inside the FMU. Run it with `scripts/bench` (which builds everything first).
+
+Timings come from tests/harness/src/bin/bench.rs (native, dlopen, interleaved runs, medians);
+instruction counts from valgrind's callgrind (repeatable on a noisy machine); accuracy from
+the independent scipy solution of tests/reference.py.
+"""
+import os
+import pathlib
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import zipfile
+
+import numpy as np
+from fmpy import simulate_fmu
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests"))
+import reference  # noqa: E402
+
+FMU = ROOT / "target" / "fmu" / "DiffDriveRobot.fmu"
+BENCH = ROOT / "target" / "release" / "bench"
+
+
+def cpu_name():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def results(text):
+    out = {}
+    for line in text.splitlines():
+        if line.startswith("result "):
+            fields = dict(kv.split("=") for kv in line.split()[1:])
+            key = fields.pop("step", None)
+            out.setdefault(key, {}).update({k: float(v) for k, v in fields.items()})
+    return out
+
+
+def instructions(so, xml, mode, h):
+    proc = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
+                           str(BENCH), so, xml, mode, str(h)],
+                          capture_output=True, text=True, check=True)
+    return int(re.search(r"Collected : (\d+)", proc.stderr).group(1))
+
+
+def main():
+    tmp = pathlib.Path(tempfile.mkdtemp())
+    zipfile.ZipFile(FMU).extractall(tmp)
+    so = str(tmp / "binaries" / "linux64" / "DiffDriveRobot.so")
+    xml = str(tmp / "modelDescription.xml")
+
+    print(f"machine: {cpu_name()}, {os.cpu_count()} cores, Python {platform.python_version()}")
+    print(f"FMU size: {FMU.stat().st_size} bytes "
+          f"(DiffDriveRobot.so {pathlib.Path(so).stat().st_size} bytes, stripped)\n")
+
+    native = subprocess.run([str(BENCH), so, xml], capture_output=True, text=True, check=True)
+    print(native.stdout)
+    timing = results(native.stdout)
+
+    if shutil.which("valgrind"):
+        # per-step instructions: the difference of a 20000- and a 40000-step run
+        per = {}
+        for mode in ("fmu", "direct"):
+            a = instructions(so, xml, mode, 1e-3)
+            b = instructions(so, xml, mode, 5e-4)
+            per[mode] = (b - a) / 20000
+        print("instructions per 1 ms step (callgrind, DoStep + GetReal of every output): "
+              f"FMU {per['fmu']:.0f}, direct {per['direct']:.0f}, "
+              f"FMU/direct {per['fmu'] / per['direct']:.4f}\n")
+
+    print("accuracy against the independent scipy solution (max |deviation| over 0..20 s):")
+    print(f"{'step':>8} {'e_y':>10} {'e_theta':>10} {'e_omega':>10} {'rho_hat':>10}")
+    for h in (1e-4, 1e-3, 1e-2):
+        res = simulate_fmu(str(FMU), stop_time=20.0, step_size=h, output_interval=h)
+        ref = reference.solve(res["time"])
+        devs = [np.max(np.abs(res[n] - ref[n])) for n in ("e_y", "e_theta", "e_omega", "rho_hat")]
+        print(f"{h:>8} " + " ".join(f"{d:>10.2e}" for d in devs))
+
+    h = 1e-3
+    runs = []
+    for _ in range(3):
+        start = time.perf_counter()
+        simulate_fmu(str(FMU), stop_time=20.0, step_size=h, output_interval=h)
+        runs.append(time.perf_counter() - start)
+    fmpy_s = min(runs)
+    fmu_s = timing[str(h)]["fmu_ns"] * 20000 * 1e-9
+    print(f"\nfmpy.simulate_fmu at 1 ms (20000 steps): {fmpy_s:.3f} s, of which the FMU's own "
+          f"stepping and output reads {fmu_s * 1e3:.1f} ms = {100 * fmu_s / fmpy_s:.1f} %")
+
+
+if __name__ == "__main__":
+    main()
