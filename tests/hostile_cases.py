@@ -297,8 +297,8 @@ def case_fmu_state_pointers_and_buffers(lib):
     s.free()
 
 
-def run_to(s, t_end, h):
-    t = 0.0
+def run_to(s, t_end, h, t=0.0):
+    """Steps from t to t_end like an importer (t += h); returns every output there."""
     while t < t_end - 1e-12:
         assert s.step(t, h) == OK
         t += h
@@ -319,28 +319,16 @@ def case_rollback_and_restore_into_a_fresh_instance_continue_bit_identically(lib
     assert a.f("fmi2SerializedFMUstateSize", state, C.byref(size)) == OK
     buf = C.create_string_buffer(size.value)
     assert a.f("fmi2SerializeFMUstate", state, buf, size.value) == OK
-    t = 1.0
-    for _ in range(50):
-        assert a.step(t, 0.01) == OK
-        t += 0.01
-    first = a.get(*OUTPUTS)
+    first = run_to(a, 1.5, 0.01, t=1.0)
     # rollback
     assert a.f("fmi2SetFMUstate", state) == OK
-    t = 1.0
-    for _ in range(50):
-        assert a.step(t, 0.01) == OK
-        t += 0.01
-    assert a.get(*OUTPUTS) == first
+    assert run_to(a, 1.5, 0.01, t=1.0) == first
     # restore into a fresh instance (still in the instantiated state)
     b = Instance(lib, name=b"fresh")
     restored = C.c_void_p()
     assert b.f("fmi2DeSerializeFMUstate", buf.raw, size.value, C.byref(restored)) == OK
     assert b.f("fmi2SetFMUstate", restored) == OK
-    t = 1.0
-    for _ in range(50):
-        assert b.step(t, 0.01) == OK
-        t += 0.01
-    assert b.get(*OUTPUTS) == first
+    assert run_to(b, 1.5, 0.01, t=1.0) == first
     for inst, st in ((a, state), (b, restored)):
         assert inst.f("fmi2FreeFMUstate", C.byref(st)) == OK
         inst.free()

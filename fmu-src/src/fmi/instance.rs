@@ -2,9 +2,9 @@
 //! Each method checks the state machine first, then its arguments, and changes nothing when
 //! it refuses. [`Instance::finish`] is the one place a result becomes an fmi2Status.
 
-use super::state::{Func, State};
 use model_description::Causality;
 
+use super::state::{Func, State};
 use super::variables::{with_start_values, Variable, VariableKind};
 use super::{abi::LogSink, Model, LOG_CATEGORIES};
 

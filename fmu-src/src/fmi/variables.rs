@@ -34,6 +34,16 @@ pub struct Variable {
 }
 
 impl Variable {
+    const fn real(
+        (name, description): (&'static str, &'static str),
+        causality: Causality,
+        variability: Variability,
+        unit: Option<&'static str>,
+        start: Option<f64>,
+    ) -> Self {
+        Self { name, description, causality, variability, kind: VariableKind::Real { unit, start } }
+    }
+
     /// A fixed Real parameter (set before initialization ends).
     pub const fn parameter(
         name: &'static str,
@@ -41,13 +51,8 @@ impl Variable {
         start: f64,
         description: &'static str,
     ) -> Self {
-        Self {
-            name,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            kind: VariableKind::Real { unit, start: Some(start) },
-        }
+        let (c, v) = (Causality::Parameter, Variability::Fixed);
+        Self::real((name, description), c, v, unit, Some(start))
     }
 
     /// The same variable, tunable (settable during stepping too).
@@ -78,13 +83,8 @@ impl Variable {
         start: f64,
         description: &'static str,
     ) -> Self {
-        Self {
-            name,
-            description,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            kind: VariableKind::Real { unit, start: Some(start) },
-        }
+        let (c, v) = (Causality::Input, Variability::Continuous);
+        Self::real((name, description), c, v, unit, Some(start))
     }
 
     /// A continuous Real output (initial calculated: no start value, not settable).
@@ -93,13 +93,8 @@ impl Variable {
         unit: Option<&'static str>,
         description: &'static str,
     ) -> Self {
-        Self {
-            name,
-            description,
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            kind: VariableKind::Real { unit, start: None },
-        }
+        let (c, v) = (Causality::Output, Variability::Continuous);
+        Self::real((name, description), c, v, unit, None)
     }
 
     pub const fn is_real(&self) -> bool {
