@@ -1,14 +1,18 @@
-//! `cargo run --release -p build-fmu`: builds the release library, writes and checks
-//! `modelDescription.xml`, and packs `target/fmu/DiffDriveRobot.fmu` (FMI 2.0, section 2.4:
-//! a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`).
+//! `cargo run --release -p build-fmu`: for each FMU of the crate (DiffDriveRobot,
+//! DiffDrivePlant, AdaptivePathController) builds the release library, writes and checks
+//! `modelDescription.xml`, and packs `target/fmu/<modelIdentifier>.fmu` (FMI 2.0, section
+//! 2.4: a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`).
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+use diffdrive_fmu::adaptive_controller::AdaptivePathController;
 use diffdrive_fmu::fmi::{self, Model};
+use diffdrive_fmu::plant::DiffDrivePlant;
 use diffdrive_fmu::robot::Robot;
+use model_description::ModelDescription;
 use zip::write::SimpleFileOptions;
 
 type Result<T> = std::result::Result<T, String>;
@@ -18,12 +22,17 @@ fn workspace_root() -> PathBuf {
     root.canonicalize().unwrap_or(root)
 }
 
-/// Builds the cdylib in release mode and returns the path of the shared library.
-fn build_library(root: &Path) -> Result<PathBuf> {
+/// Builds the cdylib in release mode with the feature that selects the FMU and returns the
+/// path of the shared library.
+fn build_library(root: &Path, feature: Option<&str>) -> Result<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut args = vec!["build", "--release", "--lib", "-p", "diffdrive-fmu"];
+    if let Some(f) = feature {
+        args.extend(["--features", f]);
+    }
     let status = Command::new(cargo)
         .current_dir(root)
-        .args(["build", "--release", "--lib", "-p", "diffdrive-fmu"])
+        .args(args)
         .status()
         .map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
@@ -53,30 +62,41 @@ fn pack(fmu: &Path, xml: &str, library: &[u8], identifier: &str) -> Result<()> {
     Ok(())
 }
 
-fn run() -> Result<PathBuf> {
-    let root = workspace_root();
-    let description = fmi::description::<Robot>();
+/// Builds, checks and packs one FMU.
+fn build(root: &Path, feature: Option<&str>, description: ModelDescription) -> Result<PathBuf> {
     let xml = model_description::to_xml(&description);
     let problems = model_description::check(&xml, &description);
+    let identifier = description.model_identifier;
     if !problems.is_empty() {
-        return Err(format!("modelDescription.xml has problems:\n  {}", problems.join("\n  ")));
+        let problems = problems.join("\n  ");
+        return Err(format!("{identifier}: modelDescription.xml has problems:\n  {problems}"));
     }
-    let library_path = build_library(&root)?;
+    let library_path = build_library(root, feature)?;
     let library =
         fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
     let out = root.join("target").join("fmu");
     fs::create_dir_all(&out).map_err(|e| e.to_string())?;
-    fs::write(out.join("modelDescription.xml"), &xml).map_err(|e| e.to_string())?;
-    let identifier = Robot::INFO.model_identifier;
+    fs::write(out.join(format!("{identifier}.xml")), &xml).map_err(|e| e.to_string())?;
     let fmu = out.join(format!("{identifier}.fmu"));
     pack(&fmu, &xml, &library, identifier)?;
     Ok(fmu)
 }
 
+fn run() -> Result<Vec<PathBuf>> {
+    let root = workspace_root();
+    Ok(vec![
+        build(&root, None, fmi::description::<Robot>())?,
+        build(&root, Some("plant"), fmi::description::<DiffDrivePlant>())?,
+        build(&root, Some("controller"), fmi::description::<AdaptivePathController>())?,
+    ])
+}
+
 fn main() -> ExitCode {
     match run() {
-        Ok(fmu) => {
-            println!("built {}", fmu.display());
+        Ok(fmus) => {
+            for fmu in fmus {
+                println!("built {}", fmu.display());
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -2,7 +2,7 @@
 //! [`VARIABLES`] is the one declaration of the FMU's variables; the model description is
 //! written from it, and the model keeps every value in one array indexed by value reference.
 
-use model_description::{BaseUnit, DefaultExperiment, Unit};
+use model_description::DefaultExperiment;
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
@@ -10,15 +10,9 @@ use crate::model::closed_loop::{ClosedLoop, InitialErrors, Outputs, State};
 use crate::model::controller::{Controller, Gains};
 use crate::model::dynamics::{Plant, RobotParams};
 use crate::model::path::Path;
+use crate::shared::{check_internal_step, check_substeps, UNITS};
 
 const N: usize = VARIABLES.len();
-
-/// The shortest internal step a user may ask for.
-const MIN_STEP: f64 = 1e-9;
-/// The most internal steps one fmi2DoStep may take (about 10 s of computing): a longer
-/// communication step ends with fmi2Discard at its start, so the importer can take shorter
-/// ones.
-const MAX_SUBSTEPS: u64 = 10_000_000;
 
 /// Value array, closed loop and simulated state of one robot.
 #[derive(Clone, Debug)]
@@ -63,10 +57,7 @@ impl Robot {
             k_v: v[const { at("k_v") }],
         };
         gains.validate()?;
-        let h_max = v[const { at("h_max") }];
-        if !(h_max.is_finite() && h_max >= MIN_STEP) {
-            return Err(format!("h_max = {h_max:?} must be finite and >= {MIN_STEP:e} s"));
-        }
+        check_internal_step(v[const { at("h_max") }])?;
         let robot = RobotParams {
             m: v[const { at("m") }],
             j: v[const { at("J") }],
@@ -116,10 +107,6 @@ impl Robot {
     }
 }
 
-const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
-    Unit { name, base: BaseUnit { kg, m, s, rad } }
-}
-
 impl Model for Robot {
     const INFO: ModelInfo = ModelInfo {
         model_name: "DiffDriveRobot",
@@ -127,19 +114,7 @@ impl Model for Robot {
         guid: "{8c4e1b7a-3f2d-4c59-9a61-d1f0b2e7c4a3}",
         description: "Differential-drive mobile robot (Boltzmann-Hamel dynamics) following a \
                       path under a two-layer adaptive controller that estimates its inertia",
-        units: &[
-            u("m", 0, 1, 0, 0),
-            u("rad", 0, 0, 0, 1),
-            u("s", 0, 0, 1, 0),
-            u("1/s", 0, 0, -1, 0),
-            u("kg", 1, 0, 0, 0),
-            u("m/s", 0, 1, -1, 0),
-            u("rad/s", 0, 0, -1, 1),
-            u("N.m", 1, 2, -2, 0),
-            u("kg.m2", 1, 2, 0, 0),
-            u("1/(kg.m2)", -1, -2, 0, 0),
-            u("kg.m2.s2", 1, 2, 2, 0),
-        ],
+        units: UNITS,
         default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 },
     };
 
@@ -169,14 +144,7 @@ impl Model for Robot {
     fn step(&mut self, h: f64) -> Result<(), StepFailure> {
         let (v_ref, h_max) =
             (self.values[const { at("v_ref") }], self.values[const { at("h_max") }]);
-        let n = crate::integrator::substeps(h, h_max);
-        if n > MAX_SUBSTEPS {
-            let message = format!(
-                "a step of {h} s needs {n} internal steps of h_max = {h_max} s, more than \
-                 {MAX_SUBSTEPS}: take shorter communication steps"
-            );
-            return Err(StepFailure { advanced: 0.0, message });
-        }
+        check_substeps(h, h_max)?;
         let cl = self.closed_loop;
         match cl.advance(self.state, self.rate.take(), v_ref, (0.0, h), h_max) {
             Ok(end) => {
@@ -250,8 +218,6 @@ const VARIABLES: [V; 34] = [
     V::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)"),
     V::output("s", Some("m"), "Arc length of the projection point R travelled since the start"),
 ];
-
-crate::export_fmi2!(crate::robot::Robot);
 
 #[cfg(test)]
 mod tests {

@@ -13,7 +13,7 @@
 //! `H = m c r^3 / b^2 (phi1' - phi2') [[0, 1], [-1, 0]]` (sign and `r^3` differ from the
 //! seed's (14)). `H` is skew-symmetric, so the kinetic energy is conserved at zero torque.
 
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::{Matrix2, SVector, Vector2};
 
 /// Physical parameters of the robot (Section 2). Wheel 1 is the right wheel.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -92,6 +92,9 @@ pub struct Plant {
     coriolis: f64,
 }
 
+/// The plant alone: `[x, y, theta, phi1', phi2']`.
+pub type PlantState = SVector<f64, 5>;
+
 /// Time derivative of the plant state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlantRates {
@@ -113,6 +116,12 @@ impl Plant {
         let wheels_to_body = Matrix2::new(r / 2.0, r / 2.0, r / b, -r / b);
         let coriolis = params.m * params.c * r * r * r / (b * b);
         Ok(Self { params, m_inv, wheels_to_body, coriolis })
+    }
+
+    /// The derivative of the plant alone under the torques `tau` (eq. 12 and the pose).
+    pub fn derivative(&self, s: &PlantState, tau: &Vector2<f64>) -> PlantState {
+        let r = self.rates(s[2].sin_cos(), &Vector2::new(s[3], s[4]), tau);
+        PlantState::from([r.x_dot, r.y_dot, r.theta_dot, r.phi_ddot[0], r.phi_ddot[1]])
     }
 
     /// (v, omega) from the wheel speeds, eq. (5), with the constants precomputed.
@@ -206,13 +215,9 @@ mod tests {
         for c in [0.0, 0.05, -0.08] {
             let p = robot(c);
             let plant = Plant::new(p).unwrap();
-            let rhs = |s: &nalgebra::SVector<f64, 5>| {
-                let r = plant.rates(s[2].sin_cos(), &Vector2::new(s[3], s[4]), &Vector2::zeros());
-                let rate = [r.x_dot, r.y_dot, r.theta_dot, r.phi_ddot[0], r.phi_ddot[1]];
-                Ok::<_, ()>((nalgebra::SVector::<f64, 5>::from(rate), ()))
-            };
+            let rhs = |s: &PlantState| Ok::<_, ()>((plant.derivative(s, &Vector2::zeros()), ()));
             let w0 = p.wheel_speeds(1.0, 0.8);
-            let s0 = nalgebra::SVector::<f64, 5>::from([0.0, 0.0, 0.0, w0[0], w0[1]]);
+            let s0 = PlantState::from([0.0, 0.0, 0.0, w0[0], w0[1]]);
             let s = crate::integrator::integrate(rhs, s0, None, 0.0, 100.0, 1e-3).unwrap().state;
             let e0 = p.kinetic_energy(&w0);
             let e1 = p.kinetic_energy(&Vector2::new(s[3], s[4]));

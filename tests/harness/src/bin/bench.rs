@@ -19,7 +19,8 @@ use std::time::Instant;
 
 use diffdrive_fmu::fmi::variables::with_start_values;
 use diffdrive_fmu::fmi::Model;
-use diffdrive_fmu::robot::{fmi2_exports as linked, Robot};
+use diffdrive_fmu::fmi2_exports as linked;
+use diffdrive_fmu::robot::Robot;
 use fmu_harness::{scan_model_description, Callbacks, Component, Library, OK};
 
 struct Counting;

@@ -1,0 +1,199 @@
+//! AdaptivePathController: the two-layer controller of Section 4 alone as an FMU, a digital
+//! controller. At each communication point it reads the measured pose and velocities,
+//! outputs the torques of eq. (22), (32) and (26), and over the step integrates its own
+//! state (rho_hat of eq. 33 and the tracked projection point) from the sampled, held
+//! measurements. The control law is the one of [`crate::model::controller`].
+
+use model_description::DefaultExperiment;
+
+use crate::fmi::variables::index_of;
+use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
+use crate::model::controller::{Control, Controller, Gains, Measurement};
+use crate::model::path::{Heading, Path};
+use crate::shared::UNITS;
+
+const N: usize = VARIABLES.len();
+
+const fn at(name: &str) -> usize {
+    index_of(&VARIABLES, name)
+}
+
+/// The controller's own state `[rho_hat, s, b_x, b_y]`: the estimate of eq. (33), the arc
+/// length of the projection point and its branch vector (see [`Path::project`]).
+type Internal = [f64; 4];
+const RHO_HAT: usize = 0;
+
+#[derive(Clone, Debug)]
+pub struct AdaptivePathController {
+    values: [f64; N],
+    controller: Controller,
+    path: Path,
+    internal: Internal,
+    control: Control,
+}
+
+impl Default for AdaptivePathController {
+    fn default() -> Self {
+        AdaptivePathController {
+            values: [0.0; N],
+            controller: Controller::default(),
+            path: Path::default(),
+            internal: [0.0; 4],
+            control: Control::default(),
+        }
+    }
+}
+
+impl AdaptivePathController {
+    fn build(&mut self) -> Result<(), String> {
+        let v = &self.values;
+        self.path = match v[const { at("path_type") }] as i32 {
+            0 => Path::Circle { radius: v[const { at("path_radius") }] },
+            1 => Path::Line,
+            k => return Err(format!("path_type = {k} must be 0 (circle) or 1 (line)")),
+        };
+        self.path.validate()?;
+        let gains = Gains {
+            k1: v[const { at("k1") }],
+            k2: v[const { at("k2") }],
+            gamma_rho: v[const { at("gamma_rho") }],
+            k_v: v[const { at("k_v") }],
+        };
+        gains.validate()?;
+        let (m, r) = (v[const { at("m") }], v[const { at("r") }]);
+        for (name, x) in [("m", m), ("r", r)] {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(format!("{name} = {x} must be finite and > 0"));
+            }
+        }
+        self.controller = Controller { gains, mass_times_radius: m * r };
+        Ok(())
+    }
+
+    /// The control law at the measured inputs and the internal state; stores the outputs.
+    fn control(&mut self) -> Result<(), String> {
+        let v = &self.values;
+        let heading = Heading::new(v[const { at("theta") }]);
+        let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
+        let branch = (self.internal[2], self.internal[3]);
+        let projection = self.path.project(x, y, &heading, branch).map_err(|e| e.to_string())?;
+        let meas =
+            Measurement { projection, v: v[const { at("v") }], omega: v[const { at("omega") }] };
+        let rho_hat = self.internal[RHO_HAT];
+        let c = self.controller.control(&meas, v[const { at("v_ref") }], rho_hat);
+        if ![c.u1, c.u2, c.rho_hat_dot, c.s_dot].iter().all(|x| x.is_finite()) {
+            return Err("the control law is no longer finite (overflow)".into());
+        }
+        self.control = c;
+        let out = &mut self.values;
+        out[const { at("tau1") }] = c.tau1;
+        out[const { at("tau2") }] = c.tau2;
+        out[const { at("e_y") }] = projection.e_y;
+        out[const { at("e_theta") }] = projection.e_theta;
+        out[const { at("e_omega") }] = c.e_omega;
+        out[const { at("omega_d") }] = c.omega_d;
+        out[const { at("u1") }] = c.u1;
+        out[const { at("u2") }] = c.u2;
+        out[const { at("rho_hat") }] = rho_hat;
+        out[const { at("a_hat") }] = 1.0 / rho_hat;
+        Ok(())
+    }
+}
+
+impl Model for AdaptivePathController {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "AdaptivePathController",
+        model_identifier: "AdaptivePathController",
+        guid: "{c7d92a41-5e0b-4a8f-9c36-2b8e1f40d6a7}",
+        description: "Two-layer adaptive path-following controller of a differential-drive \
+                      robot (kinematic loop eq. 22, adaptive velocity loop eq. 32-33), digital",
+        units: UNITS,
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 },
+    };
+
+    const VARIABLES: &'static [Variable] = &VARIABLES;
+
+    fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
+
+    fn update(&mut self, initialized: bool) -> Result<(), String> {
+        self.build()?;
+        if !initialized {
+            let a_hat_0 = self.values[const { at("a_hat_0") }];
+            if !(a_hat_0.is_finite() && a_hat_0 > 0.0) {
+                return Err(format!("a_hat_0 = {a_hat_0} must be finite and > 0"));
+            }
+            let (bx, by) = self.path.start_branch();
+            self.internal = [1.0 / a_hat_0, 0.0, bx, by];
+        }
+        self.control()
+    }
+
+    /// Integrates the internal state over the step with the measurements held (its rates
+    /// are then constant: rho_hat and s linearly, the branch vector by a rotation).
+    fn step(&mut self, h: f64) -> Result<(), StepFailure> {
+        let before = self.internal;
+        let c = self.control;
+        let (sin, cos) = (c.omega_r * h).sin_cos();
+        let [rho_hat, s, bx, by] = before;
+        self.internal = [
+            rho_hat + h * c.rho_hat_dot,
+            s + h * c.s_dot,
+            cos * bx - sin * by,
+            sin * bx + cos * by,
+        ];
+        self.control().map_err(|message| {
+            self.internal = before;
+            StepFailure { advanced: 0.0, message }
+        })?;
+        Ok(())
+    }
+
+    fn continuous_state(&self) -> &[f64] {
+        &self.internal
+    }
+
+    fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
+        self.internal =
+            x.try_into().map_err(|_| format!("{} state values, the controller has 4", x.len()))?;
+        Ok(())
+    }
+}
+
+type V = Variable;
+
+/// The controller's variables; a value reference is the index here (append only). The
+/// measurement inputs start at the paper's Section 5 start pose.
+#[rustfmt::skip]
+const VARIABLES: [V; 25] = [
+    V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)").tunable(),
+    V::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)").tunable(),
+    V::parameter("gamma_rho", Some("kg.m2.s2"), 2.0, "Adaptation gain gamma_rho of eq. (33)").tunable(),
+    V::parameter("k_v", Some("1/s"), 5.0, "Gain of the speed loop u1 = m r k_v (v_ref - v)").tunable(),
+    V::parameter("a_hat_0", Some("1/(kg.m2)"), 1.0, "Initial estimate a_hat(0) = 1/rho_hat(0)"),
+    V::parameter("path_radius", Some("m"), 2.0, "Radius of the counter-clockwise circular path centred at the origin"),
+    V::integer_parameter("path_type", (0, 0, 1), "Reference path: 0 circle of radius path_radius, 1 straight line along x"),
+    V::parameter("m", Some("kg"), 9.0, "Nominal mass of the robot for the speed loop"),
+    V::parameter("r", Some("m"), 0.1, "Wheel radius for the speed loop"),
+    V::input("x", Some("m"), 1.5, "Measured x position of P"),
+    V::input("y", Some("m"), 0.0, "Measured y position of P"),
+    V::input("theta", Some("rad"), 1.7707963267948965, "Measured heading"),
+    V::input("v", Some("m/s"), 1.0, "Measured forward speed"),
+    V::input("omega", Some("rad/s"), -0.14662228143917244, "Measured angular velocity"),
+    V::input("v_ref", Some("m/s"), 1.0, "Reference forward speed"),
+    V::output("tau1", Some("N.m"), "Torque of the right wheel, inverse of eq. (26)"),
+    V::output("tau2", Some("N.m"), "Torque of the left wheel, inverse of eq. (26)"),
+    V::output("e_y", Some("m"), "Lateral path error, eq. (17)"),
+    V::output("e_theta", Some("rad"), "Heading path error, eq. (17)"),
+    V::output("e_omega", Some("rad/s"), "Angular-velocity error omega - omega_d"),
+    V::output("omega_d", Some("rad/s"), "Desired angular velocity, eq. (22)"),
+    V::output("u1", Some("N.m"), "tau1 + tau2 from the speed loop"),
+    V::output("u2", Some("N.m"), "tau1 - tau2, eq. (32)"),
+    V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a, eq. (33)"),
+    V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat"),
+];

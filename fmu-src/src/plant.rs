@@ -1,0 +1,159 @@
+//! DiffDrivePlant: the robot's dynamics alone (eq. 5, 12-16) as an FMU, driven by the wheel
+//! torques as inputs; [`VARIABLES`] is the one declaration of its variables.
+
+use model_description::DefaultExperiment;
+use nalgebra::Vector2;
+
+use crate::fmi::variables::index_of;
+use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
+use crate::integrator;
+use crate::model::dynamics::{Plant, PlantState, RobotParams};
+use crate::shared::{check_internal_step, check_substeps, UNITS};
+
+const N: usize = VARIABLES.len();
+
+const fn at(name: &str) -> usize {
+    index_of(&VARIABLES, name)
+}
+
+#[derive(Clone, Debug)]
+pub struct DiffDrivePlant {
+    values: [f64; N],
+    plant: Plant,
+    state: PlantState,
+}
+
+impl Default for DiffDrivePlant {
+    fn default() -> Self {
+        DiffDrivePlant { values: [0.0; N], plant: Plant::default(), state: PlantState::zeros() }
+    }
+}
+
+impl DiffDrivePlant {
+    fn tau(&self) -> Vector2<f64> {
+        Vector2::new(self.values[const { at("tau1") }], self.values[const { at("tau2") }])
+    }
+
+    /// The plant's derivative at a state; a state that is no longer finite is refused.
+    fn evaluate(&self, s: &PlantState, tau: &Vector2<f64>) -> Result<(PlantState, ()), String> {
+        if !s.sum().is_finite() {
+            return Err("the state is no longer finite (overflow)".into());
+        }
+        Ok((self.plant.derivative(s, tau), ()))
+    }
+
+    fn store(&mut self) {
+        let s = self.state;
+        let (v, omega) = self.plant.body_velocity(&Vector2::new(s[3], s[4]));
+        let out = &mut self.values;
+        out[const { at("x") }] = s[0];
+        out[const { at("y") }] = s[1];
+        out[const { at("theta") }] = s[2];
+        out[const { at("v") }] = v;
+        out[const { at("omega") }] = omega;
+        out[const { at("phi1_dot") }] = s[3];
+        out[const { at("phi2_dot") }] = s[4];
+    }
+}
+
+impl Model for DiffDrivePlant {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "DiffDrivePlant",
+        model_identifier: "DiffDrivePlant",
+        guid: "{3b1f6c2e-8d4a-4f17-b5e9-07c2a9d4e851}",
+        description: "Differential-drive mobile robot dynamics (Boltzmann-Hamel, eq. 12-16 \
+                      with the corrected H), driven by the two wheel torques",
+        units: UNITS,
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 },
+    };
+
+    const VARIABLES: &'static [Variable] = &VARIABLES;
+
+    fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
+
+    fn update(&mut self, initialized: bool) -> Result<(), String> {
+        let v = &self.values;
+        let params = RobotParams {
+            m: v[const { at("m") }],
+            j: v[const { at("J") }],
+            b: v[const { at("b") }],
+            r: v[const { at("r") }],
+            c: v[const { at("c") }],
+        };
+        check_internal_step(v[const { at("h_max") }])?;
+        self.plant = Plant::new(params)?;
+        if !initialized {
+            let phi = params.wheel_speeds(v[const { at("v_0") }], v[const { at("omega_0") }]);
+            let (x, y, theta) =
+                (v[const { at("x_0") }], v[const { at("y_0") }], v[const { at("theta_0") }]);
+            self.state = PlantState::from([x, y, theta, phi[0], phi[1]]);
+        }
+        self.store();
+        Ok(())
+    }
+
+    fn step(&mut self, h: f64) -> Result<(), StepFailure> {
+        let (tau, h_max) = (self.tau(), self.values[const { at("h_max") }]);
+        check_substeps(h, h_max)?;
+        let end =
+            integrator::integrate(|s| self.evaluate(s, &tau), self.state, None, 0.0, h, h_max);
+        match end {
+            Ok(end) => {
+                self.state = end.state;
+                self.store();
+                Ok(())
+            }
+            Err(stop) => {
+                self.state = stop.state;
+                self.store();
+                Err(StepFailure { advanced: stop.time, message: stop.error })
+            }
+        }
+    }
+
+    fn continuous_state(&self) -> &[f64] {
+        self.state.as_slice()
+    }
+
+    fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
+        if x.len() != self.state.len() {
+            return Err(format!("{} state values, the plant has {}", x.len(), self.state.len()));
+        }
+        self.state.copy_from_slice(x);
+        Ok(())
+    }
+}
+
+type V = Variable;
+
+/// The plant's variables; a value reference is the index here (append only). The initial
+/// state defaults to the paper's Section 5 start (as DiffDriveRobot computes it).
+#[rustfmt::skip]
+const VARIABLES: [V; 20] = [
+    V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX"),
+    V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P"),
+    V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels"),
+    V::parameter("r", Some("m"), 0.1, "Wheel radius"),
+    V::parameter("c", Some("m"), 0.0, "Distance of the centre of mass ahead of P"),
+    V::parameter("x_0", Some("m"), 1.5, "Initial x position of P"),
+    V::parameter("y_0", Some("m"), 0.0, "Initial y position of P"),
+    V::parameter("theta_0", Some("rad"), 1.7707963267948965, "Initial heading"),
+    V::parameter("v_0", Some("m/s"), 1.0, "Initial forward speed"),
+    V::parameter("omega_0", Some("rad/s"), -0.14662228143917244, "Initial angular velocity (the paper's start: omega_d(0) + 0.1)"),
+    V::parameter("h_max", Some("s"), 1e-3, "Longest internal RK4 step"),
+    V::input("tau1", Some("N.m"), 0.0, "Torque of the right wheel"),
+    V::input("tau2", Some("N.m"), 0.0, "Torque of the left wheel"),
+    V::output("x", Some("m"), "x position of P"),
+    V::output("y", Some("m"), "y position of P"),
+    V::output("theta", Some("rad"), "Heading angle theta (continuous, not wrapped)"),
+    V::output("v", Some("m/s"), "Forward speed of P, eq. (5)"),
+    V::output("omega", Some("rad/s"), "Angular velocity, eq. (5)"),
+    V::output("phi1_dot", Some("rad/s"), "Angular speed of the right wheel"),
+    V::output("phi2_dot", Some("rad/s"), "Angular speed of the left wheel"),
+];
