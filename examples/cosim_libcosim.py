@@ -1,0 +1,74 @@
+"""The same plant + controller coupling as examples/cosim_master.py, run by libcosim
+(libcosimpy): fixed communication step, outputs connected to inputs. libcosim reads a
+slave's outputs right after its step, so the controller's torques reach the plant one step
+later than in the fmpy master (both are first order in the step). Writes
+out/libcosim_<step>.csv and prints the deviation from DiffDriveRobot.
+
+    python examples/cosim_libcosim.py [--step 0.001]
+"""
+import argparse
+import pathlib
+
+import numpy as np
+from fmpy import read_model_description
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimObserver import CosimObserver
+from libcosimpy.CosimSlave import CosimLocalSlave
+
+from cosim_master import FMUS, MEASURED, RECORDED, TORQUES, deviation, simulate_monolithic
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def refs(name):
+    md = read_model_description(str(FMUS / f"{name}.fmu"))
+    return {v.name: v.valueReference for v in md.modelVariables}
+
+
+def simulate_libcosim(step, stop=20.0):
+    """Samples every variable of interest at every communication point after the start."""
+    log_output_level(CosimLogLevel.WARNING)
+    ns = int(round(step * 1e9))
+    execution = CosimExecution.from_step_size(step_size=ns)
+    plant = execution.add_local_slave(
+        CosimLocalSlave(fmu_path=str(FMUS / "DiffDrivePlant.fmu"), instance_name="plant"))
+    ctrl = execution.add_local_slave(
+        CosimLocalSlave(fmu_path=str(FMUS / "AdaptivePathController.fmu"), instance_name="ctrl"))
+    pv, cv = refs("DiffDrivePlant"), refs("AdaptivePathController")
+    for name in MEASURED:
+        execution.connect_real_variables(plant, pv[name], ctrl, cv[name])
+    for name in TORQUES:
+        execution.connect_real_variables(ctrl, cv[name], plant, pv[name])
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    n = int(round(stop / step))
+    rows = []
+    for k in range(1, n + 1):
+        assert execution.step(), f"libcosim step {k} failed"
+        measured = observer.last_real_values(plant, [pv[m] for m in MEASURED])
+        controls = observer.last_real_values(ctrl, [cv[m] for m in TORQUES + RECORDED])
+        rows.append([k * step, *measured, *controls])
+    names = ["time", *MEASURED, *TORQUES, *RECORDED]
+    table = np.array(rows)
+    return {name: table[:, i] for i, name in enumerate(names)}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--step", type=float, default=1e-3)
+    parser.add_argument("--out", default=str(ROOT / "out"))
+    args = parser.parse_args()
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    res = simulate_libcosim(args.step)
+    names = list(res)
+    np.savetxt(out / f"libcosim_{args.step:g}.csv", np.column_stack([res[n] for n in names]),
+               delimiter=",", header=",".join(names), comments="")
+    mono = simulate_monolithic(args.step)
+    print(f"libcosim plant + controller at {args.step:g} s against DiffDriveRobot: "
+          f"max deviation of x, y, e_y, e_theta {deviation(res, mono):.3e}")
+
+
+if __name__ == "__main__":
+    main()

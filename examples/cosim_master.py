@@ -1,0 +1,120 @@
+"""A co-simulation master with fmpy's low-level API: DiffDrivePlant and
+AdaptivePathController coupled at a fixed communication step (outputs to inputs, Jacobi:
+both FMUs step from the values exchanged at the start of the step), against the monolithic
+DiffDriveRobot. Writes out/cosim_<step>.csv and out/cosim.png.
+
+    python examples/cosim_master.py [--step 0.001]
+"""
+import argparse
+import pathlib
+import shutil
+import tempfile
+
+import numpy as np
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+FMUS = ROOT / "target" / "fmu"
+MEASURED = ["x", "y", "theta", "v", "omega"]
+TORQUES = ["tau1", "tau2"]
+RECORDED = ["e_y", "e_theta", "e_omega", "rho_hat", "a_hat", "u2"]
+
+
+class Slave:
+    def __init__(self, name):
+        path = str(FMUS / f"{name}.fmu")
+        self.md = read_model_description(path)
+        self.dir = extract(path, tempfile.mkdtemp())
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName=name)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.fmu.instantiate()
+
+    def get(self, names):
+        return self.fmu.getReal([self.vr[n] for n in names])
+
+    def set(self, names, values):
+        self.fmu.setReal([self.vr[n] for n in names], list(values))
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def simulate_coupled(step, stop=20.0, v_ref=None):
+    """The coupled run; `v_ref(t)` optionally drives the controller's speed reference."""
+    plant, ctrl = Slave("DiffDrivePlant"), Slave("AdaptivePathController")
+    for s in (plant, ctrl):
+        s.fmu.setupExperiment(startTime=0.0, stopTime=stop)
+        s.fmu.enterInitializationMode()
+        s.fmu.exitInitializationMode()
+    n = int(round(stop / step))
+    rows = []
+    for k in range(n + 1):
+        t = k * step
+        measured = plant.get(MEASURED)
+        ctrl.set(MEASURED, measured)
+        if v_ref is not None:
+            ctrl.set(["v_ref"], [v_ref(t)])
+        torques = ctrl.get(TORQUES)
+        rows.append([t, *measured, *torques, *ctrl.get(RECORDED)])
+        if k == n:
+            break
+        plant.set(TORQUES, torques)
+        plant.fmu.doStep(t, step)
+        ctrl.fmu.doStep(t, step)
+    plant.close()
+    ctrl.close()
+    names = ["time", *MEASURED, *TORQUES, *RECORDED]
+    table = np.array(rows)
+    return {name: table[:, i] for i, name in enumerate(names)}
+
+
+def simulate_monolithic(step, stop=20.0):
+    return simulate_fmu(str(FMUS / "DiffDriveRobot.fmu"), stop_time=stop, step_size=step,
+                        output_interval=step)
+
+
+def deviation(coupled, mono, names=("x", "y", "e_y", "e_theta")):
+    """Max |difference| over the time points of `coupled` (a subset of `mono`'s grid)."""
+    idx = np.searchsorted(mono["time"], coupled["time"] - 1e-9)
+    return max(np.max(np.abs(coupled[n] - mono[n][idx])) for n in names)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--step", type=float, default=1e-3)
+    parser.add_argument("--out", default=str(ROOT / "out"))
+    args = parser.parse_args()
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    coupled = simulate_coupled(args.step)
+    mono = simulate_monolithic(args.step)
+    names = list(coupled)
+    np.savetxt(out / f"cosim_{args.step:g}.csv", np.column_stack([coupled[n] for n in names]),
+               delimiter=",", header=",".join(names), comments="")
+    print(f"coupled plant + controller at {args.step:g} s against DiffDriveRobot: "
+          f"max deviation of x, y, e_y, e_theta {deviation(coupled, mono):.3e}")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    axes[0].plot(mono["x"], mono["y"], label="DiffDriveRobot")
+    axes[0].plot(coupled["x"], coupled["y"], "--", label=f"plant + controller, h = {args.step:g} s")
+    axes[0].set(xlabel="x [m]", ylabel="y [m]", aspect="equal", title="Trajectory")
+    axes[0].legend()
+    for name in ("e_y", "e_theta", "e_omega"):
+        axes[1].plot(mono["time"], mono[name], label=f"{name} monolithic")
+        axes[1].plot(coupled["time"], coupled[name], "--", label=f"{name} coupled")
+    axes[1].set(xlabel="t [s]", title="Error coordinates")
+    axes[1].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "cosim.png", dpi=110)
+    print(f"wrote {out / f'cosim_{args.step:g}.csv'} and {out / 'cosim.png'}")
+
+
+if __name__ == "__main__":
+    main()
