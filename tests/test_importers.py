@@ -25,3 +25,23 @@ def test_fmutool_check_finds_the_fmu_compliant(name):
     assert "seems to be compliant with FMI-2.0" in text, text
     assert "No semantic error" in text, text
     assert "ERROR" not in text, text
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_fmu_carries_documentation_of_every_variable_and_an_icon(name):
+    import zipfile
+
+    from fmpy import read_model_description
+
+    path = FMUS / f"{name}.fmu"
+    with zipfile.ZipFile(path) as z:
+        html = z.read("documentation/index.html").decode()
+        icon = z.read("model.png")
+    assert icon.startswith(b"\x89PNG\r\n\x1a\n")
+    md = read_model_description(str(path))
+    for v in md.modelVariables:
+        assert f"<code>{v.name}</code>" in html, v.name
+        if v.unit:
+            assert f"<td>{v.unit}</td>" in html, (v.name, v.unit)
+    assert "a = b/(2 r J)" in html, "the corrected eq. (25)"
+    assert "eq. (14)" in html.replace("Eq.", "eq.")

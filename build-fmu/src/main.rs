@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use diffdrive_fmu::adaptive_controller::AdaptivePathController;
-use diffdrive_fmu::fmi::{self, Model};
+use diffdrive_fmu::fmi;
 use diffdrive_fmu::plant::DiffDrivePlant;
 use diffdrive_fmu::robot::Robot;
 use model_description::ModelDescription;
@@ -44,15 +44,35 @@ fn build_library(root: &Path, feature: Option<&str>) -> Result<PathBuf> {
     Ok(target.join("release").join("libdiffdrive_fmu.so"))
 }
 
-fn pack(fmu: &Path, xml: &str, library: &[u8], identifier: &str) -> Result<()> {
+/// What an FMU carries besides its description and library (FMI 2.0, section 2.4).
+struct Extras {
+    documentation: String,
+    icon: &'static [u8],
+}
+
+const ICON: &[u8] = include_bytes!("../../modelDescription/assets/model.png");
+const CORRECTIONS: &str = include_str!("../../modelDescription/docs/paper-corrections.html");
+
+/// The model's own introduction for documentation/index.html.
+fn intro(identifier: &str) -> &'static str {
+    match identifier {
+        "DiffDriveRobot" => include_str!("../../modelDescription/docs/DiffDriveRobot.html"),
+        "DiffDrivePlant" => include_str!("../../modelDescription/docs/DiffDrivePlant.html"),
+        _ => include_str!("../../modelDescription/docs/AdaptivePathController.html"),
+    }
+}
+
+fn pack(fmu: &Path, xml: &str, library: &[u8], identifier: &str, extras: &Extras) -> Result<()> {
     let file = fs::File::create(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
-    let entries: [(String, &[u8]); 2] = [
+    let entries: [(String, &[u8]); 4] = [
         ("modelDescription.xml".into(), xml.as_bytes()),
         (format!("binaries/linux64/{identifier}.so"), library),
+        ("documentation/index.html".into(), extras.documentation.as_bytes()),
+        ("model.png".into(), extras.icon),
     ];
     for (name, bytes) in entries {
         zip.start_file(name.as_str(), options).map_err(|e| e.to_string())?;
@@ -78,7 +98,10 @@ fn build(root: &Path, feature: Option<&str>, description: ModelDescription) -> R
     fs::create_dir_all(&out).map_err(|e| e.to_string())?;
     fs::write(out.join(format!("{identifier}.xml")), &xml).map_err(|e| e.to_string())?;
     let fmu = out.join(format!("{identifier}.fmu"));
-    pack(&fmu, &xml, &library, identifier)?;
+    let intro = format!("{}\n{CORRECTIONS}", intro(identifier));
+    let extras =
+        Extras { documentation: model_description::to_html(&description, &intro), icon: ICON };
+    pack(&fmu, &xml, &library, identifier, &extras)?;
     Ok(fmu)
 }
 

@@ -3,9 +3,11 @@
 //! Knows nothing of any particular model.
 
 mod check;
+mod html;
 mod write;
 
 pub use check::check;
+pub use html::to_html;
 pub use write::to_xml;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,0 +1,74 @@
+//! `documentation/index.html` of an FMU (FMI 2.0, section 2.4): an introduction written for
+//! the model, then every variable with causality, unit, start value and meaning, taken from
+//! the same description the XML is written from.
+
+use crate::{Causality, ModelDescription, Type, Variability};
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// The page; `intro` is trusted HTML (the model's own text).
+pub fn to_html(md: &ModelDescription, intro: &str) -> String {
+    let mut rows = String::new();
+    for v in &md.variables {
+        let (ty, unit, start) = match v.ty {
+            Type::Real { unit, start } => {
+                ("Real", unit.unwrap_or(""), start.map(|s| format!("{s:?}")).unwrap_or_default())
+            }
+            Type::Integer { start, min, max } => {
+                let range = match (min, max) {
+                    (Some(a), Some(b)) => format!(" in [{a}, {b}]"),
+                    _ => String::new(),
+                };
+                ("Integer", "", start.map(|s| format!("{s}{range}")).unwrap_or_default())
+            }
+        };
+        let causality = match (v.causality, v.variability) {
+            (Causality::Parameter, Variability::Tunable) => "tunable parameter",
+            (Causality::Parameter, _) => "parameter",
+            (Causality::CalculatedParameter, _) => "calculated parameter",
+            (Causality::Input, _) => "input",
+            (Causality::Output, _) => "output",
+            (Causality::Local, _) => "local",
+        };
+        rows += &format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{ty}</td>\
+             <td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(v.name),
+            v.value_reference,
+            escape(unit),
+            escape(&start),
+            escape(v.description)
+        );
+    }
+    let de = &md.default_experiment;
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\">\
+         <title>{name}</title>\n<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;\
+         line-height:1.45}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;\
+         padding:2px 6px;text-align:left;vertical-align:top}}</style></head>\n<body>\n\
+         <h1>{name}</h1>\n<p><i>{description}</i></p>\n{intro}\n\
+         <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>value reference</th><th>causality</th>\
+         <th>type</th><th>unit</th><th>default</th><th>meaning</th></tr>\n{rows}</table>\n\
+         <h2>Default experiment</h2>\n<p>From {} s to {} s, communication step {} s.</p>\n\
+         <p>FMI 2.0 co-simulation, model identifier <code>{id}</code>, GUID <code>{guid}</code>, \
+         version {version}.</p>\n</body>\n</html>\n",
+        de.start_time,
+        de.stop_time,
+        de.step_size,
+        name = escape(md.model_name),
+        description = escape(md.description),
+        id = escape(md.model_identifier),
+        guid = escape(md.guid),
+        version = escape(md.version),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn text_from_the_description_is_escaped() {
+        assert_eq!(super::escape("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
+    }
+}
