@@ -46,3 +46,90 @@ def solve(t_eval, **overrides):
     assert sol.success, sol.message
     e_y, e_theta, e_omega, rho_hat = sol.y
     return dict(e_y=e_y, e_theta=e_theta, e_omega=e_omega, rho_hat=rho_hat)
+
+
+# ---- references for the cross-check layout (python tests/reference.py MODEL OUT.csv) ----
+
+PLANT = dict(m=9.0, J=0.5, b=0.5, r=0.1, c=0.0, x0=1.5, y0=0.0, theta0=1.7707963267948965,
+             v0=1.0, omega0=-0.14662228143917244, tau1=0.05, tau2=0.02)
+CONTROLLER_INPUTS = dict(x=1.5, y=0.0, theta=1.7707963267948965, v=1.0,
+                         omega=-0.14662228143917244, v_ref=1.0)
+
+
+def plant_solution(t_eval, **overrides):
+    """The plant in body-frame form, m v' - m c omega^2 = u1/r and
+    J omega' + m c v omega = b u2/(2 r), under constant torques: independent of the FMU's
+    wheel-space form M phi'' + H phi' = tau."""
+    p = dict(PLANT, **overrides)
+    u1, u2 = p["tau1"] + p["tau2"], p["tau1"] - p["tau2"]
+
+    def rhs(_t, s):
+        x, y, theta, v, omega = s
+        return [v * np.cos(theta), v * np.sin(theta), omega,
+                p["c"] * omega ** 2 + u1 / (p["m"] * p["r"]),
+                (p["b"] * u2 / (2 * p["r"]) - p["m"] * p["c"] * v * omega) / p["J"]]
+
+    s0 = [p["x0"], p["y0"], p["theta0"], p["v0"], p["omega0"]]
+    sol = solve_ivp(rhs, (t_eval[0], t_eval[-1]), s0, method="DOP853", t_eval=t_eval,
+                    rtol=1e-13, atol=1e-13)
+    assert sol.success, sol.message
+    x, y, theta, v, omega = sol.y
+    return dict(x=x, y=y, theta=theta, v=v, omega=omega,
+                phi1_dot=(v + p["b"] * omega / 2) / p["r"],
+                phi2_dot=(v - p["b"] * omega / 2) / p["r"])
+
+
+def controller_solution(t_eval, k1=2.0, k2=2.0, gamma=2.0, R=2.0, a_hat0=1.0):
+    """The digital controller with its inputs held: the projection (17), eq. (20), (22) and
+    omega_d' along (18) are constant, so rho_hat of (33) is linear in time, and (32) and the
+    inverse of (26) give the torques (u1 = 0 at v = v_ref)."""
+    m = CONTROLLER_INPUTS
+    rho = np.hypot(m["x"], m["y"])
+    psi = np.arctan2(m["y"], m["x"])
+    e_y = R - rho
+    e_theta = (m["theta"] - psi - np.pi / 2 + np.pi) % (2 * np.pi) - np.pi
+    p = dict(PAPER, R=R, v=m["v"], k1=k1)
+    w_d = omega_d(e_y, e_theta, p)
+    e_y_dot = m["v"] * np.sin(e_theta)
+    e_theta_dot = m["omega"] - omega_r(e_y, e_theta, p)
+    h = 1e-30
+    w_d_dot = np.imag(omega_d(e_y + 1j * h * e_y_dot, e_theta + 1j * h * e_theta_dot, p)) / h
+    e_omega = m["omega"] - w_d
+    w = -k2 * e_omega + w_d_dot
+    t = np.asarray(t_eval)
+    rho_hat = 1.0 / a_hat0 - gamma * e_omega * w * t
+    u2 = rho_hat * w
+    ones = np.ones_like(t)
+    return dict(tau1=u2 / 2, tau2=-u2 / 2, e_y=e_y * ones, e_theta=e_theta * ones,
+                e_omega=e_omega * ones, omega_d=w_d * ones, rho_hat=rho_hat)
+
+
+REFERENCES = {
+    "DiffDriveRobot": lambda t: solve(t),
+    "DiffDrivePlant": lambda t: plant_solution(t),
+    "AdaptivePathController": lambda t: controller_solution(t),
+}
+INPUTS = {
+    "DiffDrivePlant": {"tau1": PLANT["tau1"], "tau2": PLANT["tau2"]},
+    "AdaptivePathController": CONTROLLER_INPUTS,
+}
+
+
+def write_csv(path, time, columns):
+    names = ["time", *columns]
+    with open(path, "w") as f:
+        f.write(",".join(f'"{n}"' for n in names) + "\n")
+        for i, t in enumerate(time):
+            f.write(",".join(repr(float(v)) for v in [t, *(columns[n][i] for n in columns)]))
+            f.write("\n")
+
+
+if __name__ == "__main__":
+    import sys
+
+    model, out = sys.argv[1], sys.argv[2]
+    time = np.linspace(0.0, 20.0, 2001)
+    write_csv(out, time, REFERENCES[model](time))
+    if model in INPUTS and len(sys.argv) > 3:
+        write_csv(sys.argv[3], np.array([0.0, 20.0]),
+                  {k: np.array([v, v]) for k, v in INPUTS[model].items()})

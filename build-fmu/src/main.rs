@@ -2,6 +2,11 @@
 //! DiffDrivePlant, AdaptivePathController) builds the release library, writes and checks
 //! `modelDescription.xml`, and packs `target/fmu/<modelIdentifier>.fmu` (FMI 2.0, section
 //! 2.4: a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`).
+//!
+//! `cargo run --release -p build-fmu -- --cross-check DIR` also writes the fmi-cross-check
+//! layout `DIR/fmus/2.0/cs/linux64/build-fmu/<version>/<Model>/`: the FMU, `_ref.opt`,
+//! `_ref.csv` from the independent scipy solution of `tests/reference.py` (run with the
+//! project's `.venv`), `_in.csv` for the FMUs with inputs, and a README.
 
 use std::fs;
 use std::io::Write;
@@ -12,7 +17,7 @@ use diffdrive_fmu::adaptive_controller::AdaptivePathController;
 use diffdrive_fmu::fmi;
 use diffdrive_fmu::plant::DiffDrivePlant;
 use diffdrive_fmu::robot::Robot;
-use model_description::ModelDescription;
+use model_description::{Causality, ModelDescription};
 use zip::write::SimpleFileOptions;
 
 type Result<T> = std::result::Result<T, String>;
@@ -105,17 +110,73 @@ fn build(root: &Path, feature: Option<&str>, description: ModelDescription) -> R
     Ok(fmu)
 }
 
-fn run() -> Result<Vec<PathBuf>> {
+/// One model's folder of the fmi-cross-check layout.
+fn cross_check(root: &Path, dir: &Path, fmu: &Path, md: &ModelDescription) -> Result<()> {
+    let id = md.model_identifier;
+    let version = env!("CARGO_PKG_VERSION");
+    let out = dir.join(format!("fmus/2.0/cs/linux64/build-fmu/{version}/{id}"));
+    fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    fs::copy(fmu, out.join(format!("{id}.fmu"))).map_err(|e| e.to_string())?;
+    let de = &md.default_experiment;
+    let opt = format!(
+        "StartTime,{}\nStopTime,{}\nStepSize,{}\nRelTol,1e-6\n",
+        de.start_time, de.stop_time, de.step_size
+    );
+    fs::write(out.join(format!("{id}_ref.opt")), opt).map_err(|e| e.to_string())?;
+    let python = root.join(".venv/bin/python");
+    if !python.exists() {
+        return Err(format!("{} is missing: run scripts/setup-venv first", python.display()));
+    }
+    let has_inputs = md.variables.iter().any(|v| v.causality == Causality::Input);
+    let mut cmd = Command::new(python);
+    cmd.current_dir(root).arg("tests/reference.py").arg(id).arg(out.join(format!("{id}_ref.csv")));
+    if has_inputs {
+        cmd.arg(out.join(format!("{id}_in.csv")));
+    }
+    let status = cmd.status().map_err(|e| format!("cannot run the reference: {e}"))?;
+    if !status.success() {
+        return Err(format!("the reference solution of {id} failed: {status}"));
+    }
+    let readme = format!(
+        "# {id}\n\n{}\n\nExported by build-fmu {version} (Rust). `{id}_ref.csv` is an \
+         independent solution (scipy DOP853, rtol = atol = 1e-13) of the paper's equations, \
+         not the FMU's own output{}. See `documentation/index.html` inside the FMU.\n",
+        md.description,
+        if has_inputs { "; the inputs are held at the values of `_in.csv`" } else { "" }
+    );
+    fs::write(out.join("README.md"), readme).map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn run(cross_check_dir: Option<PathBuf>) -> Result<Vec<PathBuf>> {
     let root = workspace_root();
-    Ok(vec![
-        build(&root, None, fmi::description::<Robot>())?,
-        build(&root, Some("plant"), fmi::description::<DiffDrivePlant>())?,
-        build(&root, Some("controller"), fmi::description::<AdaptivePathController>())?,
-    ])
+    let models = [
+        (None, fmi::description::<Robot>()),
+        (Some("plant"), fmi::description::<DiffDrivePlant>()),
+        (Some("controller"), fmi::description::<AdaptivePathController>()),
+    ];
+    let mut built = Vec::new();
+    for (feature, md) in models {
+        let fmu = build(&root, feature, md.clone())?;
+        if let Some(dir) = &cross_check_dir {
+            cross_check(&root, dir, &fmu, &md)?;
+        }
+        built.push(fmu);
+    }
+    Ok(built)
 }
 
 fn main() -> ExitCode {
-    match run() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let cross_check_dir = match args.as_slice() {
+        [] => None,
+        [flag, dir] if flag == "--cross-check" => Some(PathBuf::from(dir)),
+        _ => {
+            eprintln!("usage: build-fmu [--cross-check DIR]");
+            return ExitCode::from(2);
+        }
+    };
+    match run(cross_check_dir) {
         Ok(fmus) => {
             for fmu in fmus {
                 println!("built {}", fmu.display());

@@ -1,8 +1,10 @@
 //! AdaptivePathController: the two-layer controller of Section 4 alone as an FMU, a digital
 //! controller. At each communication point it reads the measured pose and velocities,
 //! outputs the torques of eq. (22), (32) and (26), and over the step integrates its own
-//! state (rho_hat of eq. 33 and the tracked projection point) from the sampled, held
-//! measurements. The control law is the one of [`crate::model::controller`].
+//! state, rho_hat of eq. (33), from the sampled, held measurements. It also keeps the side of
+//! the path's centre of curvature the last measurement was on, so that a robot that crossed
+//! it between two samples is refused (eq. 20 singular) rather than projected on the far side.
+//! The control law is the one of [`crate::model::controller`].
 
 use model_description::DefaultExperiment;
 
@@ -18,9 +20,9 @@ const fn at(name: &str) -> usize {
     index_of(&VARIABLES, name)
 }
 
-/// The controller's own state `[rho_hat, s, b_x, b_y]`: the estimate of eq. (33), the arc
-/// length of the projection point and its branch vector (see [`Path::project`]).
-type Internal = [f64; 4];
+/// The controller's own state `[rho_hat, b_x, b_y]`: the estimate of eq. (33) and the branch
+/// vector of the last accepted measurement (see [`Path::project`]).
+type Internal = [f64; 3];
 const RHO_HAT: usize = 0;
 
 #[derive(Clone, Debug)]
@@ -38,7 +40,7 @@ impl Default for AdaptivePathController {
             values: [0.0; N],
             controller: Controller::default(),
             path: Path::default(),
-            internal: [0.0; 4],
+            internal: [0.0; 3],
             control: Control::default(),
         }
     }
@@ -75,7 +77,7 @@ impl AdaptivePathController {
         let v = &self.values;
         let heading = Heading::new(v[const { at("theta") }]);
         let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
-        let branch = (self.internal[2], self.internal[3]);
+        let branch = (self.internal[1], self.internal[2]);
         let projection = self.path.project(x, y, &heading, branch).map_err(|e| e.to_string())?;
         let meas =
             Measurement { projection, v: v[const { at("v") }], omega: v[const { at("omega") }] };
@@ -129,24 +131,19 @@ impl Model for AdaptivePathController {
                 return Err(format!("a_hat_0 = {a_hat_0} must be finite and > 0"));
             }
             let (bx, by) = self.path.start_branch();
-            self.internal = [1.0 / a_hat_0, 0.0, bx, by];
+            self.internal = [1.0 / a_hat_0, bx, by];
         }
         self.control()
     }
 
-    /// Integrates the internal state over the step with the measurements held (its rates
-    /// are then constant: rho_hat and s linearly, the branch vector by a rotation).
+    /// Integrates rho_hat over the step with the measurements held (its rate is then
+    /// constant) and remembers the side of the centre of curvature they were on.
     fn step(&mut self, h: f64) -> Result<(), StepFailure> {
         let before = self.internal;
-        let c = self.control;
-        let (sin, cos) = (c.omega_r * h).sin_cos();
-        let [rho_hat, s, bx, by] = before;
-        self.internal = [
-            rho_hat + h * c.rho_hat_dot,
-            s + h * c.s_dot,
-            cos * bx - sin * by,
-            sin * bx + cos * by,
-        ];
+        let v = &self.values;
+        let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
+        let (bx, by) = self.path.branch_at(x, y).unwrap_or((before[1], before[2]));
+        self.internal = [before[RHO_HAT] + h * self.control.rho_hat_dot, bx, by];
         self.control().map_err(|message| {
             self.internal = before;
             StepFailure { advanced: 0.0, message }

@@ -110,6 +110,18 @@ impl Path {
         }
     }
 
+    /// The branch of [`Path::project`] at a point on this side of the centre of curvature:
+    /// the unit vector from the centre to the point (for the line, which has none, fixed).
+    pub fn branch_at(&self, x: f64, y: f64) -> Option<(f64, f64)> {
+        match *self {
+            Path::Circle { .. } => {
+                let rho = (x * x + y * y).sqrt();
+                (rho > 0.0 && rho.is_finite()).then(|| (x / rho, y / rho))
+            }
+            Path::Line => Some((0.0, 1.0)),
+        }
+    }
+
     /// Projects the pose on the path, eq. (17). `branch` points from the centre of curvature
     /// to the projection point as followed continuously (it turns at omega_r of eq. 20); a
     /// pose on the far side of the centre from it, or where `1 - c_r e_y <= 0`, is refused.
