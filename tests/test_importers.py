@@ -45,3 +45,44 @@ def test_fmu_carries_documentation_of_every_variable_and_an_icon(name):
             assert f"<td>{v.unit}</td>" in html, (v.name, v.unit)
     assert "a = b/(2 r J)" in html, "the corrected eq. (25)"
     assert "eq. (14)" in html.replace("Eq.", "eq.")
+
+
+def test_ecos_gives_the_fmpy_trajectory_of_the_monolithic_fmu():
+    from ecospy import EcosSimulation, EcosSimulationStructure
+    from fmpy import simulate_fmu
+
+    ref = simulate_fmu(str(FMUS / "DiffDriveRobot.fmu"), output_interval=0.01)
+    with EcosSimulationStructure() as structure:
+        structure.add_model("robot", str(FMUS / "DiffDriveRobot.fmu"))
+        with EcosSimulation(structure=structure, step_size=0.01) as sim:
+            sim.init()
+            for k in range(1, 21):
+                sim.step(100)
+                for name in ("x", "y", "e_y", "rho_hat"):
+                    expected = ref[name][100 * k]
+                    assert abs(sim.get_real(f"robot::{name}") - expected) < 1e-9, (k, name)
+
+
+def test_ecos_couples_plant_and_controller_like_the_fmpy_master():
+    from ecospy import EcosSimulation, EcosSimulationStructure
+
+    sys.path.insert(0, str(FMUS.parent.parent / "examples"))
+    from cosim_master import MEASURED, TORQUES, simulate_coupled
+
+    h = 1e-3
+    ref = simulate_coupled(h)
+    with EcosSimulationStructure() as structure:
+        structure.add_model("plant", str(FMUS / "DiffDrivePlant.fmu"))
+        structure.add_model("ctrl", str(FMUS / "AdaptivePathController.fmu"))
+        for name in MEASURED:
+            structure.make_real_connection(f"plant::{name}", f"ctrl::{name}")
+        for name in TORQUES:
+            structure.make_real_connection(f"ctrl::{name}", f"plant::{name}")
+        with EcosSimulation(structure=structure, step_size=h) as sim:
+            sim.init()
+            for k in range(1, 21):
+                sim.step(1000)
+                for name in ("x", "y"):
+                    got = sim.get_real(f"plant::{name}")
+                    assert abs(got - ref[name][1000 * k]) < 2e-3, (k, name, got)
+            assert abs(sim.get_real("ctrl::e_y")) < 2e-3
