@@ -184,12 +184,12 @@ fn main() {
     }
     println!("DiffDriveRobot benchmark: paper scenario 0..20 s, every output read at every step");
     println!(
-        "{:>8} {:>8} {:>14} {:>14} {:>10}",
-        "step", "steps", "FMU ns/step", "direct ns/step", "FMU/direct"
+        "{:>8} {:>8} {:>14} {:>14} {:>10} {:>14}",
+        "step", "steps", "FMU ns/step", "direct ns/step", "FMU/direct", "(of medians)"
     );
     for h in [1e-4, 1e-3, 1e-2] {
         let n = (STOP / h).round();
-        let reps = if h < 1e-3 { 5 } else { 15 };
+        let reps = if h < 1e-3 { 9 } else { 41 };
         let (mut fmu, mut direct) = (Vec::new(), Vec::new());
         for _ in 0..reps {
             // interleaved, so that machine noise hits both alike
@@ -199,9 +199,15 @@ fn main() {
             fmu.push(a / n * 1e9);
             direct.push(b / n * 1e9);
         }
-        let (fm, dm) = (median(fmu), median(direct));
-        println!("{h:>8} {n:>8} {fm:>14.1} {dm:>14.1} {:>10.3}", fm / dm);
-        println!("result step={h} fmu_ns={fm:.2} direct_ns={dm:.2} ratio={:.4}", fm / dm);
+        // the fastest of many interleaved runs estimates the cost without the machine's noise
+        let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+        let (fm, dm) = (min(&fmu), min(&direct));
+        let ratio_median = median(fmu) / median(direct);
+        println!("{h:>8} {n:>8} {fm:>14.1} {dm:>14.1} {:>10.3} {ratio_median:>14.3}", fm / dm);
+        println!(
+            "result step={h} fmu_ns={fm:.2} direct_ns={dm:.2} ratio={:.4} ratio_median={ratio_median:.4}",
+            fm / dm
+        );
     }
 
     let f = &bench.lib.f;
