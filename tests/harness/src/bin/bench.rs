@@ -3,7 +3,8 @@
 //! Over the paper's 20 s scenario, for communication steps 1e-4, 1e-3, 1e-2 s:
 //! - ns per fmi2DoStep + fmi2GetReal of every output, through the library loaded with dlopen;
 //! - ns per step of the same closed loop through the model's own step function (no FMI
-//!   layer), in the same run, interleaved, and the ratio of the two;
+//!   layer), in the same run, interleaved, and the ratio of the two (of the fastest runs,
+//!   and of the medians);
 //! - heap allocations per fmi2DoStep and per fmi2GetReal (a counting allocator around the
 //!   same FMI functions linked into this process);
 //! - the cost of fmi2Instantiate..fmi2ExitInitializationMode and of FMU-state operations.
