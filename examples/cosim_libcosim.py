@@ -2,7 +2,7 @@
 (libcosimpy): fixed communication step, outputs connected to inputs. libcosim reads a
 slave's outputs right after its step, so the controller's torques reach the plant one step
 later than in the fmpy master (both are first order in the step). Writes
-out/libcosim_<step>.csv and prints the deviation from DiffDriveRobot.
+out/libcosim_<step>.csv and out/libcosim.png and prints the deviation from DiffDriveRobot.
 
     python examples/cosim_libcosim.py [--step 0.001]
 """
@@ -16,7 +16,8 @@ from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
-from cosim_master import FMUS, MEASURED, RECORDED, TORQUES, deviation, simulate_monolithic
+from cosim_master import (FMUS, MEASURED, RECORDED, TORQUES, deviation, plot_against_monolithic,
+                          simulate_monolithic)
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -68,6 +69,9 @@ def main():
     mono = simulate_monolithic(args.step)
     print(f"libcosim plant + controller at {args.step:g} s against DiffDriveRobot: "
           f"max deviation of x, y, e_y, e_theta {deviation(res, mono):.3e}")
+    plot_against_monolithic(res, mono, f"plant + controller (libcosim), h = {args.step:g} s",
+                            out / "libcosim.png")
+    print(f"wrote {out / f'libcosim_{args.step:g}.csv'} and {out / 'libcosim.png'}")
 
 
 if __name__ == "__main__":

@@ -84,6 +84,26 @@ def deviation(coupled, mono, names=("x", "y", "e_y", "e_theta")):
     return max(np.max(np.abs(coupled[n] - mono[n][idx])) for n in names)
 
 
+def plot_against_monolithic(coupled, mono, label, path):
+    """Trajectory and error coordinates of a coupled run over DiffDriveRobot's."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    axes[0].plot(mono["x"], mono["y"], label="DiffDriveRobot")
+    axes[0].plot(coupled["x"], coupled["y"], "--", label=label)
+    axes[0].set(xlabel="x [m]", ylabel="y [m]", aspect="equal", title="Trajectory")
+    axes[0].legend(fontsize=8)
+    for name in ("e_y", "e_theta", "e_omega"):
+        axes[1].plot(mono["time"], mono[name], label=f"{name} monolithic")
+        axes[1].plot(coupled["time"], coupled[name], "--", label=f"{name} coupled")
+    axes[1].set(xlabel="t [s]", title="Error coordinates")
+    axes[1].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=float, default=1e-3)
@@ -98,21 +118,8 @@ def main():
                delimiter=",", header=",".join(names), comments="")
     print(f"coupled plant + controller at {args.step:g} s against DiffDriveRobot: "
           f"max deviation of x, y, e_y, e_theta {deviation(coupled, mono):.3e}")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    axes[0].plot(mono["x"], mono["y"], label="DiffDriveRobot")
-    axes[0].plot(coupled["x"], coupled["y"], "--", label=f"plant + controller, h = {args.step:g} s")
-    axes[0].set(xlabel="x [m]", ylabel="y [m]", aspect="equal", title="Trajectory")
-    axes[0].legend()
-    for name in ("e_y", "e_theta", "e_omega"):
-        axes[1].plot(mono["time"], mono[name], label=f"{name} monolithic")
-        axes[1].plot(coupled["time"], coupled[name], "--", label=f"{name} coupled")
-    axes[1].set(xlabel="t [s]", title="Error coordinates")
-    axes[1].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "cosim.png", dpi=110)
+    plot_against_monolithic(coupled, mono, f"plant + controller (fmpy), h = {args.step:g} s",
+                            out / "cosim.png")
     print(f"wrote {out / f'cosim_{args.step:g}.csv'} and {out / 'cosim.png'}")
 
 

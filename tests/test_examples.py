@@ -49,3 +49,11 @@ def test_robustness_sweep_tabulates_final_errors_and_estimates(tmp_path):
     assert np.all(on_axle["final_e_y"] < 1e-3), "c = 0: the paper's case converges"
     assert np.all(data["final_e_y"] < 0.1)
     assert "a_hat(20)" in text
+
+
+def test_cosim_examples_write_csv_and_plot_against_the_monolithic_fmu(tmp_path):
+    for script, stem in (("cosim_master.py", "cosim"), ("cosim_libcosim.py", "libcosim")):
+        text = run(script, "--step", "0.01", "--out", str(tmp_path))
+        assert "max deviation" in text
+        assert (tmp_path / f"{stem}_0.01.csv").stat().st_size > 10000
+        assert (tmp_path / f"{stem}.png").stat().st_size > 10000
