@@ -393,4 +393,29 @@ mod tests {
         longer.extend_from_slice(&[0; 16]);
         assert!(i.deserialize(&longer).is_ok(), "bytes past the state's length are ignored");
     }
+
+    /// The one-copy path of fmi2GetReal answers exactly like reading one by one, and a run
+    /// that crosses an Integer variable is refused.
+    #[test]
+    fn get_real_of_a_run_equals_reading_one_by_one() {
+        let mut i = initialized();
+        i.do_step(0.0, 0.5).unwrap();
+        let run: Vec<u32> = (vr("x")..VARIABLES.len() as u32).collect();
+        let mut bulk = vec![0.0; run.len()];
+        i.get_real(&run, &mut bulk).unwrap();
+        let single: Vec<f64> = run
+            .iter()
+            .map(|v| {
+                let mut x = [0.0];
+                i.get_real(&[*v], &mut x).unwrap();
+                x[0]
+            })
+            .collect();
+        assert_eq!(bulk, single);
+        let across = [vr("h_max"), vr("path_type"), vr("v_ref")];
+        let r = i.get_real(&across, &mut [0.0; 3]);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("Integer path_type")));
+        let beyond = [VARIABLES.len() as u32 - 1, VARIABLES.len() as u32];
+        assert!(i.get_real(&beyond, &mut [0.0; 2]).is_err());
+    }
 }

@@ -86,6 +86,20 @@ pub struct Instance<M> {
     log: LogSink,
     /// bit i enables LOG_CATEGORIES[i]
     categories: u8,
+    /// how many Real variables follow in a row from each value reference on (for the
+    /// one-copy path of fmi2GetReal)
+    real_runs: Box<[u32]>,
+}
+
+/// For each value reference, the number of Real variables from it on without a gap.
+fn real_runs(variables: &[Variable]) -> Box<[u32]> {
+    let mut runs = vec![0u32; variables.len()];
+    for i in (0..variables.len()).rev() {
+        if variables[i].is_real() {
+            runs[i] = 1 + runs.get(i + 1).copied().unwrap_or(0);
+        }
+    }
+    runs.into_boxed_slice()
 }
 
 const ALL_CATEGORIES: u8 = (1 << LOG_CATEGORIES.len()) - 1;
@@ -119,6 +133,7 @@ impl<M: Model> Instance<M> {
             core: Core::fresh(),
             log,
             categories: if logging_on { ALL_CATEGORIES } else { 0 },
+            real_runs: real_runs(M::VARIABLES),
         })
     }
 
@@ -272,6 +287,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    #[cold]
     fn variable(&self, vr: u32, type_name: &str) -> Result<&'static Variable, Fault> {
         match M::VARIABLES.get(vr as usize) {
             Some(v) if v.type_name() == type_name => Ok(v),
@@ -284,11 +300,24 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// fmi2GetReal: array reads, after the model brought derived values up to date.
+    /// fmi2GetReal: array reads, after the model brought derived values up to date. A run
+    /// of consecutive Real value references (as importers ask for the outputs) is one copy.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Fault> {
         self.require(Func::GetReal)?;
         self.refresh()?;
         let store = self.core.model.values();
+        if let Some(&first) = vrs.first() {
+            // branch-free check that vrs is first, first + 1, ...
+            let gaps = vrs.iter().zip(first..).fold(0, |acc, (vr, k)| acc | (vr ^ k));
+            let run = self.real_runs.get(first as usize).copied().unwrap_or(0) as usize;
+            if gaps == 0 && run >= vrs.len() {
+                let first = first as usize;
+                if let Some(src) = store.get(first..first + vrs.len()) {
+                    values.copy_from_slice(src);
+                    return Ok(());
+                }
+            }
+        }
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             let i = *vr as usize;
             match (M::VARIABLES.get(i), store.get(i)) {
