@@ -36,3 +36,13 @@ def test_controller_integrates_rho_hat_from_held_measurements():
     steps = np.diff(rho)
     assert np.max(np.abs(steps - steps[0])) < 1e-15 * 10
     assert abs(steps[0]) > 1e-3
+
+
+def test_controller_starts_from_any_measured_pose_on_either_side_of_the_centre():
+    """Before the first sample the controller takes the side of the centre from the
+    measurement: a robot at (-1.5, 0) heading -pi/2 is 0.5 m inside the circle."""
+    res = simulate_fmu(str(FMUS / "AdaptivePathController.fmu"), stop_time=0.1,
+                       output_interval=0.1,
+                       start_values={"x": -1.5, "y": 0.0, "theta": -np.pi / 2})
+    assert res["e_y"][0] == pytest.approx(0.5, abs=1e-12)
+    assert res["e_theta"][0] == pytest.approx(0.0, abs=1e-12)

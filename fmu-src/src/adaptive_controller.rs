@@ -130,7 +130,9 @@ impl Model for AdaptivePathController {
             if !(a_hat_0.is_finite() && a_hat_0 > 0.0) {
                 return Err(format!("a_hat_0 = {a_hat_0} must be finite and > 0"));
             }
-            let (bx, by) = self.path.start_branch();
+            // before the first sample there is no history: the branch is the measurement's
+            let (x, y) = (self.values[const { at("x") }], self.values[const { at("y") }]);
+            let (bx, by) = self.path.branch_at(x, y).unwrap_or(self.path.start_branch());
             self.internal = [1.0 / a_hat_0, bx, by];
         }
         self.control()
