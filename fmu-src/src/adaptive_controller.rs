@@ -6,13 +6,11 @@
 //! it between two samples is refused (eq. 20 singular) rather than projected on the far side.
 //! The control law is the one of [`crate::model::controller`].
 
-use model_description::DefaultExperiment;
-
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
 use crate::model::controller::{Control, Controller, Gains, Measurement};
 use crate::model::path::{Heading, Path};
-use crate::shared::UNITS;
+use crate::shared::{PAPER_EXPERIMENT, UNITS};
 
 const N: usize = VARIABLES.len();
 
@@ -110,7 +108,7 @@ impl Model for AdaptivePathController {
         description: "Two-layer adaptive path-following controller of a differential-drive \
                       robot (kinematic loop eq. 22, adaptive velocity loop eq. 32-33), digital",
         units: UNITS,
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 },
+        default_experiment: PAPER_EXPERIMENT,
     };
 
     const VARIABLES: &'static [Variable] = &VARIABLES;

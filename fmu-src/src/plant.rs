@@ -1,14 +1,13 @@
 //! DiffDrivePlant: the robot's dynamics alone (eq. 5, 12-16) as an FMU, driven by the wheel
 //! torques as inputs; [`VARIABLES`] is the one declaration of its variables.
 
-use model_description::DefaultExperiment;
 use nalgebra::Vector2;
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
 use crate::integrator;
 use crate::model::dynamics::{Plant, PlantState, RobotParams};
-use crate::shared::{check_internal_step, check_substeps, UNITS};
+use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
 
 const N: usize = VARIABLES.len();
 
@@ -64,7 +63,7 @@ impl Model for DiffDrivePlant {
         description: "Differential-drive mobile robot dynamics (Boltzmann-Hamel, eq. 12-16 \
                       with the corrected H), driven by the two wheel torques",
         units: UNITS,
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 },
+        default_experiment: PAPER_EXPERIMENT,
     };
 
     const VARIABLES: &'static [Variable] = &VARIABLES;

@@ -2,15 +2,13 @@
 //! [`VARIABLES`] is the one declaration of the FMU's variables; the model description is
 //! written from it, and the model keeps every value in one array indexed by value reference.
 
-use model_description::DefaultExperiment;
-
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
 use crate::model::closed_loop::{ClosedLoop, InitialErrors, Outputs, State};
 use crate::model::controller::{Controller, Gains};
 use crate::model::dynamics::{Plant, RobotParams};
 use crate::model::path::Path;
-use crate::shared::{check_internal_step, check_substeps, UNITS};
+use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
 
 const N: usize = VARIABLES.len();
 
@@ -115,7 +113,7 @@ impl Model for Robot {
         description: "Differential-drive mobile robot (Boltzmann-Hamel dynamics) following a \
                       path under a two-layer adaptive controller that estimates its inertia",
         units: UNITS,
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 },
+        default_experiment: PAPER_EXPERIMENT,
     };
 
     const VARIABLES: &'static [Variable] = &VARIABLES;

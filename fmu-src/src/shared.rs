@@ -1,7 +1,7 @@
 //! What the three FMUs of this crate share: their unit definitions and the rules on the
 //! internal step.
 
-use model_description::{BaseUnit, Unit};
+use model_description::{BaseUnit, DefaultExperiment, Unit};
 
 use crate::fmi::StepFailure;
 
@@ -23,6 +23,10 @@ pub const UNITS: &[Unit] = &[
     u("1/(kg.m2)", -1, -2, 0, 0),
     u("kg.m2.s2", 1, 2, 2, 0),
 ];
+
+/// The paper's Section 5 run: 0 to 20 s, communication step 0.01 s.
+pub const PAPER_EXPERIMENT: DefaultExperiment =
+    DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
 
 /// The shortest internal step a user may ask for.
 pub const MIN_STEP: f64 = 1e-9;

@@ -152,8 +152,8 @@ impl Variable {
     }
 }
 
-/// The index of the variable called `name` in `table`, at compile time: a misspelt name
-/// does not compile.
+/// The index of the variable called `name` in `table`. Meant for `const { }` blocks, where
+/// a misspelt name fails to compile rather than panicking at run time.
 pub const fn index_of(table: &[Variable], name: &str) -> usize {
     let mut i = 0;
     while i < table.len() {
