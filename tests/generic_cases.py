@@ -1,0 +1,77 @@
+"""Hostile calls that apply to any of the three FMUs, driven from its model description:
+`python generic_cases.py FMU` runs them all in this process (test_all_fmus.py starts one
+process per FMU, so a crash is a failure)."""
+import ctypes as C
+import math
+import sys
+
+from raw_fmu import DISCARD, ERROR, LAST_SUCCESSFUL_TIME, OK, SIGNATURES, Instance, Library, vrs
+
+
+def outputs_of(lib):
+    return [v.name for v in lib.md.modelVariables if v.causality == "output"]
+
+
+def run(lib):
+    d = lib.dll
+    # a NULL component everywhere
+    for name, (res, args) in SIGNATURES.items():
+        if args and args[0] is C.c_void_p and name != "fmi2Instantiate":
+            zeros = [a() if isinstance(a, type) and issubclass(a, C._SimpleCData) else None
+                     for a in args[1:]]
+            status = getattr(d, name)(None, *zeros)
+            assert status in (None, ERROR), (name, status)
+    # refusals that change nothing, then a normal run
+    s = Instance(lib)
+    assert s.step(0.0, 0.1) == ERROR
+    first_input = next(v.name for v in lib.md.modelVariables if v.causality == "input")
+    assert s.set(**{first_input: math.nan}) == ERROR
+    s.initialize()
+    n = len(lib.md.modelVariables)
+    out = (C.c_double * 1)()
+    assert s.f("fmi2GetReal", vrs(n), 1, out) == ERROR
+    assert s.f("fmi2GetReal", None, 1, out) == ERROR
+    assert s.set(**{outputs_of(lib)[0]: 1.0}) == ERROR
+    t = 0.0
+    for _ in range(50):
+        assert s.step(t, 0.01) == OK, lib.text()
+        t += 0.01
+    # FMU state: serialize, refuse corruption, restore into a fresh instance bit-identically
+    state = C.c_void_p()
+    assert s.f("fmi2GetFMUstate", C.byref(state)) == OK
+    size = C.c_size_t()
+    assert s.f("fmi2SerializedFMUstateSize", state, C.byref(size)) == OK
+    buf = C.create_string_buffer(size.value)
+    assert s.f("fmi2SerializeFMUstate", state, buf, size.value) == OK
+    raw = buf.raw
+    bad = C.c_void_p()
+    for corrupt in (raw[:-1], raw[:20] + bytes([raw[20] ^ 1]) + raw[21:]):
+        assert s.f("fmi2DeSerializeFMUstate", corrupt, len(corrupt), C.byref(bad)) == ERROR
+    names = outputs_of(lib)
+    for _ in range(20):
+        assert s.step(t, 0.01) == OK
+        t += 0.01
+    expected = s.get(*names)
+    fresh = Instance(lib, name=b"fresh")
+    restored = C.c_void_p()
+    assert fresh.f("fmi2DeSerializeFMUstate", raw, len(raw), C.byref(restored)) == OK
+    assert fresh.f("fmi2SetFMUstate", restored) == OK
+    t2 = 0.5
+    for _ in range(20):
+        assert fresh.step(t2, 0.01) == OK
+        t2 += 0.01
+    assert fresh.get(*names) == expected
+    # a huge step ends quickly (Discard for the integrating FMUs; the digital controller
+    # takes it) and leaves no NaN behind
+    assert fresh.step(t2, 1e300) in (OK, DISCARD)
+    assert not any(math.isnan(x) for x in fresh.get(*names))
+    last = (C.c_double * 1)()
+    assert fresh.f("fmi2GetRealStatus", LAST_SUCCESSFUL_TIME, last) == OK
+    for inst, st in ((s, state), (fresh, restored)):
+        assert inst.f("fmi2FreeFMUstate", C.byref(st)) == OK
+        inst.free()
+
+
+if __name__ == "__main__":
+    run(Library(sys.argv[1]))
+    print("generic cases: ok")
