@@ -47,12 +47,10 @@ impl Default for AdaptivePathController {
 impl AdaptivePathController {
     fn build(&mut self) -> Result<(), String> {
         let v = &self.values;
-        self.path = match v[const { at("path_type") }] as i32 {
-            0 => Path::Circle { radius: v[const { at("path_radius") }] },
-            1 => Path::Line,
-            k => return Err(format!("path_type = {k} must be 0 (circle) or 1 (line)")),
-        };
-        self.path.validate()?;
+        self.path = Path::from_parameters(
+            v[const { at("path_type") }] as i32,
+            v[const { at("path_radius") }],
+        )?;
         let gains = Gains {
             k1: v[const { at("k1") }],
             k2: v[const { at("k2") }],

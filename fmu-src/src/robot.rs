@@ -42,12 +42,10 @@ const fn at(name: &str) -> usize {
 impl Robot {
     fn build(&self) -> Result<ClosedLoop, String> {
         let v = &self.values;
-        let path = match v[const { at("path_type") }] as i32 {
-            0 => Path::Circle { radius: v[const { at("path_radius") }] },
-            1 => Path::Line,
-            k => return Err(format!("path_type = {k} must be 0 (circle) or 1 (line)")),
-        };
-        path.validate()?;
+        let path = Path::from_parameters(
+            v[const { at("path_type") }] as i32,
+            v[const { at("path_radius") }],
+        )?;
         let gains = Gains {
             k1: v[const { at("k1") }],
             k2: v[const { at("k2") }],

@@ -68,6 +68,17 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 impl Path {
+    /// The path the parameters `path_type` (0 circle, 1 line) and `path_radius` name.
+    pub fn from_parameters(path_type: i32, radius: f64) -> Result<Path, String> {
+        let path = match path_type {
+            0 => Path::Circle { radius },
+            1 => Path::Line,
+            k => return Err(format!("path_type = {k} must be 0 (circle) or 1 (line)")),
+        };
+        path.validate()?;
+        Ok(path)
+    }
+
     pub fn validate(&self) -> Result<(), String> {
         match *self {
             Path::Circle { radius } if !(radius.is_finite() && radius > 0.0) => {
