@@ -6,9 +6,6 @@ out/libcosim_<step>.csv and out/libcosim.png and prints the deviation from DiffD
 
     python examples/cosim_libcosim.py [--step 0.001]
 """
-import argparse
-import pathlib
-
 import numpy as np
 from fmpy import read_model_description
 from libcosimpy.CosimExecution import CosimExecution
@@ -16,10 +13,7 @@ from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
-from cosim_master import (FMUS, MEASURED, RECORDED, TORQUES, deviation, plot_against_monolithic,
-                          simulate_monolithic)
-
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+from cosim_master import FMUS, MEASURED, RECORDED, TORQUES, run_example
 
 
 def refs(name):
@@ -55,24 +49,5 @@ def simulate_libcosim(step, stop=20.0):
     return {name: table[:, i] for i, name in enumerate(names)}
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--step", type=float, default=1e-3)
-    parser.add_argument("--out", default=str(ROOT / "out"))
-    args = parser.parse_args()
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    res = simulate_libcosim(args.step)
-    names = list(res)
-    np.savetxt(out / f"libcosim_{args.step:g}.csv", np.column_stack([res[n] for n in names]),
-               delimiter=",", header=",".join(names), comments="")
-    mono = simulate_monolithic(args.step)
-    print(f"libcosim plant + controller at {args.step:g} s against DiffDriveRobot: "
-          f"max deviation of x, y, e_y, e_theta {deviation(res, mono):.3e}")
-    plot_against_monolithic(res, mono, f"plant + controller (libcosim), h = {args.step:g} s",
-                            out / "libcosim.png")
-    print(f"wrote {out / f'libcosim_{args.step:g}.csv'} and {out / 'libcosim.png'}")
-
-
 if __name__ == "__main__":
-    main()
+    run_example(simulate_libcosim, "libcosim", "libcosim", __doc__.splitlines()[0])

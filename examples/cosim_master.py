@@ -104,24 +104,27 @@ def plot_against_monolithic(coupled, mono, label, path):
     plt.close(fig)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def run_example(simulate, stem, tool, description):
+    """The command line of both masters: run the coupling, write the CSV and the plot against
+    DiffDriveRobot, print the deviation."""
+    parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--step", type=float, default=1e-3)
     parser.add_argument("--out", default=str(ROOT / "out"))
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    coupled = simulate_coupled(args.step)
+    coupled = simulate(args.step)
     mono = simulate_monolithic(args.step)
     names = list(coupled)
-    np.savetxt(out / f"cosim_{args.step:g}.csv", np.column_stack([coupled[n] for n in names]),
-               delimiter=",", header=",".join(names), comments="")
-    print(f"coupled plant + controller at {args.step:g} s against DiffDriveRobot: "
+    csv = out / f"{stem}_{args.step:g}.csv"
+    np.savetxt(csv, np.column_stack([coupled[n] for n in names]), delimiter=",",
+               header=",".join(names), comments="")
+    print(f"{tool} plant + controller at {args.step:g} s against DiffDriveRobot: "
           f"max deviation of x, y, e_y, e_theta {deviation(coupled, mono):.3e}")
-    plot_against_monolithic(coupled, mono, f"plant + controller (fmpy), h = {args.step:g} s",
-                            out / "cosim.png")
-    print(f"wrote {out / f'cosim_{args.step:g}.csv'} and {out / 'cosim.png'}")
+    plot_against_monolithic(coupled, mono, f"plant + controller ({tool}), h = {args.step:g} s",
+                            out / f"{stem}.png")
+    print(f"wrote {csv} and {out / f'{stem}.png'}")
 
 
 if __name__ == "__main__":
-    main()
+    run_example(simulate_coupled, "cosim", "fmpy", __doc__.splitlines()[0])

@@ -46,11 +46,12 @@ pub fn check_internal_step(h_max: f64) -> Result<(), String> {
 /// A communication step that needs more than [`MAX_SUBSTEPS`] internal steps ends with
 /// fmi2Discard at its start, so the importer can take shorter ones.
 pub fn check_substeps(h: f64, h_max: f64) -> Result<(), StepFailure> {
-    let n = crate::integrator::substeps(h, h_max);
-    if n > MAX_SUBSTEPS {
+    // one division on the hot path; the integrator counts its substeps itself
+    if h / h_max > MAX_SUBSTEPS as f64 {
         let message = format!(
-            "a step of {h} s needs {n} internal steps of h_max = {h_max} s, more than \
-             {MAX_SUBSTEPS}: take shorter communication steps"
+            "a step of {h} s needs {:e} internal steps of h_max = {h_max} s, more than \
+             {MAX_SUBSTEPS}: take shorter communication steps",
+            (h / h_max).ceil()
         );
         return Err(StepFailure { advanced: 0.0, message });
     }
