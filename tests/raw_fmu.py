@@ -1,6 +1,10 @@
 """The FMU's shared library through plain ctypes, the way a careless or hostile importer
-calls it: every argument can be chosen, NULL included. Statuses are returned, never raised."""
+calls it: every argument can be chosen, NULL included. Statuses are returned, never raised.
+With FMU_PLATFORM set (win64, win32, linux32, aarch64-linux) the library of that platform is
+called instead, through fmu-bridge under wine or qemu (remote_fmu.py, platforms.py); with
+FMU_BRIDGE=1 the linux64 library goes through the bridge too (the bridge's own test)."""
 import ctypes as C
+import os
 import pathlib
 import tempfile
 import zipfile
@@ -78,11 +82,19 @@ class Library:
         self.dir = pathlib.Path(tempfile.mkdtemp())
         zipfile.ZipFile(fmu_path).extractall(self.dir)
         self.md = read_model_description(fmu_path)
-        so = self.dir / "binaries" / "linux64" / f"{self.md.coSimulation.modelIdentifier}.so"
-        self.dll = C.CDLL(str(so))
-        for name, (res, args) in SIGNATURES.items():
-            f = getattr(self.dll, name)
-            f.restype, f.argtypes = res, args
+        platform = os.environ.get("FMU_PLATFORM", "linux64")
+        identifier = self.md.coSimulation.modelIdentifier
+        if platform == "linux64" and not os.environ.get("FMU_BRIDGE"):
+            self.dll = C.CDLL(str(self.dir / "binaries" / "linux64" / f"{identifier}.so"))
+            for name, (res, args) in SIGNATURES.items():
+                f = getattr(self.dll, name)
+                f.restype, f.argtypes = res, args
+        else:
+            import platforms
+            from remote_fmu import RemoteLibrary
+            library = platforms.library_in(self.dir, platform, identifier)
+            self.dll = RemoteLibrary(platforms.command(platform, "fmu-bridge", library),
+                                     SIGNATURES, env=platforms.environment(platform))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.messages = []
         self.logger = LOGGER(self._log)

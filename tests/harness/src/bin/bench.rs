@@ -22,7 +22,7 @@ use diffdrive_fmu::fmi::variables::with_start_values;
 use diffdrive_fmu::fmi::Model;
 use diffdrive_fmu::fmi2_exports as linked;
 use diffdrive_fmu::robot::Robot;
-use fmu_harness::{scan_model_description, Callbacks, Component, Library, OK};
+use fmu_importer::{scan_model_description, Callbacks, Component, Library, OK};
 
 struct Counting;
 static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);

@@ -6,7 +6,7 @@ use std::ffi::{c_char, c_int, c_void, CString};
 use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use fmu_harness::{scan_model_description, Callbacks, Component, Library, DISCARD, ERROR, OK};
+use fmu_importer::{scan_model_description, Callbacks, Component, Library, DISCARD, ERROR, OK};
 
 static MESSAGES: AtomicUsize = AtomicUsize::new(0);
 

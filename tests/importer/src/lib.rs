@@ -1,8 +1,9 @@
-//! A minimal native FMI 2.0 importer: loads the FMU's shared library with `dlopen`, as an
-//! importer does, and calls it through its C ABI. Used by the memcheck driver (valgrind)
-//! and the benchmark. It shares no code with the FMU.
+//! A minimal native FMI 2.0 importer: loads the FMU's shared library as an importer does
+//! (`dlopen` on Unix, `LoadLibraryW` on Windows) and calls it through its C ABI. Used by the
+//! memcheck driver (valgrind), the benchmark, and the programs the platform tests run under
+//! wine and qemu (`fmu-run`, `fmu-bridge`). It shares no code with the FMU.
 
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_void, CString};
 
 pub const OK: c_int = 0;
 pub const DISCARD: c_int = 2;
@@ -35,7 +36,7 @@ macro_rules! functions {
                 Ok(Functions {
                     $($name: {
                         let name = CString::new(stringify!($name)).unwrap();
-                        let sym = libc::dlsym(handle, name.as_ptr());
+                        let sym = sys::symbol(handle, &name);
                         if sym.is_null() {
                             return Err(format!("{} is not exported", stringify!($name)));
                         }
@@ -84,22 +85,78 @@ functions! {
     fmi2GetStringStatus: fn(Component, c_int, *mut *const c_char) -> Status;
 }
 
+/// The FMI function count of FMI 2.0 (25 common + 9 co-simulation), as the table above.
+pub const FUNCTION_COUNT: usize = 34;
+
+#[cfg(unix)]
+mod sys {
+    use std::ffi::{c_void, CStr, CString};
+
+    pub unsafe fn open(path: &str) -> Result<*mut c_void, String> {
+        let c_path = CString::new(path).map_err(|e| e.to_string())?;
+        let handle = libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
+        if handle.is_null() {
+            return Err(CStr::from_ptr(libc::dlerror()).to_string_lossy().into_owned());
+        }
+        Ok(handle)
+    }
+
+    pub unsafe fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
+        libc::dlsym(handle, name.as_ptr())
+    }
+
+    pub unsafe fn close(handle: *mut c_void) {
+        libc::dlclose(handle);
+    }
+}
+
+#[cfg(windows)]
+mod sys {
+    use std::ffi::{c_char, c_void, CStr};
+
+    #[link(name = "kernel32")]
+    extern "system" {
+        fn LoadLibraryW(name: *const u16) -> *mut c_void;
+        fn GetProcAddress(module: *mut c_void, name: *const c_char) -> *mut c_void;
+        fn FreeLibrary(module: *mut c_void) -> i32;
+        fn GetLastError() -> u32;
+    }
+
+    pub unsafe fn open(path: &str) -> Result<*mut c_void, String> {
+        // LoadLibrary wants backslashes; wine maps an absolute Unix path to drive Z:.
+        let wide: Vec<u16> = path.replace('/', "\\").encode_utf16().chain([0]).collect();
+        let handle = LoadLibraryW(wide.as_ptr());
+        if handle.is_null() {
+            return Err(format!("LoadLibraryW failed, GetLastError = {}", GetLastError()));
+        }
+        Ok(handle)
+    }
+
+    pub unsafe fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
+        GetProcAddress(handle, name.as_ptr())
+    }
+
+    pub unsafe fn close(handle: *mut c_void) {
+        FreeLibrary(handle);
+    }
+}
+
 /// A loaded FMU library; closed on drop.
 pub struct Library {
     handle: *mut c_void,
     pub f: Functions,
 }
 
+// SAFETY: the handle and the function pointers are plain addresses; the FMU's functions may
+// be called from any thread (each instance from one thread at a time).
+unsafe impl Send for Library {}
+unsafe impl Sync for Library {}
+
 impl Library {
     pub fn open(path: &str) -> Result<Self, String> {
-        let c_path = CString::new(path).map_err(|e| e.to_string())?;
-        // SAFETY: dlopen/dlsym with valid C strings; symbols are cast to their FMI signatures.
+        // SAFETY: the library's symbols are cast to the FMI signatures declared above.
         unsafe {
-            let handle = libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
-            if handle.is_null() {
-                let err = CStr::from_ptr(libc::dlerror()).to_string_lossy().into_owned();
-                return Err(format!("dlopen {path}: {err}"));
-            }
+            let handle = sys::open(path).map_err(|e| format!("loading {path}: {e}"))?;
             let f = Functions::resolve(handle)?;
             Ok(Library { handle, f })
         }
@@ -108,33 +165,62 @@ impl Library {
 
 impl Drop for Library {
     fn drop(&mut self) {
-        // SAFETY: the handle came from dlopen and no instance outlives the library.
-        unsafe {
-            libc::dlclose(self.handle);
-        }
+        // SAFETY: the handle came from sys::open and no instance outlives the library.
+        unsafe { sys::close(self.handle) }
     }
 }
 
 /// Reads `name="..."` attributes of every ScalarVariable from modelDescription.xml text:
 /// (name, valueReference) pairs and the GUID. Enough for a harness; not a general parser.
 pub fn scan_model_description(xml: &str) -> (String, Vec<(String, u32)>) {
-    let attr = |tag: &str, key: &str| -> Option<String> {
-        let start = tag.find(&format!(" {key}=\""))? + key.len() + 3;
-        let end = tag[start..].find('"')? + start;
-        Some(tag[start..end].to_string())
-    };
     let guid = xml
         .split("<fmiModelDescription")
         .nth(1)
-        .and_then(|t| attr(t.split('>').next().unwrap_or(""), "guid"))
+        .and_then(|t| attribute(t.split('>').next().unwrap_or(""), "guid"))
         .unwrap_or_default();
-    let vars = xml
-        .split("<ScalarVariable")
+    (guid, scan_variables(xml).into_iter().map(|v| (v.name, v.vr)).collect())
+}
+
+/// One ScalarVariable as the harness programs need it.
+#[derive(Clone, Debug)]
+pub struct Scanned {
+    pub name: String,
+    pub vr: u32,
+    pub causality: String,
+    /// "Real", "Integer", "Boolean" or "String": the element inside the ScalarVariable
+    pub kind: String,
+}
+
+/// The value of ` key="..."` in the opening tag `tag` (the text after `<Element`).
+fn attribute(tag: &str, key: &str) -> Option<String> {
+    let start = tag.find(&format!(" {key}=\""))? + key.len() + 3;
+    let end = tag[start..].find('"')? + start;
+    Some(tag[start..end].to_string())
+}
+
+/// Every ScalarVariable of a modelDescription.xml text, in document order.
+pub fn scan_variables(xml: &str) -> Vec<Scanned> {
+    xml.split("<ScalarVariable")
         .skip(1)
         .filter_map(|t| {
             let tag = t.split('>').next()?;
-            Some((attr(tag, "name")?, attr(tag, "valueReference")?.parse().ok()?))
+            let body = t.split("</ScalarVariable>").next()?;
+            let kind = ["Real", "Integer", "Boolean", "String"]
+                .into_iter()
+                .find(|k| body.contains(&format!("<{k}")))?;
+            Some(Scanned {
+                name: attribute(tag, "name")?,
+                vr: attribute(tag, "valueReference")?.parse().ok()?,
+                causality: attribute(tag, "causality").unwrap_or_else(|| "local".into()),
+                kind: kind.into(),
+            })
         })
-        .collect();
-    (guid, vars)
+        .collect()
+}
+
+/// (startTime, stopTime, stepSize) of the DefaultExperiment.
+pub fn default_experiment(xml: &str) -> Option<(f64, f64, f64)> {
+    let tag = xml.split("<DefaultExperiment").nth(1)?.split('>').next()?;
+    let get = |k: &str| attribute(tag, k).and_then(|v| v.parse().ok());
+    Some((get("startTime").unwrap_or(0.0), get("stopTime")?, get("stepSize")?))
 }

@@ -1,0 +1,100 @@
+//! `fmu-run <library> <modelDescription.xml>`: loads an FMU's library as an importer does and
+//! runs its DefaultExperiment (the paper's Section 5 scenario), with the start values, at the
+//! experiment's step. Prints one line per communication point: the bits of t and of every Real
+//! variable as 16 hex digits each, so that runs on different platforms compare bit for bit.
+//! The platform tests run it natively and, cross-built, under wine and qemu.
+
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::ptr::null;
+
+use fmu_importer::{default_experiment, scan_model_description, scan_variables};
+use fmu_importer::{Callbacks, Library, OK};
+
+extern "C" fn to_stderr(
+    _: *mut c_void,
+    name: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let text = |p: *const c_char| {
+        // SAFETY: the FMU passes NUL-terminated strings (or NULL) that outlive the call.
+        (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+    };
+    eprintln!(
+        "[{}] status {status} {}: {}",
+        text(name).unwrap_or_default(),
+        text(category).unwrap_or_default(),
+        text(message).unwrap_or_default()
+    );
+}
+
+fn fail(what: &str) -> ! {
+    eprintln!("fmu-run: {what}");
+    std::process::exit(1)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() != 3 {
+        eprintln!("usage: fmu-run <library> <modelDescription.xml>");
+        std::process::exit(2);
+    }
+    let lib = Library::open(&args[1]).unwrap_or_else(|e| fail(&e));
+    let xml = std::fs::read_to_string(&args[2]).unwrap_or_else(|e| fail(&e.to_string()));
+    let (guid, _) = scan_model_description(&xml);
+    let reals: Vec<u32> =
+        scan_variables(&xml).into_iter().filter(|v| v.kind == "Real").map(|v| v.vr).collect();
+    let (start, stop, step) =
+        default_experiment(&xml).unwrap_or_else(|| fail("no DefaultExperiment"));
+    let steps = ((stop - start) / step).round() as usize;
+    let callbacks = Callbacks {
+        logger: Some(to_stderr),
+        allocate_memory: std::ptr::null_mut(),
+        free_memory: std::ptr::null_mut(),
+        step_finished: std::ptr::null_mut(),
+        component_environment: std::ptr::null_mut(),
+    };
+    let name = CString::new("fmu-run").unwrap();
+    let guid = CString::new(guid).unwrap();
+    let f = &lib.f;
+    let mut values = vec![0.0f64; reals.len()];
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let mut line = String::new();
+    // SAFETY: the FMI 2.0 calling sequence with valid arguments; the instance is freed last.
+    unsafe {
+        let c = (f.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 0);
+        if c.is_null() {
+            fail("fmi2Instantiate returned NULL");
+        }
+        let expect = |status: c_int, call: &str| {
+            if status != OK {
+                fail(&format!("{call} returned {status}"));
+            }
+        };
+        expect((f.fmi2SetupExperiment)(c, 0, 0.0, start, 1, stop), "fmi2SetupExperiment");
+        expect((f.fmi2EnterInitializationMode)(c), "fmi2EnterInitializationMode");
+        expect((f.fmi2ExitInitializationMode)(c), "fmi2ExitInitializationMode");
+        for k in 0..=steps {
+            let t = start + k as f64 * step;
+            if k > 0 {
+                let t0 = start + (k - 1) as f64 * step;
+                expect((f.fmi2DoStep)(c, t0, t - t0, 1), "fmi2DoStep");
+            }
+            let n = reals.len();
+            expect((f.fmi2GetReal)(c, reals.as_ptr(), n, values.as_mut_ptr()), "fmi2GetReal");
+            line.clear();
+            let _ = write!(line, "{:016x}", t.to_bits());
+            for v in &values {
+                let _ = write!(line, " {:016x}", v.to_bits());
+            }
+            let _ = writeln!(out, "{line}");
+        }
+        expect((f.fmi2Terminate)(c), "fmi2Terminate");
+        (f.fmi2FreeInstance)(c);
+    }
+    let _ = out.flush();
+    eprintln!("fmu-run: {} steps, {} Real variables", steps, reals.len());
+}

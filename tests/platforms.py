@@ -1,0 +1,47 @@
+"""The platforms of the FMUs built with `build-fmu --all-platforms --platform-tests`: where
+each one's test programs are (`target/platform-tests/<folder>/`, written by build-fmu) and
+what runs them on this x86-64 Linux machine (wine, qemu-user; installed by
+scripts/install-cross)."""
+import os
+import pathlib
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+PROGRAMS = ROOT / "target" / "platform-tests"
+WINE = ROOT / "target" / "wine"
+
+# folder in binaries/ -> (library extension, runner command, wine architecture or None)
+PLATFORMS = {
+    "linux64": ("so", [], None),
+    "linux32": ("so", ["qemu-i386", "-L", "/usr/i686-linux-gnu"], None),
+    "aarch64-linux": ("so", ["qemu-aarch64", "-L", "/usr/aarch64-linux-gnu"], None),
+    # wine32 replaces what /usr/bin/wine starts: call each loader itself
+    "win64": ("dll", ["/usr/lib/wine/wine64"], "win64"),
+    "win32": ("dll", ["/usr/lib/wine/wine"], "win32"),
+}
+CROSS = [p for p in PLATFORMS if p != "linux64"]
+
+
+def library_in(unzipped, platform, identifier):
+    ext = PLATFORMS[platform][0]
+    return str(pathlib.Path(unzipped) / "binaries" / platform / f"{identifier}.{ext}")
+
+
+def program(platform, name):
+    """A test program built for the platform (linux64: the native build)."""
+    if platform == "linux64":
+        return ROOT / "target" / "release" / name
+    suffix = ".exe" if PLATFORMS[platform][0] == "dll" else ""
+    return PROGRAMS / platform / f"{name}{suffix}"
+
+
+def command(platform, name, *args):
+    return [*PLATFORMS[platform][1], str(program(platform, name)), *map(str, args)]
+
+
+def environment(platform):
+    """The environment of a run: each wine architecture in its own prefix, wine quiet."""
+    env = dict(os.environ)
+    arch = PLATFORMS[platform][2]
+    if arch:
+        env.update(WINEPREFIX=str(WINE / arch), WINEARCH=arch, WINEDEBUG="-all")
+    return env

@@ -1,0 +1,154 @@
+"""An FMU library of another platform, called as if loaded with ctypes: the calls go to
+`fmu-bridge` (tests/importer/src/bin/fmu-bridge.rs, cross-built) running under wine or
+qemu, which loads the library as an importer does. Arguments are the ctypes objects the
+hostile suite passes to a local library: arrays, byref(), string buffers, bytes, None; buffers
+are copied there and back, and the FMU's log messages reach the caller's logger callback with
+the componentEnvironment it gave. A crash of the bridge fails the call."""
+import ctypes as C
+import queue
+import struct
+import subprocess
+import threading
+
+from raw_fmu import Callbacks
+
+
+class BridgeDied(RuntimeError):
+    pass
+
+
+def _buffer_of(arg):
+    """(address, size, writable) of the memory a pointer argument stands for."""
+    if isinstance(arg, bytes):
+        return None
+    if type(arg).__name__ == "CArgObject":  # C.byref(x)
+        arg = arg._obj
+    elif isinstance(arg, C._Pointer):
+        arg = arg.contents
+    return C.addressof(arg), C.sizeof(arg)
+
+
+class RemoteLibrary:
+    """`lib.fmi2DoStep(c, t, h, 1)` etc., for the functions of `signatures`."""
+
+    def __init__(self, command, signatures, env=None):
+        self.signatures = signatures
+        self.proc = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     env=env)
+        self.lock = threading.Lock()
+        self.replies = {}
+        self.replies_lock = threading.Lock()
+        self.slots = []  # (logger, componentEnvironment) per callbacks struct sent
+        self.dead = None
+        self.reader = threading.Thread(target=self._read, daemon=True)
+        self.reader.start()
+
+    def _queue(self, tag):
+        with self.replies_lock:
+            return self.replies.setdefault(tag, queue.Queue())
+
+    def _read(self):
+        out = self.proc.stdout
+        while True:
+            head = out.read(4)
+            if len(head) < 4:
+                break
+            payload = out.read(struct.unpack("<I", head)[0])
+            tag = struct.unpack_from("<Q", payload)[0]
+            self._queue(tag).put(payload)
+        self.dead = f"fmu-bridge ended (exit code {self.proc.wait()})"
+        with self.replies_lock:
+            for q in self.replies.values():
+                q.put(None)
+
+    def close(self):
+        self.proc.stdin.close()
+        code = self.proc.wait(timeout=60)
+        self.reader.join(timeout=10)
+        return code
+
+    def __getattr__(self, name):
+        if name not in self.signatures:
+            raise AttributeError(name)
+        return lambda *args: self._call(name, args)
+
+    def _encode(self, argtype, arg, out, backs):
+        if arg is None or (isinstance(arg, C._SimpleCData) and arg.value is None):
+            out.append(b"\x00")
+            return
+        if argtype is C.c_int:
+            out.append(struct.pack("<Bi", 1, arg.value if isinstance(arg, C._SimpleCData) else arg))
+        elif argtype is C.c_double:
+            out.append(struct.pack("<Bd", 3, arg.value if isinstance(arg, C._SimpleCData) else arg))
+        elif argtype in (C.c_size_t, C.c_void_p, C.c_uint):
+            out.append(struct.pack("<BQ", 2, arg.value if isinstance(arg, C._SimpleCData) else arg))
+        elif argtype is C.POINTER(Callbacks):
+            cb = arg._obj
+            self.slots.append((cb.logger, cb.componentEnvironment))
+            out.append(struct.pack("<BBQ", 6, bool(cb.logger), len(self.slots)))
+        elif argtype is C.POINTER(C.c_char_p):
+            strings = list(arg)
+            out.append(struct.pack("<BI", 5, len(strings)))
+            for s in strings:
+                out.append(b"\x00" if s is None else struct.pack("<BI", 1, len(s)) + s)
+            backs.append(("strings", arg))
+        elif isinstance(arg, bytes):
+            data = arg + b"\x00"
+            out.append(struct.pack("<BI", 4, len(data)) + data)
+            backs.append(("skip", None))
+        else:
+            address, size = _buffer_of(arg)
+            out.append(struct.pack("<BI", 4, size) + C.string_at(address, size))
+            backs.append(("buffer", (address, size)))
+
+    def _call(self, name, args):
+        if self.dead:
+            raise BridgeDied(self.dead)
+        restype, argtypes = self.signatures[name]
+        tag = threading.get_ident()
+        parts, backs = [struct.pack("<QB", tag, len(name)) + name.encode(),
+                        struct.pack("<B", len(args))], []
+        for argtype, arg in zip(argtypes, args):
+            self._encode(argtype, arg, parts, backs)
+        payload = b"".join(parts)
+        replies = self._queue(tag)
+        with self.lock:
+            self.proc.stdin.write(struct.pack("<I", len(payload)) + payload)
+            self.proc.stdin.flush()
+        reply = replies.get()
+        if reply is None:
+            raise BridgeDied(f"{name}: {self.dead}")
+        return self._decode(reply, backs)
+
+    def _decode(self, reply, backs):
+        pos = 8
+
+        def take(n):
+            nonlocal pos
+            pos += n
+            return reply[pos - n:pos]
+
+        def blob():
+            return take(struct.unpack("<I", take(4))[0])
+
+        kind = take(1)[0]
+        result = {0: lambda: None, 1: lambda: struct.unpack("<i", take(4))[0],
+                  2: lambda: struct.unpack("<Q", take(8))[0] or None, 3: blob,
+                  4: lambda: None}[kind]()
+        for what, target in backs:
+            if what == "strings":
+                n = struct.unpack("<I", take(4))[0]
+                for i in range(n):
+                    value = blob() if take(1)[0] else None
+                    if target[i] != value:
+                        target[i] = value
+            else:
+                data = blob()
+                if what == "buffer":
+                    C.memmove(target[0], data, target[1])
+        for _ in range(struct.unpack("<I", take(4))[0]):
+            slot, status = struct.unpack("<Qi", take(12))
+            name, category, message = blob(), blob(), blob()
+            logger, env = self.slots[slot - 1]
+            logger(env, name, status, category, message)
+        return result
