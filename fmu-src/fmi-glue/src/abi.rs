@@ -392,8 +392,8 @@ macro_rules! export_fmi2 {
         pub mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use std::ffi::{c_char, c_int, c_void};
-            use $crate::fmi::abi::{self, CallbackFunctions, Component, FmuState};
-            use $crate::fmi::state::Func;
+            use $crate::abi::{self, CallbackFunctions, Component, FmuState};
+            use $crate::state::Func;
             type M = $model;
 
             #[no_mangle]
@@ -672,13 +672,13 @@ macro_rules! export_fmi2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::Robot;
+    use crate::dahlquist::Dahlquist;
 
     /// No panic crosses the C boundary: it becomes fmi2Fatal, after which only
     /// fmi2FreeInstance is accepted.
     #[test]
     fn a_panic_inside_a_call_becomes_fatal_and_only_free_instance_remains() {
-        let guid = CString::new(Robot::INFO.guid).unwrap();
+        let guid = CString::new(Dahlquist::INFO.guid).unwrap();
         let name = CString::new("panicky").unwrap();
         let cb = CallbackFunctions {
             logger: None,
@@ -689,13 +689,13 @@ mod tests {
         };
         // SAFETY: valid strings and callbacks; the component is used until freed below
         unsafe {
-            let c = instantiate::<Robot>(name.as_ptr(), 1, guid.as_ptr(), &cb, 0);
+            let c = instantiate::<Dahlquist>(name.as_ptr(), 1, guid.as_ptr(), &cb, 0);
             assert!(!c.is_null());
-            let status = call::<Robot>(c, Func::DoStep, |_| panic!("a bug"));
+            let status = call::<Dahlquist>(c, Func::DoStep, |_| panic!("a bug"));
             assert_eq!(status, Status::Fatal as c_int);
-            assert_eq!(do_step::<Robot>(c, 0.0, 0.1), Status::Error as c_int);
-            assert_eq!(simple::<Robot>(c, Func::Reset, |i| i.reset()), Status::Error as c_int);
-            free_instance::<Robot>(c);
+            assert_eq!(do_step::<Dahlquist>(c, 0.0, 0.1), Status::Error as c_int);
+            assert_eq!(simple::<Dahlquist>(c, Func::Reset, |i| i.reset()), Status::Error as c_int);
+            free_instance::<Dahlquist>(c);
         }
     }
 }

@@ -6,8 +6,14 @@
 //!   start values and accessors); value references are positions in that table.
 //! - [`instance`]: the safe implementation of every FMI function.
 //! - [`abi`]: the `extern "C"` trampolines; all `unsafe` and raw pointers live there.
+//!
+//! An FMU is a cdylib whose library is one line, `fmi_glue::export_fmi2!(MyModel);`.
+#![deny(unsafe_code)]
 
+#[allow(unsafe_code)]
 pub mod abi;
+#[cfg(test)]
+mod dahlquist;
 pub mod instance;
 pub mod serialize;
 pub mod state;

@@ -1,0 +1,52 @@
+//! A test-only FMU library whose `fmi2DoStep` panics, built with the same glue, profile and
+//! toolchain as the FMUs: the platform tests load it (natively, under wine and qemu) and
+//! check that the panic comes back as fmi2Fatal with a message, and the process lives on.
+//! Never packed into an FMU.
+
+use fmi_glue::{Model, ModelInfo, StepFailure, Variable};
+use model_description::DefaultExperiment;
+
+const VARIABLES: [Variable; 1] = [Variable::output("x", None, "Never computed")];
+
+#[derive(Clone, Debug, Default)]
+pub struct PanicProbe {
+    values: [f64; 1],
+}
+
+impl Model for PanicProbe {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "PanicProbe",
+        model_identifier: "PanicProbe",
+        guid: "{panic-probe-0000-4000-8000-000000000000}",
+        description: "fmi2DoStep panics",
+        units: &[],
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
+    };
+    const VARIABLES: &'static [Variable] = &VARIABLES;
+
+    fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
+
+    fn update(&mut self, _initialized: bool) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn step(&mut self, _h: f64) -> Result<(), StepFailure> {
+        panic!("deliberate panic inside fmi2DoStep")
+    }
+
+    fn continuous_state(&self) -> &[f64] {
+        &[]
+    }
+
+    fn set_continuous_state(&mut self, _x: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+fmi_glue::export_fmi2!(crate::PanicProbe);
