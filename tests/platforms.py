@@ -1,7 +1,7 @@
 """The platforms of the FMUs built with `build-fmu --all-platforms --platform-tests`: where
 each one's test programs are (`target/platform-tests/<folder>/`, written by build-fmu) and
-what runs them on this x86-64 Linux machine (wine, qemu-user; installed by
-scripts/install-cross)."""
+what runs them on this x86-64 Linux machine (wine, qemu-user, the kernel's i386 mode; all
+installed by scripts/install-cross)."""
 import os
 import pathlib
 
@@ -12,7 +12,9 @@ WINE = ROOT / "target" / "wine"
 # folder in binaries/ -> (library extension, runner command, wine architecture or None)
 PLATFORMS = {
     "linux64": ("so", [], None),
-    "linux32": ("so", ["qemu-i386", "-L", "/usr/i686-linux-gnu"], None),
+    # the x86-64 kernel runs i386 programs itself (libc6:i386); qemu-i386 7.2 hangs in
+    # pthread_create
+    "linux32": ("so", [], None),
     "aarch64-linux": ("so", ["qemu-aarch64", "-L", "/usr/aarch64-linux-gnu"], None),
     # wine32 replaces what /usr/bin/wine starts: call each loader itself
     "win64": ("dll", ["/usr/lib/wine/wine64"], "win64"),
@@ -27,9 +29,7 @@ def library_in(unzipped, platform, identifier):
 
 
 def program(platform, name):
-    """A test program built for the platform (linux64: the native build)."""
-    if platform == "linux64":
-        return ROOT / "target" / "release" / name
+    """A test program built for the platform by build-fmu --platform-tests."""
     suffix = ".exe" if PLATFORMS[platform][0] == "dll" else ""
     return PROGRAMS / platform / f"{name}{suffix}"
 
@@ -43,5 +43,6 @@ def environment(platform):
     env = dict(os.environ)
     arch = PLATFORMS[platform][2]
     if arch:
+        WINE.mkdir(parents=True, exist_ok=True)
         env.update(WINEPREFIX=str(WINE / arch), WINEARCH=arch, WINEDEBUG="-all")
     return env

@@ -3,10 +3,18 @@
 //! `modelDescription.xml`, and packs `target/fmu/<modelIdentifier>.fmu` (FMI 2.0, section
 //! 2.4: a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`).
 //!
+//! `-- --all-platforms` also cross-builds each library for every platform of
+//! [`platforms::CROSS`] (linux32, win64, win32, aarch64-linux) into the same FMU;
+//! `-- --platform-tests` (implies `--all-platforms`) also builds, for every platform, the
+//! programs the platform tests run under wine and qemu into `target/platform-tests/<folder>/`:
+//! `fmu-run`, `fmu-bridge`, the `PanicProbe` library and the Rust unit tests of the FMU crates.
+//!
 //! `cargo run --release -p build-fmu -- --cross-check DIR` also writes the fmi-cross-check
 //! layout `DIR/fmus/2.0/cs/linux64/build-fmu/<version>/<Model>/`: the FMU, `_ref.opt`,
 //! `_ref.csv` from the independent scipy solution of `tests/reference.py` (run with the
 //! project's `.venv`), `_in.csv` for the FMUs with inputs, and a README.
+
+mod platforms;
 
 use std::fs;
 use std::io::Write;
@@ -18,6 +26,7 @@ use diffdrive_fmu::fmi;
 use diffdrive_fmu::plant::DiffDrivePlant;
 use diffdrive_fmu::robot::Robot;
 use model_description::{Causality, ModelDescription};
+use platforms::{Platform, CROSS, HOST};
 use zip::write::SimpleFileOptions;
 
 type Result<T> = std::result::Result<T, String>;
@@ -27,26 +36,16 @@ fn workspace_root() -> PathBuf {
     root.canonicalize().unwrap_or(root)
 }
 
-/// Builds the cdylib in release mode with the feature that selects the FMU and returns the
-/// path of the shared library.
-fn build_library(root: &Path, feature: Option<&str>) -> Result<PathBuf> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut args = vec!["build", "--release", "--lib", "-p", "diffdrive-fmu"];
+/// Builds the FMU library for `platform` with the feature that selects the FMU; returns its
+/// bytes.
+fn build_library(root: &Path, platform: &Platform, feature: Option<&str>) -> Result<Vec<u8>> {
+    let mut args = vec!["build", "--lib", "-p", "diffdrive-fmu"];
     if let Some(f) = feature {
         args.extend(["--features", f]);
     }
-    let status = Command::new(cargo)
-        .current_dir(root)
-        .args(args)
-        .status()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
-    if !status.success() {
-        return Err(format!("cargo build of the FMU library failed: {status}"));
-    }
-    let target = std::env::var("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| root.join("target"));
-    Ok(target.join("release").join("libdiffdrive_fmu.so"))
+    let built = platform.cargo(root, &args)?;
+    let library = built.file("diffdrive_fmu", &format!(".{}", platform.extension()))?;
+    fs::read(library).map_err(|e| format!("{}: {e}", library.display()))
 }
 
 /// What an FMU carries besides its description and library (FMI 2.0, section 2.4).
@@ -67,28 +66,34 @@ fn intro(identifier: &str) -> &'static str {
     }
 }
 
-fn pack(fmu: &Path, xml: &str, library: &[u8], identifier: &str, extras: &Extras) -> Result<()> {
+/// One `binaries/<folder>/<modelIdentifier>.<ext>` entry per platform.
+type Libraries = Vec<(String, Vec<u8>)>;
+
+fn pack(fmu: &Path, xml: &str, libraries: &Libraries, extras: &Extras) -> Result<()> {
     let file = fs::File::create(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
-    let entries: [(String, &[u8]); 4] = [
-        ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{identifier}.so"), library),
-        ("documentation/index.html".into(), extras.documentation.as_bytes()),
-        ("model.png".into(), extras.icon),
-    ];
+    let mut entries: Vec<(&str, &[u8])> = vec![("modelDescription.xml", xml.as_bytes())];
+    entries.extend(libraries.iter().map(|(name, bytes)| (name.as_str(), bytes.as_slice())));
+    entries.push(("documentation/index.html", extras.documentation.as_bytes()));
+    entries.push(("model.png", extras.icon));
     for (name, bytes) in entries {
-        zip.start_file(name.as_str(), options).map_err(|e| e.to_string())?;
+        zip.start_file(name, options).map_err(|e| e.to_string())?;
         zip.write_all(bytes).map_err(|e| e.to_string())?;
     }
     zip.finish().map_err(|e| e.to_string())?;
     Ok(())
 }
 
-/// Builds, checks and packs one FMU.
-fn build(root: &Path, feature: Option<&str>, description: ModelDescription) -> Result<PathBuf> {
+/// Builds, checks and packs one FMU with the libraries of `platforms`.
+fn build(
+    root: &Path,
+    platforms: &[&Platform],
+    feature: Option<&str>,
+    description: ModelDescription,
+) -> Result<PathBuf> {
     let xml = model_description::to_xml(&description);
     let problems = model_description::check(&xml, &description);
     let identifier = description.model_identifier;
@@ -96,9 +101,11 @@ fn build(root: &Path, feature: Option<&str>, description: ModelDescription) -> R
         let problems = problems.join("\n  ");
         return Err(format!("{identifier}: modelDescription.xml has problems:\n  {problems}"));
     }
-    let library_path = build_library(root, feature)?;
-    let library =
-        fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
+    let mut libraries = Libraries::new();
+    for platform in platforms {
+        let name = format!("binaries/{}/{identifier}.{}", platform.folder, platform.extension());
+        libraries.push((name, build_library(root, platform, feature)?));
+    }
     let out = root.join("target").join("fmu");
     fs::create_dir_all(&out).map_err(|e| e.to_string())?;
     fs::write(out.join(format!("{identifier}.xml")), &xml).map_err(|e| e.to_string())?;
@@ -106,7 +113,7 @@ fn build(root: &Path, feature: Option<&str>, description: ModelDescription) -> R
     let intro = format!("{}\n{CORRECTIONS}", intro(identifier));
     let extras =
         Extras { documentation: model_description::to_html(&description, &intro), icon: ICON };
-    pack(&fmu, &xml, &library, identifier, &extras)?;
+    pack(&fmu, &xml, &libraries, &extras)?;
     Ok(fmu)
 }
 
@@ -148,8 +155,91 @@ fn cross_check(root: &Path, dir: &Path, fmu: &Path, md: &ModelDescription) -> Re
     Ok(())
 }
 
-fn run(cross_check_dir: Option<PathBuf>) -> Result<Vec<PathBuf>> {
+/// The programs the platform tests run on `platform`, into `target/platform-tests/<folder>/`
+/// (for a cross platform also the unit tests, in its `unit-tests/`), with wine's stand-in
+/// bcryptprimitives.dll beside the Windows ones.
+fn platform_tests(root: &Path, platform: &Platform) -> Result<()> {
+    let out = root.join("target/platform-tests").join(platform.folder);
+    let unit = out.join("unit-tests");
+    fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let copy = |from: &Path, to: PathBuf| {
+        fs::copy(from, &to)
+            .map(|_| ())
+            .map_err(|e| format!("{} -> {}: {e}", from.display(), to.display()))
+    };
+    let programs = platform.cargo(root, &["build", "-p", "fmu-importer", "--bins"])?;
+    for name in ["fmu-run", "fmu-bridge"] {
+        let exe = platform.executable(name);
+        copy(programs.file(&exe, "")?, out.join(&exe))?;
+    }
+    let probe = platform.cargo(root, &["build", "-p", "panic-probe"])?;
+    let ext = platform.extension();
+    copy(probe.file("panic_probe", &format!(".{ext}"))?, out.join(format!("PanicProbe.{ext}")))?;
+    if platform.folder != HOST.folder {
+        fs::create_dir_all(&unit).map_err(|e| format!("{}: {e}", unit.display()))?;
+        let crates = ["-p", "diffdrive-fmu", "-p", "fmi-glue", "-p", "model-description"];
+        let tests = platform.cargo(root, &[&["test", "--no-run"][..], &crates].concat())?;
+        for exe in &tests.executables {
+            copy(exe, unit.join(exe.file_name().unwrap_or_default()))?;
+        }
+    }
+    if platform.is_windows() {
+        for dir in [&out, &unit] {
+            wine_shim(root, platform, dir)?;
+        }
+    }
+    Ok(())
+}
+
+/// Builds tests/wine-shim's bcryptprimitives.dll into `dir`: wine 8.0 lacks it, Windows 10
+/// has it. Test-only: never packed into an FMU.
+fn wine_shim(root: &Path, platform: &Platform, dir: &Path) -> Result<()> {
+    let shim = root.join("tests/wine-shim");
+    let (gcc, def) = if platform.folder == "win64" {
+        ("x86_64-w64-mingw32-gcc", "bcryptprimitives.def")
+    } else {
+        ("i686-w64-mingw32-gcc", "bcryptprimitives-i686.def")
+    };
+    let status = Command::new(gcc)
+        .args(["-O2", "-shared", "-Wl,--kill-at", "-o"])
+        .arg(dir.join("bcryptprimitives.dll"))
+        .arg(shim.join("bcryptprimitives.c"))
+        .arg(shim.join(def))
+        .arg("-ladvapi32")
+        .status()
+        .map_err(|e| format!("cannot run {gcc}: {e} (run scripts/install-cross once)"))?;
+    if !status.success() {
+        return Err(format!("{gcc} failed on the wine shim: {status}"));
+    }
+    Ok(())
+}
+
+struct Options {
+    all_platforms: bool,
+    platform_tests: bool,
+    cross_check: Option<PathBuf>,
+}
+
+fn parse(args: &[String]) -> Option<Options> {
+    let mut o = Options { all_platforms: false, platform_tests: false, cross_check: None };
+    let mut args = args.iter();
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--all-platforms" => o.all_platforms = true,
+            "--platform-tests" => (o.all_platforms, o.platform_tests) = (true, true),
+            "--cross-check" => o.cross_check = Some(PathBuf::from(args.next()?)),
+            _ => return None,
+        }
+    }
+    Some(o)
+}
+
+fn run(options: &Options) -> Result<Vec<PathBuf>> {
     let root = workspace_root();
+    let mut platforms = vec![&HOST];
+    if options.all_platforms {
+        platforms.extend(CROSS.iter());
+    }
     let models = [
         (None, fmi::description::<Robot>()),
         (Some("plant"), fmi::description::<DiffDrivePlant>()),
@@ -157,26 +247,27 @@ fn run(cross_check_dir: Option<PathBuf>) -> Result<Vec<PathBuf>> {
     ];
     let mut built = Vec::new();
     for (feature, md) in models {
-        let fmu = build(&root, feature, md.clone())?;
-        if let Some(dir) = &cross_check_dir {
+        let fmu = build(&root, &platforms, feature, md.clone())?;
+        if let Some(dir) = &options.cross_check {
             cross_check(&root, dir, &fmu, &md)?;
         }
         built.push(fmu);
+    }
+    if options.platform_tests {
+        for platform in &platforms {
+            platform_tests(&root, platform)?;
+        }
     }
     Ok(built)
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let cross_check_dir = match args.as_slice() {
-        [] => None,
-        [flag, dir] if flag == "--cross-check" => Some(PathBuf::from(dir)),
-        _ => {
-            eprintln!("usage: build-fmu [--cross-check DIR]");
-            return ExitCode::from(2);
-        }
+    let Some(options) = parse(&args) else {
+        eprintln!("usage: build-fmu [--all-platforms] [--platform-tests] [--cross-check DIR]");
+        return ExitCode::from(2);
     };
-    match run(cross_check_dir) {
+    match run(&options) {
         Ok(fmus) => {
             for fmu in fmus {
                 println!("built {}", fmu.display());

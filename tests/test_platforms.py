@@ -1,0 +1,194 @@
+"""Every platform in every FMU (built by `build-fmu --platform-tests`): each binary is loaded
+by the project's native importer built for its platform (LoadLibraryW on Windows) and run
+under wine or qemu; its trajectory is compared with linux64's, its exports and imports are
+read from the file, a panic inside it comes back as fmi2Fatal, and the Rust unit tests run
+there too."""
+import re
+import shutil
+import struct
+import subprocess
+import zipfile
+
+import pytest
+from fmpy import supported_platforms
+
+import platforms
+from platforms import CROSS, PLATFORMS, ROOT, command, environment
+from raw_fmu import CO_SIMULATION, ERROR, FATAL, OK, SIGNATURES, Callbacks
+from remote_fmu import RemoteLibrary
+
+FMUS = ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"]
+FMI2_FUNCTIONS = set(SIGNATURES)  # the 34 of FMI 2.0 (25 common + 9 co-simulation)
+
+# msvcrt (wine's build, like Windows' own) and i386 glibc round a few libm results (atan2,
+# sin, cos) differently from x86-64 glibc in the last bit. Measured: DiffDriveRobot's outputs
+# differ in 21 (linux32) and 55 (win64, win32) of 68034 values, by at most 4.9e-16 relative,
+# and do not grow; there the trajectories must agree to 1e-12. Everything else, aarch64
+# included, is bit-identical to linux64.
+LIBM_ROUNDS_DIFFERENTLY = {
+    ("DiffDriveRobot", "linux32"): "i386 glibc's libm",
+    ("DiffDriveRobot", "win64"): "msvcrt's libm",
+    ("DiffDriveRobot", "win32"): "msvcrt's libm",
+}
+
+
+def unzipped(name, tmp_path):
+    fmu = ROOT / "target" / "fmu" / f"{name}.fmu"
+    zipfile.ZipFile(fmu).extractall(tmp_path)
+    return tmp_path
+
+
+def library(tmp_path, platform, name):
+    return platforms.library_in(tmp_path, platform, name)
+
+
+def run_program(platform, name, *args, timeout=600):
+    exe = platforms.program(platform, name)
+    assert exe.exists(), f"{exe} is missing: build with build-fmu --platform-tests"
+    return subprocess.run(command(platform, name, *args), capture_output=True,
+                          env=environment(platform), timeout=timeout)
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_every_fmu_carries_the_five_platforms_and_nothing_test_only(name):
+    entries = zipfile.ZipFile(ROOT / "target" / "fmu" / f"{name}.fmu").namelist()
+    binaries = sorted(e for e in entries if e.startswith("binaries/"))
+    expected = sorted(f"binaries/{p}/{name}.{PLATFORMS[p][0]}" for p in PLATFORMS)
+    assert binaries == expected
+    assert not any("bcryptprimitives" in e or "PanicProbe" in e for e in entries)
+    # fmpy knows the four FMI 2.0 platforms; aarch64-linux is FMI 3.0's tuple
+    assert set(supported_platforms(str(ROOT / "target" / "fmu" / f"{name}.fmu"))) >= {
+        "linux32", "linux64", "win32", "win64"}
+
+
+def trajectory(output):
+    rows = [[struct.unpack("<d", bytes.fromhex(v)[::-1])[0] for v in line.split()]
+            for line in output.decode().splitlines()]
+    assert rows and len({len(r) for r in rows}) == 1, "one row per communication point"
+    return rows
+
+
+@pytest.mark.parametrize("platform", CROSS)
+@pytest.mark.parametrize("name", FMUS)
+def test_each_binary_reproduces_the_linux64_trajectory(name, platform, tmp_path):
+    d = unzipped(name, tmp_path)
+    xml = d / "modelDescription.xml"
+    native = run_program("linux64", "fmu-run", library(d, "linux64", name), xml)
+    assert native.returncode == 0, native.stderr.decode()
+    other = run_program(platform, "fmu-run", library(d, platform, name), xml)
+    assert other.returncode == 0, other.stderr.decode()[-3000:]
+    want, got = trajectory(native.stdout), trajectory(other.stdout)
+    assert len(got) == len(want) == 2001  # the DefaultExperiment: 20 s at 10 ms
+    why = LIBM_ROUNDS_DIFFERENTLY.get((name, platform))
+    if why is None:
+        assert other.stdout == native.stdout, f"bit-identical on {platform}"
+        return
+    worst = max(abs(a - b) / max(1.0, abs(a)) for ra, rb in zip(want, got)
+                for a, b in zip(ra, rb))
+    assert worst <= 1e-12, (platform, why, worst)
+
+
+def pe_tables(path):
+    """(exported names, imported DLL names) of a PE file, from mingw's objdump."""
+    text = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(path)], capture_output=True,
+                          text=True, check=True).stdout
+    table = text.split("[Ordinal/Name Pointer] Table")[1].split("\n\n")[0]
+    exports = set(re.findall(r"\]\s+(\w+)", table))
+    imports = set(re.findall(r"DLL Name: (\S+)", text))
+    return exports, imports
+
+
+def elf_tables(path):
+    """(defined dynamic symbols, NEEDED libraries) of an ELF file, from readelf."""
+    syms = subprocess.run(["readelf", "--dyn-syms", "-W", str(path)], capture_output=True,
+                          text=True, check=True).stdout
+    exports = {f[7].split("@")[0] for f in (line.split() for line in syms.splitlines())
+               if len(f) >= 8 and f[6] != "UND" and f[4] in ("GLOBAL", "WEAK")
+               and f[3] == "FUNC"}
+    dynamic = subprocess.run(["readelf", "-d", str(path)], capture_output=True, text=True,
+                             check=True).stdout
+    return exports, set(re.findall(r"Shared library: \[(.+?)\]", dynamic))
+
+
+# DLLs of every Windows 10 (and later); libgcc, libwinpthread and libstdc++ are not among them
+STOCK_WINDOWS_10 = {"KERNEL32.dll", "msvcrt.dll", "ntdll.dll", "USERENV.dll", "WS2_32.dll",
+                    "ADVAPI32.dll", "bcryptprimitives.dll", "api-ms-win-core-synch-l1-2-0.dll"}
+GLIBC = {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "ld-linux.so.2",
+         "ld-linux-aarch64.so.1"}
+
+
+@pytest.mark.parametrize("platform", list(PLATFORMS))
+@pytest.mark.parametrize("name", FMUS)
+def test_each_library_exports_exactly_the_34_fmi2_functions_and_needs_only_system_libraries(
+        name, platform, tmp_path):
+    path = library(unzipped(name, tmp_path), platform, name)
+    if PLATFORMS[platform][0] == "dll":
+        exports, imports = pe_tables(path)
+        assert imports <= STOCK_WINDOWS_10, imports - STOCK_WINDOWS_10
+    else:
+        exports, imports = elf_tables(path)
+        assert imports <= GLIBC, imports - GLIBC
+    assert exports == FMI2_FUNCTIONS and len(exports) == 34, exports ^ FMI2_FUNCTIONS
+
+
+def probe_guid():
+    source = (ROOT / "tests" / "panic-probe" / "src" / "lib.rs").read_text()
+    return re.search(r'guid: "([^"]+)"', source).group(1).encode()
+
+
+@pytest.mark.parametrize("platform", list(PLATFORMS))
+def test_a_panic_inside_the_library_is_fatal_and_the_process_lives_on(platform):
+    import ctypes as C
+    ext = PLATFORMS[platform][0]
+    probe = platforms.program(platform, "PanicProbe").with_suffix(f".{ext}")
+    assert probe.exists(), f"{probe} is missing: build with build-fmu --platform-tests"
+    lib = RemoteLibrary(command(platform, "fmu-bridge", probe), SIGNATURES,
+                        env=environment(platform))
+    messages = []
+    from raw_fmu import LOGGER
+    logger = LOGGER(lambda env, name, status, cat, msg: messages.append((status, cat, msg)))
+    cb = Callbacks()
+    cb.logger = logger
+    c = lib.fmi2Instantiate(b"probe", CO_SIMULATION, probe_guid(), None, C.byref(cb), 0, 0)
+    assert c
+    assert lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK
+    assert lib.fmi2EnterInitializationMode(c) == OK
+    assert lib.fmi2ExitInitializationMode(c) == OK
+    assert lib.fmi2DoStep(c, 0.0, 0.1, 1) == FATAL
+    assert messages[-1] == (FATAL, b"logStatusFatal", b"fmi2DoStep: internal error (panic: "
+                            b"deliberate panic inside fmi2DoStep); the instance is unusable")
+    assert lib.fmi2DoStep(c, 0.0, 0.1, 1) == ERROR, "fatal: only fmi2FreeInstance is left"
+    lib.fmi2FreeInstance(c)
+    again = lib.fmi2Instantiate(b"again", CO_SIMULATION, probe_guid(), None, C.byref(cb), 0, 0)
+    assert again, "the library still serves new instances"
+    lib.fmi2FreeInstance(again)
+    assert lib.fmi2GetVersion() == b"2.0"
+    assert lib.close() == 0
+
+
+@pytest.mark.parametrize("platform", CROSS)
+def test_the_rust_unit_tests_pass_on(platform):
+    tests = sorted((platforms.PROGRAMS / platform / "unit-tests").glob("*"))
+    tests = [t for t in tests if t.name != "bcryptprimitives.dll"]
+    assert len(tests) == 3, f"{tests}: build with build-fmu --platform-tests"
+    passed = 0
+    for exe in tests:
+        runner = PLATFORMS[platform][1]
+        proc = subprocess.run([*runner, str(exe)], capture_output=True, text=True,
+                              env=environment(platform), timeout=600, cwd=exe.parent)
+        assert proc.returncode == 0, (exe.name, proc.stdout[-3000:], proc.stderr[-3000:])
+        result = re.search(r"test result: ok\. (\d+) passed; 0 failed", proc.stdout)
+        assert result, proc.stdout[-2000:]
+        passed += int(result.group(1))
+    # every test of the three crates ran: the count of the native run of the same tests
+    native = subprocess.run(["cargo", "test", "--quiet", "--lib", "--bins", "--tests", "-p",
+                             "diffdrive-fmu", "-p", "fmi-glue",
+                             "-p", "model-description", "--", "--list"], capture_output=True,
+                            text=True, cwd=ROOT, timeout=600)
+    assert passed == native.stdout.count(": test\n"), native.stdout[-2000:]
+
+
+def test_the_runners_are_installed():
+    for tool in ("/usr/lib/wine/wine64", "/usr/lib/wine/wine", "/lib/ld-linux.so.2", "qemu-aarch64",
+                 "x86_64-w64-mingw32-objdump", "readelf"):
+        assert shutil.which(tool), f"{tool} is missing: run scripts/install-cross"
