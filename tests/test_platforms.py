@@ -192,3 +192,15 @@ def test_the_runners_are_installed():
     for tool in ("/usr/lib/wine/wine64", "/usr/lib/wine/wine", "/lib/ld-linux.so.2", "qemu-aarch64",
                  "x86_64-w64-mingw32-objdump", "readelf"):
         assert shutil.which(tool), f"{tool} is missing: run scripts/install-cross"
+
+
+def test_the_platform_diff_example_reports_every_fmu_on_every_platform():
+    import sys
+    proc = subprocess.run([sys.executable, str(ROOT / "examples" / "platform_diff.py")],
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    lines = proc.stdout.splitlines()
+    assert len(lines) == len(FMUS) * len(CROSS)
+    for line in lines:
+        name, platform = line.split()[:2]
+        assert (" 0 of " in line) == ((name, platform) not in LIBM_ROUNDS_DIFFERENTLY), line
