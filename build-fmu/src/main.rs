@@ -1,4 +1,4 @@
-//! `cargo run --release -p build-fmu`: for each FMU of the crate (DiffDriveRobot,
+//! `cargo run --release -p build-fmu`: for each FMU of [`FMUS`] (DiffDriveRobot,
 //! DiffDrivePlant, AdaptivePathController) builds the release library, writes and checks
 //! `modelDescription.xml`, and packs `target/fmu/<modelIdentifier>.fmu` (FMI 2.0, section
 //! 2.4: a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`).
@@ -36,15 +36,37 @@ fn workspace_root() -> PathBuf {
     root.canonicalize().unwrap_or(root)
 }
 
-/// Builds the FMU library for `platform` with the feature that selects the FMU; returns its
-/// bytes.
-fn build_library(root: &Path, platform: &Platform, feature: Option<&str>) -> Result<Vec<u8>> {
-    let mut args = vec!["build", "--lib", "-p", "diffdrive-fmu"];
-    if let Some(f) = feature {
-        args.extend(["--features", f]);
-    }
-    let built = platform.cargo(root, &args)?;
-    let library = built.file("diffdrive_fmu", &format!(".{}", platform.extension()))?;
+/// One FMU: its crate in `fmu-src/fmus/` (a library that is one `export_fmi2!` line), its
+/// description and the model's own introduction for `documentation/index.html`.
+struct Fmu {
+    package: &'static str,
+    description: fn() -> ModelDescription,
+    intro: &'static str,
+}
+
+/// The FMUs build-fmu builds. A new FMU is a binding, a crate in `fmu-src/fmus/` and a line here.
+const FMUS: [Fmu; 3] = [
+    Fmu {
+        package: "diffdrive-robot",
+        description: fmi::description::<Robot>,
+        intro: include_str!("../../modelDescription/docs/DiffDriveRobot.html"),
+    },
+    Fmu {
+        package: "diffdrive-plant",
+        description: fmi::description::<DiffDrivePlant>,
+        intro: include_str!("../../modelDescription/docs/DiffDrivePlant.html"),
+    },
+    Fmu {
+        package: "adaptive-path-controller",
+        description: fmi::description::<AdaptivePathController>,
+        intro: include_str!("../../modelDescription/docs/AdaptivePathController.html"),
+    },
+];
+
+/// Builds the library of the FMU crate `package` for `platform`; returns its bytes.
+fn build_library(root: &Path, platform: &Platform, package: &str) -> Result<Vec<u8>> {
+    let built = platform.cargo(root, &["build", "--lib", "-p", package])?;
+    let library = built.file(&package.replace('-', "_"), &format!(".{}", platform.extension()))?;
     fs::read(library).map_err(|e| format!("{}: {e}", library.display()))
 }
 
@@ -56,15 +78,6 @@ struct Extras {
 
 const ICON: &[u8] = include_bytes!("../../modelDescription/assets/model.png");
 const CORRECTIONS: &str = include_str!("../../modelDescription/docs/paper-corrections.html");
-
-/// The model's own introduction for documentation/index.html.
-fn intro(identifier: &str) -> &'static str {
-    match identifier {
-        "DiffDriveRobot" => include_str!("../../modelDescription/docs/DiffDriveRobot.html"),
-        "DiffDrivePlant" => include_str!("../../modelDescription/docs/DiffDrivePlant.html"),
-        _ => include_str!("../../modelDescription/docs/AdaptivePathController.html"),
-    }
-}
 
 /// One `binaries/<folder>/<modelIdentifier>.<ext>` entry per platform.
 type Libraries = Vec<(String, Vec<u8>)>;
@@ -88,12 +101,8 @@ fn pack(fmu: &Path, xml: &str, libraries: &Libraries, extras: &Extras) -> Result
 }
 
 /// Builds, checks and packs one FMU with the libraries of `platforms`.
-fn build(
-    root: &Path,
-    platforms: &[&Platform],
-    feature: Option<&str>,
-    description: ModelDescription,
-) -> Result<PathBuf> {
+fn build(root: &Path, platforms: &[&Platform], fmu: &Fmu) -> Result<PathBuf> {
+    let description = (fmu.description)();
     let xml = model_description::to_xml(&description);
     let problems = model_description::check(&xml, &description);
     let identifier = description.model_identifier;
@@ -104,17 +113,17 @@ fn build(
     let mut libraries = Libraries::new();
     for platform in platforms {
         let name = format!("binaries/{}/{identifier}.{}", platform.folder, platform.extension());
-        libraries.push((name, build_library(root, platform, feature)?));
+        libraries.push((name, build_library(root, platform, fmu.package)?));
     }
     let out = root.join("target").join("fmu");
     fs::create_dir_all(&out).map_err(|e| e.to_string())?;
     fs::write(out.join(format!("{identifier}.xml")), &xml).map_err(|e| e.to_string())?;
-    let fmu = out.join(format!("{identifier}.fmu"));
-    let intro = format!("{}\n{CORRECTIONS}", intro(identifier));
+    let path = out.join(format!("{identifier}.fmu"));
+    let intro = format!("{}\n{CORRECTIONS}", fmu.intro);
     let extras =
         Extras { documentation: model_description::to_html(&description, &intro), icon: ICON };
-    pack(&fmu, &xml, &libraries, &extras)?;
-    Ok(fmu)
+    pack(&path, &xml, &libraries, &extras)?;
+    Ok(path)
 }
 
 /// One model's folder of the fmi-cross-check layout.
@@ -176,8 +185,11 @@ fn platform_tests(root: &Path, platform: &Platform) -> Result<()> {
     let ext = platform.extension();
     copy(probe.file("panic_probe", &format!(".{ext}"))?, out.join(format!("PanicProbe.{ext}")))?;
     if platform.folder != HOST.folder {
+        // only this build's test executables (their names carry a hash that changes)
+        let _ = fs::remove_dir_all(&unit);
         fs::create_dir_all(&unit).map_err(|e| format!("{}: {e}", unit.display()))?;
         let crates = ["-p", "diffdrive-fmu", "-p", "fmi-glue", "-p", "model-description"];
+        // (the FMU crates have no tests of their own: each is one export line)
         let tests = platform.cargo(root, &[&["test", "--no-run"][..], &crates].concat())?;
         for exe in &tests.executables {
             copy(exe, unit.join(exe.file_name().unwrap_or_default()))?;
@@ -240,18 +252,13 @@ fn run(options: &Options) -> Result<Vec<PathBuf>> {
     if options.all_platforms {
         platforms.extend(CROSS.iter());
     }
-    let models = [
-        (None, fmi::description::<Robot>()),
-        (Some("plant"), fmi::description::<DiffDrivePlant>()),
-        (Some("controller"), fmi::description::<AdaptivePathController>()),
-    ];
     let mut built = Vec::new();
-    for (feature, md) in models {
-        let fmu = build(&root, &platforms, feature, md.clone())?;
+    for fmu in &FMUS {
+        let path = build(&root, &platforms, fmu)?;
         if let Some(dir) = &options.cross_check {
-            cross_check(&root, dir, &fmu, &md)?;
+            cross_check(&root, dir, &path, &(fmu.description)())?;
         }
-        built.push(fmu);
+        built.push(path);
     }
     if options.platform_tests {
         for platform in &platforms {

@@ -1,5 +1,5 @@
-//! Differential-drive robot with adaptive path control (paper in `shared/seed`), exported as
-//! FMI 2.0 co-simulation FMUs.
+//! Differential-drive robot with adaptive path control (paper in `shared/seed`), bound to the
+//! FMI 2.0 glue; each FMU is a tiny crate in `fmus/` whose library is one `export_fmi2!` line.
 //!
 //! - [`model`]: dynamics, path geometry, controller, closed loop (no FMI).
 //! - [`integrator`]: RK4 with steps ending on communication points.
@@ -17,11 +17,3 @@ pub mod shared;
 
 /// The generic FMI 2.0 glue, re-exported: `crate::fmi::Model` and friends.
 pub use fmi_glue as fmi;
-
-// One FMU per build of the library: DiffDriveRobot by default, the others by feature.
-#[cfg(not(any(feature = "plant", feature = "controller")))]
-fmi_glue::export_fmi2!(crate::robot::Robot);
-#[cfg(feature = "plant")]
-fmi_glue::export_fmi2!(crate::plant::DiffDrivePlant);
-#[cfg(all(feature = "controller", not(feature = "plant")))]
-fmi_glue::export_fmi2!(crate::adaptive_controller::AdaptivePathController);

@@ -9,7 +9,7 @@ use std::ptr::{null, null_mut};
 
 use diffdrive_fmu::fmi::abi::CallbackFunctions;
 use diffdrive_fmu::fmi::Model;
-use diffdrive_fmu::fmi2_exports as fmi;
+use diffdrive_robot::fmi2_exports as fmi;
 use diffdrive_fmu::robot::Robot;
 use libfuzzer_sys::fuzz_target;
 

@@ -20,8 +20,8 @@ use std::time::Instant;
 
 use diffdrive_fmu::fmi::variables::with_start_values;
 use diffdrive_fmu::fmi::Model;
-use diffdrive_fmu::fmi2_exports as linked;
 use diffdrive_fmu::robot::Robot;
+use diffdrive_robot::fmi2_exports as linked;
 use fmu_importer::{scan_model_description, Callbacks, Component, Library, OK};
 
 struct Counting;
