@@ -396,6 +396,43 @@ macro_rules! export_fmi2 {
             use $crate::state::Func;
             type M = $model;
 
+            // Each export has the type of fmi2FunctionTypes.h: checked by the compiler.
+            use $crate::fmi2_types as T;
+            const _: T::fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform;
+            const _: T::fmi2GetVersionTYPE = fmi2GetVersion;
+            const _: T::fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging;
+            const _: T::fmi2InstantiateTYPE = fmi2Instantiate;
+            const _: T::fmi2FreeInstanceTYPE = fmi2FreeInstance;
+            const _: T::fmi2SetupExperimentTYPE = fmi2SetupExperiment;
+            const _: T::fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode;
+            const _: T::fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode;
+            const _: T::fmi2TerminateTYPE = fmi2Terminate;
+            const _: T::fmi2ResetTYPE = fmi2Reset;
+            const _: T::fmi2GetRealTYPE = fmi2GetReal;
+            const _: T::fmi2GetIntegerTYPE = fmi2GetInteger;
+            const _: T::fmi2GetBooleanTYPE = fmi2GetBoolean;
+            const _: T::fmi2GetStringTYPE = fmi2GetString;
+            const _: T::fmi2SetRealTYPE = fmi2SetReal;
+            const _: T::fmi2SetIntegerTYPE = fmi2SetInteger;
+            const _: T::fmi2SetBooleanTYPE = fmi2SetBoolean;
+            const _: T::fmi2SetStringTYPE = fmi2SetString;
+            const _: T::fmi2GetFMUstateTYPE = fmi2GetFMUstate;
+            const _: T::fmi2SetFMUstateTYPE = fmi2SetFMUstate;
+            const _: T::fmi2FreeFMUstateTYPE = fmi2FreeFMUstate;
+            const _: T::fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize;
+            const _: T::fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate;
+            const _: T::fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate;
+            const _: T::fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative;
+            const _: T::fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives;
+            const _: T::fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives;
+            const _: T::fmi2DoStepTYPE = fmi2DoStep;
+            const _: T::fmi2CancelStepTYPE = fmi2CancelStep;
+            const _: T::fmi2GetStatusTYPE = fmi2GetStatus;
+            const _: T::fmi2GetRealStatusTYPE = fmi2GetRealStatus;
+            const _: T::fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus;
+            const _: T::fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus;
+            const _: T::fmi2GetStringStatusTYPE = fmi2GetStringStatus;
+
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
                 c"default".as_ptr()

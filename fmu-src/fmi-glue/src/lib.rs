@@ -14,6 +14,7 @@
 pub mod abi;
 #[cfg(test)]
 mod dahlquist;
+pub mod fmi2_types;
 pub mod instance;
 pub mod serialize;
 pub mod state;
