@@ -45,7 +45,10 @@ class RemoteLibrary:
 
     def _queue(self, tag):
         with self.replies_lock:
-            return self.replies.setdefault(tag, queue.Queue())
+            q = self.replies.setdefault(tag, queue.Queue())
+            if self.dead:  # the bridge is gone: no reply will come
+                q.put(None)
+            return q
 
     def _read(self):
         out = self.proc.stdout
@@ -56,8 +59,9 @@ class RemoteLibrary:
             payload = out.read(struct.unpack("<I", head)[0])
             tag = struct.unpack_from("<Q", payload)[0]
             self._queue(tag).put(payload)
-        self.dead = f"fmu-bridge ended (exit code {self.proc.wait()})"
+        code = self.proc.wait()
         with self.replies_lock:
+            self.dead = f"fmu-bridge ended (exit code {code})"
             for q in self.replies.values():
                 q.put(None)
 

@@ -38,10 +38,6 @@ def unzipped(name, tmp_path):
     return tmp_path
 
 
-def library(tmp_path, platform, name):
-    return platforms.library_in(tmp_path, platform, name)
-
-
 def run_program(platform, name, *args, timeout=600):
     exe = platforms.program(platform, name)
     assert exe.exists(), f"{exe} is missing: build with build-fmu --platform-tests"
@@ -73,9 +69,9 @@ def trajectory(output):
 def test_each_binary_reproduces_the_linux64_trajectory(name, platform, tmp_path):
     d = unzipped(name, tmp_path)
     xml = d / "modelDescription.xml"
-    native = run_program("linux64", "fmu-run", library(d, "linux64", name), xml)
+    native = run_program("linux64", "fmu-run", platforms.library_in(d, "linux64", name), xml)
     assert native.returncode == 0, native.stderr.decode()
-    other = run_program(platform, "fmu-run", library(d, platform, name), xml)
+    other = run_program(platform, "fmu-run", platforms.library_in(d, platform, name), xml)
     assert other.returncode == 0, other.stderr.decode()[-3000:]
     want, got = trajectory(native.stdout), trajectory(other.stdout)
     assert len(got) == len(want) == 2001  # the DefaultExperiment: 20 s at 10 ms
@@ -121,7 +117,7 @@ GLIBC = {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "ld-
 @pytest.mark.parametrize("name", FMUS)
 def test_each_library_exports_exactly_the_34_fmi2_functions_and_needs_only_system_libraries(
         name, platform, tmp_path):
-    path = library(unzipped(name, tmp_path), platform, name)
+    path = platforms.library_in(unzipped(name, tmp_path), platform, name)
     if PLATFORMS[platform][0] == "dll":
         exports, imports = pe_tables(path)
         assert imports <= STOCK_WINDOWS_10, imports - STOCK_WINDOWS_10

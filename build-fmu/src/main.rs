@@ -196,9 +196,8 @@ fn platform_tests(root: &Path, platform: &Platform) -> Result<()> {
         }
     }
     if platform.is_windows() {
-        for dir in [&out, &unit] {
-            wine_shim(root, platform, dir)?;
-        }
+        wine_shim(root, platform, &out)?;
+        copy(&out.join("bcryptprimitives.dll"), unit.join("bcryptprimitives.dll"))?;
     }
     Ok(())
 }

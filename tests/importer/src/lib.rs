@@ -85,9 +85,6 @@ functions! {
     fmi2GetStringStatus: fn(Component, c_int, *mut *const c_char) -> Status;
 }
 
-/// The FMI function count of FMI 2.0 (25 common + 9 co-simulation), as the table above.
-pub const FUNCTION_COUNT: usize = 34;
-
 #[cfg(unix)]
 mod sys {
     use std::ffi::{c_void, CStr, CString};
