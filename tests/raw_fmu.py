@@ -24,7 +24,15 @@ class Callbacks(C.Structure):
                 ("componentEnvironment", C.c_void_p)]
 
 
+class EventInfo(C.Structure):
+    _fields_ = [("newDiscreteStatesNeeded", C.c_int), ("terminateSimulation", C.c_int),
+                ("nominalsOfContinuousStatesChanged", C.c_int),
+                ("valuesOfContinuousStatesChanged", C.c_int),
+                ("nextEventTimeDefined", C.c_int), ("nextEventTime", C.c_double)]
+
+
 P, VR, U = C.c_void_p, C.POINTER(C.c_uint), C.c_size_t
+D = C.POINTER(C.c_double)
 SIGNATURES = {
     "fmi2GetTypesPlatform": (C.c_char_p, []),
     "fmi2GetVersion": (C.c_char_p, []),
@@ -64,6 +72,17 @@ SIGNATURES = {
     "fmi2GetIntegerStatus": (C.c_int, [P, C.c_int, C.POINTER(C.c_int)]),
     "fmi2GetBooleanStatus": (C.c_int, [P, C.c_int, C.POINTER(C.c_int)]),
     "fmi2GetStringStatus": (C.c_int, [P, C.c_int, C.POINTER(C.c_char_p)]),
+    "fmi2EnterEventMode": (C.c_int, [P]),
+    "fmi2NewDiscreteStates": (C.c_int, [P, C.POINTER(EventInfo)]),
+    "fmi2EnterContinuousTimeMode": (C.c_int, [P]),
+    "fmi2CompletedIntegratorStep": (C.c_int, [P, C.c_int, C.POINTER(C.c_int),
+                                              C.POINTER(C.c_int)]),
+    "fmi2SetTime": (C.c_int, [P, C.c_double]),
+    "fmi2SetContinuousStates": (C.c_int, [P, D, U]),
+    "fmi2GetDerivatives": (C.c_int, [P, D, U]),
+    "fmi2GetEventIndicators": (C.c_int, [P, D, U]),
+    "fmi2GetContinuousStates": (C.c_int, [P, D, U]),
+    "fmi2GetNominalsOfContinuousStates": (C.c_int, [P, D, U]),
 }
 
 

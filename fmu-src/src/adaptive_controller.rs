@@ -7,7 +7,7 @@
 //! The control law is the one of [`crate::model::controller`].
 
 use crate::fmi::variables::index_of;
-use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
+use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::model::controller::{Control, Controller, Gains, Measurement};
 use crate::model::path::{Heading, Path};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
@@ -69,12 +69,18 @@ impl AdaptivePathController {
     }
 
     /// The control law at the measured inputs and the internal state; stores the outputs.
-    fn control(&mut self) -> Result<(), String> {
+    /// `continued`: also past the centre of curvature (for a Model Exchange solver, which
+    /// locates that point by the event indicator).
+    fn control(&mut self, continued: bool) -> Result<(), String> {
         let v = &self.values;
         let heading = Heading::new(v[const { at("theta") }]);
         let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
         let branch = (self.internal[1], self.internal[2]);
-        let projection = self.path.project(x, y, &heading, branch).map_err(|e| e.to_string())?;
+        let projection = if continued {
+            self.path.project_continued(x, y, &heading, branch)
+        } else {
+            self.path.project(x, y, &heading, branch).map_err(|e| e.to_string())?
+        };
         let meas =
             Measurement { projection, v: v[const { at("v") }], omega: v[const { at("omega") }] };
         let rho_hat = self.internal[RHO_HAT];
@@ -94,6 +100,9 @@ impl AdaptivePathController {
         out[const { at("u2") }] = c.u2;
         out[const { at("rho_hat") }] = rho_hat;
         out[const { at("a_hat") }] = 1.0 / rho_hat;
+        // the continuous-time law (Model Exchange), eq. (33)
+        out[const { at("der(rho_hat)") }] = c.rho_hat_dot;
+        out[const { at("clearance") }] = projection.clearance();
         Ok(())
     }
 }
@@ -119,9 +128,9 @@ impl Model for AdaptivePathController {
         &mut self.values
     }
 
-    fn update(&mut self, initialized: bool) -> Result<(), String> {
+    fn update(&mut self, phase: Phase) -> Result<(), String> {
         self.build()?;
-        if !initialized {
+        if phase == Phase::Start {
             let a_hat_0 = self.values[const { at("a_hat_0") }];
             if !(a_hat_0.is_finite() && a_hat_0 > 0.0) {
                 return Err(format!("a_hat_0 = {a_hat_0} must be finite and > 0"));
@@ -131,7 +140,7 @@ impl Model for AdaptivePathController {
             let (bx, by) = self.path.branch_at(x, y).unwrap_or(self.path.start_branch());
             self.internal = [1.0 / a_hat_0, bx, by];
         }
-        self.control()
+        self.control(phase == Phase::ModelExchange)
     }
 
     /// Integrates rho_hat over the step with the measurements held (its rate is then
@@ -142,7 +151,7 @@ impl Model for AdaptivePathController {
         let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
         let (bx, by) = self.path.branch_at(x, y).unwrap_or((before[1], before[2]));
         self.internal = [before[RHO_HAT] + h * self.control.rho_hat_dot, bx, by];
-        self.control().map_err(|message| {
+        self.control(false).map_err(|message| {
             self.internal = before;
             StepFailure { advanced: 0.0, message }
         })?;
@@ -153,10 +162,26 @@ impl Model for AdaptivePathController {
         &self.internal
     }
 
+    /// The whole internal state, or rho_hat alone (the Model Exchange state vector).
     fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
-        self.internal =
-            x.try_into().map_err(|_| format!("{} state values, the controller has 4", x.len()))?;
+        match *x {
+            [rho_hat] => self.internal[RHO_HAT] = rho_hat,
+            [rho_hat, bx, by] => self.internal = [rho_hat, bx, by],
+            _ => return Err(format!("{} state values, the controller has 3", x.len())),
+        }
         Ok(())
+    }
+
+    /// Model Exchange keeps the co-simulation rule: the side of the centre of curvature is
+    /// the one of the last accepted measurement.
+    const NEEDS_COMPLETED_INTEGRATOR_STEP: bool = true;
+
+    fn accept(&mut self) {
+        let (x, y) = (self.values[const { at("x") }], self.values[const { at("y") }]);
+        let projection_ok = self.values[const { at("clearance") }] > 0.0;
+        if let (true, Some((bx, by))) = (projection_ok, self.path.branch_at(x, y)) {
+            (self.internal[1], self.internal[2]) = (bx, by);
+        }
     }
 }
 
@@ -165,7 +190,7 @@ type V = Variable;
 /// The controller's variables; a value reference is the index here (append only). The
 /// measurement inputs start at the paper's Section 5 start pose.
 #[rustfmt::skip]
-const VARIABLES: [V; 25] = [
+const VARIABLES: [V; 27] = [
     V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)").tunable(),
     V::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)").tunable(),
     V::parameter("gamma_rho", Some("kg.m2.s2"), 2.0, "Adaptation gain gamma_rho of eq. (33)").tunable(),
@@ -191,4 +216,51 @@ const VARIABLES: [V; 25] = [
     V::output("u2", Some("N.m"), "tau1 - tau2, eq. (32)"),
     V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a, eq. (33)"),
     V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat"),
+    V::derivative("der(rho_hat)", "rho_hat", Some("kg.m2/s"), "Adaptation law, eq. (33)"),
+    V::local("clearance", None, "1 - c_r e_y, eq. (20), on the side of the centre of curvature of the last accepted measurement: the measured robot reached the centre where it is 0, and eq. (20) is singular there").event_indicator(),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::description;
+
+    #[test]
+    fn model_description_written_from_the_table_has_no_problems() {
+        let md = description::<AdaptivePathController>();
+        let xml = model_description::to_xml(&md);
+        assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
+        assert!(md.model_exchange.is_some());
+    }
+
+    /// Model Exchange keeps the side of the centre of curvature of the last accepted
+    /// measurement: a measured robot that jumps past the centre between two completed
+    /// integrator steps makes the event indicator negative, and the event ends the run.
+    #[test]
+    fn a_measurement_past_the_centre_since_the_last_accepted_step_terminates_the_run() {
+        use crate::fmi::instance::EventInfo;
+        use crate::fmi::Fault;
+        let mut i = crate::shared::testing::continuous_time_instance::<AdaptivePathController>();
+        let (x, y) = (at("x") as u32, at("y") as u32);
+        let mut z = [0.0];
+        for px in [0.5, 1e-3] {
+            i.set_real(&[x, y], &[px, 0.0]).unwrap();
+            i.get_event_indicators(&mut z).unwrap();
+            assert!((z[0] - px / 2.0).abs() < 1e-15, "z = rho / R on the accepted side");
+            assert_eq!(i.completed_integrator_step(), Ok((false, false)));
+        }
+        i.set_real(&[x, y], &[-1e-3, 0.0]).unwrap();
+        i.get_event_indicators(&mut z).unwrap();
+        assert!((z[0] + 5e-4).abs() < 1e-15, "past the centre: z = -rho / R, {}", z[0]);
+        i.enter_event_mode().unwrap();
+        let mut info = EventInfo::default();
+        let r = i.new_discrete_states(&mut info);
+        assert!(matches!(r, Err(Fault::Warning(m)) if m.contains("clearance")));
+        assert!(info.terminate_simulation);
+    }
+
+    #[test]
+    fn model_exchange_state_and_derivatives_agree_with_a_short_co_simulation_step() {
+        crate::shared::testing::check_model_exchange::<AdaptivePathController>();
+    }
+}

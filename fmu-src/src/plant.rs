@@ -4,7 +4,7 @@
 use nalgebra::Vector2;
 
 use crate::fmi::variables::index_of;
-use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
+use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::integrator;
 use crate::model::dynamics::{Plant, PlantState, RobotParams};
 use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
@@ -14,6 +14,12 @@ const N: usize = VARIABLES.len();
 const fn at(name: &str) -> usize {
     index_of(&VARIABLES, name)
 }
+
+/// The value references of the state vector [x, y, theta, phi1', phi2'] and of its
+/// derivative.
+const STATE: [usize; 5] = [at("x"), at("y"), at("theta"), at("phi1_dot"), at("phi2_dot")];
+const RATE: [usize; 5] =
+    [at("der(x)"), at("der(y)"), at("der(theta)"), at("der(phi1_dot)"), at("der(phi2_dot)")];
 
 #[derive(Clone, Debug)]
 pub struct DiffDrivePlant {
@@ -38,20 +44,24 @@ impl DiffDrivePlant {
         if !s.sum().is_finite() {
             return Err("the state is no longer finite (overflow)".into());
         }
-        Ok((self.plant.derivative(s, tau), ()))
+        let rate = self.plant.derivative(s, tau);
+        if !rate.sum().is_finite() {
+            return Err("the acceleration is no longer finite (overflow)".into());
+        }
+        Ok((rate, ()))
     }
 
-    fn store(&mut self) {
+    /// Writes the state, its derivative `rate` and the body velocity into the value array.
+    fn store(&mut self, rate: &PlantState) {
         let s = self.state;
         let (v, omega) = self.plant.body_velocity(&Vector2::new(s[3], s[4]));
         let out = &mut self.values;
-        out[const { at("x") }] = s[0];
-        out[const { at("y") }] = s[1];
-        out[const { at("theta") }] = s[2];
+        for k in 0..STATE.len() {
+            out[STATE[k]] = s[k];
+            out[RATE[k]] = rate[k];
+        }
         out[const { at("v") }] = v;
         out[const { at("omega") }] = omega;
-        out[const { at("phi1_dot") }] = s[3];
-        out[const { at("phi2_dot") }] = s[4];
     }
 }
 
@@ -76,7 +86,7 @@ impl Model for DiffDrivePlant {
         &mut self.values
     }
 
-    fn update(&mut self, initialized: bool) -> Result<(), String> {
+    fn update(&mut self, phase: Phase) -> Result<(), String> {
         let v = &self.values;
         let params = RobotParams {
             m: v[const { at("m") }],
@@ -87,13 +97,14 @@ impl Model for DiffDrivePlant {
         };
         check_internal_step(v[const { at("h_max") }])?;
         self.plant = Plant::new(params)?;
-        if !initialized {
+        if phase == Phase::Start {
             let phi = params.wheel_speeds(v[const { at("v_0") }], v[const { at("omega_0") }]);
             let (x, y, theta) =
                 (v[const { at("x_0") }], v[const { at("y_0") }], v[const { at("theta_0") }]);
             self.state = PlantState::from([x, y, theta, phi[0], phi[1]]);
         }
-        self.store();
+        let (rate, ()) = self.evaluate(&self.state, &self.tau())?;
+        self.store(&rate);
         Ok(())
     }
 
@@ -105,12 +116,13 @@ impl Model for DiffDrivePlant {
         match end {
             Ok(end) => {
                 self.state = end.state;
-                self.store();
+                self.store(&end.rate);
                 Ok(())
             }
             Err(stop) => {
                 self.state = stop.state;
-                self.store();
+                let rate = self.plant.derivative(&stop.state, &tau);
+                self.store(&rate);
                 Err(StepFailure { advanced: stop.time, message: stop.error })
             }
         }
@@ -134,7 +146,7 @@ type V = Variable;
 /// The plant's variables; a value reference is the index here (append only). The initial
 /// state defaults to the paper's Section 5 start (as DiffDriveRobot computes it).
 #[rustfmt::skip]
-const VARIABLES: [V; 20] = [
+const VARIABLES: [V; 25] = [
     V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX"),
     V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P"),
     V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels"),
@@ -155,4 +167,28 @@ const VARIABLES: [V; 20] = [
     V::output("omega", Some("rad/s"), "Angular velocity, eq. (5)"),
     V::output("phi1_dot", Some("rad/s"), "Angular speed of the right wheel"),
     V::output("phi2_dot", Some("rad/s"), "Angular speed of the left wheel"),
+    V::derivative("der(x)", "x", Some("m/s"), "x' = v cos theta, eq. (5)"),
+    V::derivative("der(y)", "y", Some("m/s"), "y' = v sin theta, eq. (5)"),
+    V::derivative("der(theta)", "theta", Some("rad/s"), "theta' = omega, eq. (5)"),
+    V::derivative("der(phi1_dot)", "phi1_dot", Some("rad/s2"), "Angular acceleration of the right wheel, eq. (12)"),
+    V::derivative("der(phi2_dot)", "phi2_dot", Some("rad/s2"), "Angular acceleration of the left wheel, eq. (12)"),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::description;
+
+    #[test]
+    fn model_description_written_from_the_table_has_no_problems() {
+        let md = description::<DiffDrivePlant>();
+        let xml = model_description::to_xml(&md);
+        assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
+        assert!(md.model_exchange.is_some());
+    }
+
+    #[test]
+    fn model_exchange_state_and_derivatives_agree_with_a_short_co_simulation_step() {
+        crate::shared::testing::check_model_exchange::<DiffDrivePlant>();
+    }
+}

@@ -3,7 +3,7 @@
 //! written from it, and the model keeps every value in one array indexed by value reference.
 
 use crate::fmi::variables::index_of;
-use crate::fmi::{Model, ModelInfo, StepFailure, Variable};
+use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::model::closed_loop::{ClosedLoop, InitialErrors, Outputs, State};
 use crate::model::controller::{Controller, Gains};
 use crate::model::dynamics::{Plant, RobotParams};
@@ -11,6 +11,31 @@ use crate::model::path::Path;
 use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
 
 const N: usize = VARIABLES.len();
+
+/// The value references of the state vector's variables and of their derivatives, in the
+/// order of [`State`].
+const STATE: [usize; 9] = [
+    at("x"),
+    at("y"),
+    at("theta"),
+    at("phi1_dot"),
+    at("phi2_dot"),
+    at("rho_hat"),
+    at("s"),
+    at("b_x"),
+    at("b_y"),
+];
+const RATE: [usize; 9] = [
+    at("der(x)"),
+    at("der(y)"),
+    at("der(theta)"),
+    at("der(phi1_dot)"),
+    at("der(phi2_dot)"),
+    at("der(rho_hat)"),
+    at("der(s)"),
+    at("der(b_x)"),
+    at("der(b_y)"),
+];
 
 /// Value array, closed loop and simulated state of one robot.
 #[derive(Clone, Debug)]
@@ -79,10 +104,16 @@ impl Robot {
         }
     }
 
-    /// Writes the outputs into their slots of the value array.
-    fn store(&mut self, o: &Outputs) {
+    /// Writes the outputs, the state, its derivative and the event indicator into their
+    /// slots of the value array.
+    fn store(&mut self, o: &Outputs, rate: &State) {
         let c = &o.control;
         let v = &mut self.values;
+        for k in 0..STATE.len() {
+            v[STATE[k]] = self.state[k];
+            v[RATE[k]] = rate[k];
+        }
+        v[const { at("clearance") }] = o.clearance;
         v[const { at("x") }] = o.x;
         v[const { at("y") }] = o.y;
         v[const { at("theta") }] = o.theta;
@@ -124,16 +155,20 @@ impl Model for Robot {
         &mut self.values
     }
 
-    fn update(&mut self, initialized: bool) -> Result<(), String> {
+    /// The outputs at the state; also past the centre of curvature (the event indicator
+    /// `clearance` <= 0), which a Model Exchange solver may try, and which the next
+    /// co-simulation step refuses.
+    fn update(&mut self, phase: Phase) -> Result<(), String> {
         self.closed_loop = self.build()?;
-        if !initialized {
+        if phase == Phase::Start {
             self.state = self.closed_loop.initial_state(&self.initial_errors())?;
         }
         let v_ref = self.values[const { at("v_ref") }];
         let (rate, out) =
-            self.closed_loop.evaluate(&self.state, v_ref).map_err(|e| e.to_string())?;
-        self.rate = Some(rate);
-        self.store(&out);
+            self.closed_loop.evaluate_continued(&self.state, v_ref).map_err(|e| e.to_string())?;
+        // the first stage of the next step, only where the step itself may start
+        self.rate = (out.clearance > 0.0).then_some(rate);
+        self.store(&out, &rate);
         Ok(())
     }
 
@@ -145,14 +180,14 @@ impl Model for Robot {
         match cl.advance(self.state, self.rate.take(), v_ref, (0.0, h), h_max) {
             Ok(end) => {
                 (self.state, self.rate) = (end.state, Some(end.rate));
-                self.store(&end.read);
+                self.store(&end.read, &end.rate);
                 Ok(())
             }
             Err(stop) => {
                 // the stopped state passed its evaluation, so its outputs exist
                 if let Ok((rate, out)) = cl.evaluate(&stop.state, v_ref) {
                     (self.state, self.rate) = (stop.state, Some(rate));
-                    self.store(&out);
+                    self.store(&out, &rate);
                 }
                 let advanced = if self.state == stop.state { stop.time } else { 0.0 };
                 Err(StepFailure { advanced, message: stop.error.to_string() })
@@ -178,7 +213,7 @@ type V = Variable;
 
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-const VARIABLES: [V; 34] = [
+const VARIABLES: [V; 48] = [
     V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX"),
     V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P"),
     V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels"),
@@ -213,13 +248,27 @@ const VARIABLES: [V; 34] = [
     V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat"),
     V::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)"),
     V::output("s", Some("m"), "Arc length of the projection point R travelled since the start"),
+    V::local("phi1_dot", Some("rad/s"), "Angular speed of the right wheel (a continuous state)"),
+    V::local("phi2_dot", Some("rad/s"), "Angular speed of the left wheel (a continuous state)"),
+    V::local("b_x", None, "x of the unit vector from the centre of curvature to R, followed along eq. (20) (a continuous state)"),
+    V::local("b_y", None, "y of the unit vector from the centre of curvature to R (a continuous state)"),
+    V::derivative("der(x)", "x", Some("m/s"), "x' = v cos theta, eq. (5)"),
+    V::derivative("der(y)", "y", Some("m/s"), "y' = v sin theta, eq. (5)"),
+    V::derivative("der(theta)", "theta", Some("rad/s"), "theta' = omega, eq. (5)"),
+    V::derivative("der(phi1_dot)", "phi1_dot", Some("rad/s2"), "Angular acceleration of the right wheel, eq. (12)"),
+    V::derivative("der(phi2_dot)", "phi2_dot", Some("rad/s2"), "Angular acceleration of the left wheel, eq. (12)"),
+    V::derivative("der(rho_hat)", "rho_hat", Some("kg.m2/s"), "Adaptation law, eq. (33)"),
+    V::derivative("der(s)", "s", Some("m/s"), "s' = v cos e_theta / (1 - c_r e_y), eq. (20)"),
+    V::derivative("der(b_x)", "b_x", Some("1/s"), "b_x' = -omega_r b_y, eq. (20)"),
+    V::derivative("der(b_y)", "b_y", Some("1/s"), "b_y' = omega_r b_x, eq. (20)"),
+    V::local("clearance", None, "1 - c_r e_y, eq. (20): the robot reached the path's centre of curvature where it is 0, and eq. (20) is singular there").event_indicator(),
 ];
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::fmi::abi::LogSink;
-    use crate::fmi::state::{Func, State};
+    use crate::fmi::state::State;
     use crate::fmi::{description, Fault, Instance};
     use crate::model::closed_loop::State as Continuous;
 
@@ -253,7 +302,7 @@ mod tests {
                 *slot = f64::NAN;
             }
         }
-        robot.update(false).unwrap();
+        robot.update(Phase::Start).unwrap();
         assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
         robot.values.iter_mut().skip(vr("x") as usize).for_each(|x| *x = f64::NAN);
         robot.step(0.01).unwrap();
@@ -270,53 +319,12 @@ mod tests {
     }
 
     #[test]
-    fn foreign_guid_and_model_exchange_are_refused() {
+    fn foreign_guid_and_unknown_interface_types_are_refused() {
         let guid = Some(Robot::INFO.guid);
-        assert!(Instance::<Robot>::new(LogSink::silent(), 0, guid, false).is_err());
+        assert!(Instance::<Robot>::new(LogSink::silent(), 2, guid, false).is_err());
         let err = Instance::<Robot>::new(LogSink::silent(), 1, Some("{x}"), false).err().unwrap();
         assert!(err.1.contains("does not match"));
         assert!(Instance::<Robot>::new(LogSink::silent(), 1, None, false).is_err());
-    }
-
-    #[test]
-    fn snapshot_rollback_continues_bit_identically() {
-        let mut i = initialized();
-        i.do_step(0.0, 0.5).unwrap();
-        let saved = i.snapshot().unwrap();
-        i.do_step(0.5, 0.25).unwrap();
-        let first = outputs(&mut i);
-        i.restore(&saved).unwrap();
-        i.do_step(0.5, 0.25).unwrap();
-        assert_eq!(outputs(&mut i), first);
-        assert_eq!(i.real_status(crate::fmi::instance::LAST_SUCCESSFUL_TIME), Ok(0.75));
-    }
-
-    #[test]
-    fn refused_calls_change_nothing() {
-        let mut i = initialized();
-        let before = outputs(&mut i);
-        assert!(matches!(i.enter_initialization_mode(), Err(Fault::Refused(_))));
-        assert!(matches!(i.do_step(0.1, 0.1), Err(Fault::Refused(_))), "t off the FMU time");
-        assert!(matches!(i.do_step(0.0, -0.1), Err(Fault::Refused(_))));
-        assert!(matches!(i.do_step(0.0, f64::NAN), Err(Fault::Refused(_))));
-        assert!(matches!(i.do_step(0.0, 21.0), Err(Fault::Refused(_))), "past the stop time");
-        let r = i.set_real(&[vr("v_ref"), vr("k1")], &[0.5, f64::NAN]);
-        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("k1 = NaN")));
-        assert!(matches!(i.set_real(&[vr("m")], &[1.0]), Err(Fault::Refused(_))), "fixed");
-        assert_eq!(i.state(), State::StepComplete);
-        assert_eq!(outputs(&mut i), before, "v_ref of the refused SetReal was not applied");
-        i.do_step(0.0, 0.1).unwrap();
-    }
-
-    #[test]
-    fn importer_time_accumulation_is_accepted() {
-        let mut i = initialized();
-        let mut t = 0.0;
-        for _ in 0..1000 {
-            i.do_step(t, 0.01).unwrap();
-            t += 0.01;
-        }
-        assert!(i.require(Func::DoStep).is_ok());
     }
 
     #[test]
@@ -360,58 +368,45 @@ mod tests {
         assert_eq!(outputs(&mut b), expected);
     }
 
+    /// The binding's Model Exchange view: state vector, derivatives and event indicator
+    /// against the co-simulation step and the closed loop's own initial state.
     #[test]
-    fn truncated_corrupted_or_foreign_buffers_are_refused() {
-        let i = initialized();
-        let bytes = i.snapshot().unwrap().to_bytes();
-        let refused = |b: &[u8]| match i.deserialize(b) {
-            Err(Fault::Refused(m)) => m,
-            _ => panic!("accepted a bad buffer"),
-        };
-        assert!(refused(&bytes[..bytes.len() - 1]).contains("truncated"));
-        assert!(refused(&bytes[..10]).contains("header"));
-        assert!(refused(&[]).contains("header"));
-        let mut flipped = bytes.clone();
-        flipped[40] ^= 0x10;
-        assert!(refused(&flipped).contains("checksum"));
-        let mut version = bytes.clone();
-        version[8] = 9;
-        assert!(refused(&version).contains("version 9"));
-        assert!(refused(b"PK\x03\x04 not a state at all, just some bytes").contains("header"));
-        // every single-byte truncation and corruption is refused, never accepted or panicking
-        for n in 0..bytes.len() {
-            assert!(i.deserialize(&bytes[..n]).is_err(), "prefix of {n} bytes accepted");
-            let mut c = bytes.clone();
-            c[n] = c[n].wrapping_add(1);
-            assert!(i.deserialize(&c).is_err(), "byte {n} changed and accepted");
-        }
-        let mut longer = bytes.clone();
-        longer.extend_from_slice(&[0; 16]);
-        assert!(i.deserialize(&longer).is_ok(), "bytes past the state's length are ignored");
+    fn model_exchange_state_and_derivatives_agree_with_a_short_co_simulation_step() {
+        crate::shared::testing::check_model_exchange::<Robot>();
+        let mut i = crate::shared::testing::continuous_time_instance::<Robot>();
+        let mut z = [0.0];
+        i.get_event_indicators(&mut z).unwrap();
+        // the paper's start: e_y = 0.5 m on a circle of radius 2 m
+        assert!((z[0] - (1.0 - 0.5 / 2.0)).abs() < 1e-15, "z = {}", z[0]);
     }
 
-    /// The one-copy path of fmi2GetReal answers exactly like reading one by one, and a run
-    /// that crosses an Integer variable is refused.
+    /// A robot aimed straight at the centre of its circle: the clearance reaches 0 there,
+    /// derivatives exist on both sides (the solver may try states past it), and the event
+    /// at the centre ends the run with terminateSimulation.
     #[test]
-    fn get_real_of_a_run_equals_reading_one_by_one() {
-        let mut i = initialized();
-        i.do_step(0.0, 0.5).unwrap();
-        let run: Vec<u32> = (vr("x")..VARIABLES.len() as u32).collect();
-        let mut bulk = vec![0.0; run.len()];
-        i.get_real(&run, &mut bulk).unwrap();
-        let single: Vec<f64> = run
-            .iter()
-            .map(|v| {
-                let mut x = [0.0];
-                i.get_real(&[*v], &mut x).unwrap();
-                x[0]
-            })
-            .collect();
-        assert_eq!(bulk, single);
-        let across = [vr("h_max"), vr("path_type"), vr("v_ref")];
-        let r = i.get_real(&across, &mut [0.0; 3]);
-        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("Integer path_type")));
-        let beyond = [VARIABLES.len() as u32 - 1, VARIABLES.len() as u32];
-        assert!(i.get_real(&beyond, &mut [0.0; 2]).is_err());
+    fn the_centre_of_curvature_is_a_state_event_that_terminates_the_run() {
+        use crate::fmi::instance::EventInfo;
+        let mut i = crate::shared::testing::continuous_time_instance::<Robot>();
+        let mut x = [0.0; 9];
+        i.get_continuous_states(&mut x).unwrap();
+        let mut z = [0.0];
+        let (mut dx, mut seen) = ([0.0; 9], vec![]);
+        for (px, py) in [(1e-3, 0.0), (-1e-3, 0.0)] {
+            (x[0], x[1]) = (px, py);
+            i.set_continuous_states(&x).unwrap();
+            i.get_event_indicators(&mut z).unwrap();
+            i.get_derivatives(&mut dx).unwrap();
+            assert!(dx.iter().all(|d| d.is_finite()), "{dx:?}");
+            seen.push(z[0]);
+        }
+        assert!(seen[0] > 0.0 && seen[1] < 0.0, "{seen:?}");
+        assert!((seen[0] - 5e-4).abs() < 1e-12 && (seen[1] + 5e-4).abs() < 1e-12);
+        i.enter_event_mode().unwrap();
+        let mut info = EventInfo::default();
+        let r = i.new_discrete_states(&mut info);
+        assert!(
+            matches!(r, Err(Fault::Warning(m)) if m.contains("clearance") && m.contains("centre of curvature"))
+        );
+        assert!(info.terminate_simulation);
     }
 }

@@ -22,6 +22,8 @@ pub const UNITS: &[Unit] = &[
     u("kg.m2", 1, 2, 0, 0),
     u("1/(kg.m2)", -1, -2, 0, 0),
     u("kg.m2.s2", 1, 2, 2, 0),
+    u("rad/s2", 0, 0, -2, 1),
+    u("kg.m2/s", 1, 2, -1, 0),
 ];
 
 /// The paper's Section 5 run: 0 to 20 s, communication step 0.01 s.
@@ -56,4 +58,71 @@ pub fn check_substeps(h: f64, h_max: f64) -> Result<(), StepFailure> {
         return Err(StepFailure { advanced: 0.0, message });
     }
     Ok(())
+}
+
+/// Checks every binding's Model Exchange view the same way.
+#[cfg(test)]
+pub mod testing {
+    use crate::fmi::abi::LogSink;
+    use crate::fmi::instance::EventInfo;
+    use crate::fmi::variables::states_and_derivatives;
+    use crate::fmi::{Instance, Interface, Model};
+
+    /// An instance of `M` at its start values, initialized, in continuous-time mode.
+    pub fn continuous_time_instance<M: Model>() -> Instance<M> {
+        let guid = Some(M::INFO.guid);
+        let me = Interface::ModelExchange as i32;
+        let mut i = Instance::new(LogSink::silent(), me, guid, false).ok().unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i.new_discrete_states(&mut EventInfo::default()).unwrap();
+        i.enter_continuous_time_mode().unwrap();
+        i
+    }
+
+    fn co_simulation_instance<M: Model>() -> Instance<M> {
+        let guid = Some(M::INFO.guid);
+        let cs = Interface::CoSimulation as i32;
+        let mut i = Instance::new(LogSink::silent(), cs, guid, false).ok().unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i
+    }
+
+    /// At the start values: the state vector is the state variables' values, the
+    /// derivatives are the derivative variables' values, and each derivative matches the
+    /// difference quotient of a co-simulation step of 1e-6 s to 1e-5 (relative).
+    pub fn check_model_exchange<M: Model>() {
+        let pairs = states_and_derivatives(M::VARIABLES);
+        let (states, rates): (Vec<u32>, Vec<u32>) = pairs.iter().copied().unzip();
+        let nx = pairs.len();
+        assert!(nx <= M::default().continuous_state().len(), "{}", M::INFO.model_name);
+        let mut me = continuous_time_instance::<M>();
+        let (mut x, mut dx, mut read) = (vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]);
+        me.get_continuous_states(&mut x).unwrap();
+        me.get_real(&states, &mut read).unwrap();
+        assert_eq!(x, read, "state vector of {}", M::INFO.model_name);
+        me.get_derivatives(&mut dx).unwrap();
+        me.get_real(&rates, &mut read).unwrap();
+        assert_eq!(dx, read, "derivatives of {}", M::INFO.model_name);
+
+        let h = 1e-6;
+        let mut cs = co_simulation_instance::<M>();
+        let mut x0 = vec![0.0; nx];
+        cs.get_real(&states, &mut x0).unwrap();
+        assert_eq!(x0, x, "the same initial state in both interfaces");
+        cs.do_step(0.0, h).unwrap();
+        let mut x1 = vec![0.0; nx];
+        cs.get_real(&states, &mut x1).unwrap();
+        for k in 0..nx {
+            let quotient = (x1[k] - x0[k]) / h;
+            let name = M::VARIABLES[rates[k] as usize].name;
+            assert!(
+                (quotient - dx[k]).abs() <= 1e-5 * (1.0 + dx[k].abs()),
+                "{}: {name} = {} but the step gives {quotient}",
+                M::INFO.model_name,
+                dx[k]
+            );
+        }
+    }
 }

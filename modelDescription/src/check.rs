@@ -18,9 +18,11 @@ struct ParsedVariable {
 struct Parsed {
     root: HashMap<String, String>,
     cs: HashMap<String, String>,
+    me: Option<HashMap<String, String>>,
     units: HashSet<String>,
     variables: Vec<ParsedVariable>,
     outputs: Vec<usize>,
+    derivatives: Vec<usize>,
     initial_unknowns: Vec<usize>,
     categories: Vec<String>,
     default_experiment: HashMap<String, String>,
@@ -62,6 +64,7 @@ fn parse(xml: &str) -> Result<Parsed, String> {
         match (parent, name.as_str()) {
             ("", "fmiModelDescription") => p.root = attrs,
             ("fmiModelDescription", "CoSimulation") => p.cs = attrs,
+            ("fmiModelDescription", "ModelExchange") => p.me = Some(attrs),
             ("fmiModelDescription", "DefaultExperiment") => p.default_experiment = attrs,
             ("UnitDefinitions", "Unit") => {
                 p.units.insert(attrs.get("name").cloned().unwrap_or_default());
@@ -78,15 +81,15 @@ fn parse(xml: &str) -> Result<Parsed, String> {
                     v.type_attrs = attrs;
                 }
             }
-            ("Outputs" | "InitialUnknowns", "Unknown") => {
+            ("Outputs" | "Derivatives" | "InitialUnknowns", "Unknown") => {
                 let i = attrs
                     .get("index")
                     .and_then(|s| s.parse().ok())
                     .ok_or("Unknown without a valid index")?;
-                if parent == "Outputs" {
-                    p.outputs.push(i)
-                } else {
-                    p.initial_unknowns.push(i)
+                match parent {
+                    "Outputs" => p.outputs.push(i),
+                    "Derivatives" => p.derivatives.push(i),
+                    _ => p.initial_unknowns.push(i),
                 }
             }
             _ => {}
@@ -113,6 +116,14 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
     expect("fmiVersion", p.root.get("fmiVersion"), "2.0");
     expect("guid", p.root.get("guid"), md.guid);
     expect("modelIdentifier", p.cs.get("modelIdentifier"), md.model_identifier);
+    let events = md.number_of_event_indicators.to_string();
+    expect("numberOfEventIndicators", p.root.get("numberOfEventIndicators"), &events);
+    let me_written = p.me.as_ref().map(|_| "written".to_string());
+    let me_declared = if md.model_exchange.is_some() { "written" } else { "absent" };
+    expect("ModelExchange", me_written.as_ref().or(Some(&"absent".into())), me_declared);
+    if let Some(me) = &p.me {
+        expect("ModelExchange modelIdentifier", me.get("modelIdentifier"), md.model_identifier);
+    }
     let de = &md.default_experiment;
     for (k, v) in
         [("startTime", de.start_time), ("stopTime", de.stop_time), ("stepSize", de.step_size)]
@@ -157,6 +168,22 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
                         problems.push(format!("{n}: unit {u} not in UnitDefinitions"));
                     }
                 }
+                let derivative = pv.type_attrs.get("derivative").map(|d| d.parse::<usize>().ok());
+                if derivative != dv.derivative.map(Some) {
+                    problems.push(format!(
+                        "{n}: derivative {derivative:?}, declared {:?}",
+                        dv.derivative
+                    ));
+                }
+                if let Some(Some(state)) = derivative {
+                    let is_real_state = md.variables.get(state.wrapping_sub(1)).is_some_and(|s| {
+                        matches!(s.ty, Type::Real { .. })
+                            && s.variability == Variability::Continuous
+                    });
+                    if !is_real_state {
+                        problems.push(format!("{n}: derivative of {state}, not a continuous Real"));
+                    }
+                }
                 let read = start.map(|s| s.parse::<f64>().map(f64::to_bits));
                 if read.map(|r| r.ok()) != s.map(|s| Some(s.to_bits())) {
                     problems.push(format!("{n}: start {start:?} differs from {s:?}"));
@@ -187,6 +214,12 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
     }
     if p.outputs != md.output_indices() {
         problems.push(format!("ModelStructure/Outputs {:?}", p.outputs));
+    }
+    if p.derivatives != md.derivative_indices() {
+        problems.push(format!("ModelStructure/Derivatives {:?}", p.derivatives));
+    }
+    if md.model_exchange.is_some() && p.derivatives.is_empty() {
+        problems.push("Model Exchange without ModelStructure/Derivatives".into());
     }
     if p.initial_unknowns != md.initial_unknown_indices() {
         problems.push(format!("ModelStructure/InitialUnknowns {:?}", p.initial_unknowns));
@@ -223,6 +256,8 @@ mod tests {
                 can_serialize_fmu_state: false,
                 provides_directional_derivative: false,
             },
+            model_exchange: None,
+            number_of_event_indicators: 0,
             units: vec![Unit { name: "m", base: BaseUnit { m: 1, ..Default::default() } }],
             log_categories: vec![("logStatusError", "errors")],
             default_experiment: DefaultExperiment {
@@ -239,6 +274,7 @@ mod tests {
                     variability: Variability::Fixed,
                     initial: None,
                     ty: Type::Real { unit: Some("m"), start: Some(0.1) },
+                    derivative: None,
                 },
                 ScalarVariable {
                     name: "y",
@@ -248,6 +284,7 @@ mod tests {
                     variability: Variability::Continuous,
                     initial: None,
                     ty: Type::Real { unit: Some("m"), start: None },
+                    derivative: None,
                 },
             ],
         }
@@ -259,6 +296,52 @@ mod tests {
         let xml = to_xml(&md);
         assert_eq!(check(&xml, &md), Vec::<String>::new(), "{xml}");
         assert!(xml.contains(r#"<Real unit="m" start="0.1"/>"#), "{xml}");
+    }
+
+    /// A state `y` with its derivative `der(y)`: Model Exchange lists the derivative under
+    /// `<Derivatives>` and both under `<InitialUnknowns>` (section 2.2.8).
+    fn with_model_exchange() -> ModelDescription {
+        let mut md = small();
+        md.model_exchange = Some(ModelExchangeCapabilities {
+            completed_integrator_step_not_needed: true,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: false,
+            provides_directional_derivative: false,
+        });
+        md.variables.push(ScalarVariable {
+            name: "der(y)",
+            value_reference: 2,
+            description: "rate of y",
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: None,
+            ty: Type::Real { unit: None, start: None },
+            derivative: Some(2),
+        });
+        md
+    }
+
+    #[test]
+    fn model_exchange_structure_lists_derivatives_and_their_states() {
+        let md = with_model_exchange();
+        let xml = to_xml(&md);
+        assert_eq!(check(&xml, &md), Vec::<String>::new(), "{xml}");
+        assert_eq!(md.derivative_indices(), [3]);
+        assert_eq!(md.state_indices(), [2]);
+        assert_eq!(md.initial_unknown_indices(), [2, 3]);
+        assert!(xml.contains(r#"<Real derivative="2"/>"#), "{xml}");
+        let me = xml.find("<ModelExchange").unwrap();
+        assert!(me < xml.find("<CoSimulation").unwrap(), "XSD order: ModelExchange first");
+    }
+
+    #[test]
+    fn a_derivative_of_a_parameter_is_reported() {
+        let mut md = with_model_exchange();
+        md.variables[2].derivative = Some(1);
+        let problems = check(&to_xml(&md), &md);
+        assert!(problems.iter().any(|p| p.contains("not a continuous Real")), "{problems:?}");
     }
 
     #[test]

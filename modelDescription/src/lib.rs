@@ -1,6 +1,7 @@
 //! FMI 2.0 model description (standard, section 2.2): the types a model declares its
 //! interface with, the `modelDescription.xml` writer, and a checker that reads the XML back.
-//! Knows nothing of any particular model.
+//! Knows nothing of any particular model. An FMU declares Co-Simulation, and Model Exchange
+//! too when it has [`ModelDescription::model_exchange`] (both in one library, section 2.3).
 
 mod check;
 mod html;
@@ -67,6 +68,8 @@ pub struct ScalarVariable {
     /// `None` leaves the standard's default for the causality/variability pair.
     pub initial: Option<Initial>,
     pub ty: Type,
+    /// for a state derivative: the 1-based index of its state (`<Real derivative>`, 2.2.7)
+    pub derivative: Option<usize>,
 }
 
 impl ScalarVariable {
@@ -118,6 +121,17 @@ pub struct CoSimulationCapabilities {
     pub provides_directional_derivative: bool,
 }
 
+/// Capability flags of the `<ModelExchange>` element (section 3.3.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ModelExchangeCapabilities {
+    pub completed_integrator_step_not_needed: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+    pub can_not_use_memory_management_functions: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub provides_directional_derivative: bool,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelDescription {
     pub model_name: &'static str,
@@ -128,6 +142,10 @@ pub struct ModelDescription {
     pub version: &'static str,
     pub generation_tool: &'static str,
     pub capabilities: CoSimulationCapabilities,
+    /// `Some`: the FMU also offers Model Exchange, with the same modelIdentifier
+    pub model_exchange: Option<ModelExchangeCapabilities>,
+    /// `numberOfEventIndicators` (section 2.2.1; FMI 2 event indicators are not variables)
+    pub number_of_event_indicators: usize,
     pub units: Vec<Unit>,
     /// (name, description)
     pub log_categories: Vec<(&'static str, &'static str)>,
@@ -142,14 +160,37 @@ impl ModelDescription {
         self.indices_where(|v| v.causality == Causality::Output)
     }
 
-    /// 1-based indices of the initial unknowns for co-simulation (section 2.2.8): outputs
-    /// with initial approx/calculated and calculated parameters.
+    /// 1-based indices of the state derivatives (ModelStructure/Derivatives), in the order
+    /// of the state vector: by the index of their state.
+    pub fn derivative_indices(&self) -> Vec<usize> {
+        let mut d = self.indices_where(|v| v.derivative.is_some());
+        d.sort_by_key(|&i| self.variables[i - 1].derivative);
+        d
+    }
+
+    /// 1-based indices of the continuous states, in state-vector order.
+    pub fn state_indices(&self) -> Vec<usize> {
+        let d = self.derivative_indices();
+        d.iter().filter_map(|&i| self.variables[i - 1].derivative).collect()
+    }
+
+    /// 1-based indices of the initial unknowns (section 2.2.8): outputs with initial
+    /// approx/calculated, calculated parameters, and (once there are `<Derivatives>`) every
+    /// state and derivative with initial approx/calculated; ascending, each once.
     pub fn initial_unknown_indices(&self) -> Vec<usize> {
-        self.indices_where(|v| match v.causality {
-            Causality::Output => v.effective_initial() != Some(Initial::Exact),
-            Causality::CalculatedParameter => true,
-            _ => false,
-        })
+        let states = self.state_indices();
+        let derivatives = self.derivative_indices();
+        (1..=self.variables.len())
+            .filter(|i| {
+                let v = &self.variables[i - 1];
+                let calculated = v.effective_initial() != Some(Initial::Exact);
+                match v.causality {
+                    Causality::Output => calculated,
+                    Causality::CalculatedParameter => true,
+                    _ => calculated && (states.contains(i) || derivatives.contains(i)),
+                }
+            })
+            .collect()
     }
 
     fn indices_where(&self, f: impl Fn(&ScalarVariable) -> bool) -> Vec<usize> {

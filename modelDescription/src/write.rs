@@ -66,6 +66,7 @@ fn write_variable(w: &mut Writer<Vec<u8>>, v: &ScalarVariable) -> io::Result<()>
                 .map(|u| ("unit", u.to_string()))
                 .into_iter()
                 .chain(start.map(|s| ("start", real(s))))
+                .chain(v.derivative.map(|d| ("derivative", d.to_string())))
                 .collect(),
             Type::Integer { start, min, max } => min
                 .map(|m| ("min", m.to_string()))
@@ -111,6 +112,7 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     let caps = &md.capabilities;
     let max_order = caps.max_output_derivative_order.to_string();
+    let event_indicators = md.number_of_event_indicators.to_string();
     w.create_element("fmiModelDescription")
         .with_attribute(("fmiVersion", "2.0"))
         .with_attribute(("modelName", md.model_name))
@@ -120,8 +122,32 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
         .with_attribute(("version", md.version))
         .with_attribute(("generationTool", md.generation_tool))
         .with_attribute(("variableNamingConvention", "flat"))
-        .with_attribute(("numberOfEventIndicators", "0"))
+        .with_attribute(("numberOfEventIndicators", event_indicators.as_str()))
         .write_inner_content(|w| {
+            if let Some(me) = &md.model_exchange {
+                w.create_element("ModelExchange")
+                    .with_attribute(("modelIdentifier", md.model_identifier))
+                    .with_attribute(("needsExecutionTool", "false"))
+                    .with_attribute((
+                        "completedIntegratorStepNotNeeded",
+                        flag(me.completed_integrator_step_not_needed),
+                    ))
+                    .with_attribute((
+                        "canBeInstantiatedOnlyOncePerProcess",
+                        flag(me.can_be_instantiated_only_once_per_process),
+                    ))
+                    .with_attribute((
+                        "canNotUseMemoryManagementFunctions",
+                        flag(me.can_not_use_memory_management_functions),
+                    ))
+                    .with_attribute(("canGetAndSetFMUstate", flag(me.can_get_and_set_fmu_state)))
+                    .with_attribute(("canSerializeFMUstate", flag(me.can_serialize_fmu_state)))
+                    .with_attribute((
+                        "providesDirectionalDerivative",
+                        flag(me.provides_directional_derivative),
+                    ))
+                    .write_empty()?;
+            }
             w.create_element("CoSimulation")
                 .with_attribute(("modelIdentifier", md.model_identifier))
                 .with_attribute(("needsExecutionTool", "false"))
@@ -191,6 +217,7 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
             })?;
             w.create_element("ModelStructure").write_inner_content(|w| {
                 index_list(w, "Outputs", &md.output_indices())?;
+                index_list(w, "Derivatives", &md.derivative_indices())?;
                 index_list(w, "InitialUnknowns", &md.initial_unknown_indices())?;
                 Ok(())
             })?;

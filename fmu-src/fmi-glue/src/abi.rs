@@ -13,7 +13,7 @@
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::instance::{Core, Fault, Instance, Status};
+use super::instance::{self, Core, Fault, Instance, Status};
 use super::state::Func;
 use super::Model;
 
@@ -32,6 +32,31 @@ pub struct CallbackFunctions {
     pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
     pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
     pub component_environment: *mut c_void,
+}
+
+/// fmi2EventInfo: five fmi2Boolean (C int), then fmi2Real (section 3.2.2).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: c_int,
+    pub terminate_simulation: c_int,
+    pub nominals_of_continuous_states_changed: c_int,
+    pub values_of_continuous_states_changed: c_int,
+    pub next_event_time_defined: c_int,
+    pub next_event_time: f64,
+}
+
+impl From<instance::EventInfo> for EventInfo {
+    fn from(e: instance::EventInfo) -> Self {
+        EventInfo {
+            new_discrete_states_needed: e.new_discrete_states_needed as c_int,
+            terminate_simulation: e.terminate_simulation as c_int,
+            nominals_of_continuous_states_changed: e.nominals_of_continuous_states_changed as c_int,
+            values_of_continuous_states_changed: e.values_of_continuous_states_changed as c_int,
+            next_event_time_defined: e.next_event_time.is_some() as c_int,
+            next_event_time: e.next_event_time.unwrap_or(0.0),
+        }
+    }
 }
 
 /// The importer's logger, its componentEnvironment and a copy of the instance name.
@@ -384,7 +409,60 @@ pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mu
     })
 }
 
-/// Exports the 34 FMI 2.0 co-simulation functions (unprefixed) for a [`Model`] type.
+/// fmi2NewDiscreteStates: the event info is written also when the call warns (it carries
+/// terminateSimulation then).
+pub unsafe fn new_discrete_states<M: Model>(c: Component, info: *mut EventInfo) -> c_int {
+    call::<M>(c, Func::NewDiscreteStates, |inst| {
+        let out = info.as_mut().ok_or_else(|| null("fmi2EventInfo*"))?;
+        let mut e = instance::EventInfo::default();
+        let r = inst.new_discrete_states(&mut e);
+        if matches!(r, Ok(()) | Err(Fault::Warning(_))) {
+            *out = e.into();
+        }
+        r
+    })
+}
+
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: Component,
+    enter_event_mode: *mut c_int,
+    terminate: *mut c_int,
+) -> c_int {
+    call::<M>(c, Func::CompletedIntegratorStep, |inst| {
+        let event = enter_event_mode.as_mut().ok_or_else(|| null("enterEventMode"))?;
+        let stop = terminate.as_mut().ok_or_else(|| null("terminateSimulation"))?;
+        let (e, t) = inst.completed_integrator_step()?;
+        (*event, *stop) = (e as c_int, t as c_int);
+        Ok(())
+    })
+}
+
+pub unsafe fn set_time<M: Model>(c: Component, t: f64) -> c_int {
+    call::<M>(c, Func::SetTime, |inst| inst.set_time(t))
+}
+
+pub unsafe fn set_continuous_states<M: Model>(c: Component, x: *const f64, n: usize) -> c_int {
+    call::<M>(c, Func::SetContinuousStates, |inst| {
+        inst.set_continuous_states(slice(x, n).ok_or_else(|| null("x[]"))?)
+    })
+}
+
+/// The four ME getters of a vector: `f` fills `n` values at `out`.
+pub unsafe fn get_vector<M: Model>(
+    c: Component,
+    func: Func,
+    out: *mut f64,
+    n: usize,
+    f: fn(&mut Instance<M>, &mut [f64]) -> Result<(), Fault>,
+) -> c_int {
+    call::<M>(c, func, |inst| {
+        inst.require(func)?;
+        f(inst, slice_mut(out, n).ok_or_else(|| null("the output array"))?)
+    })
+}
+
+/// Exports the 44 FMI 2.0 functions (Co-Simulation and Model Exchange, unprefixed) for a
+/// [`Model`] type.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
@@ -432,6 +510,16 @@ macro_rules! export_fmi2 {
             const _: T::fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus;
             const _: T::fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus;
             const _: T::fmi2GetStringStatusTYPE = fmi2GetStringStatus;
+            const _: T::fmi2EnterEventModeTYPE = fmi2EnterEventMode;
+            const _: T::fmi2NewDiscreteStatesTYPE = fmi2NewDiscreteStates;
+            const _: T::fmi2EnterContinuousTimeModeTYPE = fmi2EnterContinuousTimeMode;
+            const _: T::fmi2CompletedIntegratorStepTYPE = fmi2CompletedIntegratorStep;
+            const _: T::fmi2SetTimeTYPE = fmi2SetTime;
+            const _: T::fmi2SetContinuousStatesTYPE = fmi2SetContinuousStates;
+            const _: T::fmi2GetDerivativesTYPE = fmi2GetDerivatives;
+            const _: T::fmi2GetEventIndicatorsTYPE = fmi2GetEventIndicators;
+            const _: T::fmi2GetContinuousStatesTYPE = fmi2GetContinuousStates;
+            const _: T::fmi2GetNominalsOfContinuousStatesTYPE = fmi2GetNominalsOfContinuousStates;
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -701,6 +789,84 @@ macro_rules! export_fmi2 {
                 v: *mut *const c_char,
             ) -> c_int {
                 abi::get_status::<M>(c, Func::GetStringStatus, kind, v as *mut c_void)
+            }
+
+            // Model Exchange (section 3.2)
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::EnterEventMode, |i| i.enter_event_mode())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: Component,
+                info: *mut abi::EventInfo,
+            ) -> c_int {
+                abi::new_discrete_states::<M>(c, info)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::EnterContinuousTimeMode, |i| {
+                    i.enter_continuous_time_mode()
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: Component,
+                _no_prior: c_int,
+                enter_event_mode: *mut c_int,
+                terminate: *mut c_int,
+            ) -> c_int {
+                abi::completed_integrator_step::<M>(c, enter_event_mode, terminate)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetTime(c: Component, t: f64) -> c_int {
+                abi::set_time::<M>(c, t)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: Component,
+                x: *const f64,
+                n: usize,
+            ) -> c_int {
+                abi::set_continuous_states::<M>(c, x, n)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: Component,
+                dx: *mut f64,
+                n: usize,
+            ) -> c_int {
+                abi::get_vector::<M>(c, Func::GetDerivatives, dx, n, |i, v| i.get_derivatives(v))
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: Component,
+                z: *mut f64,
+                n: usize,
+            ) -> c_int {
+                abi::get_vector::<M>(c, Func::GetEventIndicators, z, n, |i, v| {
+                    i.get_event_indicators(v)
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: Component,
+                x: *mut f64,
+                n: usize,
+            ) -> c_int {
+                abi::get_vector::<M>(c, Func::GetContinuousStates, x, n, |i, v| {
+                    i.get_continuous_states(v)
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: Component,
+                x: *mut f64,
+                n: usize,
+            ) -> c_int {
+                abi::get_vector::<M>(c, Func::GetNominalsOfContinuousStates, x, n, |i, v| {
+                    i.get_nominals(v)
+                })
             }
         }
     };

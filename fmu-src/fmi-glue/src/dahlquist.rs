@@ -1,15 +1,20 @@
 //! The glue's own test model, Dahlquist's `x' = -k x`, solved exactly over each step: the
-//! glue is tested on it without any robot.
+//! glue's state machines, refusals, rollback and FMU states are tested on it, without any
+//! robot. Its event indicator `x - x_end` ends a Model Exchange run where x falls to x_end.
 
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
 use crate::variables::index_of;
-use crate::{Model, ModelInfo, StepFailure, Variable};
+use crate::{Model, ModelInfo, Phase, StepFailure, Variable};
 
-const VARIABLES: [Variable; 3] = [
+const VARIABLES: [Variable; 6] = [
     Variable::parameter("k", Some("1/s"), 1.0, "Decay rate").tunable(),
     Variable::parameter("x0", None, 1.0, "Initial value"),
     Variable::output("x", None, "The decaying value"),
+    Variable::derivative("der(x)", "x", None, "Its rate, -k x"),
+    Variable::parameter("x_end", None, 0.0, "The value at which a run ends"),
+    Variable::local("above_end", None, "x - x_end: the run ends where it reaches 0")
+        .event_indicator(),
 ];
 
 const fn at(name: &str) -> usize {
@@ -18,8 +23,17 @@ const fn at(name: &str) -> usize {
 
 #[derive(Clone, Debug, Default)]
 pub struct Dahlquist {
-    values: [f64; 3],
+    values: [f64; VARIABLES.len()],
     x: [f64; 1],
+}
+
+impl Dahlquist {
+    fn store(&mut self) {
+        let v = &mut self.values;
+        v[const { at("x") }] = self.x[0];
+        v[const { at("der(x)") }] = -v[const { at("k") }] * self.x[0];
+        v[const { at("above_end") }] = self.x[0] - v[const { at("x_end") }];
+    }
 }
 
 impl Model for Dahlquist {
@@ -41,21 +55,21 @@ impl Model for Dahlquist {
         &mut self.values
     }
 
-    fn update(&mut self, initialized: bool) -> Result<(), String> {
+    fn update(&mut self, phase: Phase) -> Result<(), String> {
         let k = self.values[const { at("k") }];
         if !(k.is_finite() && k >= 0.0) {
             return Err(format!("k = {k} must be finite and >= 0"));
         }
-        if !initialized {
+        if phase == Phase::Start {
             self.x[0] = self.values[const { at("x0") }];
         }
-        self.values[const { at("x") }] = self.x[0];
+        self.store();
         Ok(())
     }
 
     fn step(&mut self, h: f64) -> Result<(), StepFailure> {
         self.x[0] *= (-self.values[const { at("k") }] * h).exp();
-        self.values[const { at("x") }] = self.x[0];
+        self.store();
         Ok(())
     }
 
@@ -71,5 +85,272 @@ impl Model for Dahlquist {
             }
             _ => Err(format!("{} state values, the model has 1", x.len())),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::abi::LogSink;
+    use crate::instance::{EventInfo, LAST_SUCCESSFUL_TIME};
+    use crate::state::{Func, Interface, State};
+    use crate::{description, Fault, Instance};
+
+    fn vr(name: &str) -> u32 {
+        at(name) as u32
+    }
+
+    fn instance(interface: Interface) -> Instance<Dahlquist> {
+        let guid = Some(Dahlquist::INFO.guid);
+        Instance::new(LogSink::silent(), interface as i32, guid, false).ok().unwrap()
+    }
+
+    fn initialized(interface: Interface) -> Instance<Dahlquist> {
+        let mut i = instance(interface);
+        i.setup_experiment(0.0, Some(1.0)).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i
+    }
+
+    fn real(i: &mut Instance<Dahlquist>, name: &str) -> f64 {
+        let mut x = [0.0];
+        i.get_real(&[vr(name)], &mut x).unwrap();
+        x[0]
+    }
+
+    #[test]
+    fn model_description_offers_both_interfaces_and_has_no_problems() {
+        let md = description::<Dahlquist>();
+        let xml = model_description::to_xml(&md);
+        assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
+        assert!(md.model_exchange.is_some());
+        assert_eq!(md.number_of_event_indicators, 1);
+        assert_eq!(md.state_indices(), [at("x") + 1]);
+        assert_eq!(md.derivative_indices(), [at("der(x)") + 1]);
+    }
+
+    #[test]
+    fn co_simulation_steps_follow_the_exact_solution() {
+        let mut i = initialized(Interface::CoSimulation);
+        i.do_step(0.0, 0.5).unwrap();
+        assert!((real(&mut i, "x") - (-0.5f64).exp()).abs() < 1e-15);
+        assert!((real(&mut i, "der(x)") + (-0.5f64).exp()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn snapshot_rollback_continues_bit_identically() {
+        let mut i = initialized(Interface::CoSimulation);
+        i.do_step(0.0, 0.5).unwrap();
+        let saved = i.snapshot().unwrap();
+        i.do_step(0.5, 0.25).unwrap();
+        let first = real(&mut i, "x");
+        i.restore(&saved).unwrap();
+        i.do_step(0.5, 0.25).unwrap();
+        assert_eq!(real(&mut i, "x").to_bits(), first.to_bits());
+        assert_eq!(i.real_status(LAST_SUCCESSFUL_TIME), Ok(0.75));
+    }
+
+    #[test]
+    fn refused_calls_change_nothing() {
+        let mut i = initialized(Interface::CoSimulation);
+        i.do_step(0.0, 0.1).unwrap();
+        let before = real(&mut i, "x");
+        assert!(matches!(i.enter_initialization_mode(), Err(Fault::Refused(_))));
+        assert!(matches!(i.do_step(0.2, 0.1), Err(Fault::Refused(_))), "t off the FMU time");
+        assert!(matches!(i.do_step(0.1, -0.1), Err(Fault::Refused(_))));
+        assert!(matches!(i.do_step(0.1, f64::NAN), Err(Fault::Refused(_))));
+        assert!(matches!(i.do_step(0.1, 2.0), Err(Fault::Refused(_))), "past the stop time");
+        let r = i.set_real(&[vr("k"), vr("k")], &[0.5, f64::NAN]);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("k = NaN")));
+        assert!(matches!(i.set_real(&[vr("x0")], &[1.0]), Err(Fault::Refused(_))), "fixed");
+        assert!(matches!(i.set_real(&[vr("x")], &[1.0]), Err(Fault::Refused(_))), "output");
+        assert!(matches!(i.set_time(0.3), Err(Fault::Refused(m)) if m.contains("ModelExchange")));
+        assert_eq!(i.state(), State::StepComplete);
+        assert_eq!(real(&mut i, "x"), before);
+        assert_eq!(real(&mut i, "k"), 1.0, "the refused SetReal applied nothing");
+        i.do_step(0.1, 0.1).unwrap();
+    }
+
+    #[test]
+    fn a_tunable_parameter_the_model_refuses_is_rolled_back() {
+        let mut i = initialized(Interface::CoSimulation);
+        i.set_real(&[vr("k")], &[2.0]).unwrap();
+        let r = i.set_real(&[vr("k")], &[-1.0]);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("not applied")));
+        assert_eq!(real(&mut i, "k"), 2.0);
+        assert_eq!(i.state(), State::StepComplete);
+    }
+
+    #[test]
+    fn importer_time_accumulation_is_accepted() {
+        let mut i = initialized(Interface::CoSimulation);
+        let mut t = 0.0;
+        for _ in 0..100 {
+            i.do_step(t, 0.01).unwrap();
+            t += 0.01;
+        }
+        assert!(i.require(Func::DoStep).is_ok());
+    }
+
+    #[test]
+    fn serialized_state_restores_into_a_fresh_instance_bit_identically() {
+        for interface in [Interface::CoSimulation, Interface::ModelExchange] {
+            let mut a = initialized(interface);
+            a.set_real(&[vr("k")], &[1.5]).unwrap();
+            let saved = a.snapshot().unwrap();
+            let bytes = saved.to_bytes();
+            assert_eq!(a.serialized_size(&saved), Ok(bytes.len()));
+            let mut b = instance(interface);
+            let restored = b.deserialize(&bytes).unwrap();
+            b.restore(&restored).unwrap();
+            assert_eq!(b.state(), a.state());
+            assert_eq!(real(&mut b, "der(x)").to_bits(), real(&mut a, "der(x)").to_bits());
+        }
+    }
+
+    #[test]
+    fn a_state_of_the_other_interface_is_refused() {
+        let cs = initialized(Interface::CoSimulation);
+        let mut me = initialized(Interface::ModelExchange);
+        let saved = cs.snapshot().unwrap();
+        let r = me.restore(&saved);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("CoSimulation instance")));
+        let restored = me.deserialize(&saved.to_bytes()).unwrap();
+        assert!(me.restore(&restored).is_err(), "also after serialization");
+        assert_eq!(me.state(), State::EventMode);
+    }
+
+    #[test]
+    fn truncated_corrupted_or_foreign_buffers_are_refused() {
+        let i = initialized(Interface::CoSimulation);
+        let bytes = i.snapshot().unwrap().to_bytes();
+        let refused = |b: &[u8]| match i.deserialize(b) {
+            Err(Fault::Refused(m)) => m,
+            _ => panic!("accepted a bad buffer"),
+        };
+        assert!(refused(&bytes[..bytes.len() - 1]).contains("truncated"));
+        assert!(refused(&bytes[..10]).contains("header"));
+        assert!(refused(&[]).contains("header"));
+        let mut flipped = bytes.clone();
+        flipped[40] ^= 0x10;
+        assert!(refused(&flipped).contains("checksum"));
+        let mut version = bytes.clone();
+        version[8] = 9;
+        assert!(refused(&version).contains("version 9"));
+        assert!(refused(b"PK\x03\x04 not a state at all, just some bytes").contains("header"));
+        // every single-byte truncation and corruption is refused, never accepted or panicking
+        for n in 0..bytes.len() {
+            assert!(i.deserialize(&bytes[..n]).is_err(), "prefix of {n} bytes accepted");
+            let mut c = bytes.clone();
+            c[n] = c[n].wrapping_add(1);
+            assert!(i.deserialize(&c).is_err(), "byte {n} changed and accepted");
+        }
+        let mut longer = bytes.clone();
+        longer.extend_from_slice(&[0; 16]);
+        assert!(i.deserialize(&longer).is_ok(), "bytes past the state's length are ignored");
+    }
+
+    /// The one-copy path of fmi2GetReal answers exactly like reading one by one, and a run
+    /// past the table is refused.
+    #[test]
+    fn get_real_of_a_run_equals_reading_one_by_one() {
+        let mut i = initialized(Interface::CoSimulation);
+        i.do_step(0.0, 0.5).unwrap();
+        let run: Vec<u32> = (0..VARIABLES.len() as u32).collect();
+        let mut bulk = vec![0.0; run.len()];
+        i.get_real(&run, &mut bulk).unwrap();
+        let single: Vec<f64> =
+            run.iter().map(|v| real(&mut i, VARIABLES[*v as usize].name)).collect();
+        assert_eq!(bulk, single);
+        let beyond = [VARIABLES.len() as u32 - 1, VARIABLES.len() as u32];
+        assert!(i.get_real(&beyond, &mut [0.0; 2]).is_err());
+    }
+
+    /// Section 3.2.3: initialization ends in event mode; the importer leaves it with
+    /// fmi2NewDiscreteStates and fmi2EnterContinuousTimeMode, then integrates. Explicit
+    /// Euler here, against exp(-k t).
+    #[test]
+    fn model_exchange_runs_through_event_and_continuous_time_modes() {
+        let mut i = initialized(Interface::ModelExchange);
+        assert_eq!(i.state(), State::EventMode);
+        let mut info = EventInfo { new_discrete_states_needed: true, ..Default::default() };
+        i.new_discrete_states(&mut info).unwrap();
+        assert_eq!(info, EventInfo::default());
+        assert!(
+            matches!(i.do_step(0.0, 0.1), Err(Fault::Refused(m)) if m.contains("CoSimulation function"))
+        );
+        i.enter_continuous_time_mode().unwrap();
+        let (mut x, mut dx, h) = ([0.0], [0.0], 1e-4);
+        i.get_continuous_states(&mut x).unwrap();
+        assert_eq!(x, [1.0]);
+        for n in 1..=10_000 {
+            i.get_derivatives(&mut dx).unwrap();
+            x[0] += h * dx[0];
+            i.set_time(n as f64 * h).unwrap();
+            i.set_continuous_states(&x).unwrap();
+            assert_eq!(i.completed_integrator_step(), Ok((false, false)));
+        }
+        let exact = (-1.0f64).exp();
+        assert!((real(&mut i, "x") - exact).abs() < 1e-4, "first order in h");
+        let mut nominal = [0.0];
+        i.get_nominals(&mut nominal).unwrap();
+        assert_eq!(nominal, [1.0]);
+        i.enter_event_mode().unwrap();
+        i.terminate().unwrap();
+        assert_eq!(i.state(), State::Terminated);
+    }
+
+    #[test]
+    fn model_exchange_refuses_wrong_sizes_non_finite_states_and_wrong_modes() {
+        let mut i = initialized(Interface::ModelExchange);
+        assert!(i.set_continuous_states(&[0.5]).is_err(), "not in event mode");
+        i.enter_continuous_time_mode().unwrap();
+        let r = i.set_continuous_states(&[0.5, 0.5]);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("nx = 2")));
+        let r = i.set_continuous_states(&[f64::NAN]);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("x[0] = NaN")));
+        assert!(i.get_derivatives(&mut []).is_err());
+        assert!(i.get_event_indicators(&mut [0.0; 2]).is_err());
+        assert!(i.set_time(f64::INFINITY).is_err());
+        assert!(i.new_discrete_states(&mut EventInfo::default()).is_err(), "not in event mode");
+        assert!(i.set_integer(&[], &[]).is_err(), "no discrete Set in continuous-time mode");
+        assert!(i.set_real(&[vr("k")], &[2.0]).is_err(), "tunable parameters: event mode only");
+        assert_eq!(i.state(), State::ContinuousTimeMode);
+        let mut x = [0.0];
+        i.get_continuous_states(&mut x).unwrap();
+        assert_eq!(x, [1.0], "nothing was applied");
+        i.enter_event_mode().unwrap();
+        i.set_real(&[vr("k")], &[2.0]).unwrap();
+        let mut dx = [0.0];
+        i.get_derivatives(&mut dx).unwrap();
+        assert_eq!(dx, [-2.0]);
+    }
+
+    /// An event indicator at 0 is the edge of the model's domain: the event there ends the
+    /// run with terminateSimulation and a warning that names the indicator.
+    #[test]
+    fn an_event_indicator_reaching_zero_terminates_the_simulation_with_a_warning() {
+        let mut i = instance(Interface::ModelExchange);
+        i.set_real(&[vr("x_end")], &[0.5]).unwrap();
+        i.enter_initialization_mode().unwrap();
+        let mut z = [0.0];
+        i.get_event_indicators(&mut z).unwrap();
+        assert_eq!(z, [0.5]);
+        i.exit_initialization_mode().unwrap();
+        i.new_discrete_states(&mut EventInfo::default()).unwrap();
+        i.enter_continuous_time_mode().unwrap();
+        i.set_time(0.7).unwrap();
+        i.set_continuous_states(&[0.49]).unwrap();
+        i.get_event_indicators(&mut z).unwrap();
+        assert!(z[0] < 0.0);
+        i.enter_event_mode().unwrap();
+        let mut info = EventInfo::default();
+        let r = i.new_discrete_states(&mut info);
+        assert!(
+            matches!(r, Err(Fault::Warning(m)) if m.contains("above_end") && m.contains("t = 0.7"))
+        );
+        assert!(info.terminate_simulation);
+        i.terminate().unwrap();
     }
 }

@@ -1,11 +1,11 @@
 //! The function types of the FMI 2.0 header `fmi2FunctionTypes.h` (FMI 2.0.5, sections 2.1.2
-//! to 2.1.9 and 4.2), spelled as the standard spells them. [`export_fmi2!`](crate::export_fmi2)
+//! to 2.1.9, 3.2 and 4.2), spelled as the standard spells them. [`export_fmi2!`](crate::export_fmi2)
 //! assigns every exported function to its type, so the compiler checks each signature.
 #![allow(non_camel_case_types)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
-use crate::abi::CallbackFunctions;
+use crate::abi::{CallbackFunctions, EventInfo};
 
 pub type fmi2Component = *mut c_void;
 pub type fmi2FMUstate = *mut c_void;
@@ -22,6 +22,7 @@ pub type fmi2Status = c_int;
 pub type fmi2StatusKind = c_int;
 /// fmi2ModelExchange or fmi2CoSimulation
 pub type fmi2Type = c_int;
+pub type fmi2EventInfo = EventInfo;
 
 type C = fmi2Component;
 type Vr = *const fmi2ValueReference;
@@ -80,3 +81,18 @@ pub type fmi2GetBooleanStatusTYPE =
     unsafe extern "C" fn(C, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
 pub type fmi2GetStringStatusTYPE =
     unsafe extern "C" fn(C, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
+
+// Model Exchange (section 3.2)
+pub type fmi2EnterEventModeTYPE = unsafe extern "C" fn(C) -> fmi2Status;
+pub type fmi2NewDiscreteStatesTYPE = unsafe extern "C" fn(C, *mut fmi2EventInfo) -> fmi2Status;
+pub type fmi2EnterContinuousTimeModeTYPE = unsafe extern "C" fn(C) -> fmi2Status;
+pub type fmi2CompletedIntegratorStepTYPE =
+    unsafe extern "C" fn(C, fmi2Boolean, *mut fmi2Boolean, *mut fmi2Boolean) -> fmi2Status;
+pub type fmi2SetTimeTYPE = unsafe extern "C" fn(C, fmi2Real) -> fmi2Status;
+pub type fmi2SetContinuousStatesTYPE =
+    unsafe extern "C" fn(C, *const fmi2Real, usize) -> fmi2Status;
+pub type fmi2GetDerivativesTYPE = unsafe extern "C" fn(C, *mut fmi2Real, usize) -> fmi2Status;
+pub type fmi2GetEventIndicatorsTYPE = unsafe extern "C" fn(C, *mut fmi2Real, usize) -> fmi2Status;
+pub type fmi2GetContinuousStatesTYPE = unsafe extern "C" fn(C, *mut fmi2Real, usize) -> fmi2Status;
+pub type fmi2GetNominalsOfContinuousStatesTYPE =
+    unsafe extern "C" fn(C, *mut fmi2Real, usize) -> fmi2Status;

@@ -1,12 +1,15 @@
-//! The safe implementation of every FMI 2.0 co-simulation function for a [`Model`].
+//! The safe implementation of every FMI 2.0 function (Co-Simulation and Model Exchange) for
+//! a [`Model`].
 //! Each method checks the state machine first, then its arguments, and changes nothing when
 //! it refuses. [`Instance::finish`] is the one place a result becomes an fmi2Status.
 
 use model_description::Causality;
 
-use super::state::{Func, State};
-use super::variables::{with_start_values, Variable, VariableKind};
-use super::{abi::LogSink, Model, LOG_CATEGORIES};
+use super::state::{Func, Interface, State};
+use super::variables::{
+    event_indicators, states_and_derivatives, with_start_values, Variable, VariableKind,
+};
+use super::{abi::LogSink, Model, Phase, LOG_CATEGORIES};
 
 /// fmi2Status (section 2.1.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -22,6 +25,9 @@ pub enum Status {
 /// Why a call did not return fmi2OK.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Fault {
+    /// The call did its work, and the importer should read why (fmi2Warning), e.g. a
+    /// model that asks to terminate.
+    Warning(String),
     /// The call was refused before it did anything (wrong state, bad argument, unknown
     /// value reference, unsupported function): fmi2Error, the instance is unchanged.
     Refused(String),
@@ -37,6 +43,7 @@ pub enum Fault {
 impl Fault {
     pub fn status(&self) -> Status {
         match self {
+            Fault::Warning(_) => Status::Warning,
             Fault::Refused(_) | Fault::Error(_) => Status::Error,
             Fault::Discard(_) => Status::Discard,
             Fault::Fatal(_) => Status::Fatal,
@@ -52,9 +59,20 @@ pub const TERMINATED: i32 = 3;
 
 const EVENTS: usize = 4;
 
+/// fmi2EventInfo (section 3.2.2), as returned by fmi2NewDiscreteStates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: bool,
+    pub terminate_simulation: bool,
+    pub nominals_of_continuous_states_changed: bool,
+    pub values_of_continuous_states_changed: bool,
+    pub next_event_time: Option<f64>,
+}
+
 /// Everything an FMU state (fmi2GetFMUstate) holds: all but the logger.
 #[derive(Clone)]
 pub struct Core<M> {
+    pub(super) interface: Interface,
     pub(super) model: M,
     pub(super) state: State,
     pub(super) time: f64,
@@ -68,8 +86,9 @@ pub struct Core<M> {
 }
 
 impl<M: Model> Core<M> {
-    pub(super) fn fresh() -> Self {
+    pub(super) fn fresh(interface: Interface) -> Self {
         Core {
+            interface,
             model: with_start_values(),
             state: State::Instantiated,
             time: 0.0,
@@ -89,6 +108,10 @@ pub struct Instance<M> {
     /// how many Real variables follow in a row from each value reference on (for the
     /// one-copy path of fmi2GetReal)
     real_runs: Box<[u32]>,
+    /// value references of the continuous states' derivatives, in state order
+    derivatives: Box<[u32]>,
+    /// value references of the event indicators
+    indicators: Box<[u32]>,
 }
 
 /// For each value reference, the number of Real variables from it on without a gap.
@@ -110,7 +133,7 @@ fn refused(msg: String) -> Fault {
 }
 
 impl<M: Model> Instance<M> {
-    /// fmi2Instantiate: refuses a foreign GUID or an interface type other than co-simulation.
+    /// fmi2Instantiate: refuses a foreign GUID or an unknown interface type.
     pub fn new(
         log: LogSink,
         interface_type: i32,
@@ -118,27 +141,37 @@ impl<M: Model> Instance<M> {
         logging_on: bool,
     ) -> Result<Self, (LogSink, String)> {
         let want = M::INFO.guid;
-        if interface_type != 1 {
-            let msg = format!(
-                "fmuType = {interface_type}: this FMU implements co-simulation (fmi2CoSimulation = 1) only"
-            );
-            return Err((log, msg));
-        }
+        let interface = match interface_type {
+            0 => Interface::ModelExchange,
+            1 => Interface::CoSimulation,
+            k => {
+                let msg =
+                    format!("fmuType = {k}: must be fmi2ModelExchange (0) or fmi2CoSimulation (1)");
+                return Err((log, msg));
+            }
+        };
         match guid {
             Some(g) if g == want => {}
             Some(g) => return Err((log, format!("GUID {g} does not match this FMU's {want}"))),
             None => return Err((log, "fmuGUID is NULL".into())),
         }
+        let states = states_and_derivatives(M::VARIABLES);
         Ok(Instance {
-            core: Core::fresh(),
+            core: Core::fresh(interface),
             log,
             categories: if logging_on { ALL_CATEGORIES } else { 0 },
             real_runs: real_runs(M::VARIABLES),
+            derivatives: states.iter().map(|(_, d)| *d).collect(),
+            indicators: event_indicators(M::VARIABLES).into_boxed_slice(),
         })
     }
 
     pub fn state(&self) -> State {
         self.core.state
+    }
+
+    pub fn interface(&self) -> Interface {
+        self.core.interface
     }
 
     /// Maps a result to fmi2Status, logs its message and moves to the error or fatal state.
@@ -154,8 +187,11 @@ impl<M: Model> Instance<M> {
     #[inline(never)]
     fn fail(&mut self, func: Func, fault: Fault) -> Status {
         let status = fault.status();
-        let (Fault::Refused(msg) | Fault::Discard(msg) | Fault::Error(msg) | Fault::Fatal(msg)) =
-            &fault;
+        let (Fault::Warning(msg)
+        | Fault::Refused(msg)
+        | Fault::Discard(msg)
+        | Fault::Error(msg)
+        | Fault::Fatal(msg)) = &fault;
         self.log(status, &format!("{}: {msg}", func.name()));
         match fault {
             Fault::Error(_) if self.core.state != State::Fatal => self.core.state = State::Error,
@@ -190,8 +226,15 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Refuses a call the current state does not allow (section 4.2.4).
+    /// Refuses a call of the other interface, or one the current state does not allow
+    /// (sections 3.2.3 and 4.2.4).
     pub fn require(&self, func: Func) -> Result<(), Fault> {
+        if let Some(wanted) = func.interface().filter(|i| *i != self.core.interface) {
+            return Err(refused(format!(
+                "a {wanted:?} function, but this instance was instantiated for {:?}",
+                self.core.interface
+            )));
+        }
         if func.allows(self.core.state) {
             Ok(())
         } else {
@@ -202,11 +245,25 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// What the next [`Model::update`] follows.
+    fn phase(&self) -> Phase {
+        match (self.core.initialized, self.core.interface) {
+            (false, _) => Phase::Start,
+            (true, Interface::CoSimulation) => Phase::CoSimulation,
+            (true, Interface::ModelExchange) => Phase::ModelExchange,
+        }
+    }
+
     /// Brings derived values up to date after a Set; in the error state getters show the
-    /// values as they are, for debugging.
+    /// values as they are, for debugging. A model that cannot be evaluated at the states a
+    /// solver tries in continuous-time mode gives fmi2Discard (the solver may try others).
     fn refresh(&mut self) -> Result<(), Fault> {
         if self.core.dirty && self.core.state != State::Error {
-            self.core.model.update(self.core.initialized).map_err(Fault::Error)?;
+            let phase = self.phase();
+            self.core.model.update(phase).map_err(|e| match self.core.state {
+                State::ContinuousTimeMode => Fault::Discard(e),
+                _ => Fault::Error(e),
+            })?;
             self.core.dirty = false;
         }
         Ok(())
@@ -266,7 +323,10 @@ impl<M: Model> Instance<M> {
         self.require(Func::ExitInitializationMode)?;
         self.core.dirty = true;
         self.refresh()?;
-        self.core.state = State::StepComplete;
+        self.core.state = match self.core.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
         self.core.initialized = true;
         self.event(|| "initialization done".into());
         Ok(())
@@ -282,7 +342,7 @@ impl<M: Model> Instance<M> {
     /// fmi2Reset: every start value again, back to the instantiated state.
     pub fn reset(&mut self) -> Result<(), Fault> {
         self.require(Func::Reset)?;
-        self.core = Core::fresh();
+        self.core = Core::fresh(self.core.interface);
         self.event(|| "reset to start values".into());
         Ok(())
     }
@@ -378,15 +438,15 @@ impl<M: Model> Instance<M> {
     /// Stores checked values. While stepping, a tunable parameter the model refuses is
     /// rolled back with the others of the call, and the call refused.
     fn store(&mut self, pairs: impl Iterator<Item = (u32, f64)>, tunes: bool) -> Result<(), Fault> {
-        let before =
-            (tunes && self.core.state == State::StepComplete).then(|| self.core.model.clone());
+        let before = (tunes && self.core.initialized).then(|| self.core.model.clone());
         let store = self.core.model.values_mut();
         for (vr, x) in pairs {
             store[vr as usize] = x;
             self.core.dirty = true;
         }
         if let Some(before) = before {
-            if let Err(rule) = self.core.model.update(true) {
+            let phase = self.phase();
+            if let Err(rule) = self.core.model.update(phase) {
                 self.core.model = before;
                 return Err(refused(format!("{rule}; the values were not applied")));
             }
@@ -492,6 +552,12 @@ impl<M: Model> Instance<M> {
     /// fmi2SetFMUstate: also leaves the error state (section 2.1.3).
     pub fn restore(&mut self, saved: &Core<M>) -> Result<(), Fault> {
         self.require(Func::SetFMUstate)?;
+        if saved.interface != self.core.interface {
+            return Err(refused(format!(
+                "the FMU state was taken from a {:?} instance, this one is {:?}",
+                saved.interface, self.core.interface
+            )));
+        }
         self.core = saved.clone();
         self.event(|| format!("FMU state restored to t = {}", self.core.time));
         Ok(())
@@ -519,6 +585,137 @@ impl<M: Model> Instance<M> {
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Core<M>, Fault> {
         self.require(Func::DeSerializeFMUstate)?;
         Core::from_bytes(bytes).map_err(refused)
+    }
+
+    /// fmi2EnterEventMode.
+    pub fn enter_event_mode(&mut self) -> Result<(), Fault> {
+        self.require(Func::EnterEventMode)?;
+        self.core.state = State::EventMode;
+        Ok(())
+    }
+
+    /// fmi2NewDiscreteStates: this glue's models have no discrete states, so the only event
+    /// is an indicator that reached 0, the edge of the model's domain: the simulation ends
+    /// there (terminateSimulation, with a warning naming the indicator).
+    pub fn new_discrete_states(&mut self, info: &mut EventInfo) -> Result<(), Fault> {
+        self.require(Func::NewDiscreteStates)?;
+        self.refresh()?;
+        *info = EventInfo::default();
+        let values = self.core.model.values();
+        let ended = self.indicators.iter().find(|vr| values[**vr as usize] <= 0.0);
+        if let Some(vr) = ended {
+            let v = &M::VARIABLES[*vr as usize];
+            let z = values[*vr as usize];
+            info.terminate_simulation = true;
+            self.core.wants_to_terminate = true;
+            return Err(Fault::Warning(format!(
+                "terminateSimulation at t = {}: {} = {z} <= 0 ({})",
+                self.core.time, v.name, v.description
+            )));
+        }
+        self.core.model.accept();
+        self.core.dirty = true;
+        Ok(())
+    }
+
+    /// fmi2EnterContinuousTimeMode.
+    pub fn enter_continuous_time_mode(&mut self) -> Result<(), Fault> {
+        self.require(Func::EnterContinuousTimeMode)?;
+        self.core.state = State::ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// fmi2CompletedIntegratorStep: the model accepts the state; no step events, no
+    /// request to terminate.
+    pub fn completed_integrator_step(&mut self) -> Result<(bool, bool), Fault> {
+        self.require(Func::CompletedIntegratorStep)?;
+        if M::NEEDS_COMPLETED_INTEGRATOR_STEP {
+            self.refresh()?;
+            self.core.model.accept();
+            self.core.dirty = true;
+        }
+        Ok((false, false))
+    }
+
+    /// fmi2SetTime. The models are autonomous: time is kept for the messages and the
+    /// FMU state.
+    pub fn set_time(&mut self, t: f64) -> Result<(), Fault> {
+        self.require(Func::SetTime)?;
+        if !t.is_finite() {
+            return Err(refused(format!("time = {t} must be finite")));
+        }
+        self.core.time = t;
+        Ok(())
+    }
+
+    fn check_nx(&self, n: usize) -> Result<(), Fault> {
+        let nx = self.derivatives.len();
+        if n == nx {
+            Ok(())
+        } else {
+            Err(refused(format!("nx = {n}, this FMU has {nx} continuous states")))
+        }
+    }
+
+    /// fmi2SetContinuousStates: all finite and exactly nx of them, else nothing changes.
+    /// The model's memory beyond the state vector is kept.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), Fault> {
+        self.require(Func::SetContinuousStates)?;
+        self.check_nx(x.len())?;
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            return Err(refused(format!("x[{k}] = {} is not a finite number", x[k])));
+        }
+        self.core.model.set_continuous_state(x).map_err(refused)?;
+        self.core.dirty = true;
+        Ok(())
+    }
+
+    /// fmi2GetContinuousStates: the first nx values of the model's state.
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Fault> {
+        self.require(Func::GetContinuousStates)?;
+        self.check_nx(x.len())?;
+        self.refresh()?;
+        let state = self.core.model.continuous_state();
+        let head = state.get(..x.len()).ok_or_else(|| {
+            Fault::Fatal(format!("the model has {} state values, fewer than nx", state.len()))
+        })?;
+        x.copy_from_slice(head);
+        Ok(())
+    }
+
+    /// fmi2GetDerivatives: the derivative variables, in state order.
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), Fault> {
+        self.require(Func::GetDerivatives)?;
+        self.check_nx(dx.len())?;
+        self.refresh()?;
+        let values = self.core.model.values();
+        for (out, vr) in dx.iter_mut().zip(&self.derivatives) {
+            *out = values[*vr as usize];
+        }
+        Ok(())
+    }
+
+    /// fmi2GetEventIndicators.
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), Fault> {
+        self.require(Func::GetEventIndicators)?;
+        let nz = self.indicators.len();
+        if z.len() != nz {
+            return Err(refused(format!("ni = {}, this FMU has {nz} event indicators", z.len())));
+        }
+        self.refresh()?;
+        let values = self.core.model.values();
+        for (out, vr) in z.iter_mut().zip(&self.indicators) {
+            *out = values[*vr as usize];
+        }
+        Ok(())
+    }
+
+    /// fmi2GetNominalsOfContinuousStates: 1.0 each (section 3.2.2: "1.0 when unknown").
+    pub fn get_nominals(&self, nominals: &mut [f64]) -> Result<(), Fault> {
+        self.require(Func::GetNominalsOfContinuousStates)?;
+        self.check_nx(nominals.len())?;
+        nominals.fill(1.0);
+        Ok(())
     }
 
     /// A function whose capability flag is false.

@@ -1,7 +1,9 @@
-//! Generic FMI 2.0 co-simulation glue (standard, chapters 2 and 4). Knows nothing of robots:
-//! a model plugs in through [`Model`] and a table of [`Variable`]s.
+//! Generic FMI 2.0 glue, Co-Simulation and Model Exchange in one library (standard,
+//! chapters 2-4). Knows nothing of robots: a model plugs in through [`Model`] and a table of
+//! [`Variable`]s.
 //!
-//! - [`state`]: the co-simulation state machine and each function's mask of allowed states.
+//! - [`state`]: the state machines of both interfaces and each function's mask of allowed
+//!   states.
 //! - [`variables`]: the one table of variables a model declares (names, causality, units,
 //!   start values and accessors); value references are positions in that table.
 //! - [`instance`]: the safe implementation of every FMI function.
@@ -21,9 +23,12 @@ pub mod state;
 pub mod variables;
 
 pub use instance::{Fault, Instance};
+pub use state::Interface;
 pub use variables::{Variable, VariableKind};
 
-use model_description::{CoSimulationCapabilities, DefaultExperiment, ModelDescription, Unit};
+use model_description::{
+    CoSimulationCapabilities, DefaultExperiment, ModelDescription, ModelExchangeCapabilities, Unit,
+};
 
 /// How a model's step can end short of the communication point.
 #[derive(Clone, Debug, PartialEq)]
@@ -43,7 +48,20 @@ pub struct ModelInfo {
     pub default_experiment: DefaultExperiment,
 }
 
-/// What a model provides to the glue.
+/// What a [`Model::update`] follows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// before initialization ends: the initial state comes from the parameters
+    Start,
+    /// a Set or FMU-state restore between co-simulation steps
+    CoSimulation,
+    /// a state or input set by the importer's solver (Model Exchange): evaluate also
+    /// states just past an event indicator's zero, which the solver may try while it
+    /// locates the event
+    ModelExchange,
+}
+
+/// What a model provides to the glue. Models are autonomous (time-invariant).
 pub trait Model: Default + Clone + 'static {
     const INFO: ModelInfo;
     /// Every variable; the value reference of a variable is its index here.
@@ -56,18 +74,33 @@ pub trait Model: Default + Clone + 'static {
     /// [`Model::update`] before anything is read that depends on them.
     fn values_mut(&mut self) -> &mut [f64];
 
-    /// Recomputes what depends on the variables after a Set: before initialization is done
-    /// also the initial state. An error names the variable and the rule it breaks.
-    fn update(&mut self, initialized: bool) -> Result<(), String>;
+    /// Recomputes every value that depends on the variables and the state (outputs, state
+    /// variables, derivatives, event indicators) after a Set; in [`Phase::Start`] also the
+    /// initial state. An error names the variable and the rule it breaks.
+    fn update(&mut self, phase: Phase) -> Result<(), String>;
 
-    /// Advances the model by `h` seconds, inputs held.
+    /// Advances the model by `h` seconds, inputs held (Co-Simulation), leaving every value
+    /// up to date as [`Model::update`] does.
     fn step(&mut self, h: f64) -> Result<(), StepFailure>;
 
-    /// The continuous state; with the settable values it is all an FMU state holds.
+    /// The model's state; with the settable values it is all an FMU state holds. Its first
+    /// nx values (nx = the derivative variables in the table, in their order) are the Model
+    /// Exchange state vector; any values after them are memory the model keeps between
+    /// accepted states ([`Model::accept`]).
     fn continuous_state(&self) -> &[f64];
 
-    /// Restores a continuous state taken by [`Model::continuous_state`].
+    /// Restores a state taken by [`Model::continuous_state`], or (Model Exchange) only its
+    /// first nx values, the state vector: the memory after it is then kept.
     fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String>;
+
+    /// Model Exchange: does [`Model::accept`] need every completed integrator step
+    /// (`completedIntegratorStepNotNeeded` false)?
+    const NEEDS_COMPLETED_INTEGRATOR_STEP: bool = false;
+
+    /// Model Exchange: the importer accepted the current state (a completed integrator
+    /// step, or an event that does not end the run); a model with memory beyond its state
+    /// vector updates it here. The glue then calls [`Model::update`] before the next read.
+    fn accept(&mut self) {}
 }
 
 /// Log categories (`<LogCategories>`); errors and fatal errors always reach the logger.
@@ -92,7 +125,19 @@ pub const CAPABILITIES: CoSimulationCapabilities = CoSimulationCapabilities {
     provides_directional_derivative: false,
 };
 
-/// The model description of `M`, ready for [`model_description::to_xml`].
+/// The `<ModelExchange>` flags of this glue (section 3.3.1); whether a model needs
+/// fmi2CompletedIntegratorStep is its own ([`Model::NEEDS_COMPLETED_INTEGRATOR_STEP`]).
+pub const MODEL_EXCHANGE: ModelExchangeCapabilities = ModelExchangeCapabilities {
+    completed_integrator_step_not_needed: true,
+    can_be_instantiated_only_once_per_process: false,
+    can_not_use_memory_management_functions: true,
+    can_get_and_set_fmu_state: true,
+    can_serialize_fmu_state: true,
+    provides_directional_derivative: false,
+};
+
+/// The model description of `M`, ready for [`model_description::to_xml`]. It offers Model
+/// Exchange when the model has continuous states (derivative variables).
 pub fn description<M: Model>() -> ModelDescription {
     let info = &M::INFO;
     ModelDescription {
@@ -104,13 +149,20 @@ pub fn description<M: Model>() -> ModelDescription {
         version: env!("CARGO_PKG_VERSION"),
         generation_tool: concat!("build-fmu ", env!("CARGO_PKG_VERSION")),
         capabilities: CAPABILITIES,
+        model_exchange: (!variables::states_and_derivatives(M::VARIABLES).is_empty()).then_some(
+            ModelExchangeCapabilities {
+                completed_integrator_step_not_needed: !M::NEEDS_COMPLETED_INTEGRATOR_STEP,
+                ..MODEL_EXCHANGE
+            },
+        ),
+        number_of_event_indicators: variables::event_indicators(M::VARIABLES).len(),
         units: info.units.to_vec(),
         log_categories: LOG_CATEGORIES.to_vec(),
         default_experiment: info.default_experiment,
         variables: M::VARIABLES
             .iter()
             .enumerate()
-            .map(|(i, v)| v.scalar_variable(i as u32))
+            .map(|(i, v)| v.scalar_variable(i as u32, M::VARIABLES))
             .collect(),
     }
 }

@@ -3,18 +3,18 @@
 //!
 //! ```text
 //! magic "RSFMU2ST" | version u32 | total length u64 | GUID (u32 length + bytes)
-//! | FMI state u8 | flags u8 (stop time defined, dirty, wants to terminate, initialized)
+//! | interface u8 (0 ME, 1 CS) | FMI state u8 (index in State::ALL) | flags u8 (stop time defined, dirty, wants to terminate, initialized)
 //! | time f64 | stop time f64 | n u32 + n settable values f64 | m u32 + m state values f64
 //! | FNV-1a 64 checksum of everything before it
 //! ```
 //! Values are bit copies, so a restored instance continues bit-identically.
 
 use super::instance::Core;
-use super::state::State;
+use super::state::{Interface, State};
 use super::Model;
 
 const MAGIC: &[u8; 8] = b"RSFMU2ST";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
@@ -37,7 +37,9 @@ impl<M: Model> Core<M> {
         b.extend_from_slice(&0u64.to_le_bytes()); // length, patched below
         b.extend_from_slice(&(guid.len() as u32).to_le_bytes());
         b.extend_from_slice(guid);
-        b.push(self.state as u8);
+        b.push(self.interface as u8);
+        let code = State::ALL.iter().position(|s| *s == self.state).expect("listed");
+        b.push(code as u8);
         let flags = self.stop_time.is_some() as u8
             | (self.dirty as u8) << 1
             | (self.wants_to_terminate as u8) << 2
@@ -86,15 +88,19 @@ impl<M: Model> Core<M> {
         if guid != M::INFO.guid.as_bytes() {
             return Err("the state belongs to another FMU (GUID differs)".into());
         }
+        let interface = match r.take(1)?[0] {
+            0 => Interface::ModelExchange,
+            1 => Interface::CoSimulation,
+            k => return Err(format!("invalid interface code {k}")),
+        };
         let code = r.take(1)?[0];
-        let state = State::ALL
-            .into_iter()
-            .find(|s| *s as u8 == code && *s != State::Fatal)
-            .ok_or_else(|| format!("invalid FMI state code {code}"))?;
+        let state = State::of(interface)
+            .find(|s| State::ALL.get(code as usize) == Some(s) && *s != State::Fatal)
+            .ok_or_else(|| format!("invalid FMI state code {code} for {interface:?}"))?;
         let flags = r.take(1)?[0];
         let time = r.f64()?;
         let stop = r.f64()?;
-        let mut core = Core::<M>::fresh();
+        let mut core = Core::<M>::fresh(interface);
         let values = r.list()?;
         let settable: Vec<usize> =
             (0..M::VARIABLES.len()).filter(|i| M::VARIABLES[*i].is_settable()).collect();

@@ -24,6 +24,18 @@ pub enum VariableKind {
     },
 }
 
+/// What a variable is to Model Exchange (chapter 3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Role {
+    Plain,
+    /// the time derivative of the continuous state named here; the derivatives' order in
+    /// the table is the order of the state vector
+    Derivative(&'static str),
+    /// an event indicator (section 3.1): the model is defined while it is > 0, and the
+    /// simulation ends where it reaches 0
+    EventIndicator,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variable {
     pub name: &'static str,
@@ -31,6 +43,7 @@ pub struct Variable {
     pub causality: Causality,
     pub variability: Variability,
     pub kind: VariableKind,
+    pub role: Role,
 }
 
 impl Variable {
@@ -41,7 +54,8 @@ impl Variable {
         unit: Option<&'static str>,
         start: Option<f64>,
     ) -> Self {
-        Self { name, description, causality, variability, kind: VariableKind::Real { unit, start } }
+        let kind = VariableKind::Real { unit, start };
+        Self { name, description, causality, variability, kind, role: Role::Plain }
     }
 
     /// A fixed Real parameter (set before initialization ends).
@@ -73,6 +87,7 @@ impl Variable {
             causality: Causality::Parameter,
             variability: Variability::Fixed,
             kind: VariableKind::Integer { start: Some(start), min, max },
+            role: Role::Plain,
         }
     }
 
@@ -97,6 +112,34 @@ impl Variable {
         Self::real((name, description), c, v, unit, None)
     }
 
+    /// A continuous Real local variable (initial calculated), e.g. a state nobody reads.
+    pub const fn local(
+        name: &'static str,
+        unit: Option<&'static str>,
+        description: &'static str,
+    ) -> Self {
+        let (c, v) = (Causality::Local, Variability::Continuous);
+        Self::real((name, description), c, v, unit, None)
+    }
+
+    /// The derivative of the continuous state `state` (a local, initial calculated).
+    pub const fn derivative(
+        name: &'static str,
+        state: &'static str,
+        unit: Option<&'static str>,
+        description: &'static str,
+    ) -> Self {
+        let mut v = Self::local(name, unit, description);
+        v.role = Role::Derivative(state);
+        v
+    }
+
+    /// The same variable, as an event indicator.
+    pub const fn event_indicator(mut self) -> Self {
+        self.role = Role::EventIndicator;
+        self
+    }
+
     pub const fn is_real(&self) -> bool {
         matches!(self.kind, VariableKind::Real { .. })
     }
@@ -106,13 +149,19 @@ impl Variable {
         matches!(self.causality, Causality::Parameter | Causality::Input)
     }
 
-    /// May this variable be set in state `s`? (sections 2.2.7 and 4.2.4): parameters before
-    /// initialization ends, tunable parameters and inputs also while stepping, outputs never.
+    /// May this variable be set in state `s`? (sections 2.2.7, 3.2.3 and 4.2.4): parameters
+    /// before initialization ends, tunable parameters and inputs also while stepping and in
+    /// event mode, continuous inputs in continuous-time mode, others never.
     pub fn settable_in(&self, s: State) -> bool {
         let before_end_of_init = matches!(s, State::Instantiated | State::InitializationMode);
         match (self.causality, self.variability) {
-            (Causality::Input, _) | (Causality::Parameter, Variability::Tunable) => {
-                before_end_of_init || s == State::StepComplete
+            (Causality::Input, v) => {
+                before_end_of_init
+                    || matches!(s, State::StepComplete | State::EventMode)
+                    || (s == State::ContinuousTimeMode && v == Variability::Continuous)
+            }
+            (Causality::Parameter, Variability::Tunable) => {
+                before_end_of_init || matches!(s, State::StepComplete | State::EventMode)
             }
             (Causality::Parameter, _) => before_end_of_init,
             _ => false,
@@ -133,7 +182,8 @@ impl Variable {
         }
     }
 
-    pub fn scalar_variable(&self, value_reference: u32) -> ScalarVariable {
+    /// The ScalarVariable of the variable at `value_reference` in `table`.
+    pub fn scalar_variable(&self, value_reference: u32, table: &[Variable]) -> ScalarVariable {
         let ty = match self.kind {
             VariableKind::Real { unit, start } => Type::Real { unit, start },
             VariableKind::Integer { start, min, max } => {
@@ -148,8 +198,28 @@ impl Variable {
             variability: self.variability,
             initial: None,
             ty,
+            derivative: match self.role {
+                Role::Derivative(state) => Some(index_of(table, state) + 1),
+                _ => None,
+            },
         }
     }
+}
+
+/// The value references of the continuous states and of their derivatives, in state-vector
+/// order (the order of the derivatives in `table`).
+pub fn states_and_derivatives(table: &[Variable]) -> Vec<(u32, u32)> {
+    (0..table.len())
+        .filter_map(|i| match table[i].role {
+            Role::Derivative(state) => Some((index_of(table, state) as u32, i as u32)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The value references of the event indicators, in table order.
+pub fn event_indicators(table: &[Variable]) -> Vec<u32> {
+    (0..table.len() as u32).filter(|i| table[*i as usize].role == Role::EventIndicator).collect()
 }
 
 /// The index of the variable called `name` in `table`. Meant for `const { }` blocks, where

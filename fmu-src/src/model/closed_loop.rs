@@ -53,6 +53,8 @@ pub struct Outputs {
     pub rho_hat: f64,
     /// arc length of the projection point travelled since t = 0
     pub s: f64,
+    /// `1 - c_r e_y` (eq. 20): > 0 before the centre of curvature
+    pub clearance: f64,
     pub control: Control,
 }
 
@@ -77,7 +79,12 @@ pub struct ClosedLoop {
 }
 
 impl ClosedLoop {
-    fn measure(&self, s: &State) -> Result<(Measurement, Vector2<f64>, Heading), Breakdown> {
+    /// `continued`: past the centre of curvature too ([`Path::project_continued`]).
+    fn measure(
+        &self,
+        s: &State,
+        continued: bool,
+    ) -> Result<(Measurement, Vector2<f64>, Heading), Breakdown> {
         // NaN and infinities survive a sum (a finite overflow to inf is an overflow too)
         if !s.sum().is_finite() {
             return Err(Breakdown::NonFinite);
@@ -85,7 +92,12 @@ impl ClosedLoop {
         let phi_dot = Vector2::new(s[3], s[4]);
         let (v, omega) = self.plant.body_velocity(&phi_dot);
         let heading = Heading::new(s[2]);
-        let projection = self.path.project(s[0], s[1], &heading, (s[7], s[8]))?;
+        let branch = (s[7], s[8]);
+        let projection = if continued {
+            self.path.project_continued(s[0], s[1], &heading, branch)
+        } else {
+            self.path.project(s[0], s[1], &heading, branch)?
+        };
         Ok((Measurement { projection, v, omega }, phi_dot, heading))
     }
 
@@ -129,9 +141,27 @@ impl ClosedLoop {
         Ok(State::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0, bx, by]))
     }
 
-    /// The closed-loop right-hand side and the outputs at one state, from one evaluation.
+    /// The closed-loop right-hand side and the outputs at one state, from one evaluation; a
+    /// state at or past the centre of curvature is refused.
+    #[inline]
     pub fn evaluate(&self, s: &State, v_ref: f64) -> Result<(State, Outputs), Breakdown> {
-        let (meas, phi_dot, heading) = self.measure(s)?;
+        self.evaluate_with(s, v_ref, false)
+    }
+
+    /// [`ClosedLoop::evaluate`] continued past the centre of curvature, where the
+    /// clearance is <= 0: for an ODE solver that locates that point as a state event.
+    pub fn evaluate_continued(&self, s: &State, v_ref: f64) -> Result<(State, Outputs), Breakdown> {
+        self.evaluate_with(s, v_ref, true)
+    }
+
+    #[inline]
+    fn evaluate_with(
+        &self,
+        s: &State,
+        v_ref: f64,
+        continued: bool,
+    ) -> Result<(State, Outputs), Breakdown> {
+        let (meas, phi_dot, heading) = self.measure(s, continued)?;
         let control = self.controller.control(&meas, v_ref, s[5]);
         let c = &control;
         if ![c.omega_d, c.omega_d_dot, c.u1, c.u2, c.rho_hat_dot].iter().all(|v| v.is_finite()) {
@@ -162,6 +192,7 @@ impl ClosedLoop {
             e_theta: meas.projection.e_theta,
             rho_hat: s[5],
             s: s[6],
+            clearance: meas.projection.clearance(),
             control,
         };
         Ok((rate, outputs))

@@ -144,18 +144,36 @@ impl Path {
         heading: &Heading,
         branch: (f64, f64),
     ) -> Result<Projection, Singular> {
-        let p = match *self {
+        let p = self.project_continued(x, y, heading, branch);
+        if p.clearance() > 0.0 {
+            Ok(p)
+        } else {
+            Err(Singular { e_y: p.e_y, curvature: p.curvature })
+        }
+    }
+
+    /// [`Path::project`] continued past the centre of curvature: there the path frame keeps
+    /// the orientation of `branch`, so e_y = R (1 - z) and e_theta are smooth in the pose
+    /// through the centre, and the clearance z = 1 - c_r e_y changes sign there (a state
+    /// event indicator for an ODE solver, which may try states just past it). Only the side
+    /// `clearance() > 0` is the physical projection.
+    pub fn project_continued(
+        &self,
+        x: f64,
+        y: f64,
+        heading: &Heading,
+        branch: (f64, f64),
+    ) -> Projection {
+        match *self {
             Path::Circle { radius } => {
                 let rho = (x * x + y * y).sqrt();
                 let curvature = 1.0 / radius;
-                let ahead = x * branch.0 + y * branch.1;
-                let e_y = if ahead > 0.0 { radius - rho } else { radius + rho };
-                if !(ahead > 0.0 && 1.0 - curvature * e_y > 0.0) {
-                    return Err(Singular { e_y, curvature });
-                }
+                // +1 on the branch's side of the centre, -1 past it
+                let side = if x * branch.0 + y * branch.1 > 0.0 { 1.0 } else { -1.0 };
+                let e_y = radius - side * rho;
                 // the tangent at the radial direction (cp, sp) is t = (-sp, cp); the heading
                 // h in the path frame: cos e_theta = t . h, sin e_theta = t x h (unit vectors)
-                let inv_rho = 1.0 / rho;
+                let inv_rho = side / rho;
                 let (cp, sp) = (x * inv_rho, y * inv_rho);
                 let cos_e = -sp * heading.cos + cp * heading.sin;
                 let sin_e = -sp * heading.sin - cp * heading.cos;
@@ -176,8 +194,7 @@ impl Path {
                 curvature: 0.0,
                 curvature_slope: 0.0,
             },
-        };
-        Ok(p)
+        }
     }
 }
 
@@ -242,6 +259,21 @@ mod tests {
         // the same point is fine when the tracked point is on its side
         assert!(path.project(-0.01, 0.0, &h, (-1.0, 0.0)).is_ok());
         assert!(Path::Line.project(0.0, 1e9, &h, (0.0, 1.0)).is_ok());
+    }
+
+    /// Through the centre along a line, e_y and e_theta of the continued projection are
+    /// smooth and the clearance changes sign at the centre.
+    #[test]
+    fn continued_projection_is_smooth_through_the_centre_of_curvature() {
+        let path = Path::Circle { radius: 2.0 };
+        let h = Heading::new(PI);
+        let at = |x: f64| path.project_continued(x, 0.0, &h, (1.0, 0.0));
+        let (before, after) = (at(1e-3), at(-1e-3));
+        assert!(before.clearance() > 0.0 && after.clearance() < 0.0);
+        assert!((before.clearance() - 5e-4).abs() < 1e-15);
+        assert!((after.e_y - before.e_y - 2e-3).abs() < 1e-12);
+        assert!((after.e_theta - before.e_theta).abs() < 1e-12);
+        assert_eq!(path.project(1e-3, 0.0, &h, (1.0, 0.0)), Ok(before));
     }
 
     #[test]

@@ -23,9 +23,21 @@ pub struct Callbacks {
     pub component_environment: *mut c_void,
 }
 
+/// fmi2EventInfo: five fmi2Boolean, then the next event time.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: c_int,
+    pub terminate_simulation: c_int,
+    pub nominals_of_continuous_states_changed: c_int,
+    pub values_of_continuous_states_changed: c_int,
+    pub next_event_time_defined: c_int,
+    pub next_event_time: f64,
+}
+
 macro_rules! functions {
     ($($name:ident: fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// The FMI 2.0 functions, resolved with dlsym.
+        /// The FMI 2.0 functions of both interfaces, resolved with dlsym.
         #[allow(non_snake_case)]
         pub struct Functions {
             $(pub $name: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
@@ -83,6 +95,16 @@ functions! {
     fmi2GetIntegerStatus: fn(Component, c_int, *mut c_int) -> Status;
     fmi2GetBooleanStatus: fn(Component, c_int, *mut c_int) -> Status;
     fmi2GetStringStatus: fn(Component, c_int, *mut *const c_char) -> Status;
+    fmi2EnterEventMode: fn(Component) -> Status;
+    fmi2NewDiscreteStates: fn(Component, *mut EventInfo) -> Status;
+    fmi2EnterContinuousTimeMode: fn(Component) -> Status;
+    fmi2CompletedIntegratorStep: fn(Component, c_int, *mut c_int, *mut c_int) -> Status;
+    fmi2SetTime: fn(Component, f64) -> Status;
+    fmi2SetContinuousStates: fn(Component, *const f64, usize) -> Status;
+    fmi2GetDerivatives: fn(Component, *mut f64, usize) -> Status;
+    fmi2GetEventIndicators: fn(Component, *mut f64, usize) -> Status;
+    fmi2GetContinuousStates: fn(Component, *mut f64, usize) -> Status;
+    fmi2GetNominalsOfContinuousStates: fn(Component, *mut f64, usize) -> Status;
 }
 
 #[cfg(unix)]

@@ -32,7 +32,7 @@ impl Model for PanicProbe {
         &mut self.values
     }
 
-    fn update(&mut self, _initialized: bool) -> Result<(), String> {
+    fn update(&mut self, _phase: fmi_glue::Phase) -> Result<(), String> {
         Ok(())
     }
 

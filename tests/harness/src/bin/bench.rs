@@ -19,7 +19,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use diffdrive_fmu::fmi::variables::with_start_values;
-use diffdrive_fmu::fmi::Model;
+use diffdrive_fmu::fmi::{Model, Phase};
 use diffdrive_fmu::robot::Robot;
 use diffdrive_robot::fmi2_exports as linked;
 use fmu_importer::{scan_model_description, Callbacks, Component, Library, OK};
@@ -97,7 +97,7 @@ impl Bench {
 /// The same closed loop through the model's step function, outputs copied from the model.
 fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
     let mut robot: Robot = with_start_values();
-    robot.update(false).unwrap();
+    robot.update(Phase::Start).unwrap();
     let first = outputs[0] as usize;
     let n = (STOP / h).round() as usize;
     let mut out = vec![0.0; outputs.len()];

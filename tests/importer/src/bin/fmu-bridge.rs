@@ -304,6 +304,26 @@ unsafe fn dispatch(lib: &Library, name: &str, a: &mut [Arg]) -> Return {
         "fmi2GetStringStatus" => {
             Status((f.fmi2GetStringStatus)(a[0].ptr(), a[1].int(), a[2].ptr()))
         }
+        "fmi2EnterEventMode" => Status((f.fmi2EnterEventMode)(a[0].ptr())),
+        "fmi2NewDiscreteStates" => Status((f.fmi2NewDiscreteStates)(a[0].ptr(), a[1].ptr())),
+        "fmi2EnterContinuousTimeMode" => Status((f.fmi2EnterContinuousTimeMode)(a[0].ptr())),
+        "fmi2CompletedIntegratorStep" => {
+            Status((f.fmi2CompletedIntegratorStep)(a[0].ptr(), a[1].int(), a[2].ptr(), a[3].ptr()))
+        }
+        "fmi2SetTime" => Status((f.fmi2SetTime)(a[0].ptr(), a[1].real())),
+        "fmi2SetContinuousStates" => {
+            Status((f.fmi2SetContinuousStates)(a[0].ptr(), a[1].ptr(), a[2].size()))
+        }
+        "fmi2GetDerivatives" => Status((f.fmi2GetDerivatives)(a[0].ptr(), a[1].ptr(), a[2].size())),
+        "fmi2GetEventIndicators" => {
+            Status((f.fmi2GetEventIndicators)(a[0].ptr(), a[1].ptr(), a[2].size()))
+        }
+        "fmi2GetContinuousStates" => {
+            Status((f.fmi2GetContinuousStates)(a[0].ptr(), a[1].ptr(), a[2].size()))
+        }
+        "fmi2GetNominalsOfContinuousStates" => {
+            Status((f.fmi2GetNominalsOfContinuousStates)(a[0].ptr(), a[1].ptr(), a[2].size()))
+        }
         other => panic!("unknown function {other}"),
     }
 }
