@@ -5,7 +5,8 @@ import ctypes as C
 import math
 import sys
 
-from raw_fmu import DISCARD, ERROR, LAST_SUCCESSFUL_TIME, OK, SIGNATURES, Instance, Library, vrs
+from raw_fmu import (DISCARD, ERROR, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE, OK, SIGNATURES,
+                     Instance, Library, vrs)
 
 
 def outputs_of(lib):
@@ -72,6 +73,53 @@ def run(lib):
         inst.free()
 
 
+def run_model_exchange(lib):
+    """The Model Exchange interface driven as an importer's solver does (classical RK4
+    through fmi2SetContinuousStates/fmi2GetDerivatives, steps of 0.01 s) follows the same
+    FMU's co-simulation to 1e-6, and refuses what it must on the way."""
+    nx, h, n = lib.nx, 0.01, 50
+    states = [d.variable.derivative.name for d in lib.md.derivatives]
+    cs = Instance(lib, name=b"cs")
+    cs.initialize()
+    for k in range(n):
+        assert cs.step(k * h, h) == OK, lib.text()
+    expected = cs.get(*states)
+    cs.free()
+
+    s = Instance(lib, name=b"me", kind=MODEL_EXCHANGE)
+    assert s.step(0.0, h) == ERROR and "a CoSimulation function" in lib.messages[-1][4]
+    assert s.vector("fmi2GetNominalsOfContinuousStates", nx) == [1.0] * nx
+    s.initialize()
+    s.to_continuous_time_mode()
+
+    def rate(t, x):
+        assert s.f("fmi2SetTime", t) == OK
+        assert s.f("fmi2SetContinuousStates", (C.c_double * nx)(*x), nx) == OK
+        return s.vector("fmi2GetDerivatives", nx)
+
+    x = s.vector("fmi2GetContinuousStates", nx)
+    for k in range(n):
+        t = k * h
+        k1 = rate(t, x)
+        k2 = rate(t + h / 2, [a + h / 2 * b for a, b in zip(x, k1)])
+        k3 = rate(t + h / 2, [a + h / 2 * b for a, b in zip(x, k2)])
+        k4 = rate(t + h, [a + h * b for a, b in zip(x, k3)])
+        x = [a + h / 6 * (b + 2 * c + 2 * d + e) for a, b, c, d, e in zip(x, k1, k2, k3, k4)]
+        rate(t + h, x)
+        done, stop = C.c_int(), C.c_int()
+        assert s.f("fmi2CompletedIntegratorStep", 1, C.byref(done), C.byref(stop)) == OK
+        assert not done.value and not stop.value
+    got = s.get(*states)
+    for name, a, b in zip(states, got, expected):
+        assert abs(a - b) <= 1e-6 * (1 + abs(b)), (name, a, b)
+    bad = (C.c_double * nx)(*[math.nan] * nx)
+    assert s.f("fmi2SetContinuousStates", bad, nx) == ERROR
+    assert s.get(*states) == got, "the refused states were not applied"
+    assert s.f("fmi2EnterEventMode") == OK and s.f("fmi2Terminate") == OK
+    s.free()
+
+
 if __name__ == "__main__":
     run(Library(sys.argv[1]))
+    run_model_exchange(Library(sys.argv[1]))
     print("generic cases: ok")

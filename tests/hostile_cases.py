@@ -9,7 +9,8 @@ import sys
 import threading
 
 from raw_fmu import (CO_SIMULATION, DISCARD, ERROR, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE,
-                     OK, SIGNATURES, TERMINATED, Instance, Library, reals, vrs)
+                     OK, SIGNATURES, TERMINATED, WARNING, EventInfo, Instance, Library, reals,
+                     vrs)
 
 NULL = None
 
@@ -40,9 +41,11 @@ def case_instantiate_refuses_bad_arguments(lib):
     assert "fmuGUID is NULL" in lib.text()
     assert not d.fmi2Instantiate(b"r", CO_SIMULATION, b"{not-this-fmu}", None, C.byref(cb), 0, 0)
     assert "does not match" in lib.text()
-    assert not d.fmi2Instantiate(b"r", MODEL_EXCHANGE, guid, None, C.byref(cb), 0, 0)
-    assert "co-simulation (fmi2CoSimulation = 1) only" in lib.text()
+    me = d.fmi2Instantiate(b"r", MODEL_EXCHANGE, guid, None, C.byref(cb), 0, 0)
+    assert me, "Model Exchange is offered too"
+    d.fmi2FreeInstance(me)
     assert not d.fmi2Instantiate(b"r", 7, guid, None, C.byref(cb), 0, 0)
+    assert "fmuType = 7: must be fmi2ModelExchange (0) or fmi2CoSimulation (1)" in lib.text()
     assert not d.fmi2Instantiate(b"r", CO_SIMULATION, guid, None, None, 0, 0)
     # no logger: accepted, messages are dropped
     quiet = lib.callbacks(logger=False)
@@ -406,18 +409,20 @@ def case_messages_name_the_instance_and_escape_percent_signs(lib):
     lib.dll.fmi2FreeInstance(c)
 
 
-def parse_readme_table():
+def parse_readme_tables():
+    """The README's calling-sequence tables: {first state column set: {function: states}},
+    in the order they appear (Co-Simulation, then Model Exchange)."""
     import pathlib
     text = (pathlib.Path(__file__).resolve().parent.parent / "README.md").read_text()
-    rows = [line for line in text.splitlines() if line.startswith("| fmi2")]
-    header = next(line for line in text.splitlines() if line.startswith("| function |"))
-    states = [c.strip() for c in header.strip("|").split("|")][1:]
-    table = {}
-    for row in rows:
-        cells = [c.strip() for c in row.strip("|").split("|")]
-        if len(cells) == len(states) + 1:
-            table[cells[0]] = {st for st, x in zip(states, cells[1:]) if x == "x"}
-    return table
+    tables, states = [], None
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if line.startswith("| function |"):
+            states = cells[1:]
+            tables.append({})
+        elif line.startswith("| fmi2") and states and len(cells) == len(states) + 1:
+            tables[-1][cells[0]] = {st for st, x in zip(states, cells[1:]) if x == "x"}
+    return tables
 
 
 def drive_to(lib, state):
@@ -487,13 +492,31 @@ def valid_call(s, name):
         return s.f(name, LAST_SUCCESSFUL_TIME, d)
     if name == "fmi2GetBooleanStatus":
         return s.f(name, TERMINATED, i)
+    if name in ("fmi2EnterEventMode", "fmi2EnterContinuousTimeMode"):
+        return s.f(name)
+    if name == "fmi2NewDiscreteStates":
+        return s.f(name, C.byref(EventInfo()))
+    if name == "fmi2CompletedIntegratorStep":
+        return s.f(name, 1, C.byref(C.c_int()), C.byref(C.c_int()))
+    if name == "fmi2SetTime":
+        return s.f(name, 0.0)
+    if name == "fmi2SetContinuousStates":
+        x = (C.c_double * lib.nx)()
+        if s.f("fmi2GetContinuousStates", x, lib.nx) != OK:
+            x = (C.c_double * lib.nx)(*[1.0] * lib.nx)
+        return s.f(name, x, lib.nx)
+    if name in ("fmi2GetDerivatives", "fmi2GetContinuousStates",
+                "fmi2GetNominalsOfContinuousStates"):
+        return s.f(name, (C.c_double * lib.nx)(), lib.nx)
+    if name == "fmi2GetEventIndicators":
+        return s.f(name, (C.c_double * max(lib.nz, 1))(), lib.nz)
     if name in ("fmi2GetStatus", "fmi2GetIntegerStatus", "fmi2GetStringStatus"):
         return s.f(name, 0, C.cast(C.pointer(i), C.POINTER(C.c_int)) if name != "fmi2GetStringStatus" else (C.c_char_p * 1)())
     raise AssertionError(name)
 
 
 def case_every_function_in_every_state_follows_the_table(lib):
-    table = parse_readme_table()
+    table = parse_readme_tables()[0]
     assert len(table) == 31
     for state in ("instantiated", "initializationMode", "stepComplete", "stepFailed",
                   "terminated", "error"):
@@ -513,6 +536,98 @@ def case_every_function_in_every_state_follows_the_table(lib):
                 assert refused and status == ERROR, (name, state, status)
                 assert re.search(rf"^{name}: not allowed in state {state}", lib.messages[-1][4])
             s.free()
+
+
+def drive_me_to(lib, state):
+    """A fresh Model Exchange instance in the given state."""
+    s = Instance(lib, kind=MODEL_EXCHANGE)
+    if state == "instantiated":
+        return s
+    assert s.f("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
+    if state == "error":
+        assert s.set(m=-1.0) == OK
+    assert s.f("fmi2EnterInitializationMode") == OK
+    if state == "initializationMode":
+        return s
+    if state == "error":
+        assert s.f("fmi2ExitInitializationMode") == ERROR
+        return s
+    assert s.f("fmi2ExitInitializationMode") == OK
+    if state == "eventMode":
+        return s
+    s.to_continuous_time_mode()
+    if state == "terminated":
+        assert s.f("fmi2Terminate") == OK
+    return s
+
+
+def case_every_model_exchange_function_in_every_state_follows_the_table(lib):
+    """Section 3.2.3's table, from the README; Co-Simulation functions are refused on a Model
+    Exchange instance in every state."""
+    table = parse_readme_tables()[1]
+    assert len(table) == 32
+    co_simulation_only = set(parse_readme_tables()[0]) - set(table)
+    assert "fmi2DoStep" in co_simulation_only and len(co_simulation_only) == 9
+    for state in ("instantiated", "initializationMode", "eventMode", "continuousTimeMode",
+                  "terminated", "error"):
+        for name, allowed in [*table.items(), *((n, set()) for n in co_simulation_only)]:
+            if name == "fmi2FreeInstance":
+                continue
+            s = drive_me_to(lib, state)
+            n = len(lib.messages)
+            status = valid_call(s, name)
+            if status is None:
+                s.free()
+                continue
+            texts = [m[4] or "" for m in lib.messages[n:]]
+            refused = any("illegal call sequence" in t or "CoSimulation function" in t
+                          for t in texts)
+            if state in allowed:
+                assert not refused, (name, state, texts)
+            else:
+                assert refused and status == ERROR, (name, state, status, texts)
+            s.free()
+    # and the Model Exchange functions on a Co-Simulation instance
+    s = drive_to(lib, "stepComplete")
+    for name in set(table) - set(parse_readme_tables()[0]):
+        assert valid_call(s, name) == ERROR, name
+        assert "a ModelExchange function" in lib.messages[-1][4], (name, lib.messages[-1])
+    assert s.step(0.0, 0.01) == OK
+    s.free()
+
+
+def case_model_exchange_refuses_null_arrays_wrong_sizes_and_non_finite_states(lib):
+    s = Instance(lib, kind=MODEL_EXCHANGE)
+    s.initialize()
+    assert s.f("fmi2NewDiscreteStates", None) == ERROR
+    assert "fmi2EventInfo* is NULL" in lib.text()
+    s.to_continuous_time_mode()
+    nx, nz = lib.nx, lib.nz
+    x0 = s.vector("fmi2GetContinuousStates", nx)
+    for name in ("fmi2GetContinuousStates", "fmi2GetDerivatives", "fmi2SetContinuousStates",
+                 "fmi2GetNominalsOfContinuousStates"):
+        assert s.f(name, None, nx) == ERROR, name
+        assert s.f(name, (C.c_double * (nx + 1))(), nx + 1) == ERROR, name
+        assert f"nx = {nx + 1}, this FMU has {nx} continuous states" in lib.messages[-1][4]
+    assert s.f("fmi2GetEventIndicators", (C.c_double * (nz + 1))(), nz + 1) == ERROR
+    # n = 0 with a non-NULL pointer is how fmpy asks for no event indicators
+    assert s.f("fmi2GetEventIndicators", (C.c_double * 1)(), 0) == (OK if nz == 0 else ERROR)
+    for bad in (math.nan, math.inf, -math.inf):
+        x = (C.c_double * nx)(*x0)
+        x[nx - 1] = bad
+        assert s.f("fmi2SetContinuousStates", x, nx) == ERROR
+        assert f"x[{nx - 1}] = " in lib.messages[-1][4] and "not a finite number" in lib.messages[-1][4]
+    assert s.f("fmi2SetTime", math.nan) == ERROR
+    assert s.f("fmi2CompletedIntegratorStep", 1, None, None) == ERROR
+    assert s.f("fmi2DoStep", 0.0, 0.1, 1) == ERROR
+    assert "a CoSimulation function" in lib.messages[-1][4]
+    assert s.vector("fmi2GetContinuousStates", nx) == x0, "every refusal changed nothing"
+    dx = s.vector("fmi2GetDerivatives", nx)
+    assert all(math.isfinite(v) for v in dx) and any(v != 0 for v in dx)
+    # the importer may set time past the stop time and go on (fmpy's CVode does)
+    assert s.f("fmi2SetTime", 1e9) == OK
+    assert s.f("fmi2EnterEventMode") == OK and s.f("fmi2Terminate") == OK
+    s.free()
 
 
 def case_many_instances_stepped_from_threads_never_affect_each_other(lib):

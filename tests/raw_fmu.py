@@ -115,6 +115,8 @@ class Library:
             self.dll = RemoteLibrary(platforms.command(platform, "fmu-bridge", library),
                                      SIGNATURES, env=platforms.environment(platform))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.nx = len(self.md.derivatives)
+        self.nz = self.md.numberOfEventIndicators
         self.messages = []
         self.logger = LOGGER(self._log)
 
@@ -141,9 +143,9 @@ class Library:
 class Instance:
     """One instance with shorthand calls; `s.f("fmi2Reset")` calls with the component first."""
 
-    def __init__(self, lib, name=b"robot", logging_on=0):
+    def __init__(self, lib, name=b"robot", logging_on=0, kind=CO_SIMULATION):
         self.lib, self.dll = lib, lib.dll
-        self.c = lib.instantiate(name=name, logging_on=logging_on)
+        self.c = lib.instantiate(name=name, logging_on=logging_on, kind=kind)
         assert self.c, lib.text()
 
     def f(self, name, *args):
@@ -171,6 +173,21 @@ class Instance:
 
     def step(self, t, h):
         return self.f("fmi2DoStep", t, h, 1)
+
+    def to_continuous_time_mode(self):
+        """Model Exchange: event mode after initialization, one event iteration, then
+        continuous-time mode (section 3.2.3)."""
+        info = EventInfo()
+        assert self.f("fmi2NewDiscreteStates", C.byref(info)) == OK, self.lib.text()
+        assert not info.newDiscreteStatesNeeded and not info.terminateSimulation
+        assert self.f("fmi2EnterContinuousTimeMode") == OK
+
+    def vector(self, name, n):
+        """fmi2GetContinuousStates, fmi2GetDerivatives etc. into a new list."""
+        out = (C.c_double * max(n, 1))()
+        status = self.f(name, out, n)
+        assert status == OK, (name, status, self.lib.text())
+        return list(out)[:n]
 
     def free(self):
         self.dll.fmi2FreeInstance(self.c)

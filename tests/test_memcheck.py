@@ -1,6 +1,6 @@
 """valgrind memcheck over the native driver (tests/harness/src/bin/memcheck.rs): a full
-simulation and the hostile calls, with the library taken from the built FMU. No leak, no
-invalid access."""
+co-simulation, a Model Exchange run and the hostile calls, with the library taken from each
+built FMU. No leak, no invalid access."""
 import pathlib
 import shutil
 import subprocess
@@ -10,13 +10,15 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 DRIVER = ROOT / "target" / "release" / "memcheck"
+FMUS = ROOT / "target" / "fmu"
 
 
-def test_valgrind_finds_no_leak_and_no_invalid_access(fmu_path, tmp_path):
+@pytest.mark.parametrize("name", ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"])
+def test_valgrind_finds_no_leak_and_no_invalid_access_in(name, tmp_path):
     assert shutil.which("valgrind"), "valgrind is missing (scripts/test installs it)"
     assert DRIVER.exists(), "build it with cargo build --release -p fmu-harness"
-    zipfile.ZipFile(fmu_path).extractall(tmp_path)
-    so = tmp_path / "binaries" / "linux64" / "DiffDriveRobot.so"
+    zipfile.ZipFile(FMUS / f"{name}.fmu").extractall(tmp_path)
+    so = tmp_path / "binaries" / "linux64" / f"{name}.so"
     proc = subprocess.run(
         ["valgrind", "--error-exitcode=99", "--leak-check=full", "--show-leak-kinds=all",
          "--errors-for-leak-kinds=definite,indirect,possible", str(DRIVER), str(so),

@@ -18,7 +18,8 @@ from raw_fmu import CO_SIMULATION, ERROR, FATAL, OK, SIGNATURES, Callbacks
 from remote_fmu import RemoteLibrary
 
 FMUS = ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"]
-FMI2_FUNCTIONS = set(SIGNATURES)  # the 34 of FMI 2.0 (25 common + 9 co-simulation)
+# the 44 of FMI 2.0: 25 common, 9 Co-Simulation, 10 Model Exchange (fmi2FunctionTypes.h)
+FMI2_FUNCTIONS = set(SIGNATURES)
 
 # msvcrt (wine's build, like Windows' own) and i386 glibc round a few libm results (atan2,
 # sin, cos) differently from x86-64 glibc in the last bit. Measured: DiffDriveRobot's outputs
@@ -115,7 +116,7 @@ GLIBC = {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "ld-
 
 @pytest.mark.parametrize("platform", list(PLATFORMS))
 @pytest.mark.parametrize("name", FMUS)
-def test_each_library_exports_exactly_the_34_fmi2_functions_and_needs_only_system_libraries(
+def test_each_library_exports_exactly_the_44_fmi2_functions_and_needs_only_system_libraries(
         name, platform, tmp_path):
     path = platforms.library_in(unzipped(name, tmp_path), platform, name)
     if PLATFORMS[platform][0] == "dll":
@@ -124,7 +125,7 @@ def test_each_library_exports_exactly_the_34_fmi2_functions_and_needs_only_syste
     else:
         exports, imports = elf_tables(path)
         assert imports <= GLIBC, imports - GLIBC
-    assert exports == FMI2_FUNCTIONS and len(exports) == 34, exports ^ FMI2_FUNCTIONS
+    assert exports == FMI2_FUNCTIONS and len(exports) == 44, exports ^ FMI2_FUNCTIONS
 
 
 def probe_guid():

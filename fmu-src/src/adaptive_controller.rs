@@ -9,7 +9,7 @@
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::model::controller::{Control, Controller, Gains, Measurement};
-use crate::model::path::{Heading, Path};
+use crate::model::path::{Heading, Path, LEAST_CLEARANCE};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 
 const N: usize = VARIABLES.len();
@@ -103,6 +103,7 @@ impl AdaptivePathController {
         // the continuous-time law (Model Exchange), eq. (33)
         out[const { at("der(rho_hat)") }] = c.rho_hat_dot;
         out[const { at("clearance") }] = projection.clearance();
+        out[const { at("clearance_left") }] = projection.clearance() - LEAST_CLEARANCE;
         Ok(())
     }
 }
@@ -190,7 +191,7 @@ type V = Variable;
 /// The controller's variables; a value reference is the index here (append only). The
 /// measurement inputs start at the paper's Section 5 start pose.
 #[rustfmt::skip]
-const VARIABLES: [V; 27] = [
+const VARIABLES: [V; 28] = [
     V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)").tunable(),
     V::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)").tunable(),
     V::parameter("gamma_rho", Some("kg.m2.s2"), 2.0, "Adaptation gain gamma_rho of eq. (33)").tunable(),
@@ -217,7 +218,8 @@ const VARIABLES: [V; 27] = [
     V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a, eq. (33)"),
     V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat"),
     V::derivative("der(rho_hat)", "rho_hat", Some("kg.m2/s"), "Adaptation law, eq. (33)"),
-    V::local("clearance", None, "1 - c_r e_y, eq. (20), on the side of the centre of curvature of the last accepted measurement: the measured robot reached the centre where it is 0, and eq. (20) is singular there").event_indicator(),
+    V::local("clearance", None, "1 - c_r e_y, eq. (20), on the side of the centre of curvature of the last accepted measurement: 0 at the centre, where eq. (20) is singular"),
+    V::local("clearance_left", None, "1 - c_r e_y - 0.001: the run ends where it reaches 0, the measured robot so near the path's centre of curvature that eq. (20) and the control law grow without bound").event_indicator(),
 ];
 
 #[cfg(test)]
@@ -246,16 +248,16 @@ mod tests {
         for px in [0.5, 1e-3] {
             i.set_real(&[x, y], &[px, 0.0]).unwrap();
             i.get_event_indicators(&mut z).unwrap();
-            assert!((z[0] - px / 2.0).abs() < 1e-15, "z = rho / R on the accepted side");
+            assert!((z[0] - (px / 2.0 - 1e-3)).abs() < 1e-15, "z = rho / R - 1e-3 this side");
             assert_eq!(i.completed_integrator_step(), Ok((false, false)));
         }
         i.set_real(&[x, y], &[-1e-3, 0.0]).unwrap();
         i.get_event_indicators(&mut z).unwrap();
-        assert!((z[0] + 5e-4).abs() < 1e-15, "past the centre: z = -rho / R, {}", z[0]);
+        assert!((z[0] + 1.5e-3).abs() < 1e-15, "past the centre: z = -rho / R - 1e-3, {}", z[0]);
         i.enter_event_mode().unwrap();
         let mut info = EventInfo::default();
         let r = i.new_discrete_states(&mut info);
-        assert!(matches!(r, Err(Fault::Warning(m)) if m.contains("clearance")));
+        assert!(matches!(r, Err(Fault::Warning(m)) if m.contains("clearance_left")));
         assert!(info.terminate_simulation);
     }
 

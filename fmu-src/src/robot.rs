@@ -7,7 +7,7 @@ use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::model::closed_loop::{ClosedLoop, InitialErrors, Outputs, State};
 use crate::model::controller::{Controller, Gains};
 use crate::model::dynamics::{Plant, RobotParams};
-use crate::model::path::Path;
+use crate::model::path::{Path, LEAST_CLEARANCE};
 use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
 
 const N: usize = VARIABLES.len();
@@ -114,6 +114,7 @@ impl Robot {
             v[RATE[k]] = rate[k];
         }
         v[const { at("clearance") }] = o.clearance;
+        v[const { at("clearance_left") }] = o.clearance - LEAST_CLEARANCE;
         v[const { at("x") }] = o.x;
         v[const { at("y") }] = o.y;
         v[const { at("theta") }] = o.theta;
@@ -213,7 +214,7 @@ type V = Variable;
 
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-const VARIABLES: [V; 48] = [
+const VARIABLES: [V; 49] = [
     V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX"),
     V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P"),
     V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels"),
@@ -261,7 +262,8 @@ const VARIABLES: [V; 48] = [
     V::derivative("der(s)", "s", Some("m/s"), "s' = v cos e_theta / (1 - c_r e_y), eq. (20)"),
     V::derivative("der(b_x)", "b_x", Some("1/s"), "b_x' = -omega_r b_y, eq. (20)"),
     V::derivative("der(b_y)", "b_y", Some("1/s"), "b_y' = omega_r b_x, eq. (20)"),
-    V::local("clearance", None, "1 - c_r e_y, eq. (20): the robot reached the path's centre of curvature where it is 0, and eq. (20) is singular there").event_indicator(),
+    V::local("clearance", None, "1 - c_r e_y, eq. (20): 0 at the path's centre of curvature, where eq. (20) is singular"),
+    V::local("clearance_left", None, "1 - c_r e_y - 0.001: the run ends where it reaches 0, the robot so near the path's centre of curvature that eq. (20) and the control law grow without bound").event_indicator(),
 ];
 
 #[cfg(test)]
@@ -377,7 +379,7 @@ mod tests {
         let mut z = [0.0];
         i.get_event_indicators(&mut z).unwrap();
         // the paper's start: e_y = 0.5 m on a circle of radius 2 m
-        assert!((z[0] - (1.0 - 0.5 / 2.0)).abs() < 1e-15, "z = {}", z[0]);
+        assert!((z[0] - (1.0 - 0.5 / 2.0 - 1e-3)).abs() < 1e-15, "z = {}", z[0]);
     }
 
     /// A robot aimed straight at the centre of its circle: the clearance reaches 0 there,
@@ -399,13 +401,13 @@ mod tests {
             assert!(dx.iter().all(|d| d.is_finite()), "{dx:?}");
             seen.push(z[0]);
         }
-        assert!(seen[0] > 0.0 && seen[1] < 0.0, "{seen:?}");
-        assert!((seen[0] - 5e-4).abs() < 1e-12 && (seen[1] + 5e-4).abs() < 1e-12);
+        assert!(seen[0] < 0.0 && seen[1] < 0.0, "{seen:?}");
+        assert!((seen[0] + 5e-4).abs() < 1e-12 && (seen[1] + 1.5e-3).abs() < 1e-12);
         i.enter_event_mode().unwrap();
         let mut info = EventInfo::default();
         let r = i.new_discrete_states(&mut info);
         assert!(
-            matches!(r, Err(Fault::Warning(m)) if m.contains("clearance") && m.contains("centre of curvature"))
+            matches!(r, Err(Fault::Warning(m)) if m.contains("clearance_left") && m.contains("centre of curvature"))
         );
         assert!(info.terminate_simulation);
     }

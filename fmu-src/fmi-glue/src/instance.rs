@@ -609,7 +609,7 @@ impl<M: Model> Instance<M> {
             info.terminate_simulation = true;
             self.core.wants_to_terminate = true;
             return Err(Fault::Warning(format!(
-                "terminateSimulation at t = {}: {} = {z} <= 0 ({})",
+                "terminateSimulation at t = {}: {} = {z:.3e} <= 0 ({})",
                 self.core.time, v.name, v.description
             )));
         }

@@ -1,13 +1,15 @@
 //! Random call sequences and values on the FMU's C ABI. Each input byte string is read as
-//! a program of FMI calls (any order, any value, NULL pointers, corrupted FMU-state buffers).
+//! a program of FMI calls of both interfaces (any order, any value, NULL pointers, wrong
+//! sizes, corrupted FMU-state buffers); its first byte picks Co-Simulation or Model Exchange.
 //! It fails if a call crashes, if any call returns fmi2Fatal (a caught panic: a bug), or if a
-//! successful step leaves a non-finite output.
+//! successful step or GetDerivatives leaves a NaN.
 #![no_main]
 
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::ptr::{null, null_mut};
 
-use diffdrive_fmu::fmi::abi::CallbackFunctions;
+use diffdrive_fmu::fmi::abi::{CallbackFunctions, EventInfo};
+use diffdrive_fmu::fmi::variables::states_and_derivatives;
 use diffdrive_fmu::fmi::Model;
 use diffdrive_robot::fmi2_exports as fmi;
 use diffdrive_fmu::robot::Robot;
@@ -52,9 +54,13 @@ fuzz_target!(|data: &[u8]| {
         component_environment: null_mut(),
     };
     let n_vars = Robot::VARIABLES.len() as u32;
-    let outputs: Vec<u32> = (17..n_vars).collect();
+    let outputs: Vec<u32> = (0..n_vars)
+        .filter(|vr| Robot::VARIABLES[*vr as usize].causality == model_description::Causality::Output)
+        .collect();
+    let nx = states_and_derivatives(Robot::VARIABLES).len();
+    let kind = (input.byte() % 2) as c_int; // 0 Model Exchange, 1 Co-Simulation
     unsafe {
-        let mut c = fmi::fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0);
+        let mut c = fmi::fmi2Instantiate(name.as_ptr(), kind, guid.as_ptr(), null(), &cb, 0, 0);
         assert!(!c.is_null());
         let mut states: Vec<*mut c_void> = Vec::new();
         let mut t = 0.0;
@@ -62,7 +68,7 @@ fuzz_target!(|data: &[u8]| {
             if input.0.is_empty() {
                 break;
             }
-            match input.byte() % 20 {
+            match input.byte() % 30 {
                 0 => check(fmi::fmi2SetupExperiment(c, 0, 0.0, input.f64(), input.byte() as c_int & 1, input.f64())),
                 1 => check(fmi::fmi2EnterInitializationMode(c)),
                 2 => check(fmi::fmi2ExitInitializationMode(c)),
@@ -157,9 +163,46 @@ fuzz_target!(|data: &[u8]| {
                     check(fmi::fmi2SetReal(c, null(), 2, null()));
                     check(fmi::fmi2GetFMUstate(c, null_mut()));
                 }
+                // Model Exchange (refused with fmi2Error on a Co-Simulation instance)
+                20 => check(fmi::fmi2EnterEventMode(c)),
+                21 => {
+                    let mut info = EventInfo::default();
+                    check(fmi::fmi2NewDiscreteStates(c, &mut info));
+                }
+                22 => check(fmi::fmi2EnterContinuousTimeMode(c)),
+                23 => check(fmi::fmi2SetTime(c, input.f64())),
+                24 | 25 => {
+                    // the current state, perturbed, sometimes with a wrong length
+                    let mut x = vec![0.0; nx + 1];
+                    let _ = fmi::fmi2GetContinuousStates(c, x.as_mut_ptr(), nx);
+                    let k = input.byte() as usize % (nx + 1);
+                    x[k.min(nx - 1)] += input.f64();
+                    let n = if input.byte() % 8 == 0 { k } else { nx };
+                    check(fmi::fmi2SetContinuousStates(c, x.as_ptr(), n));
+                }
+                26 => {
+                    let mut dx = vec![0.0; nx];
+                    let status = fmi::fmi2GetDerivatives(c, dx.as_mut_ptr(), nx);
+                    check(status);
+                    if status == 0 {
+                        assert!(dx.iter().all(|d| !d.is_nan()), "NaN derivative: {dx:?}");
+                    }
+                }
+                27 => {
+                    let mut z = [0.0; 2];
+                    check(fmi::fmi2GetEventIndicators(c, z.as_mut_ptr(), input.byte() as usize % 3));
+                    let mut n = vec![0.0; nx];
+                    check(fmi::fmi2GetNominalsOfContinuousStates(c, n.as_mut_ptr(), nx));
+                }
+                28 => {
+                    let (mut event, mut stop) = (0, 0);
+                    check(fmi::fmi2CompletedIntegratorStep(c, 1, &mut event, &mut stop));
+                    check(fmi::fmi2GetDerivatives(c, null_mut(), nx));
+                    check(fmi::fmi2NewDiscreteStates(c, null_mut()));
+                }
                 _ => {
                     fmi::fmi2FreeInstance(c);
-                    c = fmi::fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0);
+                    c = fmi::fmi2Instantiate(name.as_ptr(), kind, guid.as_ptr(), null(), &cb, 0, 0);
                     // FMU states outlive the instance they came from: free them on the new one
                     t = 0.0;
                 }

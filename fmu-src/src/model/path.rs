@@ -37,6 +37,12 @@ impl Projection {
     }
 }
 
+/// The clearance `1 - c_r e_y` below which a run with an ODE solver of the importer's
+/// (Model Exchange) ends. Near the centre of curvature eq. (20) grows as
+/// 1 / (1 - c_r e_y) and the control law as its square: CVode (rtol 1e-10) aiming a robot
+/// at the centre stops with too many steps at a clearance of 6e-5.
+pub const LEAST_CLEARANCE: f64 = 1e-3;
+
 /// P at or past the centre of curvature: the projection, and so eq. (20), is undefined.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Singular {

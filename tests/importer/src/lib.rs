@@ -208,6 +208,21 @@ pub struct Scanned {
     pub causality: String,
     /// "Real", "Integer", "Boolean" or "String": the element inside the ScalarVariable
     pub kind: String,
+    /// for a state derivative, the 1-based index of its state (`<Real derivative>`)
+    pub derivative: Option<usize>,
+}
+
+/// (nx, nz) of a Model Exchange FMU: the state derivatives (in document order, which is
+/// how this product's FMUs list `<Derivatives>`) and `numberOfEventIndicators`.
+pub fn model_exchange_sizes(xml: &str) -> (usize, usize) {
+    let nx = scan_variables(xml).iter().filter(|v| v.derivative.is_some()).count();
+    let nz = xml
+        .split("<fmiModelDescription")
+        .nth(1)
+        .and_then(|t| attribute(t.split('>').next().unwrap_or(""), "numberOfEventIndicators"))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(0);
+    (nx, nz)
 }
 
 /// The value of ` key="..."` in the opening tag `tag` (the text after `<Element`).
@@ -227,11 +242,15 @@ pub fn scan_variables(xml: &str) -> Vec<Scanned> {
             let kind = ["Real", "Integer", "Boolean", "String"]
                 .into_iter()
                 .find(|k| body.contains(&format!("<{k}")))?;
+            let element = body.split(&format!("<{kind}")).nth(1).unwrap_or("");
+            let derivative = attribute(element.split('>').next().unwrap_or(""), "derivative")
+                .and_then(|d| d.parse().ok());
             Some(Scanned {
                 name: attribute(tag, "name")?,
                 vr: attribute(tag, "valueReference")?.parse().ok()?,
                 causality: attribute(tag, "causality").unwrap_or_else(|| "local".into()),
                 kind: kind.into(),
+                derivative,
             })
         })
         .collect()

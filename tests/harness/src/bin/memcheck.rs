@@ -1,12 +1,16 @@
-//! Drives DiffDriveRobot.so through a full simulation and through the hostile calls of the
-//! Python suite, natively, so that valgrind memcheck can watch every byte:
-//! `memcheck <DiffDriveRobot.so> <modelDescription.xml>`. Exits non-zero on a wrong status.
+//! Drives an FMU's library through a full co-simulation, a Model Exchange run and the
+//! hostile calls of the Python suite, natively, so that valgrind memcheck can watch every
+//! byte: `memcheck <library> <modelDescription.xml>`, for any of the three FMUs (the robot's
+//! own scenarios only where its variables exist). Exits non-zero on a wrong status.
 
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use fmu_importer::{scan_model_description, Callbacks, Component, Library, DISCARD, ERROR, OK};
+use fmu_importer::{
+    model_exchange_sizes, scan_variables, Callbacks, Component, EventInfo, Library, Scanned,
+    DISCARD, ERROR, OK,
+};
 
 static MESSAGES: AtomicUsize = AtomicUsize::new(0);
 
@@ -36,23 +40,46 @@ macro_rules! expect {
     }};
 }
 
+const MODEL_EXCHANGE: c_int = 0;
+const CO_SIMULATION: c_int = 1;
+
 struct Run<'a> {
     lib: &'a Library,
     guid: CString,
-    vr: Vec<(String, u32)>,
+    variables: Vec<Scanned>,
+    /// continuous states and event indicators (Model Exchange)
+    nx: usize,
+    nz: usize,
     callbacks: Callbacks,
 }
 
 impl Run<'_> {
     fn vr(&self, name: &str) -> u32 {
-        self.vr.iter().find(|(n, _)| n == name).map(|(_, v)| *v).expect("variable")
+        self.variables.iter().find(|v| v.name == name).map(|v| v.vr).expect("variable")
+    }
+
+    fn has(&self, name: &str) -> bool {
+        self.variables.iter().any(|v| v.name == name)
+    }
+
+    /// The first variable of a causality.
+    fn first(&self, causality: &str) -> u32 {
+        self.variables.iter().find(|v| v.causality == causality).map(|v| v.vr).expect(causality)
+    }
+
+    fn reals(&self) -> Vec<u32> {
+        self.variables.iter().filter(|v| v.kind == "Real").map(|v| v.vr).collect()
     }
 
     unsafe fn instantiate(&self, name: &str) -> Component {
+        self.instantiate_as(name, CO_SIMULATION)
+    }
+
+    unsafe fn instantiate_as(&self, name: &str, kind: c_int) -> Component {
         let name = CString::new(name).unwrap();
         let c = (self.lib.f.fmi2Instantiate)(
             name.as_ptr(),
-            1,
+            kind,
             self.guid.as_ptr(),
             null(),
             &self.callbacks,
@@ -77,13 +104,12 @@ impl Run<'_> {
         (f.fmi2ExitInitializationMode)(c)
     }
 
-    /// The paper's scenario at 1 ms, reading every variable at every step.
+    /// The default experiment at 1 ms, reading every Real variable at every step.
     unsafe fn full_simulation(&self) {
         let f = &self.lib.f;
         let c = self.instantiate("full");
         expect!(self.initialize(c, &[]), OK);
-        let all: Vec<u32> =
-            self.vr.iter().map(|(_, v)| *v).filter(|v| *v != self.vr("path_type")).collect();
+        let all = self.reals();
         let mut out = vec![0.0; all.len()];
         let mut t = 0.0;
         for _ in 0..20_000 {
@@ -91,8 +117,75 @@ impl Run<'_> {
             expect!((f.fmi2GetReal)(c, all.as_ptr(), all.len(), out.as_mut_ptr()), OK);
             t += 1e-3;
         }
-        let e_y = self.vr.iter().position(|(n, _)| n == "e_y").unwrap();
-        assert!(out[all.iter().position(|v| *v == self.vr[e_y].1).unwrap()].abs() < 1e-3);
+        assert!(out.iter().all(|v| v.is_finite()));
+        if self.has("e_y_0") {
+            let e_y = all.iter().position(|v| *v == self.vr("e_y")).unwrap();
+            assert!(out[e_y].abs() < 1e-3);
+        }
+        expect!((f.fmi2Terminate)(c), OK);
+        (f.fmi2FreeInstance)(c);
+    }
+
+    /// Model Exchange: event mode, continuous-time mode with explicit Euler steps through
+    /// every ME function, FMU states, and the refusals of bad sizes, NULL and NaN.
+    unsafe fn model_exchange(&self) {
+        let f = &self.lib.f;
+        let (nx, nz) = (self.nx, self.nz);
+        let c = self.instantiate_as("me", MODEL_EXCHANGE);
+        let mut nominals = vec![0.0; nx];
+        expect!((f.fmi2GetNominalsOfContinuousStates)(c, nominals.as_mut_ptr(), nx), OK);
+        expect!((f.fmi2DoStep)(c, 0.0, 0.1, 1), ERROR);
+        expect!(self.initialize(c, &[]), OK);
+        let mut info = EventInfo::default();
+        expect!((f.fmi2NewDiscreteStates)(c, null_mut()), ERROR);
+        expect!((f.fmi2NewDiscreteStates)(c, &mut info), OK);
+        expect!((f.fmi2EnterContinuousTimeMode)(c), OK);
+        let (mut x, mut dx, mut z) = (vec![0.0; nx], vec![0.0; nx], vec![0.0; nz + 1]);
+        expect!((f.fmi2GetContinuousStates)(c, x.as_mut_ptr(), nx), OK);
+        let (mut event, mut stop) = (0, 0);
+        let h = 1e-3;
+        for k in 1..=2000 {
+            expect!((f.fmi2GetDerivatives)(c, dx.as_mut_ptr(), nx), OK);
+            for (a, b) in x.iter_mut().zip(&dx) {
+                *a += h * b;
+            }
+            expect!((f.fmi2SetTime)(c, k as f64 * h), OK);
+            expect!((f.fmi2SetContinuousStates)(c, x.as_ptr(), nx), OK);
+            expect!((f.fmi2GetEventIndicators)(c, z.as_mut_ptr(), nz), OK);
+            expect!((f.fmi2CompletedIntegratorStep)(c, 1, &mut event, &mut stop), OK);
+            assert!(event == 0 && stop == 0 && z[..nz].iter().all(|v| *v > 0.0));
+        }
+        // refusals that change nothing
+        expect!((f.fmi2GetDerivatives)(c, dx.as_mut_ptr(), nx + 1), ERROR);
+        expect!((f.fmi2GetDerivatives)(c, null_mut(), nx), ERROR);
+        expect!((f.fmi2SetContinuousStates)(c, null(), nx), ERROR);
+        expect!((f.fmi2GetEventIndicators)(c, z.as_mut_ptr(), nz + 1), ERROR);
+        expect!((f.fmi2CompletedIntegratorStep)(c, 1, null_mut(), null_mut()), ERROR);
+        let nan = vec![f64::NAN; nx];
+        expect!((f.fmi2SetContinuousStates)(c, nan.as_ptr(), nx), ERROR);
+        expect!((f.fmi2SetTime)(c, f64::INFINITY), ERROR);
+        // an FMU state taken in continuous-time mode, serialized and restored
+        let mut state: *mut c_void = null_mut();
+        expect!((f.fmi2GetFMUstate)(c, &mut state), OK);
+        let mut size = 0usize;
+        expect!((f.fmi2SerializedFMUstateSize)(c, state, &mut size), OK);
+        let mut bytes = vec![0 as c_char; size];
+        expect!((f.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr(), size), OK);
+        let mut copy: *mut c_void = null_mut();
+        expect!((f.fmi2DeSerializeFMUstate)(c, bytes.as_ptr(), size, &mut copy), OK);
+        expect!((f.fmi2SetFMUstate)(c, copy), OK);
+        let mut back = vec![0.0; nx];
+        expect!((f.fmi2GetContinuousStates)(c, back.as_mut_ptr(), nx), OK);
+        assert!(back == x, "the restored state is the state");
+        // a Co-Simulation instance refuses the Model Exchange state
+        let cs = self.instantiate("cs");
+        expect!((f.fmi2SetFMUstate)(cs, copy), ERROR);
+        expect!((f.fmi2SetTime)(cs, 0.0), ERROR);
+        (f.fmi2FreeInstance)(cs);
+        expect!((f.fmi2FreeFMUstate)(c, &mut state), OK);
+        expect!((f.fmi2FreeFMUstate)(c, &mut copy), OK);
+        expect!((f.fmi2EnterEventMode)(c), OK);
+        expect!((f.fmi2NewDiscreteStates)(c, &mut info), OK);
         expect!((f.fmi2Terminate)(c), OK);
         (f.fmi2FreeInstance)(c);
     }
@@ -114,7 +207,7 @@ impl Run<'_> {
             .is_null());
         assert!((f.fmi2Instantiate)(
             name.as_ptr(),
-            0,
+            7,
             self.guid.as_ptr(),
             null(),
             &self.callbacks,
@@ -126,23 +219,26 @@ impl Run<'_> {
             .is_null());
 
         let c = self.instantiate("hostile");
+        let (parameter, output) = (self.first("parameter"), self.first("output"));
         expect!((f.fmi2DoStep)(c, 0.0, 0.1, 1), ERROR);
-        expect!(self.set(c, "m", f64::NAN), ERROR);
-        expect!(self.set(c, "x", 1.0), ERROR);
+        expect!((f.fmi2SetReal)(c, &parameter, 1, &f64::NAN), ERROR);
+        expect!((f.fmi2SetReal)(c, &output, 1, &1.0), ERROR);
         let unknown = 10_000u32;
         let mut v = 0.0;
         expect!((f.fmi2SetReal)(c, &unknown, 1, &v), ERROR);
         let cats = [CString::new("nope").unwrap()];
         let cat_ptrs: Vec<*const c_char> = cats.iter().map(|c| c.as_ptr()).collect();
         expect!((f.fmi2SetDebugLogging)(c, 1, 1, cat_ptrs.as_ptr()), ERROR);
-        expect!(self.initialize(c, &[("J", -1.0)]), ERROR);
-        expect!((f.fmi2GetReal)(c, &self.vr("J"), 1, &mut v), OK);
+        if self.has("J") {
+            expect!(self.initialize(c, &[("J", -1.0)]), ERROR);
+            expect!((f.fmi2GetReal)(c, &self.vr("J"), 1, &mut v), OK);
+        }
         expect!((f.fmi2Reset)(c), OK);
         expect!(self.initialize(c, &[]), OK);
         expect!((f.fmi2GetReal)(c, &unknown, 1, &mut v), ERROR);
         expect!((f.fmi2GetReal)(c, null(), 1, &mut v), ERROR);
         let mut i: c_int = 0;
-        expect!((f.fmi2GetInteger)(c, &self.vr("x"), 1, &mut i), ERROR);
+        expect!((f.fmi2GetInteger)(c, &output, 1, &mut i), ERROR);
         expect!((f.fmi2GetBoolean)(c, &0, 1, &mut i), ERROR);
         let mut s: *const c_char = null();
         expect!((f.fmi2GetString)(c, &0, 1, &mut s), ERROR);
@@ -180,8 +276,16 @@ impl Run<'_> {
         expect!((f.fmi2FreeFMUstate)(c, &mut other), OK);
         expect!((f.fmi2FreeFMUstate)(c, &mut other), OK); // NULL again: no-op
         (f.fmi2FreeInstance)(c);
+        if self.has("e_y_0") {
+            self.robot_singularity();
+        }
+    }
 
-        // a singularity during a step: Discard, a valid state, recovery by reset
+    /// The robot aimed at the centre of its circle: a co-simulation step ends with Discard
+    /// and a valid state; a Model Exchange run ends at the event with terminateSimulation.
+    unsafe fn robot_singularity(&self) {
+        let f = &self.lib.f;
+        let mut v = 0.0;
         let c = self.instantiate("discard");
         let aim = [
             ("J", 1e6),
@@ -201,12 +305,27 @@ impl Run<'_> {
         expect!((f.fmi2Terminate)(c), OK);
         expect!((f.fmi2Reset)(c), OK);
         (f.fmi2FreeInstance)(c);
+
+        let c = self.instantiate_as("event", MODEL_EXCHANGE);
+        expect!(self.initialize(c, &aim), OK);
+        let mut info = EventInfo::default();
+        expect!((f.fmi2NewDiscreteStates)(c, &mut info), OK);
+        expect!((f.fmi2EnterContinuousTimeMode)(c), OK);
+        let mut x = vec![0.0; self.nx];
+        expect!((f.fmi2GetContinuousStates)(c, x.as_mut_ptr(), self.nx), OK);
+        (x[0], x[1]) = (-1e-3, 0.0); // just past the centre
+        expect!((f.fmi2SetContinuousStates)(c, x.as_ptr(), self.nx), OK);
+        expect!((f.fmi2EnterEventMode)(c), OK);
+        expect!((f.fmi2NewDiscreteStates)(c, &mut info), 1); // fmi2Warning
+        assert!(info.terminate_simulation == 1);
+        expect!((f.fmi2Terminate)(c), OK);
+        (f.fmi2FreeInstance)(c);
     }
 
     /// Several instances stepped in turn must give the same numbers as one alone.
     unsafe fn many_instances(&self) {
         let f = &self.lib.f;
-        let x = self.vr("x");
+        let x = self.first("output");
         let cs: Vec<Component> = (0..4).map(|k| self.instantiate(&format!("robot{k}"))).collect();
         for c in &cs {
             expect!(self.initialize(*c, &[]), OK);
@@ -236,7 +355,7 @@ impl Run<'_> {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.len() != 3 {
-        eprintln!("usage: memcheck <DiffDriveRobot.so> <modelDescription.xml>");
+        eprintln!("usage: memcheck <library> <modelDescription.xml>");
         std::process::exit(2);
     }
     let lib = Library::open(&args[1]).unwrap_or_else(|e| {
@@ -244,11 +363,14 @@ fn main() {
         std::process::exit(2)
     });
     let xml = std::fs::read_to_string(&args[2]).expect("modelDescription.xml");
-    let (guid, vr) = scan_model_description(&xml);
+    let (guid, _) = fmu_importer::scan_model_description(&xml);
+    let (nx, nz) = model_exchange_sizes(&xml);
     let run = Run {
         lib: &lib,
         guid: CString::new(guid).unwrap(),
-        vr,
+        variables: scan_variables(&xml),
+        nx,
+        nz,
         callbacks: Callbacks {
             logger: Some(logger),
             allocate_memory: null_mut(),
@@ -260,6 +382,7 @@ fn main() {
     // SAFETY: the library implements the FMI 2.0 signatures the harness declares.
     unsafe {
         run.full_simulation();
+        run.model_exchange();
         run.hostile();
         run.many_instances();
     }
