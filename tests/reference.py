@@ -50,10 +50,18 @@ def solve(t_eval, **overrides):
 
 # ---- references for the cross-check layout (python tests/reference.py MODEL OUT.csv) ----
 
-PLANT = dict(m=9.0, J=0.5, b=0.5, r=0.1, c=0.0, x0=1.5, y0=0.0, theta0=1.7707963267948965,
-             v0=1.0, omega0=-0.14662228143917244, tau1=0.05, tau2=0.02)
-CONTROLLER_INPUTS = dict(x=1.5, y=0.0, theta=1.7707963267948965, v=1.0,
-                         omega=-0.14662228143917244, v_ref=1.0)
+def paper_start(p=PAPER):
+    """The pose and velocities of the Section 5 start: P on the normal of the circle at
+    s = 0 (the point (R, 0), heading pi/2), e_y inside, e_theta off the tangent, and
+    omega = omega_d(0) + e_omega(0) with eq. (22)."""
+    return dict(x=p["R"] - p["e_y0"], y=0.0, theta=np.pi / 2 + p["e_theta0"], v=p["v"],
+                omega=omega_d(p["e_y0"], p["e_theta0"], p) + p["e_omega0"])
+
+
+START = paper_start()
+PLANT = dict(m=9.0, J=0.5, b=0.5, r=0.1, c=0.0, x0=START["x"], y0=START["y"],
+             theta0=START["theta"], v0=START["v"], omega0=START["omega"], tau1=0.05, tau2=0.02)
+CONTROLLER_INPUTS = dict(START, v_ref=1.0)
 
 
 def plant_solution(t_eval, **overrides):

@@ -167,7 +167,7 @@ def test_a_panic_inside_the_library_is_fatal_and_the_process_lives_on(platform):
 def test_the_rust_unit_tests_pass_on(platform):
     tests = sorted((platforms.PROGRAMS / platform / "unit-tests").glob("*"))
     tests = [t for t in tests if t.name != "bcryptprimitives.dll"]
-    assert len(tests) == 3, f"{tests}: build with build-fmu --platform-tests"
+    assert len(tests) == 4, f"{tests}: build with build-fmu --platform-tests"
     passed = 0
     for exe in tests:
         runner = PLATFORMS[platform][1]
@@ -177,9 +177,9 @@ def test_the_rust_unit_tests_pass_on(platform):
         result = re.search(r"test result: ok\. (\d+) passed; 0 failed", proc.stdout)
         assert result, proc.stdout[-2000:]
         passed += int(result.group(1))
-    # every test of the three crates ran: the count of the native run of the same tests
-    native = subprocess.run(["cargo", "test", "--quiet", "--lib", "--bins", "--tests", "-p",
-                             "diffdrive-fmu", "-p", "fmi-glue",
+    # every test of the four crates ran: the count of the native run of the same tests
+    native = subprocess.run(["cargo", "test", "--quiet", "--lib", "--bins", "--tests",
+                             "-p", "diffdrive-model", "-p", "diffdrive-fmu", "-p", "fmi-glue",
                              "-p", "model-description", "--", "--list"], capture_output=True,
                             text=True, cwd=ROOT, timeout=600)
     assert passed == native.stdout.count(": test\n"), native.stdout[-2000:]

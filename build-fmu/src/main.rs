@@ -188,7 +188,16 @@ fn platform_tests(root: &Path, platform: &Platform) -> Result<()> {
         // only this build's test executables (their names carry a hash that changes)
         let _ = fs::remove_dir_all(&unit);
         fs::create_dir_all(&unit).map_err(|e| format!("{}: {e}", unit.display()))?;
-        let crates = ["-p", "diffdrive-fmu", "-p", "fmi-glue", "-p", "model-description"];
+        let crates = [
+            "-p",
+            "diffdrive-model",
+            "-p",
+            "diffdrive-fmu",
+            "-p",
+            "fmi-glue",
+            "-p",
+            "model-description",
+        ];
         // (the FMU crates have no tests of their own: each is one export line)
         let tests = platform.cargo(root, &[&["test", "--no-run"][..], &crates].concat())?;
         for exe in &tests.executables {

@@ -4,13 +4,13 @@
 //! state, rho_hat of eq. (33), from the sampled, held measurements. It also keeps the side of
 //! the path's centre of curvature the last measurement was on, so that a robot that crossed
 //! it between two samples is refused (eq. 20 singular) rather than projected on the far side.
-//! The control law is the one of [`crate::model::controller`].
+//! The control law is the one of [`diffdrive_model::controller`].
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
-use crate::model::controller::{Control, Controller, Gains, Measurement};
-use crate::model::path::{Heading, Path, LEAST_CLEARANCE};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
+use diffdrive_model::controller::{Control, Controller, Gains, Measurement};
+use diffdrive_model::path::{Heading, Path, LEAST_CLEARANCE};
 
 const N: usize = VARIABLES.len();
 
@@ -50,14 +50,15 @@ impl AdaptivePathController {
         self.path = Path::from_parameters(
             v[const { at("path_type") }] as i32,
             v[const { at("path_radius") }],
-        )?;
+        )
+        .map_err(cat::named)?;
         let gains = Gains {
             k1: v[const { at("k1") }],
             k2: v[const { at("k2") }],
             gamma_rho: v[const { at("gamma_rho") }],
             k_v: v[const { at("k_v") }],
         };
-        gains.validate()?;
+        gains.validate().map_err(cat::named)?;
         let (m, r) = (v[const { at("m") }], v[const { at("r") }]);
         for (name, x) in [("m", m), ("r", r)] {
             if !(x.is_finite() && x > 0.0) {
@@ -186,40 +187,29 @@ impl Model for AdaptivePathController {
     }
 }
 
+use crate::catalogue::{self as cat, paper_start};
+use crate::fmi::variables::Start::Computed;
+
 type V = Variable;
 
 /// The controller's variables; a value reference is the index here (append only). The
-/// measurement inputs start at the paper's Section 5 start pose.
+/// measurement inputs start at the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
 const VARIABLES: [V; 28] = [
-    V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)").tunable(),
-    V::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)").tunable(),
-    V::parameter("gamma_rho", Some("kg.m2.s2"), 2.0, "Adaptation gain gamma_rho of eq. (33)").tunable(),
-    V::parameter("k_v", Some("1/s"), 5.0, "Gain of the speed loop u1 = m r k_v (v_ref - v)").tunable(),
-    V::parameter("a_hat_0", Some("1/(kg.m2)"), 1.0, "Initial estimate a_hat(0) = 1/rho_hat(0)"),
-    V::parameter("path_radius", Some("m"), 2.0, "Radius of the counter-clockwise circular path centred at the origin"),
-    V::integer_parameter("path_type", (0, 0, 1), "Reference path: 0 circle of radius path_radius, 1 straight line along x"),
-    V::parameter("m", Some("kg"), 9.0, "Nominal mass of the robot for the speed loop"),
-    V::parameter("r", Some("m"), 0.1, "Wheel radius for the speed loop"),
-    V::input("x", Some("m"), 1.5, "Measured x position of P"),
-    V::input("y", Some("m"), 0.0, "Measured y position of P"),
-    V::input("theta", Some("rad"), 1.7707963267948965, "Measured heading"),
-    V::input("v", Some("m/s"), 1.0, "Measured forward speed"),
-    V::input("omega", Some("rad/s"), -0.14662228143917244, "Measured angular velocity"),
-    V::input("v_ref", Some("m/s"), 1.0, "Reference forward speed"),
-    V::output("tau1", Some("N.m"), "Torque of the right wheel, inverse of eq. (26)"),
-    V::output("tau2", Some("N.m"), "Torque of the left wheel, inverse of eq. (26)"),
-    V::output("e_y", Some("m"), "Lateral path error, eq. (17)"),
-    V::output("e_theta", Some("rad"), "Heading path error, eq. (17)"),
-    V::output("e_omega", Some("rad/s"), "Angular-velocity error omega - omega_d"),
-    V::output("omega_d", Some("rad/s"), "Desired angular velocity, eq. (22)"),
-    V::output("u1", Some("N.m"), "tau1 + tau2 from the speed loop"),
-    V::output("u2", Some("N.m"), "tau1 - tau2, eq. (32)"),
-    V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a, eq. (33)"),
-    V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat"),
-    V::derivative("der(rho_hat)", "rho_hat", Some("kg.m2/s"), "Adaptation law, eq. (33)"),
+    cat::K1, cat::K2, cat::GAMMA_RHO, cat::K_V, cat::A_HAT_0, cat::PATH_RADIUS, cat::PATH_TYPE,
+    cat::M.described("Nominal mass of the robot for the speed loop"),
+    cat::R.described("Wheel radius for the speed loop"),
+    cat::X.as_input(Computed(paper_start::x)),
+    cat::Y.as_input(Computed(paper_start::y)),
+    cat::THETA.as_input(Computed(paper_start::theta)),
+    cat::VEL.as_input(Computed(paper_start::v)),
+    cat::OMEGA.as_input(Computed(paper_start::omega)),
+    cat::V_REF,
+    cat::TAU1, cat::TAU2, cat::E_Y, cat::E_THETA, cat::E_OMEGA, cat::OMEGA_D, cat::U1, cat::U2,
+    cat::RHO_HAT, cat::A_HAT,
+    cat::DER_RHO_HAT,
     V::local("clearance", None, "1 - c_r e_y, eq. (20), on the side of the centre of curvature of the last accepted measurement: 0 at the centre, where eq. (20) is singular"),
-    V::local("clearance_left", None, "1 - c_r e_y - 0.001: the run ends where it reaches 0, the measured robot so near the path's centre of curvature that eq. (20) and the control law grow without bound").event_indicator(),
+    cat::CLEARANCE_LEFT,
 ];
 
 #[cfg(test)]

@@ -5,9 +5,9 @@ use nalgebra::Vector2;
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
-use crate::integrator;
-use crate::model::dynamics::{Plant, PlantState, RobotParams};
 use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
+use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
+use diffdrive_model::integrator;
 
 const N: usize = VARIABLES.len();
 
@@ -96,7 +96,7 @@ impl Model for DiffDrivePlant {
             c: v[const { at("c") }],
         };
         check_internal_step(v[const { at("h_max") }])?;
-        self.plant = Plant::new(params)?;
+        self.plant = Plant::new(params).map_err(cat::named)?;
         if phase == Phase::Start {
             let phi = params.wheel_speeds(v[const { at("v_0") }], v[const { at("omega_0") }]);
             let (x, y, theta) =
@@ -141,37 +141,25 @@ impl Model for DiffDrivePlant {
     }
 }
 
+use crate::catalogue::{self as cat, paper_start};
+use crate::fmi::variables::Start::Value;
 type V = Variable;
 
 /// The plant's variables; a value reference is the index here (append only). The initial
-/// state defaults to the paper's Section 5 start (as DiffDriveRobot computes it).
+/// state defaults to the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
 const VARIABLES: [V; 25] = [
-    V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX"),
-    V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P"),
-    V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels"),
-    V::parameter("r", Some("m"), 0.1, "Wheel radius"),
-    V::parameter("c", Some("m"), 0.0, "Distance of the centre of mass ahead of P"),
-    V::parameter("x_0", Some("m"), 1.5, "Initial x position of P"),
-    V::parameter("y_0", Some("m"), 0.0, "Initial y position of P"),
-    V::parameter("theta_0", Some("rad"), 1.7707963267948965, "Initial heading"),
-    V::parameter("v_0", Some("m/s"), 1.0, "Initial forward speed"),
-    V::parameter("omega_0", Some("rad/s"), -0.14662228143917244, "Initial angular velocity (the paper's start: omega_d(0) + 0.1)"),
-    V::parameter("h_max", Some("s"), 1e-3, "Longest internal RK4 step"),
-    V::input("tau1", Some("N.m"), 0.0, "Torque of the right wheel"),
-    V::input("tau2", Some("N.m"), 0.0, "Torque of the left wheel"),
-    V::output("x", Some("m"), "x position of P"),
-    V::output("y", Some("m"), "y position of P"),
-    V::output("theta", Some("rad"), "Heading angle theta (continuous, not wrapped)"),
-    V::output("v", Some("m/s"), "Forward speed of P, eq. (5)"),
-    V::output("omega", Some("rad/s"), "Angular velocity, eq. (5)"),
-    V::output("phi1_dot", Some("rad/s"), "Angular speed of the right wheel"),
-    V::output("phi2_dot", Some("rad/s"), "Angular speed of the left wheel"),
-    V::derivative("der(x)", "x", Some("m/s"), "x' = v cos theta, eq. (5)"),
-    V::derivative("der(y)", "y", Some("m/s"), "y' = v sin theta, eq. (5)"),
-    V::derivative("der(theta)", "theta", Some("rad/s"), "theta' = omega, eq. (5)"),
-    V::derivative("der(phi1_dot)", "phi1_dot", Some("rad/s2"), "Angular acceleration of the right wheel, eq. (12)"),
-    V::derivative("der(phi2_dot)", "phi2_dot", Some("rad/s2"), "Angular acceleration of the left wheel, eq. (12)"),
+    cat::M, cat::J, cat::B, cat::R, cat::C,
+    V::computed_parameter("x_0", Some("m"), paper_start::x, "Initial x position of P"),
+    V::computed_parameter("y_0", Some("m"), paper_start::y, "Initial y position of P"),
+    V::computed_parameter("theta_0", Some("rad"), paper_start::theta, "Initial heading"),
+    V::computed_parameter("v_0", Some("m/s"), paper_start::v, "Initial forward speed"),
+    V::computed_parameter("omega_0", Some("rad/s"), paper_start::omega, "Initial angular velocity (the paper's start: omega_d(0) + 0.1)"),
+    cat::H_MAX,
+    cat::TAU1.as_input(Value(0.0)).described("Torque of the right wheel"),
+    cat::TAU2.as_input(Value(0.0)).described("Torque of the left wheel"),
+    cat::X, cat::Y, cat::THETA, cat::VEL, cat::OMEGA, cat::PHI1_DOT, cat::PHI2_DOT,
+    cat::DER_X, cat::DER_Y, cat::DER_THETA, cat::DER_PHI1_DOT, cat::DER_PHI2_DOT,
 ];
 
 #[cfg(test)]
@@ -185,6 +173,21 @@ mod tests {
         let xml = model_description::to_xml(&md);
         assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
         assert!(md.model_exchange.is_some());
+    }
+
+    /// The plant's default start is DiffDriveRobot's initial state, wheel speeds included.
+    #[test]
+    fn the_plant_starts_where_the_robot_starts() {
+        use crate::robot::Robot;
+        let mut plant: DiffDrivePlant = crate::fmi::variables::with_start_values();
+        plant.update(Phase::Start).unwrap();
+        let mut robot: Robot = crate::fmi::variables::with_start_values();
+        robot.update(Phase::Start).unwrap();
+        for name in ["x", "y", "theta", "v", "omega", "phi1_dot", "phi2_dot"] {
+            let at_robot = Robot::VARIABLES.iter().position(|v| v.name == name).unwrap();
+            let (p, r) = (plant.values[at(name)], robot.values()[at_robot]);
+            assert!((p - r).abs() <= 1e-15 * (1.0 + r.abs()), "{name}: {p} vs {r}");
+        }
     }
 
     #[test]

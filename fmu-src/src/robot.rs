@@ -4,11 +4,11 @@
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
-use crate::model::closed_loop::{ClosedLoop, InitialErrors, Outputs, State};
-use crate::model::controller::{Controller, Gains};
-use crate::model::dynamics::{Plant, RobotParams};
-use crate::model::path::{Path, LEAST_CLEARANCE};
 use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
+use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, Outputs, State};
+use diffdrive_model::controller::{Controller, Gains};
+use diffdrive_model::dynamics::{Plant, RobotParams};
+use diffdrive_model::path::{Path, LEAST_CLEARANCE};
 
 const N: usize = VARIABLES.len();
 
@@ -70,14 +70,15 @@ impl Robot {
         let path = Path::from_parameters(
             v[const { at("path_type") }] as i32,
             v[const { at("path_radius") }],
-        )?;
+        )
+        .map_err(cat::named)?;
         let gains = Gains {
             k1: v[const { at("k1") }],
             k2: v[const { at("k2") }],
             gamma_rho: v[const { at("gamma_rho") }],
             k_v: v[const { at("k_v") }],
         };
-        gains.validate()?;
+        gains.validate().map_err(cat::named)?;
         check_internal_step(v[const { at("h_max") }])?;
         let robot = RobotParams {
             m: v[const { at("m") }],
@@ -87,7 +88,7 @@ impl Robot {
             c: v[const { at("c") }],
         };
         Ok(ClosedLoop {
-            plant: Plant::new(robot)?,
+            plant: Plant::new(robot).map_err(cat::named)?,
             path,
             controller: Controller { gains, mass_times_radius: robot.m * robot.r },
         })
@@ -162,7 +163,8 @@ impl Model for Robot {
     fn update(&mut self, phase: Phase) -> Result<(), String> {
         self.closed_loop = self.build()?;
         if phase == Phase::Start {
-            self.state = self.closed_loop.initial_state(&self.initial_errors())?;
+            self.state =
+                self.closed_loop.initial_state(&self.initial_errors()).map_err(cat::named)?;
         }
         let v_ref = self.values[const { at("v_ref") }];
         let (rate, out) =
@@ -210,60 +212,30 @@ impl Model for Robot {
     }
 }
 
+use crate::catalogue as cat;
 type V = Variable;
 
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
 const VARIABLES: [V; 49] = [
-    V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX"),
-    V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P"),
-    V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels"),
-    V::parameter("r", Some("m"), 0.1, "Wheel radius"),
-    V::parameter("c", Some("m"), 0.0, "Distance of the centre of mass ahead of P (0: the paper's linearized case)"),
-    V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)").tunable(),
-    V::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)").tunable(),
-    V::parameter("gamma_rho", Some("kg.m2.s2"), 2.0, "Adaptation gain gamma_rho of eq. (33)").tunable(),
-    V::parameter("k_v", Some("1/s"), 5.0, "Gain of the speed loop u1 = m r k_v (v_ref - v)").tunable(),
-    V::parameter("a_hat_0", Some("1/(kg.m2)"), 1.0, "Initial estimate a_hat(0) = 1/rho_hat(0) of a = b/(2 r J)"),
-    V::parameter("path_radius", Some("m"), 2.0, "Radius of the counter-clockwise circular path centred at the origin"),
-    V::parameter("e_y_0", Some("m"), 0.5, "Initial lateral error e_y(0), positive towards the circle's centre"),
-    V::parameter("e_theta_0", Some("rad"), 0.2, "Initial heading error e_theta(0)"),
-    V::parameter("e_omega_0", Some("rad/s"), 0.1, "Initial angular-velocity error e_omega(0) = omega(0) - omega_d(0)"),
-    V::parameter("h_max", Some("s"), 1e-3, "Longest internal RK4 step; each communication step is split into equal steps no longer than this"),
-    V::integer_parameter("path_type", (0, 0, 1), "Reference path: 0 circle of radius path_radius, 1 straight line along x"),
-    V::input("v_ref", Some("m/s"), 1.0, "Reference forward speed held by the speed loop; v(0) = v_ref"),
-    V::output("x", Some("m"), "x position of P"),
-    V::output("y", Some("m"), "y position of P"),
-    V::output("theta", Some("rad"), "Heading angle theta (continuous, not wrapped)"),
-    V::output("v", Some("m/s"), "Forward speed of P, eq. (5)"),
-    V::output("omega", Some("rad/s"), "Angular velocity, eq. (5)"),
-    V::output("e_y", Some("m"), "Lateral path error, eq. (17)"),
-    V::output("e_theta", Some("rad"), "Heading path error, eq. (17)"),
-    V::output("e_omega", Some("rad/s"), "Angular-velocity error omega - omega_d"),
-    V::output("omega_d", Some("rad/s"), "Desired angular velocity, eq. (22)"),
-    V::output("u1", Some("N.m"), "Sum of the wheel torques tau1 + tau2, eq. (26)"),
-    V::output("u2", Some("N.m"), "Difference of the wheel torques tau1 - tau2, eq. (32)"),
-    V::output("tau1", Some("N.m"), "Torque of the right wheel"),
-    V::output("tau2", Some("N.m"), "Torque of the left wheel"),
-    V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a = 2 r J / b, eq. (33)"),
-    V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat"),
+    cat::M, cat::J, cat::B, cat::R, cat::C,
+    cat::K1, cat::K2, cat::GAMMA_RHO, cat::K_V, cat::A_HAT_0, cat::PATH_RADIUS,
+    cat::E_Y_0, cat::E_THETA_0, cat::E_OMEGA_0,
+    cat::H_MAX, cat::PATH_TYPE,
+    cat::V_REF.described("Reference forward speed held by the speed loop; v(0) = v_ref"),
+    cat::X, cat::Y, cat::THETA, cat::VEL, cat::OMEGA,
+    cat::E_Y, cat::E_THETA, cat::E_OMEGA, cat::OMEGA_D, cat::U1, cat::U2, cat::TAU1, cat::TAU2,
+    cat::RHO_HAT, cat::A_HAT,
     V::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)"),
     V::output("s", Some("m"), "Arc length of the projection point R travelled since the start"),
-    V::local("phi1_dot", Some("rad/s"), "Angular speed of the right wheel (a continuous state)"),
-    V::local("phi2_dot", Some("rad/s"), "Angular speed of the left wheel (a continuous state)"),
+    cat::PHI1_DOT, cat::PHI2_DOT,
     V::local("b_x", None, "x of the unit vector from the centre of curvature to R, followed along eq. (20) (a continuous state)"),
     V::local("b_y", None, "y of the unit vector from the centre of curvature to R (a continuous state)"),
-    V::derivative("der(x)", "x", Some("m/s"), "x' = v cos theta, eq. (5)"),
-    V::derivative("der(y)", "y", Some("m/s"), "y' = v sin theta, eq. (5)"),
-    V::derivative("der(theta)", "theta", Some("rad/s"), "theta' = omega, eq. (5)"),
-    V::derivative("der(phi1_dot)", "phi1_dot", Some("rad/s2"), "Angular acceleration of the right wheel, eq. (12)"),
-    V::derivative("der(phi2_dot)", "phi2_dot", Some("rad/s2"), "Angular acceleration of the left wheel, eq. (12)"),
-    V::derivative("der(rho_hat)", "rho_hat", Some("kg.m2/s"), "Adaptation law, eq. (33)"),
+    cat::DER_X, cat::DER_Y, cat::DER_THETA, cat::DER_PHI1_DOT, cat::DER_PHI2_DOT, cat::DER_RHO_HAT,
     V::derivative("der(s)", "s", Some("m/s"), "s' = v cos e_theta / (1 - c_r e_y), eq. (20)"),
     V::derivative("der(b_x)", "b_x", Some("1/s"), "b_x' = -omega_r b_y, eq. (20)"),
     V::derivative("der(b_y)", "b_y", Some("1/s"), "b_y' = omega_r b_x, eq. (20)"),
-    V::local("clearance", None, "1 - c_r e_y, eq. (20): 0 at the path's centre of curvature, where eq. (20) is singular"),
-    V::local("clearance_left", None, "1 - c_r e_y - 0.001: the run ends where it reaches 0, the robot so near the path's centre of curvature that eq. (20) and the control law grow without bound").event_indicator(),
+    cat::CLEARANCE, cat::CLEARANCE_LEFT,
 ];
 
 #[cfg(test)]
@@ -272,7 +244,7 @@ mod tests {
     use crate::fmi::abi::LogSink;
     use crate::fmi::state::State;
     use crate::fmi::{description, Fault, Instance};
-    use crate::model::closed_loop::State as Continuous;
+    use diffdrive_model::closed_loop::State as Continuous;
 
     fn vr(name: &str) -> u32 {
         VARIABLES.iter().position(|v| v.name == name).unwrap() as u32
@@ -317,7 +289,7 @@ mod tests {
         let md = description::<Robot>();
         let xml = model_description::to_xml(&md);
         assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
-        assert_eq!(md.output_indices().len(), 17);
+        assert_eq!(md.output_indices().len(), 19);
     }
 
     #[test]

@@ -7,14 +7,31 @@ use model_description::{Causality, ScalarVariable, Type, Variability};
 
 use super::state::State;
 
+/// The start value of a Real variable: typed, or derived from the model (e.g. another
+/// model's initial state), so that no derived number is typed by hand.
+#[derive(Clone, Copy, Debug)]
+pub enum Start {
+    Value(f64),
+    Computed(fn() -> f64),
+}
+
+impl Start {
+    pub fn value(self) -> f64 {
+        match self {
+            Start::Value(x) => x,
+            Start::Computed(f) => f(),
+        }
+    }
+}
+
 /// Type and start value of a variable (an explicit tag: the type check of fmi2GetReal is
 /// one byte compare).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 #[repr(u8)]
 pub enum VariableKind {
     Real {
         unit: Option<&'static str>,
-        start: Option<f64>,
+        start: Option<Start>,
     },
     /// stored exactly in the model's f64 value array
     Integer {
@@ -36,7 +53,7 @@ pub enum Role {
     EventIndicator,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub struct Variable {
     pub name: &'static str,
     pub description: &'static str,
@@ -52,7 +69,7 @@ impl Variable {
         causality: Causality,
         variability: Variability,
         unit: Option<&'static str>,
-        start: Option<f64>,
+        start: Option<Start>,
     ) -> Self {
         let kind = VariableKind::Real { unit, start };
         Self { name, description, causality, variability, kind, role: Role::Plain }
@@ -66,7 +83,35 @@ impl Variable {
         description: &'static str,
     ) -> Self {
         let (c, v) = (Causality::Parameter, Variability::Fixed);
-        Self::real((name, description), c, v, unit, Some(start))
+        Self::real((name, description), c, v, unit, Some(Start::Value(start)))
+    }
+
+    /// A fixed Real parameter whose start value `start` derives (e.g. from another
+    /// model's initial state).
+    pub const fn computed_parameter(
+        name: &'static str,
+        unit: Option<&'static str>,
+        start: fn() -> f64,
+        description: &'static str,
+    ) -> Self {
+        let (c, v) = (Causality::Parameter, Variability::Fixed);
+        Self::real((name, description), c, v, unit, Some(Start::Computed(start)))
+    }
+
+    /// The same (Real) variable as a continuous input with start value `start`: another
+    /// FMU's output, measured.
+    pub const fn as_input(mut self, start: Start) -> Self {
+        (self.causality, self.variability) = (Causality::Input, Variability::Continuous);
+        if let VariableKind::Real { unit, .. } = self.kind {
+            self.kind = VariableKind::Real { unit, start: Some(start) };
+        }
+        self
+    }
+
+    /// The same variable with another description.
+    pub const fn described(mut self, description: &'static str) -> Self {
+        self.description = description;
+        self
     }
 
     /// The same variable, tunable (settable during stepping too).
@@ -99,7 +144,7 @@ impl Variable {
         description: &'static str,
     ) -> Self {
         let (c, v) = (Causality::Input, Variability::Continuous);
-        Self::real((name, description), c, v, unit, Some(start))
+        Self::real((name, description), c, v, unit, Some(Start::Value(start)))
     }
 
     /// A continuous Real output (initial calculated: no start value, not settable).
@@ -177,7 +222,7 @@ impl Variable {
 
     pub fn start(&self) -> Option<f64> {
         match self.kind {
-            VariableKind::Real { start, .. } => start,
+            VariableKind::Real { start, .. } => start.map(Start::value),
             VariableKind::Integer { start, .. } => start.map(f64::from),
         }
     }
@@ -185,7 +230,9 @@ impl Variable {
     /// The ScalarVariable of the variable at `value_reference` in `table`.
     pub fn scalar_variable(&self, value_reference: u32, table: &[Variable]) -> ScalarVariable {
         let ty = match self.kind {
-            VariableKind::Real { unit, start } => Type::Real { unit, start },
+            VariableKind::Real { unit, start } => {
+                Type::Real { unit, start: start.map(Start::value) }
+            }
             VariableKind::Integer { start, min, max } => {
                 Type::Integer { start, min: Some(min), max: Some(max) }
             }

@@ -7,10 +7,11 @@
 
 use nalgebra::{SVector, Vector2};
 
-use super::controller::{Control, Controller, Measurement};
-use super::dynamics::Plant;
-use super::path::{Heading, Path, Singular};
+use crate::controller::{Control, Controller, Measurement};
+use crate::dynamics::Plant;
 use crate::integrator::{self, Reached, Stopped};
+use crate::path::{Heading, Path, Singular};
+use crate::{Invalid, Quantity, Rule};
 
 pub type State = SVector<f64, 9>;
 
@@ -102,26 +103,23 @@ impl ClosedLoop {
     }
 
     /// The state whose error posture is `init` at s = 0 of the path.
-    pub fn initial_state(&self, init: &InitialErrors) -> Result<State, String> {
-        for (name, value) in [
-            ("e_y_0", init.e_y),
-            ("e_theta_0", init.e_theta),
-            ("e_omega_0", init.e_omega),
-            ("v_ref", init.v),
+    pub fn initial_state(&self, init: &InitialErrors) -> Result<State, Invalid> {
+        use Quantity::*;
+        for (q, value) in [
+            (InitialLateralError, init.e_y),
+            (InitialHeadingError, init.e_theta),
+            (InitialRateError, init.e_omega),
+            (InitialSpeed, init.v),
         ] {
-            if !value.is_finite() {
-                return Err(format!("{name} = {value} must be finite"));
-            }
+            Invalid::check(q, value, Rule::Finite)?;
         }
-        if !(init.a_hat.is_finite() && init.a_hat > 0.0) {
-            return Err(format!("a_hat_0 = {} must be finite and > 0", init.a_hat));
-        }
+        Invalid::check(InitialEstimate, init.a_hat, Rule::FiniteAndPositive)?;
         let (x, y, theta) = self.path.pose_from_errors(init.e_y, init.e_theta);
         // A pose past the centre projects to the far side of the path: check the request.
         let c_r = self.path.curvature_at_start();
         let refuse = || {
             let singular = Singular { e_y: init.e_y, curvature: c_r };
-            format!("initial pose (e_y_0 = {}): {singular}", init.e_y)
+            Invalid::new(InitialLateralError, init.e_y, Rule::PastTheCentre(singular))
         };
         if 1.0 - c_r * init.e_y <= 0.0 {
             return Err(refuse());
@@ -217,8 +215,8 @@ impl ClosedLoop {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::controller::Gains;
-    use crate::model::dynamics::RobotParams;
+    use crate::controller::Gains;
+    use crate::dynamics::RobotParams;
 
     fn paper_loop(c: f64) -> ClosedLoop {
         let params = RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c };
@@ -281,7 +279,8 @@ mod tests {
         let cl = paper_loop(0.0);
         for e_y in [2.0, 2.5, 1e9] {
             let err = cl.initial_state(&InitialErrors { e_y, ..PAPER }).unwrap_err();
-            assert!(err.contains("1 - c_r e_y"), "{err}");
+            assert_eq!(err.quantity, Quantity::InitialLateralError);
+            assert!(err.to_string().contains("1 - c_r e_y"), "{err}");
         }
         assert!(cl.initial_state(&InitialErrors { e_y: -3.0, ..PAPER }).is_ok());
     }

@@ -10,7 +10,8 @@
 //! Eq. (22) adds `-e_y v` (m^2/s) to an angular velocity: the paper's implicit gain of
 //! 1 1/m^2 is kept.
 
-use super::path::Projection;
+use crate::path::Projection;
+use crate::{Invalid, Quantity, Rule};
 
 /// Controller gains (Section 4) and the speed-loop gain.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -23,16 +24,12 @@ pub struct Gains {
 }
 
 impl Gains {
-    pub fn validate(&self) -> Result<(), String> {
-        for (name, value) in [("k1", self.k1), ("k2", self.k2), ("k_v", self.k_v)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} = {value} must be finite and > 0"));
-            }
+    pub fn validate(&self) -> Result<(), Invalid> {
+        use Quantity::*;
+        for (q, value) in [(K1, self.k1), (K2, self.k2), (KV, self.k_v)] {
+            Invalid::check(q, value, Rule::FiniteAndPositive)?;
         }
-        if !(self.gamma_rho.is_finite() && self.gamma_rho >= 0.0) {
-            return Err(format!("gamma_rho = {} must be finite and >= 0", self.gamma_rho));
-        }
-        Ok(())
+        Invalid::check(GammaRho, self.gamma_rho, Rule::FiniteAndNonNegative)
     }
 }
 
@@ -186,9 +183,9 @@ mod tests {
     fn nonpositive_gains_are_refused_with_the_rule() {
         let mut g = controller().gains;
         g.k1 = -1.0;
-        assert!(g.validate().unwrap_err().contains("k1 = -1"));
+        assert!(g.validate().unwrap_err().to_string().contains("k1 = -1"));
         g.k1 = 2.0;
         g.gamma_rho = f64::INFINITY;
-        assert!(g.validate().unwrap_err().contains("gamma_rho"));
+        assert!(g.validate().unwrap_err().to_string().contains("gamma_rho"));
     }
 }

@@ -15,6 +15,8 @@
 
 use nalgebra::{Matrix2, SVector, Vector2};
 
+use crate::{Invalid, Quantity, Rule};
+
 /// Physical parameters of the robot (Section 2). Wheel 1 is the right wheel.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RobotParams {
@@ -32,23 +34,17 @@ pub struct RobotParams {
 
 impl RobotParams {
     /// Checks that the parameters describe a physical robot; names the rule that fails.
-    pub fn validate(&self) -> Result<(), String> {
-        for (name, value) in [("m", self.m), ("J", self.j), ("b", self.b), ("r", self.r)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(format!("{name} = {value} must be finite and > 0"));
-            }
+    pub fn validate(&self) -> Result<(), Invalid> {
+        use Quantity::*;
+        for (q, value) in
+            [(Mass, self.m), (Inertia, self.j), (WheelBase, self.b), (WheelRadius, self.r)]
+        {
+            Invalid::check(q, value, Rule::FiniteAndPositive)?;
         }
-        if !self.c.is_finite() {
-            return Err(format!("c = {} must be finite", self.c));
-        }
-        if self.j < self.m * self.c * self.c {
-            return Err(format!(
-                "J = {} must be at least m c^2 = {} (J is about P, the CoM is c ahead of P)",
-                self.j,
-                self.m * self.c * self.c
-            ));
-        }
-        Ok(())
+        Invalid::check(CentreOfMassOffset, self.c, Rule::Finite)?;
+        let why = "J is about P, the CoM is c ahead of P";
+        let least = Rule::AtLeast { what: "m c^2", bound: self.m * self.c * self.c, why };
+        Invalid::check(Inertia, self.j, least)
     }
 
     /// Inertia matrix M of eq. (13).
@@ -106,12 +102,13 @@ pub struct PlantRates {
 }
 
 impl Plant {
-    pub fn new(params: RobotParams) -> Result<Self, String> {
+    pub fn new(params: RobotParams) -> Result<Self, Invalid> {
         params.validate()?;
-        let m_inv = params
-            .mass_matrix()
-            .try_inverse()
-            .ok_or_else(|| "the inertia matrix M of eq. (13) is singular".to_string())?;
+        let m_inv = params.mass_matrix().try_inverse().ok_or(Invalid::new(
+            Quantity::Inertia,
+            params.j,
+            Rule::SingularInertia,
+        ))?;
         let (r, b) = (params.r, params.b);
         let wheels_to_body = Matrix2::new(r / 2.0, r / 2.0, r / b, -r / b);
         let coriolis = params.m * params.c * r * r * r / (b * b);
@@ -256,11 +253,11 @@ mod tests {
     fn nonphysical_parameters_are_refused_with_the_rule() {
         let mut p = robot(0.0);
         p.m = 0.0;
-        assert!(Plant::new(p).unwrap_err().contains("m = 0"));
+        assert!(Plant::new(p).unwrap_err().to_string().contains("m = 0"));
         let mut p = robot(0.0);
         p.r = f64::NAN;
-        assert!(Plant::new(p).unwrap_err().contains("r = NaN"));
+        assert!(Plant::new(p).unwrap_err().to_string().contains("r = NaN"));
         let p = robot(1.0);
-        assert!(Plant::new(p).unwrap_err().contains("m c^2"));
+        assert!(Plant::new(p).unwrap_err().to_string().contains("m c^2"));
     }
 }

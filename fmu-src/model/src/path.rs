@@ -6,6 +6,8 @@
 
 use std::f64::consts::PI;
 
+use crate::{Invalid, Quantity, Rule};
+
 /// A smooth planar reference path, parameterised by arc length s (s = 0 at the start point).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Path {
@@ -75,22 +77,25 @@ pub fn wrap_angle(a: f64) -> f64 {
 
 impl Path {
     /// The path the parameters `path_type` (0 circle, 1 line) and `path_radius` name.
-    pub fn from_parameters(path_type: i32, radius: f64) -> Result<Path, String> {
+    pub fn from_parameters(path_type: i32, radius: f64) -> Result<Path, Invalid> {
         let path = match path_type {
             0 => Path::Circle { radius },
             1 => Path::Line,
-            k => return Err(format!("path_type = {k} must be 0 (circle) or 1 (line)")),
+            k => {
+                let rule = Rule::OneOf("0 (circle) or 1 (line)");
+                return Err(Invalid::new(Quantity::PathType, k as f64, rule));
+            }
         };
         path.validate()?;
         Ok(path)
     }
 
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Invalid> {
         match *self {
-            Path::Circle { radius } if !(radius.is_finite() && radius > 0.0) => {
-                Err(format!("path_radius = {radius} must be finite and > 0"))
+            Path::Circle { radius } => {
+                Invalid::check(Quantity::PathRadius, radius, Rule::FiniteAndPositive)
             }
-            _ => Ok(()),
+            Path::Line => Ok(()),
         }
     }
 

@@ -1,0 +1,128 @@
+//! A parameter or initial condition outside the model's physical range, named by the
+//! paper's quantity: a binding turns it into a message with its own variable name.
+
+use std::fmt;
+
+use crate::path::Singular;
+
+/// The quantities of the model a user chooses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    Mass,
+    Inertia,
+    WheelBase,
+    WheelRadius,
+    CentreOfMassOffset,
+    K1,
+    K2,
+    GammaRho,
+    KV,
+    PathRadius,
+    PathType,
+    InitialLateralError,
+    InitialHeadingError,
+    InitialRateError,
+    InitialSpeed,
+    InitialEstimate,
+}
+
+impl Quantity {
+    /// The paper's symbol.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Quantity::Mass => "m",
+            Quantity::Inertia => "J",
+            Quantity::WheelBase => "b",
+            Quantity::WheelRadius => "r",
+            Quantity::CentreOfMassOffset => "c",
+            Quantity::K1 => "k1",
+            Quantity::K2 => "k2",
+            Quantity::GammaRho => "gamma_rho",
+            Quantity::KV => "k_v",
+            Quantity::PathRadius => "R",
+            Quantity::PathType => "the path type",
+            Quantity::InitialLateralError => "e_y(0)",
+            Quantity::InitialHeadingError => "e_theta(0)",
+            Quantity::InitialRateError => "e_omega(0)",
+            Quantity::InitialSpeed => "v(0)",
+            Quantity::InitialEstimate => "a_hat(0)",
+        }
+    }
+}
+
+/// The rule a value breaks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rule {
+    Finite,
+    FiniteAndPositive,
+    FiniteAndNonNegative,
+    /// at least `bound`, which is the value of the expression `what`
+    AtLeast {
+        what: &'static str,
+        bound: f64,
+        why: &'static str,
+    },
+    /// one of the listed choices
+    OneOf(&'static str),
+    /// the start pose is at or past the centre of curvature (eq. 20)
+    PastTheCentre(Singular),
+    /// the inertia matrix M of eq. (13) cannot be inverted
+    SingularInertia,
+}
+
+impl fmt::Display for Rule {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Rule::Finite => write!(f, "must be finite"),
+            Rule::FiniteAndPositive => write!(f, "must be finite and > 0"),
+            Rule::FiniteAndNonNegative => write!(f, "must be finite and >= 0"),
+            Rule::AtLeast { what, bound, why } => {
+                write!(f, "must be at least {what} = {bound} ({why})")
+            }
+            Rule::OneOf(choices) => write!(f, "must be {choices}"),
+            Rule::PastTheCentre(s) => write!(f, "puts the start pose past the centre: {s}"),
+            Rule::SingularInertia => write!(f, "makes the inertia matrix M of eq. (13) singular"),
+        }
+    }
+}
+
+/// `quantity = value` breaks `rule`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Invalid {
+    pub quantity: Quantity,
+    pub value: f64,
+    pub rule: Rule,
+}
+
+impl Invalid {
+    pub fn new(quantity: Quantity, value: f64, rule: Rule) -> Self {
+        Invalid { quantity, value, rule }
+    }
+
+    /// Checks `value` against `rule` (the numeric rules only).
+    pub fn check(quantity: Quantity, value: f64, rule: Rule) -> Result<(), Invalid> {
+        let ok = match rule {
+            Rule::Finite => value.is_finite(),
+            Rule::FiniteAndPositive => value.is_finite() && value > 0.0,
+            Rule::FiniteAndNonNegative => value.is_finite() && value >= 0.0,
+            Rule::AtLeast { bound, .. } => value >= bound,
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(Invalid { quantity, value, rule })
+        }
+    }
+
+    /// The message with the quantity called `name` (a binding's variable name).
+    pub fn message(&self, name: &str) -> String {
+        format!("{name} = {} {}", self.value, self.rule)
+    }
+}
+
+impl fmt::Display for Invalid {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message(self.quantity.symbol()))
+    }
+}

@@ -1,0 +1,19 @@
+//! The differential-drive robot and its adaptive path-following controller, from the paper
+//! (`shared/seed/adaptive-path-control-paper.md`). Knows nothing of FMI: errors name the
+//! paper's quantities ([`Invalid`]), and the FMU bindings name the variables.
+//!
+//! - [`dynamics`]: the robot, eq. (5), (12)-(16) with the corrected H.
+//! - [`path`]: reference paths and the error posture, eq. (17), (20).
+//! - [`controller`]: the kinematic loop (22), the adaptive inner loop (32), (33).
+//! - [`closed_loop`]: all of it as one ODE.
+//! - [`integrator`]: RK4 with steps that end on the communication points.
+#![forbid(unsafe_code)]
+
+pub mod closed_loop;
+pub mod controller;
+pub mod dynamics;
+pub mod integrator;
+mod invalid;
+pub mod path;
+
+pub use invalid::{Invalid, Quantity, Rule};

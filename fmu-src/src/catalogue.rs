@@ -1,0 +1,203 @@
+//! The one catalogue of the variables the FMUs share: each row (name, unit, start,
+//! description) is written once here, and the FMUs' tables list the rows they have. A start
+//! value that follows from the paper's Section 5 start (the robot's initial pose and
+//! velocities) is computed from DiffDriveRobot's own initial state, never typed in.
+
+use diffdrive_model::{Invalid, Quantity};
+
+use crate::fmi::variables::with_start_values;
+use crate::fmi::{Model, Phase, Variable as V};
+use crate::robot::Robot;
+
+// robot parameters (Pioneer 3-DX, Section 5)
+pub const M: V =
+    V::parameter("m", Some("kg"), 9.0, "Total mass of the robot (body and wheels), Pioneer 3-DX");
+pub const J: V =
+    V::parameter("J", Some("kg.m2"), 0.5, "Moment of inertia about the vertical axis through P");
+pub const B: V =
+    V::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels");
+pub const R: V = V::parameter("r", Some("m"), 0.1, "Wheel radius");
+pub const C: V = V::parameter(
+    "c",
+    Some("m"),
+    0.0,
+    "Distance of the centre of mass ahead of P (0: the paper's linearized case)",
+);
+pub const H_MAX: V = V::parameter("h_max", Some("s"), 1e-3, "Longest internal RK4 step; each communication step is split into equal steps no longer than this");
+
+// controller parameters
+pub const K1: V = V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)").tunable();
+pub const K2: V = V::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)").tunable();
+pub const GAMMA_RHO: V =
+    V::parameter("gamma_rho", Some("kg.m2.s2"), 2.0, "Adaptation gain gamma_rho of eq. (33)")
+        .tunable();
+pub const K_V: V =
+    V::parameter("k_v", Some("1/s"), 5.0, "Gain of the speed loop u1 = m r k_v (v_ref - v)")
+        .tunable();
+pub const A_HAT_0: V = V::parameter(
+    "a_hat_0",
+    Some("1/(kg.m2)"),
+    1.0,
+    "Initial estimate a_hat(0) = 1/rho_hat(0) of a = b/(2 r J)",
+);
+pub const PATH_RADIUS: V = V::parameter(
+    "path_radius",
+    Some("m"),
+    2.0,
+    "Radius of the counter-clockwise circular path centred at the origin",
+);
+pub const PATH_TYPE: V = V::integer_parameter(
+    "path_type",
+    (0, 0, 1),
+    "Reference path: 0 circle of radius path_radius, 1 straight line along x",
+);
+pub const E_Y_0: V = V::parameter(
+    "e_y_0",
+    Some("m"),
+    0.5,
+    "Initial lateral error e_y(0), positive towards the circle's centre",
+);
+pub const E_THETA_0: V =
+    V::parameter("e_theta_0", Some("rad"), 0.2, "Initial heading error e_theta(0)");
+pub const E_OMEGA_0: V = V::parameter(
+    "e_omega_0",
+    Some("rad/s"),
+    0.1,
+    "Initial angular-velocity error e_omega(0) = omega(0) - omega_d(0)",
+);
+pub const V_REF: V =
+    V::input("v_ref", Some("m/s"), 1.0, "Reference forward speed held by the speed loop");
+
+// the robot's pose and velocities (eq. 5)
+pub const X: V = V::output("x", Some("m"), "x position of P");
+pub const Y: V = V::output("y", Some("m"), "y position of P");
+pub const THETA: V =
+    V::output("theta", Some("rad"), "Heading angle theta (continuous, not wrapped)");
+pub const VEL: V = V::output("v", Some("m/s"), "Forward speed of P, eq. (5)");
+pub const OMEGA: V = V::output("omega", Some("rad/s"), "Angular velocity, eq. (5)");
+pub const PHI1_DOT: V = V::output("phi1_dot", Some("rad/s"), "Angular speed of the right wheel");
+pub const PHI2_DOT: V = V::output("phi2_dot", Some("rad/s"), "Angular speed of the left wheel");
+
+// path errors and the control law
+pub const E_Y: V = V::output("e_y", Some("m"), "Lateral path error, eq. (17)");
+pub const E_THETA: V = V::output("e_theta", Some("rad"), "Heading path error, eq. (17)");
+pub const E_OMEGA: V =
+    V::output("e_omega", Some("rad/s"), "Angular-velocity error omega - omega_d");
+pub const OMEGA_D: V = V::output("omega_d", Some("rad/s"), "Desired angular velocity, eq. (22)");
+pub const U1: V = V::output(
+    "u1",
+    Some("N.m"),
+    "Sum of the wheel torques tau1 + tau2, from the speed loop (eq. 26)",
+);
+pub const U2: V =
+    V::output("u2", Some("N.m"), "Difference of the wheel torques tau1 - tau2, eq. (32)");
+pub const TAU1: V =
+    V::output("tau1", Some("N.m"), "Torque of the right wheel, inverse of eq. (26)");
+pub const TAU2: V = V::output("tau2", Some("N.m"), "Torque of the left wheel, inverse of eq. (26)");
+pub const RHO_HAT: V =
+    V::output("rho_hat", Some("kg.m2"), "Estimate of rho = 1/a = 2 r J / b, eq. (33)");
+pub const A_HAT: V = V::output("a_hat", Some("1/(kg.m2)"), "Estimate of a = b/(2 r J), 1/rho_hat");
+
+// derivatives of the continuous states (Model Exchange)
+pub const DER_X: V = V::derivative("der(x)", "x", Some("m/s"), "x' = v cos theta, eq. (5)");
+pub const DER_Y: V = V::derivative("der(y)", "y", Some("m/s"), "y' = v sin theta, eq. (5)");
+pub const DER_THETA: V =
+    V::derivative("der(theta)", "theta", Some("rad/s"), "theta' = omega, eq. (5)");
+pub const DER_PHI1_DOT: V = V::derivative(
+    "der(phi1_dot)",
+    "phi1_dot",
+    Some("rad/s2"),
+    "Angular acceleration of the right wheel, eq. (12)",
+);
+pub const DER_PHI2_DOT: V = V::derivative(
+    "der(phi2_dot)",
+    "phi2_dot",
+    Some("rad/s2"),
+    "Angular acceleration of the left wheel, eq. (12)",
+);
+pub const DER_RHO_HAT: V =
+    V::derivative("der(rho_hat)", "rho_hat", Some("kg.m2/s"), "Adaptation law, eq. (33)");
+
+// the distance to the centre of curvature (eq. 20)
+pub const CLEARANCE: V = V::local(
+    "clearance",
+    None,
+    "1 - c_r e_y, eq. (20): 0 at the path's centre of curvature, where eq. (20) is singular",
+);
+pub const CLEARANCE_LEFT: V = V::local("clearance_left", None, "1 - c_r e_y - 0.001: the run ends where it reaches 0, the robot so near the path's centre of curvature that eq. (20) and the control law grow without bound").event_indicator();
+
+/// The variable that sets a quantity of the model.
+pub fn variable_of(q: Quantity) -> &'static str {
+    use Quantity::*;
+    let row = match q {
+        Mass => M,
+        Inertia => J,
+        WheelBase => B,
+        WheelRadius => R,
+        CentreOfMassOffset => C,
+        K1 => self::K1,
+        K2 => self::K2,
+        GammaRho => GAMMA_RHO,
+        KV => K_V,
+        PathRadius => PATH_RADIUS,
+        PathType => PATH_TYPE,
+        InitialLateralError => E_Y_0,
+        InitialHeadingError => E_THETA_0,
+        InitialRateError => E_OMEGA_0,
+        InitialSpeed => V_REF,
+        InitialEstimate => A_HAT_0,
+    };
+    row.name
+}
+
+/// The model's refusal as the FMU reports it, with the variable's name.
+pub fn named(e: Invalid) -> String {
+    e.message(variable_of(e.quantity))
+}
+
+/// The value of `name` in DiffDriveRobot initialized at its start values.
+fn robot_start(name: &str) -> f64 {
+    let mut robot: Robot = with_start_values();
+    // the start values are valid: the catalogue's tests initialize this robot
+    robot.update(Phase::Start).expect("the robot's start values are valid");
+    let vr = Robot::VARIABLES.iter().position(|v| v.name == name).expect("a robot variable");
+    robot.values()[vr]
+}
+
+/// The paper's start pose and velocities, as DiffDriveRobot computes them.
+pub mod paper_start {
+    pub fn x() -> f64 {
+        super::robot_start("x")
+    }
+    pub fn y() -> f64 {
+        super::robot_start("y")
+    }
+    pub fn theta() -> f64 {
+        super::robot_start("theta")
+    }
+    pub fn v() -> f64 {
+        super::robot_start("v")
+    }
+    pub fn omega() -> f64 {
+        super::robot_start("omega")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Section 5: P starts 0.5 m inside the circle of radius 2 at s = 0, heading 0.2 rad
+    /// off the tangent, at v = 1 m/s and omega = omega_d(0) + 0.1 with eq. (22):
+    /// omega_d = -e_y v + c_r v cos(e_theta) / (1 - c_r e_y) - k1 e_theta.
+    #[test]
+    fn the_paper_start_follows_from_section_5_and_eq_22() {
+        let (e_y, e_theta, v, c_r, k1) = (0.5, 0.2f64, 1.0, 0.5, 2.0);
+        let omega_d = -e_y * v + c_r * v * e_theta.cos() / (1.0 - c_r * e_y) - k1 * e_theta;
+        assert!((paper_start::x() - 1.5).abs() < 1e-15);
+        assert!(paper_start::y().abs() < 1e-15);
+        assert!((paper_start::theta() - (std::f64::consts::FRAC_PI_2 + 0.2)).abs() < 1e-15);
+        assert!((paper_start::v() - 1.0).abs() < 1e-15);
+        assert!((paper_start::omega() - (omega_d + 0.1)).abs() < 1e-14);
+    }
+}
