@@ -15,6 +15,7 @@ import zipfile
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
 import platforms  # noqa: E402
+from fmus import NAMES  # noqa: E402
 
 
 def real_names(xml_path):
@@ -34,7 +35,7 @@ def trajectory(platform, unzipped, name):
 
 
 def main():
-    for name in ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"]:
+    for name in NAMES:
         unzipped = pathlib.Path(tempfile.mkdtemp())
         zipfile.ZipFile(ROOT / "target" / "fmu" / f"{name}.fmu").extractall(unzipped)
         columns = ["t"] + real_names(unzipped / "modelDescription.xml")

@@ -7,6 +7,8 @@ import sys
 
 import pytest
 
+from fmus import NAMES
+
 from platforms import PLATFORMS
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -14,7 +16,7 @@ FMUS = HERE.parent / "target" / "fmu"
 
 
 @pytest.mark.parametrize("platform", list(PLATFORMS))
-@pytest.mark.parametrize("name", ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"])
+@pytest.mark.parametrize("name", NAMES)
 def test_generic_hostile_cases_leave_every_fmu_standing(name, platform):
     env = dict(os.environ, FMU_PLATFORM=platform)
     proc = subprocess.run([sys.executable, str(HERE / "generic_cases.py"),

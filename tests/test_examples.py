@@ -57,3 +57,11 @@ def test_cosim_examples_write_csv_and_plot_against_the_monolithic_fmu(tmp_path):
         assert "max deviation" in text
         assert (tmp_path / f"{stem}_0.01.csv").stat().st_size > 10000
         assert (tmp_path / f"{stem}.png").stat().st_size > 10000
+
+
+def test_model_exchange_example_reports_cvode_and_euler_against_the_reference():
+    lines = run("model_exchange.py").splitlines()
+    assert len(lines) == 6
+    deviations = [float(line.split("max deviation ")[1].split(",")[0]) for line in lines]
+    assert deviations[0] > deviations[1] > deviations[2] and deviations[2] < 1e-7, lines
+    assert 1.8 < deviations[3] / deviations[4] < 2.2 and 1.8 < deviations[4] / deviations[5] < 2.2

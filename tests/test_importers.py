@@ -6,8 +6,9 @@ import sys
 import pytest
 from fmpy.validation import validate_fmu
 
+from fmus import NAMES
+
 FMUS = pathlib.Path(__file__).resolve().parent.parent / "target" / "fmu"
-NAMES = ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"]
 
 
 @pytest.mark.parametrize("name", NAMES)

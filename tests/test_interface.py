@@ -29,7 +29,10 @@ def test_model_description_declares_the_paper_interface(model_description):
     md = model_description
     assert md.fmiVersion == "2.0"
     assert md.coSimulation.modelIdentifier == "DiffDriveRobot"
-    assert md.modelExchange is None
+    assert md.modelExchange.modelIdentifier == "DiffDriveRobot", "one library, both interfaces"
+    assert md.modelExchange.completedIntegratorStepNotNeeded
+    assert [d.variable.derivative.name for d in md.derivatives] == [
+        "x", "y", "theta", "phi1_dot", "phi2_dot", "rho_hat", "s", "b_x", "b_y"]
     de = md.defaultExperiment
     assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 20.0, 0.01)
     var = {v.name: v for v in md.modelVariables}

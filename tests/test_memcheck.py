@@ -8,12 +8,14 @@ import zipfile
 
 import pytest
 
+from fmus import NAMES
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 DRIVER = ROOT / "target" / "release" / "memcheck"
 FMUS = ROOT / "target" / "fmu"
 
 
-@pytest.mark.parametrize("name", ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"])
+@pytest.mark.parametrize("name", NAMES)
 def test_valgrind_finds_no_leak_and_no_invalid_access_in(name, tmp_path):
     assert shutil.which("valgrind"), "valgrind is missing (scripts/test installs it)"
     assert DRIVER.exists(), "build it with cargo build --release -p fmu-harness"

@@ -9,9 +9,9 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 
 import reference
+from fmus import NAMES
 
 FMUS = pathlib.Path(__file__).resolve().parent.parent / "target" / "fmu"
-NAMES = ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"]
 ERRORS = ("e_y", "e_theta", "e_omega", "rho_hat")
 
 
@@ -19,16 +19,24 @@ def me(name, **kwargs):
     return simulate_fmu(str(FMUS / f"{name}.fmu"), fmi_type="ModelExchange", **kwargs)
 
 
+STATES = {
+    "DiffDriveRobot": ["x", "y", "theta", "phi1_dot", "phi2_dot", "rho_hat", "s", "b_x", "b_y"],
+    "DiffDrivePlant": ["x", "y", "theta", "phi1_dot", "phi2_dot"],
+    "AdaptivePathController": ["rho_hat"],
+}
+
+
 @pytest.mark.parametrize("name", NAMES)
 def test_each_fmu_offers_model_exchange_with_its_states_and_derivatives(name):
     md = read_model_description(str(FMUS / f"{name}.fmu"))
     assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier == name
     states = [d.variable.derivative for d in md.derivatives]
-    assert len(states) == {"DiffDriveRobot": 9, "DiffDrivePlant": 5,
-                           "AdaptivePathController": 1}[name]
     for der, state in zip(md.derivatives, states):
         assert der.variable.name == f"der({state.name})"
-    assert md.numberOfEventIndicators == (0 if name == "DiffDrivePlant" else 1)
+        assert state.variability == "continuous" and state.type == "Real"
+    if name in STATES:
+        assert [s.name for s in states] == STATES[name]
+        assert md.numberOfEventIndicators == (0 if name == "DiffDrivePlant" else 1)
 
 
 def test_cvode_reproduces_the_independent_paper_solution():

@@ -17,7 +17,7 @@ from platforms import CROSS, PLATFORMS, ROOT, command, environment
 from raw_fmu import CO_SIMULATION, ERROR, FATAL, OK, SIGNATURES, Callbacks
 from remote_fmu import RemoteLibrary
 
-FMUS = ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"]
+from fmus import NAMES as FMUS
 # the 44 of FMI 2.0: 25 common, 9 Co-Simulation, 10 Model Exchange (fmi2FunctionTypes.h)
 FMI2_FUNCTIONS = set(SIGNATURES)
 

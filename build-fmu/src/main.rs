@@ -1,7 +1,8 @@
 //! `cargo run --release -p build-fmu`: for each FMU of [`FMUS`] (DiffDriveRobot,
 //! DiffDrivePlant, AdaptivePathController) builds the release library, writes and checks
 //! `modelDescription.xml`, and packs `target/fmu/<modelIdentifier>.fmu` (FMI 2.0, section
-//! 2.4: a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`).
+//! 2.4: a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`),
+//! and lists the model identifiers in `target/fmu/fmus.txt` for the tests.
 //!
 //! `-- --all-platforms` also cross-builds each library for every platform of
 //! [`platforms::CROSS`] (linux32, win64, win32, aarch64-linux) into the same FMU;
@@ -268,6 +269,11 @@ fn run(options: &Options) -> Result<Vec<PathBuf>> {
         }
         built.push(path);
     }
+    // the list the tests of the built FMUs read, so that each one is tested
+    let names: Vec<String> =
+        FMUS.iter().map(|f| (f.description)().model_identifier.to_string()).collect();
+    let list = root.join("target").join("fmu").join("fmus.txt");
+    fs::write(&list, names.join("\n") + "\n").map_err(|e| format!("{}: {e}", list.display()))?;
     if options.platform_tests {
         for platform in &platforms {
             platform_tests(&root, platform)?;

@@ -5,7 +5,7 @@
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
-use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, Outputs, State};
+use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
 use diffdrive_model::controller::{Controller, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
 use diffdrive_model::path::{Path, LEAST_CLEARANCE};
@@ -13,7 +13,7 @@ use diffdrive_model::path::{Path, LEAST_CLEARANCE};
 const N: usize = VARIABLES.len();
 
 /// The value references of the state vector's variables and of their derivatives, in the
-/// order of [`State`].
+/// order of [`LoopState`].
 const STATE: [usize; 9] = [
     at("x"),
     at("y"),
@@ -43,9 +43,9 @@ pub struct Robot {
     /// every variable's value, indexed by value reference
     values: [f64; N],
     closed_loop: ClosedLoop,
-    state: State,
+    state: LoopState,
     /// the derivative at `state`, for the next step's first stage (dropped by any change)
-    rate: Option<State>,
+    rate: Option<LoopState>,
 }
 
 impl Default for Robot {
@@ -53,7 +53,7 @@ impl Default for Robot {
         Robot {
             values: [0.0; N],
             closed_loop: ClosedLoop::default(),
-            state: State::zeros(),
+            state: LoopState::zeros(),
             rate: None,
         }
     }
@@ -107,7 +107,7 @@ impl Robot {
 
     /// Writes the outputs, the state, its derivative and the event indicator into their
     /// slots of the value array.
-    fn store(&mut self, o: &Outputs, rate: &State) {
+    fn store(&mut self, o: &Outputs, rate: &LoopState) {
         let c = &o.control;
         let v = &mut self.values;
         for k in 0..STATE.len() {
@@ -244,7 +244,7 @@ mod tests {
     use crate::fmi::abi::LogSink;
     use crate::fmi::state::State;
     use crate::fmi::{description, Fault, Instance};
-    use diffdrive_model::closed_loop::State as Continuous;
+    use diffdrive_model::closed_loop::LoopState;
 
     fn vr(name: &str) -> u32 {
         VARIABLES.iter().position(|v| v.name == name).unwrap() as u32
@@ -281,7 +281,7 @@ mod tests {
         robot.values.iter_mut().skip(vr("x") as usize).for_each(|x| *x = f64::NAN);
         robot.step(0.01).unwrap();
         assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
-        assert_eq!(robot.continuous_state().len(), Continuous::zeros().len());
+        assert_eq!(robot.continuous_state().len(), LoopState::zeros().len());
     }
 
     #[test]

@@ -13,7 +13,21 @@ use crate::integrator::{self, Reached, Stopped};
 use crate::path::{Heading, Path, Singular};
 use crate::{Invalid, Quantity, Rule};
 
-pub type State = SVector<f64, 9>;
+/// The closed loop's state `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y]`.
+pub type LoopState = SVector<f64, 9>;
+
+/// Positions in [`LoopState`].
+pub mod at {
+    pub const X: usize = 0;
+    pub const Y: usize = 1;
+    pub const THETA: usize = 2;
+    pub const PHI1_DOT: usize = 3;
+    pub const PHI2_DOT: usize = 4;
+    pub const RHO_HAT: usize = 5;
+    pub const S: usize = 6;
+    pub const B_X: usize = 7;
+    pub const B_Y: usize = 8;
+}
 
 /// Why the closed loop cannot be evaluated at a state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -83,27 +97,27 @@ impl ClosedLoop {
     /// `continued`: past the centre of curvature too ([`Path::project_continued`]).
     fn measure(
         &self,
-        s: &State,
+        s: &LoopState,
         continued: bool,
     ) -> Result<(Measurement, Vector2<f64>, Heading), Breakdown> {
         // NaN and infinities survive a sum (a finite overflow to inf is an overflow too)
         if !s.sum().is_finite() {
             return Err(Breakdown::NonFinite);
         }
-        let phi_dot = Vector2::new(s[3], s[4]);
+        let phi_dot = Vector2::new(s[at::PHI1_DOT], s[at::PHI2_DOT]);
         let (v, omega) = self.plant.body_velocity(&phi_dot);
-        let heading = Heading::new(s[2]);
-        let branch = (s[7], s[8]);
+        let heading = Heading::new(s[at::THETA]);
+        let branch = (s[at::B_X], s[at::B_Y]);
         let projection = if continued {
-            self.path.project_continued(s[0], s[1], &heading, branch)
+            self.path.project_continued(s[at::X], s[at::Y], &heading, branch)
         } else {
-            self.path.project(s[0], s[1], &heading, branch)?
+            self.path.project(s[at::X], s[at::Y], &heading, branch)?
         };
         Ok((Measurement { projection, v, omega }, phi_dot, heading))
     }
 
     /// The state whose error posture is `init` at s = 0 of the path.
-    pub fn initial_state(&self, init: &InitialErrors) -> Result<State, Invalid> {
+    pub fn initial_state(&self, init: &InitialErrors) -> Result<LoopState, Invalid> {
         use Quantity::*;
         for (q, value) in [
             (InitialLateralError, init.e_y),
@@ -136,38 +150,42 @@ impl ClosedLoop {
         let omega_d = self.controller.control(&meas, init.v, rho_hat).omega_d;
         let phi = self.plant.params.wheel_speeds(init.v, omega_d + init.e_omega);
         let (bx, by) = self.path.start_branch();
-        Ok(State::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0, bx, by]))
+        Ok(LoopState::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0, bx, by]))
     }
 
     /// The closed-loop right-hand side and the outputs at one state, from one evaluation; a
     /// state at or past the centre of curvature is refused.
     #[inline]
-    pub fn evaluate(&self, s: &State, v_ref: f64) -> Result<(State, Outputs), Breakdown> {
+    pub fn evaluate(&self, s: &LoopState, v_ref: f64) -> Result<(LoopState, Outputs), Breakdown> {
         self.evaluate_with(s, v_ref, false)
     }
 
     /// [`ClosedLoop::evaluate`] continued past the centre of curvature, where the
     /// clearance is <= 0: for an ODE solver that locates that point as a state event.
-    pub fn evaluate_continued(&self, s: &State, v_ref: f64) -> Result<(State, Outputs), Breakdown> {
+    pub fn evaluate_continued(
+        &self,
+        s: &LoopState,
+        v_ref: f64,
+    ) -> Result<(LoopState, Outputs), Breakdown> {
         self.evaluate_with(s, v_ref, true)
     }
 
     #[inline]
     fn evaluate_with(
         &self,
-        s: &State,
+        s: &LoopState,
         v_ref: f64,
         continued: bool,
-    ) -> Result<(State, Outputs), Breakdown> {
+    ) -> Result<(LoopState, Outputs), Breakdown> {
         let (meas, phi_dot, heading) = self.measure(s, continued)?;
-        let control = self.controller.control(&meas, v_ref, s[5]);
+        let control = self.controller.control(&meas, v_ref, s[at::RHO_HAT]);
         let c = &control;
         if ![c.omega_d, c.omega_d_dot, c.u1, c.u2, c.rho_hat_dot].iter().all(|v| v.is_finite()) {
             return Err(Breakdown::NonFinite);
         }
         let tau = Vector2::new(c.tau1, c.tau2);
         let r = self.plant.rates((heading.sin, heading.cos), &phi_dot, &tau);
-        let rate = State::from([
+        let rate = LoopState::from([
             r.x_dot,
             r.y_dot,
             r.theta_dot,
@@ -175,21 +193,21 @@ impl ClosedLoop {
             r.phi_ddot[1],
             c.rho_hat_dot,
             c.s_dot,
-            -c.omega_r * s[8],
-            c.omega_r * s[7],
+            -c.omega_r * s[at::B_Y],
+            c.omega_r * s[at::B_X],
         ]);
         let outputs = Outputs {
-            x: s[0],
-            y: s[1],
-            theta: s[2],
+            x: s[at::X],
+            y: s[at::Y],
+            theta: s[at::THETA],
             v: meas.v,
             omega: meas.omega,
-            phi1_dot: s[3],
-            phi2_dot: s[4],
+            phi1_dot: s[at::PHI1_DOT],
+            phi2_dot: s[at::PHI2_DOT],
             e_y: meas.projection.e_y,
             e_theta: meas.projection.e_theta,
-            rho_hat: s[5],
-            s: s[6],
+            rho_hat: s[at::RHO_HAT],
+            s: s[at::S],
             clearance: meas.projection.clearance(),
             control,
         };
@@ -202,8 +220,8 @@ impl ClosedLoop {
     #[inline]
     pub fn advance(
         &self,
-        s: State,
-        rate: Option<State>,
+        s: LoopState,
+        rate: Option<LoopState>,
         v_ref: f64,
         (t0, span): (f64, f64),
         max_step: f64,

@@ -99,11 +99,12 @@ impl Path {
         }
     }
 
-    /// Start point (x, y) and heading of the path at s = 0.
-    pub fn start(&self) -> (f64, f64, f64) {
+    /// Start point (x, y), heading, and the unit tangent (cos, sin of the heading, exact
+    /// rather than from a rounded angle) of the path at s = 0.
+    pub fn start(&self) -> (f64, f64, f64, (f64, f64)) {
         match *self {
-            Path::Circle { radius } => (radius, 0.0, PI / 2.0),
-            Path::Line => (0.0, 0.0, 0.0),
+            Path::Circle { radius } => (radius, 0.0, PI / 2.0, (0.0, 1.0)),
+            Path::Line => (0.0, 0.0, 0.0, (1.0, 0.0)),
         }
     }
 
@@ -117,8 +118,7 @@ impl Path {
 
     /// The pose (x, y, theta) whose error posture at s = 0 is (e_y, e_theta).
     pub fn pose_from_errors(&self, e_y: f64, e_theta: f64) -> (f64, f64, f64) {
-        let (x0, y0, heading) = self.start();
-        let (s, c) = heading.sin_cos();
+        let (x0, y0, heading, (c, s)) = self.start();
         // left normal of the heading is (-sin, cos)
         (x0 - e_y * s, y0 + e_y * c, heading + e_theta)
     }
@@ -248,7 +248,7 @@ mod tests {
     fn start_pose_lies_on_the_normal_with_the_requested_errors() {
         let path = Path::Circle { radius: 2.0 };
         let (x, y, theta) = path.pose_from_errors(0.5, 0.2);
-        assert!((x - 1.5).abs() < 1e-15 && y.abs() < 1e-15);
+        assert_eq!((x, y), (1.5, 0.0), "exactly on the normal, no rounded cos(pi/2)");
         assert!((theta - (PI / 2.0 + 0.2)).abs() < 1e-15);
         let p = path.project(x, y, &Heading::new(theta), (1.0, 0.0)).unwrap();
         assert!((p.e_y - 0.5).abs() < 1e-15 && (p.e_theta - 0.2).abs() < 1e-15);
