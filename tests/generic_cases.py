@@ -98,6 +98,10 @@ def run_model_exchange(lib):
         return s.vector("fmi2GetDerivatives", nx)
 
     x = s.vector("fmi2GetContinuousStates", nx)
+    # <Derivatives> declares which variable each slot of the state vector is
+    assert x == s.get(*states), "the state vector in the declared order"
+    rates = [d.variable.name for d in lib.md.derivatives]
+    assert s.vector("fmi2GetDerivatives", nx) == s.get(*rates)
     for k in range(n):
         t = k * h
         k1 = rate(t, x)

@@ -30,7 +30,7 @@ def test_model_description_declares_the_paper_interface(model_description):
     assert md.fmiVersion == "2.0"
     assert md.coSimulation.modelIdentifier == "DiffDriveRobot"
     assert md.modelExchange.modelIdentifier == "DiffDriveRobot", "one library, both interfaces"
-    assert md.modelExchange.completedIntegratorStepNotNeeded
+    assert not md.modelExchange.needsCompletedIntegratorStep
     assert [d.variable.derivative.name for d in md.derivatives] == [
         "x", "y", "theta", "phi1_dot", "phi2_dot", "rho_hat", "s", "b_x", "b_y"]
     de = md.defaultExperiment

@@ -241,8 +241,8 @@ const VARIABLES: [V; 49] = [
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::abi::LogSink;
     use crate::fmi::state::State;
+    use crate::fmi::Silent;
     use crate::fmi::{description, Fault, Instance};
     use diffdrive_model::closed_loop::LoopState;
 
@@ -251,8 +251,7 @@ mod tests {
     }
 
     fn initialized() -> Instance<Robot> {
-        let mut i =
-            Instance::new(LogSink::silent(), 1, Some(Robot::INFO.guid), false).ok().unwrap();
+        let mut i = Instance::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false).ok().unwrap();
         i.setup_experiment(0.0, Some(20.0)).unwrap();
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
@@ -295,10 +294,10 @@ mod tests {
     #[test]
     fn foreign_guid_and_unknown_interface_types_are_refused() {
         let guid = Some(Robot::INFO.guid);
-        assert!(Instance::<Robot>::new(LogSink::silent(), 2, guid, false).is_err());
-        let err = Instance::<Robot>::new(LogSink::silent(), 1, Some("{x}"), false).err().unwrap();
+        assert!(Instance::<Robot>::new(Box::new(Silent), 2, guid, false).is_err());
+        let err = Instance::<Robot>::new(Box::new(Silent), 1, Some("{x}"), false).err().unwrap();
         assert!(err.1.contains("does not match"));
-        assert!(Instance::<Robot>::new(LogSink::silent(), 1, None, false).is_err());
+        assert!(Instance::<Robot>::new(Box::new(Silent), 1, None, false).is_err());
     }
 
     #[test]
@@ -333,8 +332,7 @@ mod tests {
         a.do_step(0.3, 0.7).unwrap();
         let expected = outputs(&mut a);
 
-        let mut b =
-            Instance::new(LogSink::silent(), 1, Some(Robot::INFO.guid), false).ok().unwrap();
+        let mut b = Instance::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false).ok().unwrap();
         let restored = b.deserialize(&bytes).unwrap();
         b.restore(&restored).unwrap();
         assert_eq!(b.state(), State::StepComplete);

@@ -63,16 +63,16 @@ pub fn check_substeps(h: f64, h_max: f64) -> Result<(), StepFailure> {
 /// Checks every binding's Model Exchange view the same way.
 #[cfg(test)]
 pub mod testing {
-    use crate::fmi::abi::LogSink;
     use crate::fmi::instance::EventInfo;
     use crate::fmi::variables::states_and_derivatives;
+    use crate::fmi::Silent;
     use crate::fmi::{Instance, Interface, Model};
 
     /// An instance of `M` at its start values, initialized, in continuous-time mode.
     pub fn continuous_time_instance<M: Model>() -> Instance<M> {
         let guid = Some(M::INFO.guid);
         let me = Interface::ModelExchange as i32;
-        let mut i = Instance::new(LogSink::silent(), me, guid, false).ok().unwrap();
+        let mut i = Instance::new(Box::new(Silent), me, guid, false).ok().unwrap();
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
         i.new_discrete_states(&mut EventInfo::default()).unwrap();
@@ -83,7 +83,7 @@ pub mod testing {
     fn co_simulation_instance<M: Model>() -> Instance<M> {
         let guid = Some(M::INFO.guid);
         let cs = Interface::CoSimulation as i32;
-        let mut i = Instance::new(LogSink::silent(), cs, guid, false).ok().unwrap();
+        let mut i = Instance::new(Box::new(Silent), cs, guid, false).ok().unwrap();
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
         i

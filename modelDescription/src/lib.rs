@@ -161,11 +161,9 @@ impl ModelDescription {
     }
 
     /// 1-based indices of the state derivatives (ModelStructure/Derivatives), in the order
-    /// of the state vector: by the index of their state.
+    /// they are declared, which is the order of the state vector (section 2.2.8).
     pub fn derivative_indices(&self) -> Vec<usize> {
-        let mut d = self.indices_where(|v| v.derivative.is_some());
-        d.sort_by_key(|&i| self.variables[i - 1].derivative);
-        d
+        self.indices_where(|v| v.derivative.is_some())
     }
 
     /// 1-based indices of the continuous states, in state-vector order.

@@ -91,7 +91,7 @@ impl Model for Dahlquist {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::abi::LogSink;
+    use crate::instance::Silent;
     use crate::instance::{EventInfo, LAST_SUCCESSFUL_TIME};
     use crate::state::{Func, Interface, State};
     use crate::{description, Fault, Instance};
@@ -102,7 +102,7 @@ mod tests {
 
     fn instance(interface: Interface) -> Instance<Dahlquist> {
         let guid = Some(Dahlquist::INFO.guid);
-        Instance::new(LogSink::silent(), interface as i32, guid, false).ok().unwrap()
+        Instance::new(Box::new(Silent), interface as i32, guid, false).ok().unwrap()
     }
 
     fn initialized(interface: Interface) -> Instance<Dahlquist> {

@@ -9,7 +9,7 @@ use super::state::{Func, Interface, State};
 use super::variables::{
     event_indicators, states_and_derivatives, with_start_values, Variable, VariableKind,
 };
-use super::{abi::LogSink, Model, Phase, LOG_CATEGORIES};
+use super::{Model, Phase, LOG_CATEGORIES};
 
 /// fmi2Status (section 2.1.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -20,6 +20,19 @@ pub enum Status {
     Discard = 2,
     Error = 3,
     Fatal = 4,
+}
+
+/// Where an instance's messages go: the importer's logger (`abi::LogSink`, behind the C
+/// ABI), or nowhere ([`Silent`]).
+pub trait Log {
+    fn emit(&self, status: Status, category: &str, message: &str);
+}
+
+/// Drops every message (tests of the safe layer).
+pub struct Silent;
+
+impl Log for Silent {
+    fn emit(&self, _: Status, _: &str, _: &str) {}
 }
 
 /// Why a call did not return fmi2OK.
@@ -102,7 +115,7 @@ impl<M: Model> Core<M> {
 
 pub struct Instance<M> {
     core: Core<M>,
-    log: LogSink,
+    log: Box<dyn Log>,
     /// bit i enables LOG_CATEGORIES[i]
     categories: u8,
     /// how many Real variables follow in a row from each value reference on (for the
@@ -135,11 +148,11 @@ fn refused(msg: String) -> Fault {
 impl<M: Model> Instance<M> {
     /// fmi2Instantiate: refuses a foreign GUID or an unknown interface type.
     pub fn new(
-        log: LogSink,
+        log: Box<dyn Log>,
         interface_type: i32,
         guid: Option<&str>,
         logging_on: bool,
-    ) -> Result<Self, (LogSink, String)> {
+    ) -> Result<Self, (Box<dyn Log>, String)> {
         let want = M::INFO.guid;
         let interface = match interface_type {
             0 => Interface::ModelExchange,
@@ -216,13 +229,13 @@ impl<M: Model> Instance<M> {
             s => s as usize - 1,
         };
         if status >= Status::Error || self.categories & (1 << category) != 0 {
-            self.log.emit(status as i32, LOG_CATEGORIES[category].0, msg);
+            self.log.emit(status, LOG_CATEGORIES[category].0, msg);
         }
     }
 
     fn event(&self, msg: impl FnOnce() -> String) {
         if self.categories & (1 << EVENTS) != 0 {
-            self.log.emit(Status::Ok as i32, LOG_CATEGORIES[EVENTS].0, &msg());
+            self.log.emit(Status::Ok, LOG_CATEGORIES[EVENTS].0, &msg());
         }
     }
 

@@ -7,7 +7,9 @@
 //! - [`variables`]: the one table of variables a model declares (names, causality, units,
 //!   start values and accessors); value references are positions in that table.
 //! - [`instance`]: the safe implementation of every FMI function.
-//! - [`abi`]: the `extern "C"` trampolines; all `unsafe` and raw pointers live there.
+//! - [`abi`]: what the `extern "C"` trampolines call: pointer checks, panic guards and the
+//!   importer's logger; all `unsafe` and raw pointers live there.
+//! - `export.rs`: the [`export_fmi2!`] macro that emits the trampolines.
 //!
 //! An FMU is a cdylib whose library is one line, `fmi_glue::export_fmi2!(MyModel);`.
 #![deny(unsafe_code)]
@@ -16,13 +18,14 @@
 pub mod abi;
 #[cfg(test)]
 mod dahlquist;
+mod export;
 pub mod fmi2_types;
 pub mod instance;
 pub mod serialize;
 pub mod state;
 pub mod variables;
 
-pub use instance::{Fault, Instance};
+pub use instance::{Fault, Instance, Log, Silent};
 pub use state::Interface;
 pub use variables::{Variable, VariableKind};
 

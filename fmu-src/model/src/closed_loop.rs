@@ -196,6 +196,10 @@ impl ClosedLoop {
             -c.omega_r * s[at::B_Y],
             c.omega_r * s[at::B_X],
         ]);
+        // e.g. a near-singular inertia matrix (m, J far below the physical range)
+        if !rate.sum().is_finite() {
+            return Err(Breakdown::NonFinite);
+        }
         let outputs = Outputs {
             x: s[at::X],
             y: s[at::Y],
@@ -290,6 +294,18 @@ mod tests {
         let (_, o) = cl.evaluate(&stop.state, 1.0).unwrap();
         assert!(o.e_y < 2.0 && o.x >= 0.0 && o.x < 0.06, "{o:?}");
         assert!(stop.error.to_string().contains("1 - c_r e_y"));
+    }
+
+    /// A finite control law can still drive the plant's rates past f64: here u2 = rho_hat w
+    /// with rho_hat = 5e307 is 7e307, the wheel acceleration inf. The evaluation is refused
+    /// rather than returning it.
+    #[test]
+    fn non_finite_rates_are_a_breakdown_not_a_result() {
+        let cl = paper_loop(0.0);
+        let mut s = cl.initial_state(&PAPER).unwrap();
+        s[at::RHO_HAT] = 5e307;
+        assert_eq!(cl.evaluate_continued(&s, 1.0).unwrap_err(), Breakdown::NonFinite);
+        assert_eq!(cl.evaluate(&s, 1.0).unwrap_err(), Breakdown::NonFinite);
     }
 
     #[test]

@@ -104,11 +104,13 @@ pub struct PlantRates {
 impl Plant {
     pub fn new(params: RobotParams) -> Result<Self, Invalid> {
         params.validate()?;
-        let m_inv = params.mass_matrix().try_inverse().ok_or(Invalid::new(
-            Quantity::Inertia,
-            params.j,
-            Rule::SingularInertia,
-        ))?;
+        // m r^2 / 4 beyond about 1e154 overflows det M: nalgebra then returns a NaN inverse
+        let singular = Invalid::new(Quantity::Inertia, params.j, Rule::SingularInertia);
+        let m_inv = params
+            .mass_matrix()
+            .try_inverse()
+            .filter(|inv| inv.iter().all(|x| x.is_finite()))
+            .ok_or(singular)?;
         let (r, b) = (params.r, params.b);
         let wheels_to_body = Matrix2::new(r / 2.0, r / 2.0, r / b, -r / b);
         let coriolis = params.m * params.c * r * r * r / (b * b);
@@ -259,5 +261,15 @@ mod tests {
         assert!(Plant::new(p).unwrap_err().to_string().contains("r = NaN"));
         let p = robot(1.0);
         assert!(Plant::new(p).unwrap_err().to_string().contains("m c^2"));
+    }
+
+    /// Found by the fuzz target: m = 3.6e281 kg overflows det M (inf - inf), and nalgebra
+    /// returns a NaN inverse rather than none; it is refused like a singular M.
+    #[test]
+    fn an_inertia_matrix_whose_inverse_overflows_is_refused() {
+        let p = RobotParams { m: 3.6e281, ..robot(0.0) };
+        let err = Plant::new(p).unwrap_err();
+        assert_eq!(err.rule, Rule::SingularInertia, "{err}");
+        assert!(Plant::new(robot(0.0)).is_ok());
     }
 }

@@ -1,0 +1,414 @@
+//! [`export_fmi2!`](crate::export_fmi2): the 44 `extern "C"` functions of an FMU, each a
+//! trampoline into [`crate::abi`] and each assigned to its type of [`crate::fmi2_types`],
+//! so that the compiler checks every signature against the standard's header.
+
+/// Exports the 44 FMI 2.0 functions (Co-Simulation and Model Exchange, unprefixed) for a
+/// [`Model`] type.
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        /// The exported FMI functions (also callable from Rust, e.g. by the fuzz target).
+        pub mod fmi2_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            use std::ffi::{c_char, c_int, c_void};
+            use $crate::abi::{self, CallbackFunctions, Component, FmuState};
+            use $crate::state::Func;
+            type M = $model;
+
+            // Each export has the type of fmi2FunctionTypes.h: checked by the compiler.
+            use $crate::fmi2_types as T;
+            const _: T::fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform;
+            const _: T::fmi2GetVersionTYPE = fmi2GetVersion;
+            const _: T::fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging;
+            const _: T::fmi2InstantiateTYPE = fmi2Instantiate;
+            const _: T::fmi2FreeInstanceTYPE = fmi2FreeInstance;
+            const _: T::fmi2SetupExperimentTYPE = fmi2SetupExperiment;
+            const _: T::fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode;
+            const _: T::fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode;
+            const _: T::fmi2TerminateTYPE = fmi2Terminate;
+            const _: T::fmi2ResetTYPE = fmi2Reset;
+            const _: T::fmi2GetRealTYPE = fmi2GetReal;
+            const _: T::fmi2GetIntegerTYPE = fmi2GetInteger;
+            const _: T::fmi2GetBooleanTYPE = fmi2GetBoolean;
+            const _: T::fmi2GetStringTYPE = fmi2GetString;
+            const _: T::fmi2SetRealTYPE = fmi2SetReal;
+            const _: T::fmi2SetIntegerTYPE = fmi2SetInteger;
+            const _: T::fmi2SetBooleanTYPE = fmi2SetBoolean;
+            const _: T::fmi2SetStringTYPE = fmi2SetString;
+            const _: T::fmi2GetFMUstateTYPE = fmi2GetFMUstate;
+            const _: T::fmi2SetFMUstateTYPE = fmi2SetFMUstate;
+            const _: T::fmi2FreeFMUstateTYPE = fmi2FreeFMUstate;
+            const _: T::fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize;
+            const _: T::fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate;
+            const _: T::fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate;
+            const _: T::fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative;
+            const _: T::fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives;
+            const _: T::fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives;
+            const _: T::fmi2DoStepTYPE = fmi2DoStep;
+            const _: T::fmi2CancelStepTYPE = fmi2CancelStep;
+            const _: T::fmi2GetStatusTYPE = fmi2GetStatus;
+            const _: T::fmi2GetRealStatusTYPE = fmi2GetRealStatus;
+            const _: T::fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus;
+            const _: T::fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus;
+            const _: T::fmi2GetStringStatusTYPE = fmi2GetStringStatus;
+            const _: T::fmi2EnterEventModeTYPE = fmi2EnterEventMode;
+            const _: T::fmi2NewDiscreteStatesTYPE = fmi2NewDiscreteStates;
+            const _: T::fmi2EnterContinuousTimeModeTYPE = fmi2EnterContinuousTimeMode;
+            const _: T::fmi2CompletedIntegratorStepTYPE = fmi2CompletedIntegratorStep;
+            const _: T::fmi2SetTimeTYPE = fmi2SetTime;
+            const _: T::fmi2SetContinuousStatesTYPE = fmi2SetContinuousStates;
+            const _: T::fmi2GetDerivativesTYPE = fmi2GetDerivatives;
+            const _: T::fmi2GetEventIndicatorsTYPE = fmi2GetEventIndicators;
+            const _: T::fmi2GetContinuousStatesTYPE = fmi2GetContinuousStates;
+            const _: T::fmi2GetNominalsOfContinuousStatesTYPE = fmi2GetNominalsOfContinuousStates;
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                c"default".as_ptr()
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                c"2.0".as_ptr()
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Component,
+                on: c_int,
+                n: usize,
+                cats: *const *const c_char,
+            ) -> c_int {
+                abi::set_debug_logging::<M>(c, on, n, cats)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: *const c_char,
+                fmu_type: c_int,
+                guid: *const c_char,
+                _resources: *const c_char,
+                cb: *const CallbackFunctions,
+                _visible: c_int,
+                logging_on: c_int,
+            ) -> Component {
+                abi::instantiate::<M>(name, fmu_type, guid, cb, logging_on)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
+                abi::free_instance::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Component,
+                _tol_defined: c_int,
+                _tol: f64,
+                start: f64,
+                stop_defined: c_int,
+                stop: f64,
+            ) -> c_int {
+                abi::setup_experiment::<M>(c, start, stop_defined, stop)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::EnterInitializationMode, |i| {
+                    i.enter_initialization_mode()
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::ExitInitializationMode, |i| i.exit_initialization_mode())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Terminate(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::Terminate, |i| i.terminate())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Reset(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::Reset, |i| i.reset())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut f64,
+            ) -> c_int {
+                abi::get_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::get_integer::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::no_such_type::<M, c_int>(c, Func::GetBoolean, "Boolean", vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *mut *const c_char,
+            ) -> c_int {
+                abi::no_such_type::<M, *const c_char>(c, Func::GetString, "String", vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *const f64,
+            ) -> c_int {
+                abi::set_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *const c_int,
+            ) -> c_int {
+                abi::set_integer::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *const c_int,
+            ) -> c_int {
+                abi::no_such_type::<M, c_int>(c, Func::SetBoolean, "Boolean", vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Component,
+                vr: *const u32,
+                n: usize,
+                v: *const *const c_char,
+            ) -> c_int {
+                abi::no_such_type::<M, *const c_char>(c, Func::SetString, "String", vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut FmuState) -> c_int {
+                abi::get_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: FmuState) -> c_int {
+                abi::set_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> c_int {
+                abi::free_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Component,
+                s: FmuState,
+                size: *mut usize,
+            ) -> c_int {
+                abi::serialized_size::<M>(c, s, size)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Component,
+                s: FmuState,
+                bytes: *mut c_char,
+                size: usize,
+            ) -> c_int {
+                abi::serialize::<M>(c, s, bytes, size)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Component,
+                bytes: *const c_char,
+                size: usize,
+                s: *mut FmuState,
+            ) -> c_int {
+                abi::deserialize::<M>(c, bytes, size, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: Component,
+                _u: *const u32,
+                _nu: usize,
+                _k: *const u32,
+                _nk: usize,
+                _dk: *const f64,
+                _du: *mut f64,
+            ) -> c_int {
+                abi::unsupported::<M>(
+                    c,
+                    Func::GetDirectionalDerivative,
+                    "providesDirectionalDerivative is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: Component,
+                _vr: *const u32,
+                _n: usize,
+                _order: *const c_int,
+                _v: *const f64,
+            ) -> c_int {
+                abi::unsupported::<M>(
+                    c,
+                    Func::SetRealInputDerivatives,
+                    "canInterpolateInputs is false",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Component,
+                _vr: *const u32,
+                _n: usize,
+                _order: *const c_int,
+                _v: *mut f64,
+            ) -> c_int {
+                abi::unsupported::<M>(
+                    c,
+                    Func::GetRealOutputDerivatives,
+                    "maxOutputDerivativeOrder is 0",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: Component,
+                t: f64,
+                h: f64,
+                _no_prior: c_int,
+            ) -> c_int {
+                abi::do_step::<M>(c, t, h)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> c_int {
+                abi::unsupported::<M>(c, Func::CancelStep, "fmi2DoStep never returns fmi2Pending")
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::get_status::<M>(c, Func::GetStatus, kind, v as *mut c_void)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut f64,
+            ) -> c_int {
+                abi::get_real_status::<M>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::get_status::<M>(c, Func::GetIntegerStatus, kind, v as *mut c_void)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut c_int,
+            ) -> c_int {
+                abi::get_boolean_status::<M>(c, kind, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut *const c_char,
+            ) -> c_int {
+                abi::get_status::<M>(c, Func::GetStringStatus, kind, v as *mut c_void)
+            }
+
+            // Model Exchange (section 3.2)
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::EnterEventMode, |i| i.enter_event_mode())
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: Component,
+                info: *mut abi::EventInfo,
+            ) -> c_int {
+                abi::new_discrete_states::<M>(c, info)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> c_int {
+                abi::simple::<M>(c, Func::EnterContinuousTimeMode, |i| {
+                    i.enter_continuous_time_mode()
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: Component,
+                _no_prior: c_int,
+                enter_event_mode: *mut c_int,
+                terminate: *mut c_int,
+            ) -> c_int {
+                abi::completed_integrator_step::<M>(c, enter_event_mode, terminate)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetTime(c: Component, t: f64) -> c_int {
+                abi::set_time::<M>(c, t)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: Component,
+                x: *const f64,
+                n: usize,
+            ) -> c_int {
+                abi::set_continuous_states::<M>(c, x, n)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: Component,
+                dx: *mut f64,
+                n: usize,
+            ) -> c_int {
+                abi::get_vector::<M>(c, Func::GetDerivatives, dx, n, |i, v| i.get_derivatives(v))
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: Component,
+                z: *mut f64,
+                n: usize,
+            ) -> c_int {
+                abi::get_vector::<M>(c, Func::GetEventIndicators, z, n, |i, v| {
+                    i.get_event_indicators(v)
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: Component,
+                x: *mut f64,
+                n: usize,
+            ) -> c_int {
+                abi::get_vector::<M>(c, Func::GetContinuousStates, x, n, |i, v| {
+                    i.get_continuous_states(v)
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: Component,
+                x: *mut f64,
+                n: usize,
+            ) -> c_int {
+                abi::get_vector::<M>(c, Func::GetNominalsOfContinuousStates, x, n, |i, v| {
+                    i.get_nominals(v)
+                })
+            }
+        }
+    };
+}
