@@ -425,9 +425,9 @@ def parse_readme_tables():
     return tables
 
 
-def drive_to(lib, state):
-    """A fresh instance in the given state."""
-    s = Instance(lib)
+def drive_to(lib, state, kind=CO_SIMULATION):
+    """A fresh instance of `kind` in the given state (of that interface's state machine)."""
+    s = Instance(lib, kind=kind)
     if state == "instantiated":
         return s
     assert s.f("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
@@ -444,6 +444,8 @@ def drive_to(lib, state):
     assert s.f("fmi2ExitInitializationMode") == OK
     if state == "stepFailed":
         assert s.step(0.0, 1.0) == DISCARD
+    if kind == MODEL_EXCHANGE and state != "eventMode":
+        s.to_continuous_time_mode()
     if state == "terminated":
         assert s.f("fmi2Terminate") == OK
     return s
@@ -538,29 +540,6 @@ def case_every_function_in_every_state_follows_the_table(lib):
             s.free()
 
 
-def drive_me_to(lib, state):
-    """A fresh Model Exchange instance in the given state."""
-    s = Instance(lib, kind=MODEL_EXCHANGE)
-    if state == "instantiated":
-        return s
-    assert s.f("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
-    if state == "error":
-        assert s.set(m=-1.0) == OK
-    assert s.f("fmi2EnterInitializationMode") == OK
-    if state == "initializationMode":
-        return s
-    if state == "error":
-        assert s.f("fmi2ExitInitializationMode") == ERROR
-        return s
-    assert s.f("fmi2ExitInitializationMode") == OK
-    if state == "eventMode":
-        return s
-    s.to_continuous_time_mode()
-    if state == "terminated":
-        assert s.f("fmi2Terminate") == OK
-    return s
-
-
 def case_every_model_exchange_function_in_every_state_follows_the_table(lib):
     """Section 3.2.3's table, from the README; Co-Simulation functions are refused on a Model
     Exchange instance in every state."""
@@ -573,7 +552,7 @@ def case_every_model_exchange_function_in_every_state_follows_the_table(lib):
         for name, allowed in [*table.items(), *((n, set()) for n in co_simulation_only)]:
             if name == "fmi2FreeInstance":
                 continue
-            s = drive_me_to(lib, state)
+            s = drive_to(lib, state, kind=MODEL_EXCHANGE)
             n = len(lib.messages)
             status = valid_call(s, name)
             if status is None:

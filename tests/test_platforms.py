@@ -22,14 +22,17 @@ from fmus import NAMES as FMUS
 FMI2_FUNCTIONS = set(SIGNATURES)
 
 # msvcrt (wine's build, like Windows' own) and i386 glibc round a few libm results (atan2,
-# sin, cos) differently from x86-64 glibc in the last bit. Measured: DiffDriveRobot's outputs
-# differ in 21 (linux32) and 55 (win64, win32) of 68034 values, by at most 4.9e-16 relative,
-# and do not grow; there the trajectories must agree to 1e-12. Everything else, aarch64
-# included, is bit-identical to linux64.
+# sin, cos) differently from x86-64 glibc in the last bit. Measured with
+# examples/platform_diff.py: DiffDriveRobot's values differ in 39 (linux32) and 100 (win64,
+# win32) of 98049, by at most 6.1e-15 relative, and do not grow; DiffDrivePlant's only in 6
+# values of der(y) = v sin(theta) on Windows, by 1.1e-16 (its states are bit-identical). There
+# the trajectories must agree to 1e-12. Everything else, aarch64 included, is bit-identical.
 LIBM_ROUNDS_DIFFERENTLY = {
     ("DiffDriveRobot", "linux32"): "i386 glibc's libm",
     ("DiffDriveRobot", "win64"): "msvcrt's libm",
     ("DiffDriveRobot", "win32"): "msvcrt's libm",
+    ("DiffDrivePlant", "win64"): "msvcrt's sin",
+    ("DiffDrivePlant", "win32"): "msvcrt's sin",
 }
 
 

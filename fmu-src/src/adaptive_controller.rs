@@ -215,14 +215,10 @@ const VARIABLES: [V; 28] = [
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::description;
 
     #[test]
     fn model_description_written_from_the_table_has_no_problems() {
-        let md = description::<AdaptivePathController>();
-        let xml = model_description::to_xml(&md);
-        assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
-        assert!(md.model_exchange.is_some());
+        crate::shared::testing::check_description::<AdaptivePathController>();
     }
 
     /// Model Exchange keeps the side of the centre of curvature of the last accepted

@@ -165,14 +165,10 @@ const VARIABLES: [V; 25] = [
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::description;
 
     #[test]
     fn model_description_written_from_the_table_has_no_problems() {
-        let md = description::<DiffDrivePlant>();
-        let xml = model_description::to_xml(&md);
-        assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
-        assert!(md.model_exchange.is_some());
+        crate::shared::testing::check_description::<DiffDrivePlant>();
     }
 
     /// The plant's default start is DiffDriveRobot's initial state, wheel speeds included.

@@ -243,7 +243,7 @@ mod tests {
     use super::*;
     use crate::fmi::state::State;
     use crate::fmi::Silent;
-    use crate::fmi::{description, Fault, Instance};
+    use crate::fmi::{Fault, Instance};
     use diffdrive_model::closed_loop::LoopState;
 
     fn vr(name: &str) -> u32 {
@@ -285,9 +285,7 @@ mod tests {
 
     #[test]
     fn model_description_written_from_the_table_has_no_problems() {
-        let md = description::<Robot>();
-        let xml = model_description::to_xml(&md);
-        assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
+        let md = crate::shared::testing::check_description::<Robot>();
         assert_eq!(md.output_indices().len(), 19);
     }
 

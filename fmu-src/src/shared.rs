@@ -68,6 +68,16 @@ pub mod testing {
     use crate::fmi::Silent;
     use crate::fmi::{Instance, Interface, Model};
 
+    /// The model description written from `M`'s table reads back without a problem, and
+    /// offers Model Exchange.
+    pub fn check_description<M: Model>() -> model_description::ModelDescription {
+        let md = crate::fmi::description::<M>();
+        let xml = model_description::to_xml(&md);
+        assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
+        assert!(md.model_exchange.is_some(), "{}", M::INFO.model_name);
+        md
+    }
+
     /// An instance of `M` at its start values, initialized, in continuous-time mode.
     pub fn continuous_time_instance<M: Model>() -> Instance<M> {
         let guid = Some(M::INFO.guid);

@@ -5,8 +5,10 @@
 //! - ns per step of the same closed loop through the model's own step function (no FMI
 //!   layer), in the same run, interleaved, and the ratio of the two (of the fastest runs,
 //!   and of the medians);
-//! - heap allocations per fmi2DoStep and per fmi2GetReal (a counting allocator around the
-//!   same FMI functions linked into this process);
+//! - heap allocations per fmi2DoStep, per fmi2GetReal, and per Model Exchange evaluation
+//!   (fmi2SetTime, fmi2SetContinuousStates, fmi2GetDerivatives, fmi2GetEventIndicators), by
+//!   a counting allocator around the same FMI functions linked into this process
+//!   (`bench <so> <xml> alloc` prints only these);
 //! - the cost of fmi2Instantiate..fmi2ExitInitializationMode and of FMU-state operations.
 //!
 //! Lines starting with `result` are machine-readable (examples/benchmark.py reads them).
@@ -111,8 +113,9 @@ fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
     (secs, out[5])
 }
 
-/// Allocations per call of fmi2DoStep and of fmi2GetReal (all outputs), linked in-process.
-unsafe fn allocations(guid: &CString, outputs: &[u32]) -> (f64, f64) {
+/// An instance of the linked-in FMU (fmuType 0 ME, 1 CS), initialized, without a logger.
+unsafe fn linked_instance(guid: &CString, kind: c_int) -> Component {
+    // the FMU copies what it keeps of the callbacks (fmi2Instantiate)
     let cb = diffdrive_fmu::fmi::abi::CallbackFunctions {
         logger: None,
         allocate_memory: None,
@@ -120,10 +123,16 @@ unsafe fn allocations(guid: &CString, outputs: &[u32]) -> (f64, f64) {
         step_finished: None,
         component_environment: null_mut(),
     };
-    let c = linked::fmi2Instantiate(c"alloc".as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0);
+    let c = linked::fmi2Instantiate(c"linked".as_ptr(), kind, guid.as_ptr(), null(), &cb, 0, 0);
     linked::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
     linked::fmi2EnterInitializationMode(c);
     linked::fmi2ExitInitializationMode(c);
+    c
+}
+
+/// Allocations per call of fmi2DoStep and of fmi2GetReal (all outputs), linked in-process.
+unsafe fn allocations(guid: &CString, outputs: &[u32]) -> (f64, f64) {
+    let c = linked_instance(guid, 1);
     let mut out = vec![0.0; outputs.len()];
     let n = 10_000;
     let (mut in_step, mut in_get) = (0, 0);
@@ -142,6 +151,33 @@ unsafe fn allocations(guid: &CString, outputs: &[u32]) -> (f64, f64) {
     (in_step as f64 / n as f64, in_get as f64 / n as f64)
 }
 
+/// Allocations per Model Exchange evaluation as a solver makes it (SetTime,
+/// SetContinuousStates, GetDerivatives, GetEventIndicators), linked in-process.
+unsafe fn model_exchange_allocations(guid: &CString) -> f64 {
+    let c = linked_instance(guid, 0);
+    let mut info = diffdrive_fmu::fmi::abi::EventInfo::default();
+    linked::fmi2NewDiscreteStates(c, &mut info);
+    linked::fmi2EnterContinuousTimeMode(c);
+    let nx = 9;
+    let (mut x, mut dx, mut z) = (vec![0.0; nx], vec![0.0; nx], [0.0]);
+    linked::fmi2GetContinuousStates(c, x.as_mut_ptr(), nx);
+    let n = 10_000;
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for k in 0..n {
+        let h = 1e-3;
+        linked::fmi2SetTime(c, k as f64 * h);
+        linked::fmi2SetContinuousStates(c, x.as_ptr(), nx);
+        assert_eq!(linked::fmi2GetDerivatives(c, dx.as_mut_ptr(), nx), 0);
+        linked::fmi2GetEventIndicators(c, z.as_mut_ptr(), 1);
+        for (a, b) in x.iter_mut().zip(&dx) {
+            *a += h * b;
+        }
+    }
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    linked::fmi2FreeInstance(c);
+    (after - before) as f64 / n as f64
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -149,8 +185,10 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if args.len() != 3 && args.len() != 5 {
-        eprintln!("usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP]");
+    if !(3..=5).contains(&args.len()) {
+        eprintln!(
+            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc]"
+        );
         std::process::exit(2);
     }
     let xml = std::fs::read_to_string(&args[2]).expect("modelDescription.xml");
@@ -173,6 +211,12 @@ fn main() {
             component_environment: null_mut(),
         },
     };
+    if args.len() == 4 && args[3] == "alloc" {
+        let (per_step, per_get) = unsafe { allocations(&bench.guid, &bench.outputs) };
+        let per_me = unsafe { model_exchange_allocations(&bench.guid) };
+        println!("result alloc_per_step={per_step} alloc_per_get={per_get} alloc_per_me={per_me}");
+        return;
+    }
     if args.len() == 5 {
         // one run of one path, for instruction counting under callgrind
         let h: f64 = args[4].parse().expect("STEP");
@@ -249,10 +293,12 @@ fn main() {
     println!("result init_us={init_us:.3} state_ns={state_ns:.1} serialize_ns={ser_ns:.1} state_bytes={size}");
 
     let (per_step, per_get) = unsafe { allocations(&bench.guid, &bench.outputs) };
+    let per_me = unsafe { model_exchange_allocations(&bench.guid) };
     println!(
-        "heap allocations per fmi2DoStep: {per_step}, per fmi2GetReal of all outputs: {per_get}"
+        "heap allocations per fmi2DoStep: {per_step}, per fmi2GetReal of all outputs: \
+         {per_get}, per Model Exchange evaluation: {per_me}"
     );
-    println!("result alloc_per_step={per_step} alloc_per_get={per_get}");
+    println!("result alloc_per_step={per_step} alloc_per_get={per_get} alloc_per_me={per_me}");
 }
 
 fn model_description_causality_output() -> model_description::Causality {
