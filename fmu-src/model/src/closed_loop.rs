@@ -94,11 +94,11 @@ pub struct ClosedLoop {
 }
 
 impl ClosedLoop {
-    /// `continued`: past the centre of curvature too ([`Path::project_continued`]).
-    fn measure(
+    /// `CONTINUED`: past the centre of curvature too ([`Path::project_continued`]).
+    #[inline(always)]
+    fn measure<const CONTINUED: bool>(
         &self,
         s: &LoopState,
-        continued: bool,
     ) -> Result<(Measurement, Vector2<f64>, Heading), Breakdown> {
         // NaN and infinities survive a sum (a finite overflow to inf is an overflow too)
         if !s.sum().is_finite() {
@@ -108,7 +108,7 @@ impl ClosedLoop {
         let (v, omega) = self.plant.body_velocity(&phi_dot);
         let heading = Heading::new(s[at::THETA]);
         let branch = (s[at::B_X], s[at::B_Y]);
-        let projection = if continued {
+        let projection = if CONTINUED {
             self.path.project_continued(s[at::X], s[at::Y], &heading, branch)
         } else {
             self.path.project(s[at::X], s[at::Y], &heading, branch)?
@@ -157,7 +157,7 @@ impl ClosedLoop {
     /// state at or past the centre of curvature is refused.
     #[inline]
     pub fn evaluate(&self, s: &LoopState, v_ref: f64) -> Result<(LoopState, Outputs), Breakdown> {
-        self.evaluate_with(s, v_ref, false)
+        self.evaluate_with::<false>(s, v_ref)
     }
 
     /// [`ClosedLoop::evaluate`] continued past the centre of curvature, where the
@@ -167,22 +167,18 @@ impl ClosedLoop {
         s: &LoopState,
         v_ref: f64,
     ) -> Result<(LoopState, Outputs), Breakdown> {
-        self.evaluate_with(s, v_ref, true)
+        self.evaluate_with::<true>(s, v_ref)
     }
 
-    #[inline]
-    fn evaluate_with(
+    #[inline(always)]
+    fn evaluate_with<const CONTINUED: bool>(
         &self,
         s: &LoopState,
         v_ref: f64,
-        continued: bool,
     ) -> Result<(LoopState, Outputs), Breakdown> {
-        let (meas, phi_dot, heading) = self.measure(s, continued)?;
+        let (meas, phi_dot, heading) = self.measure::<CONTINUED>(s)?;
         let control = self.controller.control(&meas, v_ref, s[at::RHO_HAT]);
         let c = &control;
-        if ![c.omega_d, c.omega_d_dot, c.u1, c.u2, c.rho_hat_dot].iter().all(|v| v.is_finite()) {
-            return Err(Breakdown::NonFinite);
-        }
         let tau = Vector2::new(c.tau1, c.tau2);
         let r = self.plant.rates((heading.sin, heading.cos), &phi_dot, &tau);
         let rate = LoopState::from([
@@ -196,8 +192,10 @@ impl ClosedLoop {
             -c.omega_r * s[at::B_Y],
             c.omega_r * s[at::B_X],
         ]);
-        // e.g. a near-singular inertia matrix (m, J far below the physical range)
-        if !rate.sum().is_finite() {
+        // One test for all: a NaN or inf of the control law (omega_d' and rho_hat' enter the
+        // rates) or of the plant (a barely invertible inertia matrix, u2 = rho_hat w past
+        // f64) reaches this sum; a finite sum that overflows is an overflow too.
+        if !(rate.sum() + c.omega_d + c.u1 + c.u2).is_finite() {
             return Err(Breakdown::NonFinite);
         }
         let outputs = Outputs {

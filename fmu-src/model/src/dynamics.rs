@@ -124,6 +124,7 @@ impl Plant {
     }
 
     /// (v, omega) from the wheel speeds, eq. (5), with the constants precomputed.
+    #[inline]
     pub fn body_velocity(&self, phi_dot: &Vector2<f64>) -> (f64, f64) {
         let w = self.wheels_to_body * phi_dot;
         (w[0], w[1])
@@ -131,6 +132,7 @@ impl Plant {
 
     /// `phi'' = M^-1 (tau - H phi')` (eq. 12) and the pose kinematics `x' = v cos theta`,
     /// `y' = v sin theta`, `theta' = omega`, given `(sin theta, cos theta)`.
+    #[inline]
     pub fn rates(
         &self,
         (s, c): (f64, f64),

@@ -148,6 +148,7 @@ impl Path {
     /// to the projection point as followed continuously (it turns at omega_r of eq. 20); a
     /// pose on the far side of the centre from it, or where `1 - c_r e_y <= 0`, is refused.
     /// The heading comes with its sine and cosine, so no trigonometry is repeated here.
+    #[inline(always)]
     pub fn project(
         &self,
         x: f64,
@@ -168,6 +169,7 @@ impl Path {
     /// through the centre, and the clearance z = 1 - c_r e_y changes sign there (a state
     /// event indicator for an ODE solver, which may try states just past it). Only the side
     /// `clearance() > 0` is the physical projection.
+    #[inline(always)]
     pub fn project_continued(
         &self,
         x: f64,
