@@ -353,4 +353,39 @@ mod tests {
         assert!(info.terminate_simulation);
         i.terminate().unwrap();
     }
+
+    /// A model without continuous states has no `<ModelExchange>` in its description, and
+    /// fmi2Instantiate for Model Exchange refuses it.
+    #[test]
+    fn a_model_without_states_offers_co_simulation_only() {
+        #[derive(Clone, Default)]
+        struct Constant([f64; 1]);
+        impl Model for Constant {
+            const INFO: ModelInfo = Dahlquist::INFO;
+            const VARIABLES: &'static [Variable] = &[Variable::output("y", None, "always 0")];
+            fn values(&self) -> &[f64] {
+                &self.0
+            }
+            fn values_mut(&mut self) -> &mut [f64] {
+                &mut self.0
+            }
+            fn update(&mut self, _: Phase) -> Result<(), String> {
+                Ok(())
+            }
+            fn step(&mut self, _: f64) -> Result<(), StepFailure> {
+                Ok(())
+            }
+            fn continuous_state(&self) -> &[f64] {
+                &[]
+            }
+            fn set_continuous_state(&mut self, _: &[f64]) -> Result<(), String> {
+                Ok(())
+            }
+        }
+        assert!(description::<Constant>().model_exchange.is_none());
+        let guid = Some(Constant::INFO.guid);
+        let me = Instance::<Constant>::new(Box::new(Silent), 0, guid, false);
+        assert!(me.err().unwrap().1.contains("offers Co-Simulation only"));
+        assert!(Instance::<Constant>::new(Box::new(Silent), 1, guid, false).is_ok());
+    }
 }

@@ -169,6 +169,11 @@ impl<M: Model> Instance<M> {
             None => return Err((log, "fmuGUID is NULL".into())),
         }
         let states = states_and_derivatives(M::VARIABLES);
+        if interface == Interface::ModelExchange && states.is_empty() {
+            let msg =
+                "fmuType = 0: this FMU has no continuous states and offers Co-Simulation only";
+            return Err((log, msg.into()));
+        }
         Ok(Instance {
             core: Core::fresh(interface),
             log,
