@@ -251,6 +251,9 @@ def case_a_step_too_long_for_h_max_is_a_quick_discard(lib):
     t = (C.c_double * 1)()
     assert s.f("fmi2GetRealStatus", LAST_SUCCESSFUL_TIME, t) == OK and t[0] == 0.0
     assert s.get(*OUTPUTS) == before
+    # shorter steps would do: fmi2Terminated is false, so a master retries (section 4.2.3)
+    terminated = (C.c_int * 1)(7)
+    assert s.f("fmi2GetBooleanStatus", TERMINATED, terminated) == OK and terminated[0] == 0
     s.free()
     s = Instance(lib)
     s.initialize()

@@ -155,7 +155,7 @@ impl Model for AdaptivePathController {
         self.internal = [before[RHO_HAT] + h * self.control.rho_hat_dot, bx, by];
         self.control(false).map_err(|message| {
             self.internal = before;
-            StepFailure { advanced: 0.0, message }
+            StepFailure { advanced: 0.0, message, retry: false }
         })?;
         Ok(())
     }

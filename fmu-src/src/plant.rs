@@ -123,7 +123,7 @@ impl Model for DiffDrivePlant {
                 self.state = stop.state;
                 let rate = self.plant.derivative(&stop.state, &tau);
                 self.store(&rate);
-                Err(StepFailure { advanced: stop.time, message: stop.error })
+                Err(StepFailure { advanced: stop.time, message: stop.error, retry: false })
             }
         }
     }

@@ -193,7 +193,7 @@ impl Model for Robot {
                     self.store(&out, &rate);
                 }
                 let advanced = if self.state == stop.state { stop.time } else { 0.0 };
-                Err(StepFailure { advanced, message: stop.error.to_string() })
+                Err(StepFailure { advanced, message: stop.error.to_string(), retry: false })
             }
         }
     }
@@ -336,6 +336,39 @@ mod tests {
         assert_eq!(b.state(), State::StepComplete);
         b.do_step(0.3, 0.7).unwrap();
         assert_eq!(outputs(&mut b), expected);
+    }
+
+    /// Too many internal steps is a Discard the importer can answer with shorter steps
+    /// (fmi2Terminated false); the centre of curvature ends the run (fmi2Terminated true).
+    #[test]
+    fn only_a_step_the_model_cannot_take_sets_terminated() {
+        use crate::fmi::instance::TERMINATED;
+        let mut i = Instance::<Robot>::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false)
+            .ok()
+            .unwrap();
+        i.set_real(&[vr("h_max")], &[1e-9]).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        assert!(matches!(i.do_step(0.0, 1e3), Err(Fault::Discard(m)) if m.contains("shorter")));
+        assert_eq!(i.boolean_status(TERMINATED), Ok(false));
+
+        let mut i = Instance::<Robot>::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false)
+            .ok()
+            .unwrap();
+        let aim = [
+            ("J", 1e6),
+            ("k1", 1e-9),
+            ("e_y_0", 1.5),
+            ("e_theta_0", std::f64::consts::FRAC_PI_2),
+            ("e_omega_0", 1.5),
+        ];
+        for (name, x) in aim {
+            i.set_real(&[vr(name)], &[x]).unwrap();
+        }
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        assert!(matches!(i.do_step(0.0, 1.0), Err(Fault::Discard(m)) if m.contains("centre")));
+        assert_eq!(i.boolean_status(TERMINATED), Ok(true));
     }
 
     /// The binding's Model Exchange view: state vector, derivatives and event indicator

@@ -46,7 +46,7 @@ pub fn check_internal_step(h_max: f64) -> Result<(), String> {
 }
 
 /// A communication step that needs more than [`MAX_SUBSTEPS`] internal steps ends with
-/// fmi2Discard at its start, so the importer can take shorter ones.
+/// fmi2Discard at its start, fmi2Terminated false: the importer can take shorter ones.
 pub fn check_substeps(h: f64, h_max: f64) -> Result<(), StepFailure> {
     // one division on the hot path; the integrator counts its substeps itself
     if h / h_max > MAX_SUBSTEPS as f64 {
@@ -55,7 +55,7 @@ pub fn check_substeps(h: f64, h_max: f64) -> Result<(), StepFailure> {
              {MAX_SUBSTEPS}: take shorter communication steps",
             (h / h_max).ceil()
         );
-        return Err(StepFailure { advanced: 0.0, message });
+        return Err(StepFailure { advanced: 0.0, message, retry: true });
     }
     Ok(())
 }

@@ -523,7 +523,7 @@ impl<M: Model> Instance<M> {
             Err(failure) => {
                 self.core.time = t + failure.advanced;
                 self.core.state = State::StepFailed;
-                self.core.wants_to_terminate = true;
+                self.core.wants_to_terminate = !failure.retry;
                 Err(Fault::Discard(format!(
                     "{}; the state at t = {} is valid (fmi2LastSuccessfulTime)",
                     failure.message, self.core.time

@@ -39,6 +39,9 @@ pub struct StepFailure {
     /// how far the model got, in seconds from the step's start; its state is valid there
     pub advanced: f64,
     pub message: String,
+    /// shorter communication steps would succeed: fmi2Terminated stays false, so that a
+    /// master retries instead of ending the run (section 4.2.3)
+    pub retry: bool,
 }
 
 /// The static facts of a model that go into its description.
