@@ -63,9 +63,9 @@ def case_null_arrays_and_lengths(lib):
     out = (C.c_double * 2)()
     assert s.f("fmi2GetReal", None, 2, out) == ERROR
     assert "vr[] is NULL" in lib.text()
-    assert s.f("fmi2GetReal", vrs(0, 1), 2, None) == ERROR
-    assert s.f("fmi2SetReal", vrs(16), 1, None) == ERROR
-    assert s.f("fmi2GetInteger", vrs(15), 1, None) == ERROR
+    assert s.f("fmi2GetReal", vrs(lib.vr["m"], lib.vr["J"]), 2, None) == ERROR
+    assert s.f("fmi2SetReal", vrs(lib.vr["v_ref"]), 1, None) == ERROR
+    assert s.f("fmi2GetInteger", vrs(lib.vr["path_type"]), 1, None) == ERROR
     assert s.f("fmi2SetDebugLogging", 1, 3, None) == ERROR
     # nvr = 0 with NULL arrays is a valid empty call
     for name in ("fmi2GetReal", "fmi2SetReal", "fmi2GetInteger", "fmi2SetInteger",
@@ -91,10 +91,11 @@ def case_unknown_and_wrongly_typed_value_references(lib):
     assert s.f("fmi2GetInteger", vrs(lib.vr["x"]), 1, i) == ERROR
     assert "is Real x, not Integer" in lib.text()
     assert s.f("fmi2GetReal", vrs(lib.vr["path_type"]), 1, d) == ERROR
-    assert s.f("fmi2GetBoolean", vrs(0), 1, i) == ERROR
-    assert s.f("fmi2GetString", vrs(0), 1, strs) == ERROR
-    assert s.f("fmi2SetString", vrs(0), 1, strs) == ERROR
-    assert s.f("fmi2SetBoolean", vrs(0), 1, i) == ERROR
+    m = vrs(lib.vr["m"])
+    assert s.f("fmi2GetBoolean", m, 1, i) == ERROR
+    assert s.f("fmi2GetString", m, 1, strs) == ERROR
+    assert s.f("fmi2SetString", m, 1, strs) == ERROR
+    assert s.f("fmi2SetBoolean", m, 1, i) == ERROR
     assert s.f("fmi2SetInteger", vrs(lib.vr["v_ref"]), 1, i) == ERROR
     assert s.step(0.0, 0.1) == OK
     s.free()
