@@ -45,6 +45,8 @@ def test_fmu_carries_documentation_of_every_variable_and_an_icon(name):
         if v.unit:
             assert f"<td>{v.unit}</td>" in html, (v.name, v.unit)
     assert "a = b/(2 r J)" in html, "the corrected eq. (25)"
+    n = len(md.derivatives)
+    assert f"Co-Simulation and Model Exchange ({n} continuous states," in html
     assert "eq. (14)" in html.replace("Eq.", "eq.")
 
 

@@ -52,11 +52,19 @@ pub fn to_html(md: &ModelDescription, intro: &str) -> String {
          <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>value reference</th><th>causality</th>\
          <th>type</th><th>unit</th><th>default</th><th>meaning</th></tr>\n{rows}</table>\n\
          <h2>Default experiment</h2>\n<p>From {} s to {} s, communication step {} s.</p>\n\
-         <p>FMI 2.0 co-simulation, model identifier <code>{id}</code>, GUID <code>{guid}</code>, \
+         <p>FMI 2.0 {interfaces}, model identifier <code>{id}</code>, GUID <code>{guid}</code>, \
          version {version}.</p>\n</body>\n</html>\n",
         de.start_time,
         de.stop_time,
         de.step_size,
+        interfaces = match md.model_exchange {
+            Some(_) => format!(
+                "Co-Simulation and Model Exchange ({} continuous states, {} event indicators)",
+                md.derivative_indices().len(),
+                md.number_of_event_indicators
+            ),
+            None => "Co-Simulation".to_string(),
+        },
         name = escape(md.model_name),
         description = escape(md.description),
         id = escape(md.model_identifier),
