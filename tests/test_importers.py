@@ -46,7 +46,7 @@ def test_fmu_carries_documentation_of_every_variable_and_an_icon(name):
             assert f"<td>{v.unit}</td>" in html, (v.name, v.unit)
     assert "a = b/(2 r J)" in html, "the corrected eq. (25)"
     n = len(md.derivatives)
-    assert f"Co-Simulation and Model Exchange ({n} continuous states," in html
+    assert f"Co-Simulation and Model Exchange (continuous states: {n}," in html
     assert "eq. (14)" in html.replace("Eq.", "eq.")
 
 

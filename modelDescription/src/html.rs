@@ -59,7 +59,7 @@ pub fn to_html(md: &ModelDescription, intro: &str) -> String {
         de.step_size,
         interfaces = match md.model_exchange {
             Some(_) => format!(
-                "Co-Simulation and Model Exchange ({} continuous states, {} event indicators)",
+                "Co-Simulation and Model Exchange (continuous states: {}, event indicators: {})",
                 md.derivative_indices().len(),
                 md.number_of_event_indicators
             ),
