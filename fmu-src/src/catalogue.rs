@@ -3,6 +3,8 @@
 //! value that follows from the paper's Section 5 start (the robot's initial pose and
 //! velocities) is computed from DiffDriveRobot's own initial state, never typed in.
 
+use std::sync::OnceLock;
+
 use diffdrive_model::{Invalid, Quantity};
 
 use crate::fmi::variables::with_start_values;
@@ -155,13 +157,18 @@ pub fn named(e: Invalid) -> String {
     e.message(variable_of(e.quantity))
 }
 
-/// The value of `name` in DiffDriveRobot initialized at its start values.
+/// The value of `name` in DiffDriveRobot initialized at its start values (computed once per
+/// process: instantiation and reset only read it).
 fn robot_start(name: &str) -> f64 {
-    let mut robot: Robot = with_start_values();
-    // the start values are valid: the catalogue's tests initialize this robot
-    robot.update(Phase::Start).expect("the robot's start values are valid");
+    static START: OnceLock<Vec<f64>> = OnceLock::new();
+    let values = START.get_or_init(|| {
+        let mut robot: Robot = with_start_values();
+        // the start values are valid: the catalogue's tests initialize this robot
+        robot.update(Phase::Start).expect("the robot's start values are valid");
+        robot.values().to_vec()
+    });
     let vr = Robot::VARIABLES.iter().position(|v| v.name == name).expect("a robot variable");
-    robot.values()[vr]
+    values[vr]
 }
 
 /// The paper's start pose and velocities, as DiffDriveRobot computes them.

@@ -111,8 +111,11 @@ impl Model for DiffDrivePlant {
     fn step(&mut self, h: f64) -> Result<(), StepFailure> {
         let (tau, h_max) = (self.tau(), self.values[const { at("h_max") }]);
         check_substeps(h, h_max)?;
+        // the derivative at the state under these torques, stored by the update or the last
+        // step (the glue updates after every Set): the first stage of this step
+        let k0 = PlantState::from_fn(|k, _| self.values[RATE[k]]);
         let end =
-            integrator::integrate(|s| self.evaluate(s, &tau), self.state, None, 0.0, h, h_max);
+            integrator::integrate(|s| self.evaluate(s, &tau), self.state, Some(k0), 0.0, h, h_max);
         match end {
             Ok(end) => {
                 self.state = end.state;

@@ -105,8 +105,8 @@ impl Robot {
         }
     }
 
-    /// Writes the outputs, the state, its derivative and the event indicator into their
-    /// slots of the value array.
+    /// Writes the outputs, the state (x, y, theta, rho_hat and s among them), its derivative
+    /// and the event indicator into their slots of the value array.
     fn store(&mut self, o: &Outputs, rate: &LoopState) {
         let c = &o.control;
         let v = &mut self.values;
@@ -116,9 +116,6 @@ impl Robot {
         }
         v[const { at("clearance") }] = o.clearance;
         v[const { at("clearance_left") }] = o.clearance - LEAST_CLEARANCE;
-        v[const { at("x") }] = o.x;
-        v[const { at("y") }] = o.y;
-        v[const { at("theta") }] = o.theta;
         v[const { at("v") }] = o.v;
         v[const { at("omega") }] = o.omega;
         v[const { at("e_y") }] = o.e_y;
@@ -129,10 +126,8 @@ impl Robot {
         v[const { at("u2") }] = c.u2;
         v[const { at("tau1") }] = c.tau1;
         v[const { at("tau2") }] = c.tau2;
-        v[const { at("rho_hat") }] = o.rho_hat;
         v[const { at("a_hat") }] = 1.0 / o.rho_hat;
         v[const { at("omega_r") }] = c.omega_r;
-        v[const { at("s") }] = o.s;
     }
 }
 
