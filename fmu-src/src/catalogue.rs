@@ -158,14 +158,16 @@ pub fn named(e: Invalid) -> String {
 }
 
 /// The value of `name` in DiffDriveRobot initialized at its start values (computed once per
-/// process: instantiation and reset only read it).
+/// process: instantiation and reset only read it). An array, not a heap block: a static's
+/// heap memory would be lost each time an importer unloads the library.
 fn robot_start(name: &str) -> f64 {
-    static START: OnceLock<Vec<f64>> = OnceLock::new();
+    const N: usize = Robot::VARIABLES.len();
+    static START: OnceLock<[f64; N]> = OnceLock::new();
     let values = START.get_or_init(|| {
         let mut robot: Robot = with_start_values();
         // the start values are valid: the catalogue's tests initialize this robot
         robot.update(Phase::Start).expect("the robot's start values are valid");
-        robot.values().to_vec()
+        std::array::from_fn(|i| robot.values()[i])
     });
     let vr = Robot::VARIABLES.iter().position(|v| v.name == name).expect("a robot variable");
     values[vr]
