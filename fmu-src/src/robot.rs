@@ -319,15 +319,15 @@ mod tests {
         let mut a = initialized();
         a.set_real(&[vr("v_ref"), vr("k2")], &[1.2, 2.5]).unwrap();
         a.do_step(0.0, 0.3).unwrap();
-        let saved = a.snapshot().unwrap();
-        let bytes = saved.to_bytes();
-        assert_eq!(a.serialized_size(&saved), Ok(bytes.len()));
+        let saved = a.get_fmu_state(None).unwrap();
+        let mut bytes = vec![0; a.serialized_size(saved).unwrap()];
+        a.serialize(saved, &mut bytes).unwrap();
         a.do_step(0.3, 0.7).unwrap();
         let expected = outputs(&mut a);
 
         let mut b = Instance::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false).ok().unwrap();
-        let restored = b.deserialize(&bytes).unwrap();
-        b.restore(&restored).unwrap();
+        let restored = b.deserialize(&bytes, None).unwrap();
+        b.set_fmu_state(restored).unwrap();
         assert_eq!(b.state(), State::StepComplete);
         b.do_step(0.3, 0.7).unwrap();
         assert_eq!(outputs(&mut b), expected);

@@ -6,14 +6,16 @@
 //! # Safety
 //! Every `pub unsafe fn` here has the contract of the FMI function it implements (FMI 2.0,
 //! section 2.1): a non-NULL component is one `fmi2Instantiate` returned and not yet freed,
-//! non-NULL arrays hold at least `n` elements, non-NULL strings are NUL-terminated, and a
-//! non-NULL FMU state is one `fmi2GetFMUstate` returned. NULL is always checked.
+//! non-NULL arrays hold at least `n` elements, and non-NULL strings are NUL-terminated.
+//! NULL is always checked. An fmi2FMUstate is a [`Handle`], never dereferenced: any value
+//! is safe.
 #![allow(clippy::missing_safety_doc)]
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::instance::{self, Core, Fault, Instance, Log, Status};
+use super::instance::{self, Fault, Instance, Log, Status};
+use super::saved::Handle;
 use super::state::Func;
 use super::Model;
 
@@ -285,24 +287,29 @@ pub unsafe fn no_such_type<M: Model, T>(
     })
 }
 
+/// The handle an fmi2FMUstate stands for. It is never dereferenced: a foreign, freed or
+/// forged value is looked up in the instance's table and refused there.
+fn handle(state: FmuState) -> Option<Handle> {
+    Handle::from_address(state.addr())
+}
+
+fn state_value(h: Handle) -> FmuState {
+    std::ptr::without_provenance_mut(h.address())
+}
+
 pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_int {
     call::<M>(c, Func::GetFMUstate, |inst| {
+        inst.require(Func::GetFMUstate)?;
         let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
-        let snapshot = inst.snapshot()?;
-        match (*slot as *mut Core<M>).as_mut() {
-            // SAFETY: a non-NULL *FMUstate is one this FMU handed out (section 2.1.8)
-            Some(old) => *old = snapshot,
-            None => *slot = Box::into_raw(Box::new(snapshot)) as FmuState,
-        }
+        *slot = state_value(inst.get_fmu_state(handle(*slot))?);
         Ok(())
     })
 }
 
 pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> c_int {
     call::<M>(c, Func::SetFMUstate, |inst| {
-        // SAFETY: a non-NULL FMUstate is one fmi2GetFMUstate handed out and not yet freed
-        let saved = (state as *const Core<M>).as_ref().ok_or_else(|| null("FMUstate"))?;
-        inst.restore(saved)
+        inst.require(Func::SetFMUstate)?;
+        inst.set_fmu_state(handle(state).ok_or_else(|| null("FMUstate"))?)
     })
 }
 
@@ -310,9 +317,8 @@ pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_
     call::<M>(c, Func::FreeFMUstate, |inst| {
         inst.require(Func::FreeFMUstate)?;
         let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
-        if !slot.is_null() {
-            // SAFETY: from Box::into_raw in get_fmu_state, freed once, then cleared
-            drop(Box::from_raw(*slot as *mut Core<M>));
+        if let Some(h) = handle(*slot) {
+            inst.free_fmu_state(h)?;
             *slot = std::ptr::null_mut();
         }
         Ok(())
@@ -322,9 +328,9 @@ pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_
 pub unsafe fn serialized_size<M: Model>(c: Component, state: FmuState, size: *mut usize) -> c_int {
     call::<M>(c, Func::SerializedFMUstateSize, |inst| {
         inst.require(Func::SerializedFMUstateSize)?;
-        let saved = (state as *const Core<M>).as_ref().ok_or_else(|| null("FMUstate"))?;
+        let h = handle(state).ok_or_else(|| null("FMUstate"))?;
         let out = size.as_mut().ok_or_else(|| null("size"))?;
-        *out = inst.serialized_size(saved)?;
+        *out = inst.serialized_size(h)?;
         Ok(())
     })
 }
@@ -337,9 +343,9 @@ pub unsafe fn serialize<M: Model>(
 ) -> c_int {
     call::<M>(c, Func::SerializeFMUstate, |inst| {
         inst.require(Func::SerializeFMUstate)?;
-        let saved = (state as *const Core<M>).as_ref().ok_or_else(|| null("FMUstate"))?;
+        let h = handle(state).ok_or_else(|| null("FMUstate"))?;
         let out = slice_mut(bytes as *mut u8, size).ok_or_else(|| null("serializedState"))?;
-        inst.serialize(saved, out)
+        inst.serialize(h, out)
     })
 }
 
@@ -353,12 +359,7 @@ pub unsafe fn deserialize<M: Model>(
         inst.require(Func::DeSerializeFMUstate)?;
         let bytes = slice(bytes as *const u8, size).ok_or_else(|| null("serializedState"))?;
         let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
-        let restored = inst.deserialize(bytes)?;
-        match (*slot as *mut Core<M>).as_mut() {
-            // SAFETY: a non-NULL *FMUstate is one this FMU handed out
-            Some(old) => *old = restored,
-            None => *slot = Box::into_raw(Box::new(restored)) as FmuState,
-        }
+        *slot = state_value(inst.deserialize(bytes, handle(*slot))?);
         Ok(())
     })
 }

@@ -93,6 +93,7 @@ mod tests {
     use super::*;
     use crate::instance::Silent;
     use crate::instance::{EventInfo, LAST_SUCCESSFUL_TIME};
+    use crate::saved::Handle;
     use crate::state::{Func, Interface, State};
     use crate::{description, Fault, Instance};
 
@@ -142,13 +143,51 @@ mod tests {
     fn snapshot_rollback_continues_bit_identically() {
         let mut i = initialized(Interface::CoSimulation);
         i.do_step(0.0, 0.5).unwrap();
-        let saved = i.snapshot().unwrap();
+        let saved = i.get_fmu_state(None).unwrap();
         i.do_step(0.5, 0.25).unwrap();
         let first = real(&mut i, "x");
-        i.restore(&saved).unwrap();
+        i.set_fmu_state(saved).unwrap();
         i.do_step(0.5, 0.25).unwrap();
         assert_eq!(real(&mut i, "x").to_bits(), first.to_bits());
         assert_eq!(i.real_status(LAST_SUCCESSFUL_TIME), Ok(0.75));
+    }
+
+    /// The bytes of fmi2SerializeFMUstate for `h`.
+    fn serialized(i: &Instance<Dahlquist>, h: Handle) -> Vec<u8> {
+        let mut bytes = vec![0; i.serialized_size(h).unwrap()];
+        i.serialize(h, &mut bytes).unwrap();
+        bytes
+    }
+
+    /// An instance owns its FMU states: a freed one, another instance's or a made-up value
+    /// is refused with the reason; overwriting keeps the handle; freeing the instance frees
+    /// every state it still holds (the Box drop, checked by valgrind on the built FMUs).
+    #[test]
+    fn fmu_states_belong_to_the_instance_that_made_them() {
+        let mut a = initialized(Interface::CoSimulation);
+        let mut b = initialized(Interface::CoSimulation);
+        let h = a.get_fmu_state(None).unwrap();
+        let refused = |r: Result<(), Fault>| match r {
+            Err(Fault::Refused(m)) => m,
+            other => panic!("accepted: {other:?}"),
+        };
+        assert!(refused(b.set_fmu_state(h)).contains("belongs to another instance"));
+        a.do_step(0.0, 0.5).unwrap();
+        assert_eq!(a.get_fmu_state(Some(h)), Ok(h), "a non-NULL state is overwritten");
+        assert_eq!(a.saved_states(), 1);
+        let foreign = Handle::from_address(0x5555_0000).unwrap();
+        assert!(refused(a.set_fmu_state(foreign)).contains("foreign or corrupted pointer"));
+        assert!(matches!(a.get_fmu_state(Some(foreign)), Err(Fault::Refused(_))));
+        a.free_fmu_state(h).unwrap();
+        assert!(refused(a.set_fmu_state(h)).contains("was freed"));
+        assert!(refused(a.free_fmu_state(h)).contains("was freed"), "no double free");
+        assert_eq!(a.saved_states(), 0);
+        for _ in 0..5 {
+            a.get_fmu_state(None).unwrap();
+        }
+        assert_eq!(a.saved_states(), 5);
+        a.do_step(0.5, 0.5).unwrap();
+        assert_eq!(b.state(), State::StepComplete, "refusals changed nothing");
     }
 
     #[test]
@@ -198,12 +237,11 @@ mod tests {
         for interface in [Interface::CoSimulation, Interface::ModelExchange] {
             let mut a = initialized(interface);
             a.set_real(&[vr("k")], &[1.5]).unwrap();
-            let saved = a.snapshot().unwrap();
-            let bytes = saved.to_bytes();
-            assert_eq!(a.serialized_size(&saved), Ok(bytes.len()));
+            let saved = a.get_fmu_state(None).unwrap();
+            let bytes = serialized(&a, saved);
             let mut b = instance(interface);
-            let restored = b.deserialize(&bytes).unwrap();
-            b.restore(&restored).unwrap();
+            let restored = b.deserialize(&bytes, None).unwrap();
+            b.set_fmu_state(restored).unwrap();
             assert_eq!(b.state(), a.state());
             assert_eq!(real(&mut b, "der(x)").to_bits(), real(&mut a, "der(x)").to_bits());
         }
@@ -211,21 +249,21 @@ mod tests {
 
     #[test]
     fn a_state_of_the_other_interface_is_refused() {
-        let cs = initialized(Interface::CoSimulation);
+        let mut cs = initialized(Interface::CoSimulation);
         let mut me = initialized(Interface::ModelExchange);
-        let saved = cs.snapshot().unwrap();
-        let r = me.restore(&saved);
+        let saved = cs.get_fmu_state(None).unwrap();
+        let restored = me.deserialize(&serialized(&cs, saved), None).unwrap();
+        let r = me.set_fmu_state(restored);
         assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("CoSimulation instance")));
-        let restored = me.deserialize(&saved.to_bytes()).unwrap();
-        assert!(me.restore(&restored).is_err(), "also after serialization");
         assert_eq!(me.state(), State::EventMode);
     }
 
     #[test]
     fn truncated_corrupted_or_foreign_buffers_are_refused() {
-        let i = initialized(Interface::CoSimulation);
-        let bytes = i.snapshot().unwrap().to_bytes();
-        let refused = |b: &[u8]| match i.deserialize(b) {
+        let mut i = initialized(Interface::CoSimulation);
+        let h = i.get_fmu_state(None).unwrap();
+        let bytes = serialized(&i, h);
+        let mut refused = |b: &[u8]| match i.deserialize(b, None) {
             Err(Fault::Refused(m)) => m,
             _ => panic!("accepted a bad buffer"),
         };
@@ -241,14 +279,64 @@ mod tests {
         assert!(refused(b"PK\x03\x04 not a state at all, just some bytes").contains("header"));
         // every single-byte truncation and corruption is refused, never accepted or panicking
         for n in 0..bytes.len() {
-            assert!(i.deserialize(&bytes[..n]).is_err(), "prefix of {n} bytes accepted");
+            assert!(i.deserialize(&bytes[..n], None).is_err(), "prefix of {n} bytes accepted");
             let mut c = bytes.clone();
             c[n] = c[n].wrapping_add(1);
-            assert!(i.deserialize(&c).is_err(), "byte {n} changed and accepted");
+            assert!(i.deserialize(&c, None).is_err(), "byte {n} changed and accepted");
         }
         let mut longer = bytes.clone();
         longer.extend_from_slice(&[0; 16]);
-        assert!(i.deserialize(&longer).is_ok(), "bytes past the state's length are ignored");
+        assert!(i.deserialize(&longer, None).is_ok(), "bytes past the state's length are ignored");
+        assert_eq!(i.saved_states(), 2, "the refused buffers made no state");
+    }
+
+    /// A forged state with a valid checksum obeys the rules of fmi2SetReal and of
+    /// initialization, checked when it is deserialized (not at the next read).
+    #[test]
+    fn forged_states_with_a_valid_checksum_are_refused_at_deserialize() {
+        let mut i = initialized(Interface::CoSimulation);
+        i.do_step(0.0, 0.5).unwrap();
+        let h = i.get_fmu_state(None).unwrap();
+        let bytes = serialized(&i, h);
+        // layout of serialize.rs: header, GUID, interface, state, flags, time, stop, values
+        let flags = 8 + 4 + 8 + 4 + Dahlquist::INFO.guid.len() + 2;
+        let first_value = flags + 1 + 8 + 8 + 4;
+        let forge = |at: usize, patch: &[u8]| {
+            let mut b = bytes.clone();
+            b[at..at + patch.len()].copy_from_slice(patch);
+            crate::serialize::reseal(&mut b);
+            b
+        };
+        let mut refused = |b: Vec<u8>| match i.deserialize(&b, None) {
+            Err(Fault::Refused(m)) => m,
+            other => panic!("a forged state was accepted: {other:?}"),
+        };
+        let k = first_value; // k is the first settable variable
+        assert!(refused(forge(k, &(-1.0f64).to_le_bytes())).contains("k = -1 must be"));
+        assert!(refused(forge(k, &f64::NAN.to_le_bytes())).contains("k = NaN"));
+        let cleared = bytes[flags] & !8;
+        assert!(refused(forge(flags, &[cleared])).contains("initialized = false"));
+        assert_eq!(i.saved_states(), 1, "no forged state was kept");
+        assert!(i.deserialize(&forge(k, &2.0f64.to_le_bytes()), None).is_ok(), "a valid k");
+    }
+
+    /// Whatever a model computes, no value the importer reads after fmi2OK is infinite or
+    /// NaN: der(x) = -k x0 overflows and initialization is refused, naming it.
+    #[test]
+    fn a_model_value_that_overflows_is_refused_naming_the_variable() {
+        let mut i = instance(Interface::CoSimulation);
+        i.set_real(&[vr("k"), vr("x0")], &[1e300, 1e10]).unwrap();
+        i.enter_initialization_mode().unwrap();
+        let r = i.exit_initialization_mode();
+        assert!(matches!(r, Err(Fault::Error(m)) if m.contains("der(x) = -inf is not finite")));
+        i.reset().unwrap();
+        i.set_real(&[vr("x0")], &[10.0]).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        let r = i.set_real(&[vr("k")], &[1e308]);
+        let rolled_back = "der(x) = -inf is not finite (the model overflowed); the values were not";
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains(rolled_back)));
+        assert_eq!(real(&mut i, "k"), 1.0);
     }
 
     /// The one-copy path of fmi2GetReal answers exactly like reading one by one, and a run

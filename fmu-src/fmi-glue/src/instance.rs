@@ -5,10 +5,9 @@
 
 use model_description::Causality;
 
+use super::saved::{Handle, Saved};
 use super::state::{Func, Interface, State};
-use super::variables::{
-    event_indicators, states_and_derivatives, with_start_values, Variable, VariableKind,
-};
+use super::variables::{event_indicators, states_and_derivatives, with_start_values, Variable};
 use super::{Model, Phase, LOG_CATEGORIES};
 
 /// fmi2Status (section 2.1.3).
@@ -111,6 +110,45 @@ impl<M: Model> Core<M> {
             initialized: false,
         }
     }
+
+    /// What the next [`Model::update`] follows.
+    pub(super) fn phase(&self) -> Phase {
+        match (self.initialized, self.interface) {
+            (false, _) => Phase::Start,
+            (true, Interface::CoSimulation) => Phase::CoSimulation,
+            (true, Interface::ModelExchange) => Phase::ModelExchange,
+        }
+    }
+
+    /// [`Model::update`], then the one check of every model's values: all finite.
+    pub(super) fn update(&mut self) -> Result<(), String> {
+        let phase = self.phase();
+        self.model.update(phase)?;
+        all_finite(&self.model)
+    }
+}
+
+/// Every value of the model is finite (whatever the model computed: the importer reads
+/// these, and a step starts from them). A table-wide bit test, vectorized: no branch per
+/// value on the hot path.
+#[inline]
+pub(super) fn all_finite<M: Model>(model: &M) -> Result<(), String> {
+    const EXPONENT: u64 = 0x7FF0_0000_0000_0000;
+    let values = model.values();
+    let any =
+        values.iter().fold(0u64, |acc, x| acc | ((x.to_bits() & EXPONENT == EXPONENT) as u64));
+    if any == 0 {
+        return Ok(());
+    }
+    non_finite::<M>(values)
+}
+
+#[cold]
+#[inline(never)]
+fn non_finite<M: Model>(values: &[f64]) -> Result<(), String> {
+    let k = values.iter().position(|x| !x.is_finite()).unwrap_or(0);
+    let name = M::VARIABLES.get(k).map_or("?", |v| v.name);
+    Err(format!("{name} = {} is not finite (the model overflowed)", values[k]))
 }
 
 pub struct Instance<M> {
@@ -125,6 +163,8 @@ pub struct Instance<M> {
     derivatives: Box<[u32]>,
     /// value references of the event indicators
     indicators: Box<[u32]>,
+    /// the FMU states handed out and not yet freed: dropped with the instance
+    saved: Saved<M>,
 }
 
 /// For each value reference, the number of Real variables from it on without a gap.
@@ -181,6 +221,7 @@ impl<M: Model> Instance<M> {
             real_runs: real_runs(M::VARIABLES),
             derivatives: states.iter().map(|(_, d)| *d).collect(),
             indicators: event_indicators(M::VARIABLES).into_boxed_slice(),
+            saved: Saved::default(),
         })
     }
 
@@ -263,22 +304,12 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// What the next [`Model::update`] follows.
-    fn phase(&self) -> Phase {
-        match (self.core.initialized, self.core.interface) {
-            (false, _) => Phase::Start,
-            (true, Interface::CoSimulation) => Phase::CoSimulation,
-            (true, Interface::ModelExchange) => Phase::ModelExchange,
-        }
-    }
-
     /// Brings derived values up to date after a Set; in the error state getters show the
     /// values as they are, for debugging. A model that cannot be evaluated at the states a
     /// solver tries in continuous-time mode gives fmi2Discard (the solver may try others).
     fn refresh(&mut self) -> Result<(), Fault> {
         if self.core.dirty && self.core.state != State::Error {
-            let phase = self.phase();
-            self.core.model.update(phase).map_err(|e| match self.core.state {
+            self.core.update().map_err(|e| match self.core.state {
                 State::ContinuousTimeMode => Fault::Discard(e),
                 _ => Fault::Error(e),
             })?;
@@ -442,15 +473,8 @@ impl<M: Model> Instance<M> {
                 self.core.state.name()
             )));
         }
-        match v.kind {
-            VariableKind::Real { .. } if !x.is_finite() => {
-                Err(refused(format!("{} = {x} is not a finite number", v.name)))
-            }
-            VariableKind::Integer { min, max, .. } if x < min as f64 || x > max as f64 => {
-                Err(refused(format!("{} = {x} is outside [{min}, {max}]", v.name)))
-            }
-            _ => Ok(v),
-        }
+        v.check_value(x).map_err(refused)?;
+        Ok(v)
     }
 
     /// Stores checked values. While stepping, a tunable parameter the model refuses is
@@ -463,8 +487,7 @@ impl<M: Model> Instance<M> {
             self.core.dirty = true;
         }
         if let Some(before) = before {
-            let phase = self.phase();
-            if let Err(rule) = self.core.model.update(phase) {
+            if let Err(rule) = self.core.update() {
                 self.core.model = before;
                 return Err(refused(format!("{rule}; the values were not applied")));
             }
@@ -515,7 +538,12 @@ impl<M: Model> Instance<M> {
             }
         }
         self.refresh()?;
-        match self.core.model.step(h) {
+        let result = self.core.model.step(h);
+        if let Err(e) = all_finite(&self.core.model) {
+            // a model bug: its claim of a valid state is false, nothing can be trusted
+            return Err(Fault::Error(format!("{e} after a step from t = {t}")));
+        }
+        match result {
             Ok(()) => {
                 self.core.time = t + h;
                 Ok(())
@@ -560,16 +588,35 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// How many FMU states this instance holds (handed out and not freed).
+    pub fn saved_states(&self) -> usize {
+        self.saved.len()
+    }
+
+    /// Stores `core` in the state `into` names (a live state of this instance), or under a
+    /// new handle (section 2.1.8: a non-NULL *FMUstate is overwritten).
+    fn keep(&mut self, core: Core<M>, into: Option<Handle>) -> Result<Handle, Fault> {
+        match into {
+            Some(h) => {
+                *self.saved.get_mut(h).map_err(refused)? = core;
+                Ok(h)
+            }
+            None => Ok(self.saved.insert(core)),
+        }
+    }
+
     /// fmi2GetFMUstate: a copy of everything but the logger.
-    pub fn snapshot(&self) -> Result<Core<M>, Fault> {
+    pub fn get_fmu_state(&mut self, into: Option<Handle>) -> Result<Handle, Fault> {
         self.require(Func::GetFMUstate)?;
+        let handle = self.keep(self.core.clone(), into)?;
         self.event(|| format!("FMU state saved at t = {}", self.core.time));
-        Ok(self.core.clone())
+        Ok(handle)
     }
 
     /// fmi2SetFMUstate: also leaves the error state (section 2.1.3).
-    pub fn restore(&mut self, saved: &Core<M>) -> Result<(), Fault> {
+    pub fn set_fmu_state(&mut self, handle: Handle) -> Result<(), Fault> {
         self.require(Func::SetFMUstate)?;
+        let saved = self.saved.get(handle).map_err(refused)?;
         if saved.interface != self.core.interface {
             return Err(refused(format!(
                 "the FMU state was taken from a {:?} instance, this one is {:?}",
@@ -581,16 +628,22 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// fmi2FreeFMUstate.
+    pub fn free_fmu_state(&mut self, handle: Handle) -> Result<(), Fault> {
+        self.require(Func::FreeFMUstate)?;
+        self.saved.remove(handle).map(drop).map_err(refused)
+    }
+
     /// fmi2SerializedFMUstateSize.
-    pub fn serialized_size(&self, saved: &Core<M>) -> Result<usize, Fault> {
+    pub fn serialized_size(&self, handle: Handle) -> Result<usize, Fault> {
         self.require(Func::SerializedFMUstateSize)?;
-        Ok(saved.to_bytes().len())
+        Ok(self.saved.get(handle).map_err(refused)?.to_bytes().len())
     }
 
     /// fmi2SerializeFMUstate into a buffer of at least the serialized size.
-    pub fn serialize(&self, saved: &Core<M>, out: &mut [u8]) -> Result<(), Fault> {
+    pub fn serialize(&self, handle: Handle, out: &mut [u8]) -> Result<(), Fault> {
         self.require(Func::SerializeFMUstate)?;
-        let bytes = saved.to_bytes();
+        let bytes = self.saved.get(handle).map_err(refused)?.to_bytes();
         if out.len() < bytes.len() {
             let msg = format!("buffer of {} bytes, the state needs {}", out.len(), bytes.len());
             return Err(refused(msg));
@@ -599,10 +652,13 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// fmi2DeSerializeFMUstate: refuses truncated, corrupted or foreign buffers.
-    pub fn deserialize(&self, bytes: &[u8]) -> Result<Core<M>, Fault> {
+    /// fmi2DeSerializeFMUstate: refuses truncated, corrupted, foreign or invalid buffers
+    /// (the values obey the rules of fmi2SetReal and initialization, see
+    /// [`Core::from_bytes`]).
+    pub fn deserialize(&mut self, bytes: &[u8], into: Option<Handle>) -> Result<Handle, Fault> {
         self.require(Func::DeSerializeFMUstate)?;
-        Core::from_bytes(bytes).map_err(refused)
+        let core = Core::from_bytes(bytes).map_err(refused)?;
+        self.keep(core, into)
     }
 
     /// fmi2EnterEventMode.

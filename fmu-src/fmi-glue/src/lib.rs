@@ -6,7 +6,8 @@
 //!   states.
 //! - [`variables`]: the one table of variables a model declares (names, causality, units,
 //!   start values and accessors); value references are positions in that table.
-//! - [`instance`]: the safe implementation of every FMI function.
+//! - [`instance`]: the safe implementation of every FMI function; [`saved`]: the FMU
+//!   states an instance owns; [`serialize`]: their byte format.
 //! - [`abi`]: what the `extern "C"` trampolines call: pointer checks, panic guards and the
 //!   importer's logger; all `unsafe` and raw pointers live there.
 //! - `export.rs`: the [`export_fmi2!`] macro that emits the trampolines.
@@ -21,6 +22,7 @@ mod dahlquist;
 mod export;
 pub mod fmi2_types;
 pub mod instance;
+pub mod saved;
 pub mod serialize;
 pub mod state;
 pub mod variables;

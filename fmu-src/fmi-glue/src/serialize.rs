@@ -108,31 +108,49 @@ impl<M: Model> Core<M> {
             return Err(format!("{} values, this FMU has {}", values.len(), settable.len()));
         }
         for (i, x) in settable.iter().zip(&values) {
-            let v = &M::VARIABLES[*i];
-            if !x.is_finite() {
-                return Err(format!("{} = {x} in the state is not finite", v.name));
-            }
-            if !v.is_real() && (x.fract() != 0.0 || x.abs() > i32::MAX as f64) {
-                return Err(format!("{} = {x} in the state is not an Integer", v.name));
-            }
+            M::VARIABLES[*i].check_value(*x).map_err(|e| format!("{e} in the state"))?;
             core.model.values_mut()[*i] = *x;
         }
         let x = r.list()?;
-        if x.iter().any(|v| !v.is_finite()) || !time.is_finite() {
+        if x.iter().any(|v| !v.is_finite()) || !time.is_finite() || stop.is_nan() {
             return Err("the state holds a non-finite number".into());
         }
         core.model.set_continuous_state(&x)?;
         if r.at != body.len() {
             return Err(format!("{} bytes after the state's end", body.len() - r.at));
         }
+        let initialized = flags & 8 != 0;
+        let before_end_of_init = matches!(state, State::Instantiated | State::InitializationMode);
+        if state != State::Error && initialized == before_end_of_init {
+            return Err(format!(
+                "the state says {} and initialized = {initialized}: a forged state",
+                state.name()
+            ));
+        }
         core.state = state;
         core.time = time;
         core.stop_time = (flags & 1 != 0).then_some(stop);
-        core.dirty = true; // derived quantities are recomputed from what was restored
         core.wants_to_terminate = flags & 4 != 0;
-        core.initialized = flags & 8 != 0;
+        core.initialized = initialized;
+        // The rules of initialization and fmi2SetReal hold for what is restored: an
+        // initialized state is evaluated now (a state before initialization ends is
+        // checked at fmi2ExitInitializationMode, like values set then).
+        if initialized && state != State::Error {
+            core.update().map_err(|e| format!("the state breaks a rule of the model: {e}"))?;
+            core.dirty = false;
+        } else {
+            core.dirty = true;
+        }
         Ok(core)
     }
+}
+
+/// Recomputes the checksum of a serialized state (tests forge states with it).
+#[cfg(test)]
+pub(crate) fn reseal(bytes: &mut [u8]) {
+    let n = bytes.len() - 8;
+    let sum = fnv1a(&bytes[..n]);
+    bytes[n..].copy_from_slice(&sum.to_le_bytes());
 }
 
 struct Reader<'a> {

@@ -213,6 +213,22 @@ impl Variable {
         }
     }
 
+    /// The rule of fmi2SetReal and fmi2SetInteger for a value of this variable: a finite
+    /// Real, an Integer within [min, max]. The same rule holds for a restored FMU state.
+    pub fn check_value(&self, x: f64) -> Result<(), String> {
+        match self.kind {
+            VariableKind::Real { .. } if !x.is_finite() => {
+                Err(format!("{} = {x} is not a finite number", self.name))
+            }
+            VariableKind::Integer { min, max, .. }
+                if !(x >= min as f64 && x <= max as f64 && x.fract() == 0.0) =>
+            {
+                Err(format!("{} = {x} is outside [{min}, {max}]", self.name))
+            }
+            _ => Ok(()),
+        }
+    }
+
     pub fn type_name(&self) -> &'static str {
         match self.kind {
             VariableKind::Real { .. } => "Real",

@@ -129,21 +129,27 @@ impl ClosedLoop {
         }
         Invalid::check(InitialEstimate, init.a_hat, Rule::FiniteAndPositive)?;
         let (x, y, theta) = self.path.pose_from_errors(init.e_y, init.e_theta);
-        // A pose past the centre projects to the far side of the path: check the request.
+        // A pose past the centre projects to the far side of the path: check the request,
+        // then that the pose projects back to it. The projection's e_y = R - |P| carries the
+        // rounding of coordinates of size R (eq. 17), hence the tolerance.
         let c_r = self.path.curvature_at_start();
-        let refuse = || {
-            let singular = Singular { e_y: init.e_y, curvature: c_r };
+        let past = |e_y| {
+            let singular = Singular { e_y, curvature: c_r };
             Invalid::new(InitialLateralError, init.e_y, Rule::PastTheCentre(singular))
         };
         if 1.0 - c_r * init.e_y <= 0.0 {
-            return Err(refuse());
+            return Err(past(init.e_y));
         }
-        let projection = self
-            .path
-            .project(x, y, &Heading::new(theta), self.path.start_branch())
-            .ok()
-            .filter(|p| (p.e_y - init.e_y).abs() <= 1e-9 * (1.0 + init.e_y.abs()))
-            .ok_or_else(refuse)?;
+        let p = self.path.project_continued(x, y, &Heading::new(theta), self.path.start_branch());
+        if !(x.is_finite() && y.is_finite() && p.e_y.is_finite()) {
+            let what = "the start pose's distance from the path (eq. 17)";
+            return Err(Invalid::new(InitialLateralError, init.e_y, Rule::Overflows(what)));
+        }
+        let tolerance = 1e-9 * (1.0 + init.e_y.abs()) + 8.0 * f64::EPSILON * (x.abs() + y.abs());
+        if p.clearance() <= 0.0 || (p.e_y - init.e_y).abs() > tolerance {
+            return Err(past(p.e_y));
+        }
+        let projection = p;
         let rho_hat = 1.0 / init.a_hat;
         // omega_d(0) does not depend on omega itself (eq. 22)
         let meas = Measurement { projection, v: init.v, omega: 0.0 };
@@ -315,5 +321,25 @@ mod tests {
             assert!(err.to_string().contains("1 - c_r e_y"), "{err}");
         }
         assert!(cl.initial_state(&InitialErrors { e_y: -3.0, ..PAPER }).is_ok());
+    }
+
+    /// Issue 8, point 2: a large circle is a legal path. The start's e_y = R - |P| rounds at
+    /// the size of R, which the consistency check allows for; past MAX_RADIUS, or for a
+    /// pose whose distance overflows, the refusal names the overflow.
+    #[test]
+    fn large_radii_start_and_overflow_is_named_as_overflow() {
+        let mut cl = paper_loop(0.0);
+        for radius in [1e7, 1e8, 1e10, 1e150] {
+            cl.path = Path::Circle { radius };
+            let init = InitialErrors { e_y: 0.01, ..PAPER };
+            let s = cl.initial_state(&init).unwrap_or_else(|e| panic!("R = {radius}: {e}"));
+            let (_, o) = cl.evaluate(&s, 1.0).unwrap();
+            assert!((o.e_y - 0.01).abs() <= 4.0 * f64::EPSILON * radius, "R = {radius}: {o:?}");
+        }
+        let err = Path::from_parameters(0, 1e308).unwrap_err().to_string();
+        assert!(err.starts_with("R = 1e308 must be at most 1e150") && err.contains("overflows"));
+        cl.path = Path::Circle { radius: 2.0 };
+        let err = cl.initial_state(&InitialErrors { e_y: -1e300, ..PAPER }).unwrap_err();
+        assert_eq!(err.rule, Rule::Overflows("the start pose's distance from the path (eq. 17)"));
     }
 }

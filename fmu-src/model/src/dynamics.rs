@@ -102,18 +102,34 @@ pub struct PlantRates {
 }
 
 impl Plant {
+    /// Also refuses parameters that are each in range but together overflow a constant of
+    /// eq. (5), (13) or (14), naming the parameter furthest from 1.
     pub fn new(params: RobotParams) -> Result<Self, Invalid> {
+        use Quantity::*;
         params.validate()?;
-        // m r^2 / 4 beyond about 1e154 overflows det M: nalgebra then returns a NaN inverse
-        let singular = Invalid::new(Quantity::Inertia, params.j, Rule::SingularInertia);
-        let m_inv = params
-            .mass_matrix()
+        let RobotParams { m, j, b, r, c } = params;
+        let overflow =
+            |what, among: &[(Quantity, f64)]| Err(Invalid::culprit(among, Rule::Overflows(what)));
+        if !(r / b).is_finite() {
+            return overflow("r / b of eq. (5)", &[(WheelRadius, r), (WheelBase, b)]);
+        }
+        let coriolis = m * c * r * r * r / (b * b);
+        if !coriolis.is_finite() {
+            let among = [(Mass, m), (CentreOfMassOffset, c), (WheelRadius, r), (WheelBase, b)];
+            return overflow("m c r^3 / b^2, the coefficient of H in eq. (14)", &among);
+        }
+        let inertia = [(Mass, m), (Inertia, j), (WheelRadius, r), (WheelBase, b)];
+        let mass = params.mass_matrix();
+        if !mass.iter().all(|x| x.is_finite()) {
+            return overflow("the inertia matrix M of eq. (13)", &inertia);
+        }
+        // det M overflows (m r^2 / 4 beyond about 1e154) or vanishes: nalgebra then returns
+        // a NaN inverse or none
+        let m_inv = mass
             .try_inverse()
             .filter(|inv| inv.iter().all(|x| x.is_finite()))
-            .ok_or(singular)?;
-        let (r, b) = (params.r, params.b);
+            .ok_or_else(|| Invalid::culprit(&inertia, Rule::SingularInertia))?;
         let wheels_to_body = Matrix2::new(r / 2.0, r / 2.0, r / b, -r / b);
-        let coriolis = params.m * params.c * r * r * r / (b * b);
         Ok(Self { params, m_inv, wheels_to_body, coriolis })
     }
 
@@ -272,6 +288,26 @@ mod tests {
         let p = RobotParams { m: 3.6e281, ..robot(0.0) };
         let err = Plant::new(p).unwrap_err();
         assert_eq!(err.rule, Rule::SingularInertia, "{err}");
+        assert_eq!(err.quantity, Quantity::Mass, "{err}");
         assert!(Plant::new(robot(0.0)).is_ok());
+    }
+
+    /// Issue 8, point 1: each parameter in range, yet a constant of eq. (5), (13) or (14)
+    /// overflows; the message names the parameter that does it, in exponent notation.
+    #[test]
+    fn parameters_that_overflow_a_constant_are_refused_naming_the_cause() {
+        let cases = [
+            (
+                RobotParams { b: 5e-324, ..robot(0.05) },
+                "b = 5e-324 makes r / b of eq. (5) overflow",
+            ),
+            (RobotParams { r: 1e308, ..robot(0.05) }, "r = 1e308 makes r / b of eq. (5) overflow"),
+            (RobotParams { r: 1e120, ..robot(0.05) }, "r = 1e120 makes m c r^3 / b^2"),
+            (RobotParams { j: 1e308, ..robot(0.0) }, "J = 1e308 makes the inertia matrix M"),
+        ];
+        for (p, expected) in cases {
+            let err = Plant::new(p).unwrap_err().to_string();
+            assert!(err.starts_with(expected), "{err}");
+        }
     }
 }

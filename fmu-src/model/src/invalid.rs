@@ -68,6 +68,28 @@ pub enum Rule {
     PastTheCentre(Singular),
     /// the inertia matrix M of eq. (13) cannot be inverted
     SingularInertia,
+    /// with the other parameters, the value makes the named expression overflow f64
+    Overflows(&'static str),
+    /// at most `bound` (`why`)
+    AtMost {
+        bound: f64,
+        why: &'static str,
+    },
+}
+
+/// A number in a message: in exponent notation when it is large or small, so that 1e308
+/// is not 309 digits.
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a.is_finite() && a != 0.0 && !(1e-4..1e7).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
 }
 
 impl fmt::Display for Rule {
@@ -77,11 +99,13 @@ impl fmt::Display for Rule {
             Rule::FiniteAndPositive => write!(f, "must be finite and > 0"),
             Rule::FiniteAndNonNegative => write!(f, "must be finite and >= 0"),
             Rule::AtLeast { what, bound, why } => {
-                write!(f, "must be at least {what} = {bound} ({why})")
+                write!(f, "must be at least {what} = {} ({why})", Num(*bound))
             }
             Rule::OneOf(choices) => write!(f, "must be {choices}"),
             Rule::PastTheCentre(s) => write!(f, "puts the start pose past the centre: {s}"),
             Rule::SingularInertia => write!(f, "makes the inertia matrix M of eq. (13) singular"),
+            Rule::Overflows(what) => write!(f, "makes {what} overflow"),
+            Rule::AtMost { bound, why } => write!(f, "must be at most {} ({why})", Num(*bound)),
         }
     }
 }
@@ -106,6 +130,7 @@ impl Invalid {
             Rule::FiniteAndPositive => value.is_finite() && value > 0.0,
             Rule::FiniteAndNonNegative => value.is_finite() && value >= 0.0,
             Rule::AtLeast { bound, .. } => value >= bound,
+            Rule::AtMost { bound, .. } => value <= bound,
             _ => false,
         };
         if ok {
@@ -115,9 +140,21 @@ impl Invalid {
         }
     }
 
+    /// `rule` blamed on the one of `among` furthest from 1 in order of magnitude (the
+    /// quantity that makes an expression of them overflow or vanish); zeros are skipped.
+    pub fn culprit(among: &[(Quantity, f64)], rule: Rule) -> Invalid {
+        let magnitude = |x: f64| if x == 0.0 { -1.0 } else { x.abs().log2().abs() };
+        let (quantity, value) = among
+            .iter()
+            .copied()
+            .max_by(|a, b| magnitude(a.1).total_cmp(&magnitude(b.1)))
+            .unwrap_or((Quantity::Mass, f64::NAN));
+        Invalid { quantity, value, rule }
+    }
+
     /// The message with the quantity called `name` (a binding's variable name).
     pub fn message(&self, name: &str) -> String {
-        format!("{name} = {} {}", self.value, self.rule)
+        format!("{name} = {} {}", Num(self.value), self.rule)
     }
 }
 

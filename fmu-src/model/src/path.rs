@@ -65,6 +65,13 @@ impl std::fmt::Display for Singular {
     }
 }
 
+/// The largest circle radius: the projection squares coordinates of about R (eq. 17), which
+/// overflow f64 beyond 1.3e154. (Past 1e7 m a circle is a line to within a micrometre over
+/// ten metres of path.)
+pub const MAX_RADIUS: f64 = 1e150;
+const OVERFLOW: &str =
+    "x^2 + y^2 of the projection, eq. (17), overflows beyond; a line is path_type = 1";
+
 /// Wraps an angle to (-pi, pi].
 pub fn wrap_angle(a: f64) -> f64 {
     let w = a - 2.0 * PI * ((a + PI) / (2.0 * PI)).floor();
@@ -93,7 +100,12 @@ impl Path {
     pub fn validate(&self) -> Result<(), Invalid> {
         match *self {
             Path::Circle { radius } => {
-                Invalid::check(Quantity::PathRadius, radius, Rule::FiniteAndPositive)
+                Invalid::check(Quantity::PathRadius, radius, Rule::FiniteAndPositive)?;
+                Invalid::check(
+                    Quantity::PathRadius,
+                    radius,
+                    Rule::AtMost { bound: MAX_RADIUS, why: OVERFLOW },
+                )
             }
             Path::Line => Ok(()),
         }

@@ -1,0 +1,125 @@
+//! The FMU states an instance handed out (fmi2GetFMUstate, fmi2DeSerializeFMUstate): owned
+//! by the instance, freed with it (section 2.1.5: fmi2FreeInstance frees all memory the
+//! FMU's functions allocated), and named to the importer by a [`Handle`], a number that is
+//! never an address. A foreign, freed or forged fmi2FMUstate is therefore looked up, never
+//! read: it is refused with a message that says which of these it is.
+
+use std::collections::BTreeMap;
+use std::num::NonZeroUsize;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use super::instance::Core;
+use super::Model;
+
+/// The value of an fmi2FMUstate this glue hands out. The high bits lie in the kernel's half
+/// of the address space (no user-space pointer has them), then come bits of the FMU's GUID,
+/// then a per-library counter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Handle(NonZeroUsize);
+
+#[cfg(target_pointer_width = "64")]
+mod layout {
+    pub const MARK: usize = 0xFA5E << 48;
+    pub const MARK_MASK: usize = 0xFFFF << 48;
+    pub const SALT_SHIFT: u32 = 32;
+    pub const SALT_MASK: usize = 0xFFFF << SALT_SHIFT;
+    pub const COUNTER_MASK: usize = 0xFFFF_FFFF;
+}
+
+#[cfg(target_pointer_width = "32")]
+mod layout {
+    pub const MARK: usize = 0b11 << 30;
+    pub const MARK_MASK: usize = 0b11 << 30;
+    pub const SALT_SHIFT: u32 = 24;
+    pub const SALT_MASK: usize = 0x3F << SALT_SHIFT;
+    pub const COUNTER_MASK: usize = 0xFF_FFFF;
+}
+
+use layout::*;
+
+/// Counts the handles of this library (one per loaded FMU binary), across its instances.
+static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+/// The GUID's bits in a handle: tells this FMU's states from another's of this glue.
+pub fn salt(guid: &str) -> usize {
+    let h = guid
+        .bytes()
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3));
+    ((h as usize) << SALT_SHIFT) & SALT_MASK
+}
+
+impl Handle {
+    /// The handle an fmi2FMUstate value stands for; `None` for NULL.
+    pub fn from_address(address: usize) -> Option<Handle> {
+        NonZeroUsize::new(address).map(Handle)
+    }
+
+    pub fn address(self) -> usize {
+        self.0.get()
+    }
+}
+
+/// The FMU states of one instance, by handle.
+pub struct Saved<M> {
+    states: BTreeMap<Handle, Core<M>>,
+}
+
+impl<M: Model> Default for Saved<M> {
+    fn default() -> Self {
+        Saved { states: BTreeMap::new() }
+    }
+}
+
+impl<M: Model> Saved<M> {
+    /// Keeps `core` under a handle no other live state of this library has.
+    pub fn insert(&mut self, core: Core<M>) -> Handle {
+        let base = MARK | salt(M::INFO.guid);
+        let handle = loop {
+            let n = COUNTER.fetch_add(1, Ordering::Relaxed).wrapping_add(1) & COUNTER_MASK;
+            let h = Handle(NonZeroUsize::new(base | n).expect("MARK is not zero"));
+            if n != 0 && !self.states.contains_key(&h) {
+                break h;
+            }
+        };
+        self.states.insert(handle, core);
+        handle
+    }
+
+    pub fn get(&self, handle: Handle) -> Result<&Core<M>, String> {
+        self.states.get(&handle).ok_or_else(|| self.unknown(handle))
+    }
+
+    pub fn get_mut(&mut self, handle: Handle) -> Result<&mut Core<M>, String> {
+        match self.states.contains_key(&handle) {
+            true => Ok(self.states.get_mut(&handle).expect("present")),
+            false => Err(self.unknown(handle)),
+        }
+    }
+
+    pub fn remove(&mut self, handle: Handle) -> Result<Core<M>, String> {
+        self.states.remove(&handle).ok_or_else(|| self.unknown(handle))
+    }
+
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    /// Why `handle` is not a state of this instance.
+    #[cold]
+    fn unknown(&self, handle: Handle) -> String {
+        let a = handle.address();
+        let why = if a & MARK_MASK != MARK {
+            "it is not an FMU state this FMU handed out (a foreign or corrupted pointer)"
+        } else if a & SALT_MASK != salt(M::INFO.guid) {
+            "it is an FMU state of another FMU"
+        } else {
+            "it was freed, or belongs to another instance of this FMU (fmi2SerializeFMUstate \
+             moves a state between instances)"
+        };
+        format!("FMUstate {a:#x} is not a live FMU state of this instance: {why}")
+    }
+}
