@@ -136,6 +136,12 @@ RULES = [
     ({"c": 1.0}, "must be at least m c^2"),
     ({"e_y_0": 2.0}, "1 - c_r e_y = 0 <= 0"),
     ({"e_y_0": 3.0}, "e_y_0 = 3"),
+    # issue 8, points 1 and 2: overflow is named as overflow, numbers in exponent notation
+    ({"b": 5e-324}, "b = 5e-324 makes r / b of eq. (5) overflow"),
+    ({"r": 1e308}, "r = 1e308 makes r / b of eq. (5) overflow"),
+    ({"path_radius": 1e308}, "path_radius = 1e308 must be at most 1e150 (x^2 + y^2 of the "
+                             "projection, eq. (17), overflows beyond"),
+    ({"e_y_0": -1e300}, "e_y_0 = -1e300 makes the start pose's distance from the path"),
 ]
 
 
@@ -156,6 +162,34 @@ def case_nonphysical_parameters_are_refused_with_the_rule(lib):
     s.initialize()
     assert s.step(0.0, 0.1) == OK
     s.free()
+
+
+def case_a_huge_circle_starts_and_follows_like_the_line(lib):
+    """Issue 8, point 2: radii of 1e8 and 1e10 m are legal (the start's e_y = R - |P| rounds
+    at the size of R); over 10 s such a circle is the straight line to within the path's
+    deviation s^2 / (2 R) and that rounding."""
+    def errors(**values):
+        s = Instance(lib)
+        s.initialize(e_y_0=0.01, **values)
+        start = s.get("e_y", "e_theta")
+        end = run_to(s, 10.0, 0.1)
+        s.free()
+        return start, [end[OUTPUTS.index(n)] for n in ("e_y", "e_theta", "e_omega", "v")]
+
+    i = (C.c_int * 1)(1)
+    line = Instance(lib)
+    assert line.f("fmi2SetInteger", vrs(lib.vr["path_type"]), 1, i) == OK
+    line.initialize(e_y_0=0.01)
+    line_end = run_to(line, 10.0, 0.1)
+    line_end = [line_end[OUTPUTS.index(n)] for n in ("e_y", "e_theta", "e_omega", "v")]
+    # at 1e10 m the pose's absolute coordinates keep increments to ulp(1e10) = 2e-6 m per
+    # internal step: the run is that much noisier, still as close as 1e-3
+    for radius, within in ((1e8, None), (1e10, 1e-3)):
+        start, end = errors(path_radius=radius)
+        assert abs(start[0] - 0.01) <= 4 * 2.2e-16 * radius and abs(start[1] - 0.2) < 1e-9
+        deviation = 10.0 ** 2 / (2 * radius) + 8 * 2.2e-16 * radius
+        bound = within or 10 * deviation + 1e-9
+        assert all(abs(a - b) <= bound for a, b in zip(end, line_end)), (radius, end, line_end)
 
 
 def case_tunable_parameters_are_checked_while_stepping(lib):

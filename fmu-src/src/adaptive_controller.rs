@@ -11,6 +11,7 @@ use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::controller::{Control, Controller, Gains, Measurement};
 use diffdrive_model::path::{Heading, Path, LEAST_CLEARANCE};
+use diffdrive_model::{Invalid, Quantity, Rule};
 
 const N: usize = VARIABLES.len();
 
@@ -60,10 +61,8 @@ impl AdaptivePathController {
         };
         gains.validate().map_err(cat::named)?;
         let (m, r) = (v[const { at("m") }], v[const { at("r") }]);
-        for (name, x) in [("m", m), ("r", r)] {
-            if !(x.is_finite() && x > 0.0) {
-                return Err(format!("{name} = {x} must be finite and > 0"));
-            }
+        for (q, x) in [(Quantity::Mass, m), (Quantity::WheelRadius, r)] {
+            Invalid::check(q, x, Rule::FiniteAndPositive).map_err(cat::named)?;
         }
         self.controller = Controller { gains, mass_times_radius: m * r };
         Ok(())
@@ -134,9 +133,8 @@ impl Model for AdaptivePathController {
         self.build()?;
         if phase == Phase::Start {
             let a_hat_0 = self.values[const { at("a_hat_0") }];
-            if !(a_hat_0.is_finite() && a_hat_0 > 0.0) {
-                return Err(format!("a_hat_0 = {a_hat_0} must be finite and > 0"));
-            }
+            Invalid::check(Quantity::InitialEstimate, a_hat_0, Rule::FiniteAndPositive)
+                .map_err(cat::named)?;
             // before the first sample there is no history: the branch is the measurement's
             let (x, y) = (self.values[const { at("x") }], self.values[const { at("y") }]);
             let (bx, by) = self.path.branch_at(x, y).unwrap_or(self.path.start_branch());

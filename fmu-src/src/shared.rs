@@ -4,6 +4,7 @@
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
 use crate::fmi::StepFailure;
+use diffdrive_model::Num;
 
 const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
     Unit { name, base: BaseUnit { kg, m, s, rad } }
@@ -51,9 +52,11 @@ pub fn check_substeps(h: f64, h_max: f64) -> Result<(), StepFailure> {
     // one division on the hot path; the integrator counts its substeps itself
     if h / h_max > MAX_SUBSTEPS as f64 {
         let message = format!(
-            "a step of {h} s needs {:e} internal steps of h_max = {h_max} s, more than \
+            "a step of {} s needs {:e} internal steps of h_max = {} s, more than \
              {MAX_SUBSTEPS}: take shorter communication steps",
-            (h / h_max).ceil()
+            Num(h),
+            (h / h_max).ceil(),
+            Num(h_max)
         );
         return Err(StepFailure { advanced: 0.0, message, retry: true });
     }

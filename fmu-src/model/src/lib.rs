@@ -16,4 +16,4 @@ pub mod integrator;
 mod invalid;
 pub mod path;
 
-pub use invalid::{Invalid, Quantity, Rule};
+pub use invalid::{Invalid, Num, Quantity, Rule};

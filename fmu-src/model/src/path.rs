@@ -6,7 +6,7 @@
 
 use std::f64::consts::PI;
 
-use crate::{Invalid, Quantity, Rule};
+use crate::{Invalid, Num, Quantity, Rule};
 
 /// A smooth planar reference path, parameterised by arc length s (s = 0 at the start point).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -58,9 +58,9 @@ impl std::fmt::Display for Singular {
             f,
             "the robot is at or past the path's centre of curvature: 1 - c_r e_y = {} <= 0 \
              (e_y = {} m, c_r = {} 1/m), eq. (20) is singular",
-            1.0 - self.curvature * self.e_y,
-            self.e_y,
-            self.curvature
+            Num(1.0 - self.curvature * self.e_y),
+            Num(self.e_y),
+            Num(self.curvature)
         )
     }
 }

@@ -272,9 +272,23 @@ impl Run<'_> {
         expect!((f.fmi2SetFMUstate)(c, other), OK);
         expect!((f.fmi2DoStep)(c, 0.5, 0.5, 1), OK);
         expect!((f.fmi2SetFMUstate)(c, null_mut()), ERROR);
+        let freed = state;
         expect!((f.fmi2FreeFMUstate)(c, &mut state), OK);
         expect!((f.fmi2FreeFMUstate)(c, &mut other), OK);
         expect!((f.fmi2FreeFMUstate)(c, &mut other), OK); // NULL again: no-op
+
+        // a freed state, and made-up ones: looked up, never read
+        let mut again = freed;
+        expect!((f.fmi2FreeFMUstate)(c, &mut again), ERROR);
+        expect!((f.fmi2SetFMUstate)(c, freed), ERROR);
+        expect!((f.fmi2SetFMUstate)(c, bytes.as_mut_ptr() as *mut c_void), ERROR);
+        expect!((f.fmi2SetFMUstate)(c, 8 as *mut c_void), ERROR);
+        // states the importer never frees are freed with the instance (section 2.1.5)
+        for _ in 0..3 {
+            let mut kept: *mut c_void = null_mut();
+            expect!((f.fmi2GetFMUstate)(c, &mut kept), OK);
+            expect!((f.fmi2DeSerializeFMUstate)(c, bytes.as_ptr(), size, &mut null_mut()), OK);
+        }
         (f.fmi2FreeInstance)(c);
         if self.has("e_y_0") {
             self.robot_singularity();

@@ -1,0 +1,212 @@
+"""Issue 8's hostile cases that apply to every FMU: extreme parameters, FMU-state ownership
+(foreign, freed, other-FMU and other-instance states), forged serialized states, unfreed
+states at fmi2FreeInstance. `python state_cases.py FMU CASE`; test_state_cases.py runs each
+in its own process, per FMU and platform. Value references come from the model description."""
+import ctypes as C
+import math
+import os
+import pathlib
+import struct
+import sys
+
+from raw_fmu import DISCARD, ERROR, OK, Instance, Library, vrs
+
+FMUS = pathlib.Path(__file__).resolve().parent.parent / "target" / "fmu"
+EXTREMES = [5e-324, -5e-324, 1e-300, 1e300, -1e300, 1e308, -1e308]
+
+
+def reals_of(lib):
+    return [v for v in lib.md.modelVariables if v.type == "Real"]
+
+
+def assert_all_finite(s, lib, context):
+    real = reals_of(lib)
+    out = (C.c_double * len(real))()
+    status = s.f("fmi2GetReal", vrs(*[v.valueReference for v in real]), len(real), out)
+    assert status == OK, (context, status, lib.text()[-500:])
+    bad = [(v.name, x) for v, x in zip(real, out) if not math.isfinite(x)]
+    assert not bad, (context, bad)
+
+
+def case_extreme_parameters_never_give_non_finite_values(lib):
+    """Point 1: every settable Real at each extreme finite value: initialization is refused
+    with a message, or every value is finite, after it and after each OK or Discard step."""
+    settable = [v for v in reals_of(lib) if v.causality in ("parameter", "input")
+                and v.variability != "constant"]
+    for v in settable:
+        for x in EXTREMES:
+            s = Instance(lib)
+            s.f("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0)
+            assert s.set(**{v.name: x}) == OK
+            assert s.f("fmi2EnterInitializationMode") == OK
+            before = len(lib.messages)
+            status = s.f("fmi2ExitInitializationMode")
+            if status == ERROR:
+                message = lib.messages[-1][4]
+                assert len(lib.messages) > before and "nan" not in message.lower(), message
+                assert len(message) < 400, f"a number printed in full: {message}"
+            else:
+                assert status == OK, (v.name, x, status)
+                assert_all_finite(s, lib, (v.name, x, "after initialization"))
+                t = 0.0
+                for _ in range(4):
+                    status = s.step(t, 0.5)
+                    assert status in (OK, DISCARD), (v.name, x, status, lib.text()[-300:])
+                    assert_all_finite(s, lib, (v.name, x, "after a step", status))
+                    if status != OK:
+                        break
+                    t += 0.5
+            s.free()
+
+
+def case_unfreed_fmu_states_are_freed_with_the_instance(lib):
+    """Point 3: section 2.1.5, fmi2FreeInstance frees all memory of the instance; 20 000
+    instances that each leave 5 FMU states unfreed do not grow the process."""
+    if os.environ.get("FMU_PLATFORM", "linux64") != "linux64":
+        return  # the resident size is this process's only on linux64 (valgrind: memcheck)
+
+    def cycles(n):
+        for _ in range(n):
+            s = Instance(lib)
+            for _ in range(5):
+                state = C.c_void_p()
+                assert s.f("fmi2GetFMUstate", C.byref(state)) == OK
+            s.free()
+
+    def resident_mb():
+        return int(open("/proc/self/statm").read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 1e6
+
+    cycles(2000)  # allocator warm-up
+    before = resident_mb()
+    cycles(20000)
+    grown = resident_mb() - before
+    assert grown < 4.0, f"the process grew by {grown:.1f} MB"
+
+
+def other_fmu(lib):
+    names = (FMUS / "fmus.txt").read_text().split()
+    other = next(n for n in names if n != lib.md.modelName)
+    return Library(str(FMUS / f"{other}.fmu"))
+
+
+def case_foreign_freed_and_other_instance_states_are_refused(lib):
+    """Point 4: an fmi2FMUstate of another FMU, of another instance, a freed one or any
+    made-up pointer gets fmi2Error with the reason; the instance goes on."""
+    s = Instance(lib)
+    s.initialize()
+    other_lib = other_fmu(lib)
+    other = Instance(other_lib, name=b"other")
+    other.initialize()
+    theirs = C.c_void_p()
+    assert other.f("fmi2GetFMUstate", C.byref(theirs)) == OK
+    twin = Instance(lib, name=b"twin")
+    twin.initialize()
+    twins = C.c_void_p()
+    assert twin.f("fmi2GetFMUstate", C.byref(twins)) == OK
+    mine = C.c_void_p()
+    assert s.f("fmi2GetFMUstate", C.byref(mine)) == OK
+    freed = C.c_void_p(mine.value)
+    assert s.f("fmi2FreeFMUstate", C.byref(mine)) == OK and not mine.value
+    garbage = C.create_string_buffer(b"\xff" * 256)
+    size = C.c_size_t()
+    buf = C.create_string_buffer(4096)
+    cases = [(theirs, "an FMU state of another FMU"),
+             (twins, "belongs to another instance"), (freed, "was freed"),
+             (C.c_void_p(C.addressof(garbage)), "a foreign or corrupted pointer"),
+             (C.c_void_p(0xDEADBEEF), "a foreign or corrupted pointer"),
+             (C.c_void_p(1), "a foreign or corrupted pointer")]
+    for state, why in cases:
+        for call in (lambda: s.f("fmi2SetFMUstate", state),
+                     lambda: s.f("fmi2SerializedFMUstateSize", state, C.byref(size)),
+                     lambda: s.f("fmi2SerializeFMUstate", state, buf, 4096),
+                     lambda: s.f("fmi2FreeFMUstate", C.byref(C.c_void_p(state.value))),
+                     lambda: s.f("fmi2GetFMUstate", C.byref(C.c_void_p(state.value)))):
+            assert call() == ERROR, why
+            assert why in lib.messages[-1][4], (why, lib.messages[-1])
+    assert s.step(0.0, 0.1) == OK, "the refusals changed nothing"
+    assert twin.f("fmi2FreeFMUstate", C.byref(twins)) == OK
+    assert other.f("fmi2FreeFMUstate", C.byref(theirs)) == OK
+    for inst in (s, twin, other):
+        inst.free()
+
+
+def fnv1a(data):
+    h = 0xcbf29ce484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def forged(raw, patch):
+    """The serialized state `raw` with `patch(fields)` applied and a valid checksum. Layout:
+    fmi-glue/src/serialize.rs."""
+    b = bytearray(raw[:struct.unpack_from("<Q", raw, 12)[0]])
+    guid_len = struct.unpack_from("<I", b, 20)[0]
+    flags = 24 + guid_len + 2
+    n = struct.unpack_from("<I", b, flags + 17)[0]
+    fields = {"flags": flags, "values": flags + 21, "n": n}
+    patch(b, fields)
+    struct.pack_into("<Q", b, len(b) - 8, fnv1a(b[:-8]))
+    return bytes(b)
+
+
+def settable_offsets(lib, fields):
+    """Byte offset of each settable variable's value in the state, in table order."""
+    settable = [v for v in lib.md.modelVariables if v.causality in ("parameter", "input")]
+    assert len(settable) == fields["n"]
+    return {v.name: fields["values"] + 8 * k for k, v in enumerate(settable)}
+
+
+def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
+    """Point 5: out-of-range content with a valid checksum is refused by
+    fmi2DeSerializeFMUstate with the rule of fmi2SetReal / initialization it breaks, and
+    nothing is re-initialized."""
+    s = Instance(lib)
+    s.initialize()
+    assert s.step(0.0, 0.2) == OK
+    state = C.c_void_p()
+    assert s.f("fmi2GetFMUstate", C.byref(state)) == OK
+    size = C.c_size_t()
+    assert s.f("fmi2SerializedFMUstateSize", state, C.byref(size)) == OK
+    buf = C.create_string_buffer(size.value)
+    assert s.f("fmi2SerializeFMUstate", state, buf, size.value) == OK
+    raw = buf.raw
+
+    def value(name, x, fmt="<d"):
+        return lambda b, f: struct.pack_into(fmt, b, settable_offsets(lib, f)[name], x)
+
+    def clear_initialized(b, f):
+        b[f["flags"]] &= ~8
+
+    names = {v.name: v for v in lib.md.modelVariables}
+    forgeries = [(clear_initialized, "initialized = false: a forged state"),
+                 (value("m", -1.0), "m = -1 must be finite and > 0"),
+                 (value("r", 0.0), "r = 0 must be finite and > 0")]
+    if "path_type" in names:
+        forgeries.append((value("path_type", 5.0), "path_type = 5 is outside [0, 1]"))
+    forgeries = [(p, why) for p, why in forgeries
+                 if p is clear_initialized or why.split(" ")[0] in names]
+    assert len(forgeries) >= 2
+    for patch, why in forgeries:
+        out = C.c_void_p()
+        bad = forged(raw, patch)
+        assert s.f("fmi2DeSerializeFMUstate", bad, len(bad), C.byref(out)) == ERROR, why
+        assert why in lib.messages[-1][4], (why, lib.messages[-1])
+        assert not out.value
+    ok = forged(raw, lambda b, f: None)
+    out = C.c_void_p()
+    assert s.f("fmi2DeSerializeFMUstate", ok, len(ok), C.byref(out)) == OK, "the unforged one"
+    assert s.f("fmi2SetFMUstate", out) == OK
+    assert s.step(0.2, 0.1) == OK
+    assert_all_finite(s, lib, "after the restore")
+    for st in (state, out):
+        assert s.f("fmi2FreeFMUstate", C.byref(st)) == OK
+    s.free()
+
+
+CASES = {name[5:]: f for name, f in list(globals().items()) if name.startswith("case_")}
+
+if __name__ == "__main__":
+    fmu, case = sys.argv[1], sys.argv[2]
+    CASES[case](Library(fmu))
+    print(f"{case}: ok")
