@@ -1,9 +1,10 @@
-//! Random call sequences and values on the FMU's C ABI. Each input byte string is read as
-//! a program of FMI calls of both interfaces (any order, any value, NULL pointers, wrong
-//! sizes, corrupted FMU-state buffers); its first byte picks Co-Simulation or Model Exchange.
-//! It fails if a call crashes, if any call returns fmi2Fatal (a caught panic: a bug), or if a
-//! successful step or GetDerivatives leaves a NaN.
-#![no_main]
+// The program of every fuzz target, included by each FMU's target after it named the FMU's
+// exports `fmi` and its model `M`. Random call sequences and values on the FMU's C ABI: each
+// input byte string is read as a program of FMI calls of both interfaces (any order, any
+// value, NULL pointers, wrong sizes, corrupted FMU-state buffers, made-up fmi2FMUstate
+// values); its first byte picks Co-Simulation or Model Exchange. It fails if a call crashes,
+// if any call returns fmi2Fatal (a caught panic: a bug), or if a successful step or
+// GetDerivatives leaves a value that is not finite.
 
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::ptr::{null, null_mut};
@@ -11,8 +12,6 @@ use std::ptr::{null, null_mut};
 use diffdrive_fmu::fmi::abi::{CallbackFunctions, EventInfo};
 use diffdrive_fmu::fmi::variables::states_and_derivatives;
 use diffdrive_fmu::fmi::Model;
-use diffdrive_robot::fmi2_exports as fmi;
-use diffdrive_fmu::robot::Robot;
 use libfuzzer_sys::fuzz_target;
 
 struct Input<'a>(&'a [u8]);
@@ -44,7 +43,7 @@ fn check(status: c_int) {
 
 fuzz_target!(|data: &[u8]| {
     let mut input = Input(data);
-    let guid = CString::new(Robot::INFO.guid).unwrap();
+    let guid = CString::new(M::INFO.guid).unwrap();
     let name = CString::new("fuzz").unwrap();
     let cb = CallbackFunctions {
         logger: None,
@@ -53,11 +52,11 @@ fuzz_target!(|data: &[u8]| {
         step_finished: None,
         component_environment: null_mut(),
     };
-    let n_vars = Robot::VARIABLES.len() as u32;
+    let n_vars = M::VARIABLES.len() as u32;
     let outputs: Vec<u32> = (0..n_vars)
-        .filter(|vr| Robot::VARIABLES[*vr as usize].causality == model_description::Causality::Output)
+        .filter(|vr| M::VARIABLES[*vr as usize].causality == model_description::Causality::Output)
         .collect();
-    let nx = states_and_derivatives(Robot::VARIABLES).len();
+    let nx = states_and_derivatives(M::VARIABLES).len();
     let kind = (input.byte() % 2) as c_int; // 0 Model Exchange, 1 Co-Simulation
     unsafe {
         let mut c = fmi::fmi2Instantiate(name.as_ptr(), kind, guid.as_ptr(), null(), &cb, 0, 0);
@@ -72,7 +71,7 @@ fuzz_target!(|data: &[u8]| {
                 0 => check(fmi::fmi2SetupExperiment(c, 0, 0.0, input.f64(), input.byte() as c_int & 1, input.f64())),
                 1 => check(fmi::fmi2EnterInitializationMode(c)),
                 2 => check(fmi::fmi2ExitInitializationMode(c)),
-                3 | 4 | 5 => {
+                3..=5 => {
                     let h = input.f64();
                     let at = if input.byte() % 4 == 0 { input.f64() } else { t };
                     let status = fmi::fmi2DoStep(c, at, h, 1);
@@ -81,7 +80,7 @@ fuzz_target!(|data: &[u8]| {
                         t = at + h;
                         let mut v = vec![0.0; outputs.len()];
                         check(fmi::fmi2GetReal(c, outputs.as_ptr(), outputs.len(), v.as_mut_ptr()));
-                        assert!(v.iter().all(|x| x.is_finite() || x.is_infinite()), "NaN output after a step: {v:?}");
+                        assert!(v.iter().all(|x| x.is_finite()), "a non-finite output after a step: {v:?}");
                     }
                 }
                 6 | 7 => {
@@ -163,6 +162,16 @@ fuzz_target!(|data: &[u8]| {
                     check(fmi::fmi2SetReal(c, null(), 2, null()));
                     check(fmi::fmi2GetFMUstate(c, null_mut()));
                 }
+                19 => {
+                    // a made-up fmi2FMUstate: never dereferenced, refused
+                    let bits = u64::from_le_bytes(std::array::from_fn(|_| input.byte()));
+                    let mut made_up = bits as usize as *mut c_void;
+                    check(fmi::fmi2SetFMUstate(c, made_up));
+                    let mut size = 0usize;
+                    check(fmi::fmi2SerializedFMUstateSize(c, made_up, &mut size));
+                    check(fmi::fmi2GetFMUstate(c, &mut made_up));
+                    check(fmi::fmi2FreeFMUstate(c, &mut made_up));
+                }
                 // Model Exchange (refused with fmi2Error on a Co-Simulation instance)
                 20 => check(fmi::fmi2EnterEventMode(c)),
                 21 => {
@@ -185,7 +194,7 @@ fuzz_target!(|data: &[u8]| {
                     let status = fmi::fmi2GetDerivatives(c, dx.as_mut_ptr(), nx);
                     check(status);
                     if status == 0 {
-                        assert!(dx.iter().all(|d| !d.is_nan()), "NaN derivative: {dx:?}");
+                        assert!(dx.iter().all(|d| d.is_finite()), "a non-finite derivative: {dx:?}");
                     }
                 }
                 27 => {
@@ -203,7 +212,7 @@ fuzz_target!(|data: &[u8]| {
                 _ => {
                     fmi::fmi2FreeInstance(c);
                     c = fmi::fmi2Instantiate(name.as_ptr(), kind, guid.as_ptr(), null(), &cb, 0, 0);
-                    // FMU states outlive the instance they came from: free them on the new one
+                    // the old instance's states died with it: the new one refuses them
                     t = 0.0;
                 }
             }

@@ -1,0 +1,53 @@
+"""The fuzz target of each FMU (fmu-src/fuzz, libFuzzer with AddressSanitizer) for a bounded
+time from its checked-in seed corpus (fmu-src/fuzz/seeds/<FMU>.tar.gz): no crash, no
+fmi2Fatal, no non-finite value after fmi2OK, no leak, no call over 10 s. Prints libFuzzer's
+executions and coverage, which the README reports. FUZZ_SECONDS sets the time per FMU."""
+import os
+import pathlib
+import re
+import subprocess
+import tarfile
+
+import pytest
+
+from fmus import NAMES
+
+SRC = pathlib.Path(__file__).resolve().parent.parent / "fmu-src"
+SEEDS = SRC / "fuzz" / "seeds"
+SECONDS = int(os.environ.get("FUZZ_SECONDS", "60"))
+ENV = dict(os.environ, RUSTC_BOOTSTRAP="1")  # cargo-fuzz needs nightly flags
+
+
+@pytest.fixture(scope="module")
+def fuzz_build():
+    proc = subprocess.run(["cargo", "fuzz", "build"], cwd=SRC, env=ENV, capture_output=True,
+                          text=True, timeout=1200)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+
+
+def test_every_fmu_has_a_fuzz_target_and_a_seed_corpus():
+    targets = subprocess.run(["cargo", "fuzz", "list"], cwd=SRC, env=ENV, capture_output=True,
+                             text=True, check=True).stdout.split()
+    assert sorted(targets) == sorted(NAMES)
+    for name in NAMES:
+        with tarfile.open(SEEDS / f"{name}.tar.gz") as seeds:
+            assert len(seeds.getnames()) > 100, name
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_fuzzing_finds_no_crash_fatal_or_non_finite_value_in(name, fuzz_build, tmp_path):
+    corpus = tmp_path / "corpus"
+    with tarfile.open(SEEDS / f"{name}.tar.gz") as seeds:
+        seeds.extractall(corpus, filter="data")
+    seeded = len(list(corpus.iterdir()))
+    proc = subprocess.run(
+        ["cargo", "fuzz", "run", name, str(corpus), "--", f"-max_total_time={SECONDS}",
+         "-timeout=10", "-print_final_stats=1", f"-artifact_prefix={tmp_path}/"],
+        cwd=SRC, env=ENV, capture_output=True, text=True, timeout=SECONDS + 600)
+    log = proc.stderr
+    assert proc.returncode == 0, log[-4000:]
+    runs = int(re.search(r"stat::number_of_executed_units: (\d+)", log).group(1))
+    cov = re.findall(r"cov: (\d+) ft: (\d+)", log)[-1]
+    print(f"{name}: {runs} executions in {SECONDS} s from {seeded} seeds, "
+          f"{cov[0]} coverage edges, {cov[1]} features")
+    assert runs > 50 * SECONDS, f"only {runs} executions"
