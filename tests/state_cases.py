@@ -204,6 +204,104 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
     s.free()
 
 
+def case_components_of_another_fmu_or_freed_are_refused(lib):
+    """An fmi2Component of another FMU, or one already freed, gets fmi2Error (a second
+    fmi2FreeInstance does nothing); the live instances go on."""
+    other_lib = other_fmu(lib)
+    theirs = Instance(other_lib, name=b"other")
+    theirs.initialize()
+    out = (C.c_double * 1)()
+    first = vrs(lib.md.modelVariables[0].valueReference)
+    for c in (theirs.c,):
+        assert lib.dll.fmi2DoStep(c, 0.0, 0.1, 1) == ERROR
+        assert lib.dll.fmi2GetReal(c, first, 1, out) == ERROR
+        assert lib.dll.fmi2Reset(c) == ERROR
+        lib.dll.fmi2FreeInstance(c)  # not this FMU's: ignored
+    assert theirs.step(0.0, 0.1) == OK, "the other FMU's instance is untouched"
+    s = Instance(lib)
+    s.initialize()
+    freed = s.c
+    s.free()
+    assert lib.dll.fmi2DoStep(freed, 0.0, 0.1, 1) == ERROR
+    assert lib.dll.fmi2GetReal(freed, first, 1, out) == ERROR
+    lib.dll.fmi2FreeInstance(freed)  # a second free: ignored
+    fresh = Instance(lib)
+    fresh.initialize()
+    assert fresh.step(0.0, 0.1) == OK
+    fresh.free()
+    theirs.free()
+
+
+def case_overlapping_calls_from_the_logger_or_threads_are_refused(lib):
+    """Calls on one instance must not overlap (section 2.1.2): a logger callback that calls
+    back into the instance, or a second thread, gets fmi2Error with the reason; the running
+    call completes as if alone."""
+    if os.environ.get("FMU_PLATFORM", "linux64") != "linux64":
+        return  # the bridge delivers log messages after the call: no overlap to test
+    import threading
+    from raw_fmu import LOGGER, Callbacks
+    inner = []
+    messages = []
+    component = [None]
+
+    def logger(env, name, status, category, message):
+        messages.append(message.decode())
+        if component[0] and not inner:
+            inner.append(None)
+            out = (C.c_double * 1)()
+            inner[0] = (lib.dll.fmi2GetReal(component[0], vrs(0), 1, out),
+                        lib.dll.fmi2DoStep(component[0], 0.0, 0.1, 1))
+            lib.dll.fmi2FreeInstance(component[0])  # refused: the instance is in a call
+
+    log = LOGGER(logger)
+    cb = Callbacks()
+    cb.logger = log
+    c = lib.dll.fmi2Instantiate(b"overlap", 1, lib.md.guid.encode(), None, C.byref(cb), 0, 0)
+    assert c
+    component[0] = c
+    s = Instance.__new__(Instance)
+    s.lib, s.dll, s.c = lib, lib.dll, c
+    s.initialize()
+    assert s.step(0.0, -1.0) == ERROR, "refused, and its message calls back in"
+    assert inner[0] == (ERROR, ERROR), inner
+    assert any("fmi2GetReal: called while fmi2DoStep runs on this instance" in m
+               for m in messages), messages
+    assert any("fmi2FreeInstance: called while fmi2DoStep runs" in m for m in messages)
+    assert s.step(0.0, 0.1) == OK, "the instance was neither freed nor changed"
+    component[0] = None
+    statuses = []
+    before = len(messages)
+
+    done = threading.Event()
+
+    def stepper():  # long steps: many internal steps each
+        t = 0.1
+        for _ in range(20):
+            status = lib.dll.fmi2DoStep(c, t, 1.0, 1)
+            statuses.append(status)
+            t += 1.0 if status == OK else 0.0
+        done.set()
+
+    def reader():
+        out = (C.c_double * 1)()
+        while not done.is_set():
+            statuses.append(lib.dll.fmi2GetReal(c, vrs(0), 1, out))
+
+    threads = [threading.Thread(target=stepper), threading.Thread(target=reader)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    t_end = C.c_double()
+    assert lib.dll.fmi2GetRealStatus(c, 2, C.byref(t_end)) == OK
+    assert set(statuses) <= {OK, ERROR}
+    refusals = [m for m in messages[before:] if "runs on this instance" in m]
+    assert len(refusals) == statuses.count(ERROR) == len(messages) - before, messages[before:]
+    print(f"{statuses.count(ERROR)} of {len(statuses)} threaded calls overlapped and were refused")
+    assert s.step(t_end.value, 0.1) in (OK, DISCARD)
+    lib.dll.fmi2FreeInstance(c)
+
+
 CASES = {name[5:]: f for name, f in list(globals().items()) if name.startswith("case_")}
 
 if __name__ == "__main__":

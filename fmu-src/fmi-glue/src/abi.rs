@@ -11,8 +11,10 @@
 //! is safe.
 #![allow(clippy::missing_safety_doc)]
 
+use std::cell::UnsafeCell;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicU64, AtomicU8, Ordering};
 
 use super::instance::{self, Fault, Instance, Log, Status};
 use super::saved::Handle;
@@ -62,6 +64,7 @@ impl From<instance::EventInfo> for EventInfo {
 }
 
 /// The importer's logger, its componentEnvironment and a copy of the instance name.
+#[derive(Clone)]
 pub struct LogSink {
     logger: Option<LoggerFn>,
     env: *mut c_void,
@@ -131,28 +134,87 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// Runs `f` on the instance behind `c`: NULL gives fmi2Error, a panic fmi2Fatal.
+/// What an fmi2Component points at: the instance, with a tag that tells a live instance of
+/// this FMU from a freed one or another FMU's, and the function running on it.
+#[repr(C)]
+struct Shell<M> {
+    /// [`alive`] while the instance lives; cleared before it is freed
+    tag: AtomicU64,
+    /// 1 + the [`Func`] running on the instance (as u8), 0 when idle
+    running: AtomicU8,
+    /// the instance's logger, for refusing an overlapping call (the instance is busy)
+    log: LogSink,
+    instance: UnsafeCell<Instance<M>>,
+}
+
+/// The tag of a live instance of `M`: differs per FMU (GUID) and from freed memory.
+const fn alive<M: Model>() -> u64 {
+    0xA11E_F0C0_0000_0000 ^ crate::saved::salt(M::INFO.guid) as u64
+}
+
+/// The shell behind `c`, if `c` is a live instance of this FMU. A NULL or misaligned
+/// component is refused without reading; a freed one is recognized by its cleared tag (and
+/// the allocator overwrites a freed block's first bytes), another FMU's by its tag.
+unsafe fn shell<'a, M: Model>(c: Component) -> Option<&'a Shell<M>> {
+    let p = c as *const Shell<M>;
+    if p.is_null() || !p.is_aligned() {
+        return None;
+    }
+    // SAFETY: a non-NULL component is one fmi2Instantiate returned (section 2.1.5); only
+    // the atomic tag is read before it is known to be a live instance of this FMU
+    let tag = &*std::ptr::addr_of!((*p).tag);
+    (tag.load(Ordering::Acquire) == const { alive::<M>() }).then(|| &*p)
+}
+
+/// Runs `f` on the instance behind `c`: NULL, freed or another FMU's instance gives
+/// fmi2Error, a panic fmi2Fatal. A call while another runs on the same instance (from
+/// the logger callback, or from another thread) is refused with fmi2Error: an instance's
+/// functions must not overlap (section 2.1.2), and the running call is unaffected.
 unsafe fn call<M: Model>(
     c: Component,
     func: Func,
     f: impl FnOnce(&mut Instance<M>) -> Result<(), Fault>,
 ) -> c_int {
-    // SAFETY: a non-NULL component is one fmi2Instantiate returned and not yet freed.
-    let Some(inst) = (c as *mut Instance<M>).as_mut() else {
+    let Some(shell) = shell::<M>(c) else {
         return Status::Error as c_int;
     };
+    let code = func as u8 + 1;
+    if let Err(other) =
+        shell.running.compare_exchange(0, code, Ordering::Acquire, Ordering::Relaxed)
+    {
+        overlapping(shell, func, other);
+        return Status::Error as c_int;
+    }
+    // SAFETY: `running` makes this the only reference to the instance until it is reset
+    let inst = &mut *shell.instance.get();
     let result = catch_unwind(AssertUnwindSafe(|| {
         let r = f(inst);
         inst.finish(func, r)
     }));
-    match result {
+    let status = match result {
         Ok(status) => status as c_int,
         Err(payload) => {
             let what = panic_text(payload.as_ref());
             catch_unwind(AssertUnwindSafe(|| inst.panicked(func, &what))).unwrap_or(Status::Fatal)
                 as c_int
         }
-    }
+    };
+    shell.running.store(0, Ordering::Release);
+    status
+}
+
+#[cold]
+fn overlapping<M>(shell: &Shell<M>, func: Func, running: u8) {
+    let other = Func::ALL.iter().find(|g| **g as u8 + 1 == running);
+    let other = other.map_or("another function", |g| g.name());
+    let msg = format!(
+        "{}: called while {other} runs on this instance (from the logger callback or another \
+         thread); calls on one instance must not overlap (section 2.1.2); refused, the \
+         running call is unaffected",
+        func.name()
+    );
+    let _ =
+        catch_unwind(AssertUnwindSafe(|| shell.log.emit(Status::Error, "logStatusError", &msg)));
 }
 
 pub unsafe fn instantiate<M: Model>(
@@ -179,8 +241,16 @@ pub unsafe fn instantiate<M: Model>(
             return None;
         }
         let guid = (!guid.is_null()).then(|| str_arg(guid).unwrap_or("<not UTF-8>"));
-        match Instance::<M>::new(Box::new(log), fmu_type, guid, logging_on != 0) {
-            Ok(inst) => Some(Box::into_raw(Box::new(inst)) as Component),
+        match Instance::<M>::new(Box::new(log.clone()), fmu_type, guid, logging_on != 0) {
+            Ok(inst) => {
+                let shell = Shell {
+                    tag: AtomicU64::new(alive::<M>()),
+                    running: AtomicU8::new(0),
+                    log,
+                    instance: UnsafeCell::new(inst),
+                };
+                Some(Box::into_raw(Box::new(shell)) as Component)
+            }
             Err((log, msg)) => {
                 log.emit(Status::Error, "logStatusError", &format!("fmi2Instantiate: {msg}"));
                 None
@@ -190,11 +260,23 @@ pub unsafe fn instantiate<M: Model>(
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
 
+/// fmi2FreeInstance: also frees every FMU state the instance still holds. NULL, a freed or
+/// a foreign component is ignored; during another call on the instance it is refused.
 pub unsafe fn free_instance<M: Model>(c: Component) {
-    if !c.is_null() {
-        // SAFETY: c came from Box::into_raw in instantiate and is freed once.
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance<M>))));
+    let Some(shell) = shell::<M>(c) else {
+        return;
+    };
+    let code = Func::FreeInstance as u8 + 1;
+    if let Err(other) =
+        shell.running.compare_exchange(0, code, Ordering::Acquire, Ordering::Relaxed)
+    {
+        overlapping(shell, Func::FreeInstance, other);
+        return;
     }
+    shell.tag.store(0, Ordering::Release);
+    // SAFETY: c came from Box::into_raw in instantiate; its tag was live and is cleared, so
+    // this is the one free
+    let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Shell<M>))));
 }
 
 pub unsafe fn set_debug_logging<M: Model>(
@@ -480,6 +562,38 @@ mod tests {
             assert_eq!(status, Status::Fatal as c_int);
             assert_eq!(do_step::<Dahlquist>(c, 0.0, 0.1), Status::Error as c_int);
             assert_eq!(simple::<Dahlquist>(c, Func::Reset, |i| i.reset()), Status::Error as c_int);
+            free_instance::<Dahlquist>(c);
+        }
+    }
+
+    /// A call on an instance while another runs on it (a logger that calls back in, or a
+    /// second thread) is refused before it touches the instance; so is fmi2FreeInstance,
+    /// and the running call completes.
+    #[test]
+    fn an_overlapping_call_is_refused_and_the_running_one_completes() {
+        let guid = CString::new(Dahlquist::INFO.guid).unwrap();
+        let name = CString::new("overlap").unwrap();
+        let cb = CallbackFunctions {
+            logger: None,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        };
+        // SAFETY: valid strings and callbacks; the component is used until freed below
+        unsafe {
+            let c = instantiate::<Dahlquist>(name.as_ptr(), 1, guid.as_ptr(), &cb, 0);
+            let outer = call::<Dahlquist>(c, Func::SetupExperiment, |inst| {
+                let inner = setup_experiment::<Dahlquist>(c, 0.0, 0, 0.0);
+                assert_eq!(inner, Status::Error as c_int);
+                free_instance::<Dahlquist>(c); // refused: the instance is in a call
+                inst.setup_experiment(0.0, None)
+            });
+            assert_eq!(outer, Status::Ok as c_int);
+            let enter = simple::<Dahlquist>(c, Func::EnterInitializationMode, |i| {
+                i.enter_initialization_mode()
+            });
+            assert_eq!(enter, Status::Ok as c_int, "the instance is alive and idle");
             free_instance::<Dahlquist>(c);
         }
     }

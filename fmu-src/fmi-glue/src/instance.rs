@@ -129,15 +129,17 @@ impl<M: Model> Core<M> {
 }
 
 /// Every value of the model is finite (whatever the model computed: the importer reads
-/// these, and a step starts from them). A table-wide bit test, vectorized: no branch per
-/// value on the hot path.
+/// these, and a step starts from them). Branch-free over the table: in the high word of an
+/// f64, (exponent bits + 1 << 20) reaches bit 31 exactly when the exponent is all ones
+/// (inf or NaN); 32-bit lanes vectorize on baseline x86-64.
 #[inline]
 pub(super) fn all_finite<M: Model>(model: &M) -> Result<(), String> {
-    const EXPONENT: u64 = 0x7FF0_0000_0000_0000;
+    const EXPONENT: u32 = 0x7FF0_0000;
     let values = model.values();
-    let any =
-        values.iter().fold(0u64, |acc, x| acc | ((x.to_bits() & EXPONENT == EXPONENT) as u64));
-    if any == 0 {
+    let any = values
+        .iter()
+        .fold(0u32, |acc, x| acc | (((x.to_bits() >> 32) as u32 & EXPONENT) + 0x0010_0000));
+    if any & 0x8000_0000 == 0 {
         return Ok(());
     }
     non_finite::<M>(values)

@@ -40,11 +40,16 @@ use layout::*;
 /// Counts the handles of this library (one per loaded FMU binary), across its instances.
 static COUNTER: AtomicUsize = AtomicUsize::new(0);
 
-/// The GUID's bits in a handle: tells this FMU's states from another's of this glue.
-pub fn salt(guid: &str) -> usize {
-    let h = guid
-        .bytes()
-        .fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3));
+/// The GUID's bits in a handle: tells this FMU's states from another's of this glue. A
+/// const fn: computed at compile time where it is used on the hot path.
+pub const fn salt(guid: &str) -> usize {
+    let bytes = guid.as_bytes();
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut i = 0;
+    while i < bytes.len() {
+        h = (h ^ bytes[i] as u64).wrapping_mul(0x100_0000_01b3);
+        i += 1;
+    }
     ((h as usize) << SALT_SHIFT) & SALT_MASK
 }
 
@@ -73,7 +78,7 @@ impl<M: Model> Default for Saved<M> {
 impl<M: Model> Saved<M> {
     /// Keeps `core` under a handle no other live state of this library has.
     pub fn insert(&mut self, core: Core<M>) -> Handle {
-        let base = MARK | salt(M::INFO.guid);
+        let base = MARK | const { salt(M::INFO.guid) };
         let handle = loop {
             let n = COUNTER.fetch_add(1, Ordering::Relaxed).wrapping_add(1) & COUNTER_MASK;
             let h = Handle(NonZeroUsize::new(base | n).expect("MARK is not zero"));
