@@ -193,6 +193,22 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
         assert s.f("fmi2DeSerializeFMUstate", bad, len(bad), C.byref(out)) == ERROR, why
         assert why in lib.messages[-1][4], (why, lib.messages[-1])
         assert not out.value
+    # point 7: a state vector one value short names the model's true number of state values
+    def one_short(b, f):
+        at = f["values"] + 8 * f["n"]
+        m = struct.unpack_from("<I", b, at)[0]
+        f["m"] = m
+        struct.pack_into("<I", b, at, m - 1)
+        del b[at + 4 + 8 * (m - 1):at + 4 + 8 * m]
+        struct.pack_into("<Q", b, 12, len(b))
+
+    fields = {}
+    short = forged(raw, lambda b, f: (one_short(b, f), fields.update(f)))
+    out = C.c_void_p()
+    assert s.f("fmi2DeSerializeFMUstate", short, len(short), C.byref(out)) == ERROR
+    m = fields["m"]
+    assert f"{m - 1} state values, the " in lib.messages[-1][4], lib.messages[-1]
+    assert lib.messages[-1][4].endswith(f" has {m}"), (m, lib.messages[-1])
     ok = forged(raw, lambda b, f: None)
     out = C.c_void_p()
     assert s.f("fmi2DeSerializeFMUstate", ok, len(ok), C.byref(out)) == OK, "the unforged one"

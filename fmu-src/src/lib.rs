@@ -17,3 +17,22 @@ pub mod shared;
 
 /// The generic FMI 2.0 glue, re-exported: `crate::fmi::Model` and friends.
 pub use fmi_glue as fmi;
+
+#[cfg(test)]
+mod tests {
+    use crate::fmi::Model;
+
+    /// A multi-FMU master that hands one FMU's FMU state to another gets "another FMU":
+    /// the GUID bits in the three FMUs' handles differ (on every platform's pointer width,
+    /// as these tests run on each).
+    #[test]
+    fn the_three_fmus_fmu_state_handles_differ_in_their_guid_bits() {
+        use crate::fmi::saved::salt;
+        let salts = [
+            salt(crate::robot::Robot::INFO.guid),
+            salt(crate::plant::DiffDrivePlant::INFO.guid),
+            salt(crate::adaptive_controller::AdaptivePathController::INFO.guid),
+        ];
+        assert!(salts[0] != salts[1] && salts[1] != salts[2] && salts[0] != salts[2]);
+    }
+}

@@ -603,7 +603,7 @@ impl<M: Model> Instance<M> {
                 *self.saved.get_mut(h).map_err(refused)? = core;
                 Ok(h)
             }
-            None => Ok(self.saved.insert(core)),
+            None => self.saved.insert(core).map_err(refused),
         }
     }
 

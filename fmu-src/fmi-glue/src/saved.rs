@@ -37,6 +37,10 @@ mod layout {
 
 use layout::*;
 
+/// The most FMU states one instance holds at a time (far below the counter's range, so a
+/// free handle is always found).
+pub const MAX_LIVE: usize = 1 << 20;
+
 /// Counts the handles of this library (one per loaded FMU binary), across its instances.
 static COUNTER: AtomicUsize = AtomicUsize::new(0);
 
@@ -76,8 +80,15 @@ impl<M: Model> Default for Saved<M> {
 }
 
 impl<M: Model> Saved<M> {
-    /// Keeps `core` under a handle no other live state of this library has.
-    pub fn insert(&mut self, core: Core<M>) -> Handle {
+    /// Keeps `core` under a handle no other live state of this library has; refuses past
+    /// [`MAX_LIVE`] live states (a leaking importer gets an error, not an abort when memory
+    /// runs out).
+    pub fn insert(&mut self, core: Core<M>) -> Result<Handle, String> {
+        if self.states.len() >= MAX_LIVE {
+            return Err(format!(
+                "this instance holds {MAX_LIVE} FMU states: free some with fmi2FreeFMUstate"
+            ));
+        }
         let base = MARK | const { salt(M::INFO.guid) };
         let handle = loop {
             let n = COUNTER.fetch_add(1, Ordering::Relaxed).wrapping_add(1) & COUNTER_MASK;
@@ -87,7 +98,7 @@ impl<M: Model> Saved<M> {
             }
         };
         self.states.insert(handle, core);
-        handle
+        Ok(handle)
     }
 
     pub fn get(&self, handle: Handle) -> Result<&Core<M>, String> {
@@ -113,17 +124,27 @@ impl<M: Model> Saved<M> {
         self.states.is_empty()
     }
 
-    /// Why `handle` is not a state of this instance.
+    /// Why `handle` is not a state of this instance. On 32-bit platforms user-space
+    /// addresses can have the handles' high bits (a 32-bit process on a 64-bit kernel has
+    /// all 4 GB), so a foreign pointer cannot be told apart there: the message says so.
     #[cold]
     fn unknown(&self, handle: Handle) -> String {
         let a = handle.address();
+        let wide = usize::BITS == 64;
         let why = if a & MARK_MASK != MARK {
             "it is not an FMU state this FMU handed out (a foreign or corrupted pointer)"
         } else if a & SALT_MASK != salt(M::INFO.guid) {
-            "it is an FMU state of another FMU"
-        } else {
+            if wide {
+                "it is an FMU state of another FMU"
+            } else {
+                "it is an FMU state of another FMU, or a foreign or corrupted pointer"
+            }
+        } else if wide {
             "it was freed, or belongs to another instance of this FMU (fmi2SerializeFMUstate \
              moves a state between instances)"
+        } else {
+            "it was freed, or belongs to another instance of this FMU (fmi2SerializeFMUstate \
+             moves a state between instances), or is a foreign or corrupted pointer"
         };
         format!("FMUstate {a:#x} is not a live FMU state of this instance: {why}")
     }
