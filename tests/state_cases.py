@@ -221,14 +221,16 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
 
 
 def case_components_of_another_fmu_or_freed_are_refused(lib):
-    """An fmi2Component of another FMU, or one already freed, gets fmi2Error (a second
-    fmi2FreeInstance does nothing); the live instances go on."""
+    """An fmi2Component of another FMU, one already freed, or any made-up value gets
+    fmi2Error (it is a handle, looked up and never read; fmi2FreeInstance of it does
+    nothing); the live instances go on."""
     other_lib = other_fmu(lib)
     theirs = Instance(other_lib, name=b"other")
     theirs.initialize()
     out = (C.c_double * 1)()
     first = vrs(lib.md.modelVariables[0].valueReference)
-    for c in (theirs.c,):
+    garbage = C.create_string_buffer(b"\xff" * 4096)
+    for c in (theirs.c, C.addressof(garbage), 0xDEADBEEF, 1, 2 ** 32 + 8):
         assert lib.dll.fmi2DoStep(c, 0.0, 0.1, 1) == ERROR
         assert lib.dll.fmi2GetReal(c, first, 1, out) == ERROR
         assert lib.dll.fmi2Reset(c) == ERROR

@@ -5,16 +5,15 @@
 //!
 //! # Safety
 //! Every `pub unsafe fn` here has the contract of the FMI function it implements (FMI 2.0,
-//! section 2.1): a non-NULL component is one `fmi2Instantiate` returned and not yet freed,
-//! non-NULL arrays hold at least `n` elements, and non-NULL strings are NUL-terminated.
-//! NULL is always checked. An fmi2FMUstate is a [`Handle`], never dereferenced: any value
-//! is safe.
+//! section 2.1): non-NULL arrays hold at least `n` elements, and non-NULL strings are
+//! NUL-terminated. NULL is always checked. An fmi2Component and an fmi2FMUstate are handles,
+//! never dereferenced: any value is safe (a freed, forged or another FMU's one is refused).
 #![allow(clippy::missing_safety_doc)]
 
 use std::cell::UnsafeCell;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicU64, AtomicU8, Ordering};
+use std::sync::atomic::{AtomicU8, Ordering};
 
 use super::instance::{self, Fault, Instance, Log, Status};
 use super::saved::Handle;
@@ -134,12 +133,13 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// What an fmi2Component points at: the instance, with a tag that tells a live instance of
-/// this FMU from a freed one or another FMU's, and the function running on it.
+/// An instance, behind its fmi2Component.
 #[repr(C)]
 struct Shell<M> {
-    /// [`alive`] while the instance lives; cleared before it is freed
-    tag: AtomicU64,
+    /// the fmi2Component value this instance was handed out as (see [`components`])
+    handle: usize,
+    /// the model type's tag: one process may link several models' glue
+    kind: u64,
     /// 1 + the [`Func`] running on the instance (as u8), 0 when idle
     running: AtomicU8,
     /// the instance's logger, for refusing an overlapping call (the instance is busy)
@@ -147,23 +147,73 @@ struct Shell<M> {
     instance: UnsafeCell<Instance<M>>,
 }
 
-/// The tag of a live instance of `M`: differs per FMU (GUID) and from freed memory.
-const fn alive<M: Model>() -> u64 {
+const fn kind<M: Model>() -> u64 {
     0xA11E_F0C0_0000_0000 ^ crate::saved::salt(M::INFO.guid) as u64
 }
 
-/// The shell behind `c`, if `c` is a live instance of this FMU. A NULL or misaligned
-/// component is refused without reading; a freed one is recognized by its cleared tag (and
-/// the allocator overwrites a freed block's first bytes), another FMU's by its tag.
-unsafe fn shell<'a, M: Model>(c: Component) -> Option<&'a Shell<M>> {
-    let p = c as *const Shell<M>;
-    if p.is_null() || !p.is_aligned() {
-        return None;
+/// fmi2Component values are handles, like FMU states: a table slot index, a serial number
+/// and a mark, never an address. A freed, forged or another FMU's component is looked up
+/// in this library's table and refused, never read.
+mod components {
+    use std::ffi::c_void;
+    use std::sync::atomic::{AtomicPtr, AtomicUsize, Ordering};
+
+    const INDEX_BITS: u32 = 16;
+    /// the most instances of one FMU alive at a time in a process
+    pub const SLOTS: usize = 1 << INDEX_BITS;
+    const INDEX: usize = SLOTS - 1;
+    #[cfg(target_pointer_width = "64")]
+    const MARK: usize = 0xC0DE << 48;
+    #[cfg(target_pointer_width = "64")]
+    const SERIAL: usize = 0xFFFF_FFFF << INDEX_BITS;
+    #[cfg(target_pointer_width = "32")]
+    const MARK: usize = 0b10 << 30;
+    #[cfg(target_pointer_width = "32")]
+    const SERIAL: usize = 0x3FFF << INDEX_BITS;
+    const MARK_MASK: usize = !(SERIAL | INDEX);
+
+    static TABLE: [AtomicPtr<c_void>; SLOTS] =
+        [const { AtomicPtr::new(std::ptr::null_mut()) }; SLOTS];
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+    /// A free slot for `shell`, and the handle naming it; `None` when all are taken.
+    pub fn insert(shell: *mut c_void) -> Option<(usize, usize)> {
+        let start = COUNTER.fetch_add(1, Ordering::Relaxed);
+        (0..SLOTS).map(|k| (start + k) & INDEX).find_map(|i| {
+            TABLE[i]
+                .compare_exchange(std::ptr::null_mut(), shell, Ordering::AcqRel, Ordering::Relaxed)
+                .ok()
+                .map(|_| (i, MARK | ((start << INDEX_BITS) & SERIAL) | i))
+        })
     }
-    // SAFETY: a non-NULL component is one fmi2Instantiate returned (section 2.1.5); only
-    // the atomic tag is read before it is known to be a live instance of this FMU
-    let tag = &*std::ptr::addr_of!((*p).tag);
-    (tag.load(Ordering::Acquire) == const { alive::<M>() }).then(|| &*p)
+
+    /// The pointer in the slot a handle names (its owner compares the handle it stored).
+    #[inline]
+    pub fn get(handle: usize) -> *mut c_void {
+        if handle & MARK_MASK != MARK {
+            return std::ptr::null_mut();
+        }
+        TABLE[handle & INDEX].load(Ordering::Acquire)
+    }
+
+    /// Empties the slot of `handle` if it still holds `shell`; false if it did not.
+    pub fn remove(handle: usize, shell: *mut c_void) -> bool {
+        TABLE[handle & INDEX]
+            .compare_exchange(shell, std::ptr::null_mut(), Ordering::AcqRel, Ordering::Relaxed)
+            .is_ok()
+    }
+}
+
+/// The shell a component names, if it is a live instance of this model. Nothing is read
+/// but this library's own table and the shells in it.
+#[inline]
+unsafe fn shell<'a, M: Model>(c: Component) -> Option<&'a Shell<M>> {
+    let p = components::get(c.addr()) as *const Shell<M>;
+    // SAFETY: the table holds only live shells made by instantiate (of some model linked
+    // in this library); handle and kind, the first fields of every Shell<_> (repr(C)), say
+    // whether it is this one and of this model
+    let shell = p.as_ref()?;
+    (shell.handle == c.addr() && shell.kind == const { kind::<M>() }).then_some(shell)
 }
 
 /// Runs `f` on the instance behind `c`: NULL, freed or another FMU's instance gives
@@ -243,13 +293,31 @@ pub unsafe fn instantiate<M: Model>(
         let guid = (!guid.is_null()).then(|| str_arg(guid).unwrap_or("<not UTF-8>"));
         match Instance::<M>::new(Box::new(log.clone()), fmu_type, guid, logging_on != 0) {
             Ok(inst) => {
-                let shell = Shell {
-                    tag: AtomicU64::new(alive::<M>()),
+                let shell = Box::into_raw(Box::new(Shell {
+                    handle: 0,
+                    kind: kind::<M>(),
                     running: AtomicU8::new(0),
                     log,
                     instance: UnsafeCell::new(inst),
-                };
-                Some(Box::into_raw(Box::new(shell)) as Component)
+                }));
+                match components::insert(shell as *mut c_void) {
+                    Some((_, handle)) => {
+                        // SAFETY: the shell was just allocated; no call can reach it before
+                        // its handle is returned
+                        (*shell).handle = handle;
+                        Some(std::ptr::without_provenance_mut(handle))
+                    }
+                    None => {
+                        let shell = Box::from_raw(shell);
+                        let msg = format!(
+                            "fmi2Instantiate: {} instances of this FMU are alive in this \
+                             process: free some",
+                            components::SLOTS
+                        );
+                        shell.log.emit(Status::Error, "logStatusError", &msg);
+                        None
+                    }
+                }
             }
             Err((log, msg)) => {
                 log.emit(Status::Error, "logStatusError", &format!("fmi2Instantiate: {msg}"));
@@ -273,10 +341,12 @@ pub unsafe fn free_instance<M: Model>(c: Component) {
         overlapping(shell, Func::FreeInstance, other);
         return;
     }
-    shell.tag.store(0, Ordering::Release);
-    // SAFETY: c came from Box::into_raw in instantiate; its tag was live and is cleared, so
-    // this is the one free
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Shell<M>))));
+    let p = shell as *const Shell<M> as *mut Shell<M>;
+    if components::remove(shell.handle, p as *mut c_void) {
+        // SAFETY: p came from Box::into_raw in instantiate; removing it from the table
+        // succeeded once, so this is the one free
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(p))));
+    }
 }
 
 pub unsafe fn set_debug_logging<M: Model>(

@@ -67,7 +67,7 @@ fuzz_target!(|data: &[u8]| {
             if input.0.is_empty() {
                 break;
             }
-            match input.byte() % 30 {
+            match input.byte() % 31 {
                 0 => check(fmi::fmi2SetupExperiment(c, 0, 0.0, input.f64(), input.byte() as c_int & 1, input.f64())),
                 1 => check(fmi::fmi2EnterInitializationMode(c)),
                 2 => check(fmi::fmi2ExitInitializationMode(c)),
@@ -208,6 +208,17 @@ fuzz_target!(|data: &[u8]| {
                     check(fmi::fmi2CompletedIntegratorStep(c, 1, &mut event, &mut stop));
                     check(fmi::fmi2GetDerivatives(c, null_mut(), nx));
                     check(fmi::fmi2NewDiscreteStates(c, null_mut()));
+                }
+                29 => {
+                    // a made-up fmi2Component: a handle, never read, refused
+                    let bits = u64::from_le_bytes(std::array::from_fn(|_| input.byte()));
+                    let other = bits as usize as *mut c_void;
+                    if other != c {
+                        check(fmi::fmi2DoStep(other, 0.0, 0.1, 1));
+                        let mut x = 0.0;
+                        check(fmi::fmi2GetReal(other, &0, 1, &mut x));
+                        fmi::fmi2FreeInstance(other);
+                    }
                 }
                 _ => {
                     fmi::fmi2FreeInstance(c);
