@@ -80,6 +80,7 @@ def case_unfreed_fmu_states_are_freed_with_the_instance(lib):
     before = resident_mb()
     cycles(20000)
     grown = resident_mb() - before
+    print(f"20000 instances x 5 unfreed FMU states: the process grew by {grown:.2f} MB")
     assert grown < 4.0, f"the process grew by {grown:.1f} MB"
 
 
