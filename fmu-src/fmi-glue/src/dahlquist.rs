@@ -290,6 +290,21 @@ mod tests {
         assert_eq!(i.saved_states(), 2, "the refused buffers made no state");
     }
 
+    /// An importer that never frees its FMU states gets fmi2Error past MAX_LIVE of them, not
+    /// an abort when memory runs out; freeing one makes room again.
+    #[test]
+    fn past_max_live_fmu_states_get_fmu_state_is_refused() {
+        let mut i = initialized(Interface::CoSimulation);
+        let mut last = None;
+        for _ in 0..crate::saved::MAX_LIVE {
+            last = Some(i.get_fmu_state(None).unwrap());
+        }
+        let r = i.get_fmu_state(None);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("free some")));
+        i.free_fmu_state(last.unwrap()).unwrap();
+        assert!(i.get_fmu_state(None).is_ok());
+    }
+
     /// A forged state with a valid checksum obeys the rules of fmi2SetReal and of
     /// initialization, checked when it is deserialized (not at the next read).
     #[test]
