@@ -38,13 +38,7 @@ def run(lib):
         assert s.step(t, 0.01) == OK, lib.text()
         t += 0.01
     # FMU state: serialize, refuse corruption, restore into a fresh instance bit-identically
-    state = C.c_void_p()
-    assert s.f("fmi2GetFMUstate", C.byref(state)) == OK
-    size = C.c_size_t()
-    assert s.f("fmi2SerializedFMUstateSize", state, C.byref(size)) == OK
-    buf = C.create_string_buffer(size.value)
-    assert s.f("fmi2SerializeFMUstate", state, buf, size.value) == OK
-    raw = buf.raw
+    state, raw = s.save()
     bad = C.c_void_p()
     for corrupt in (raw[:-1], raw[:20] + bytes([raw[20] ^ 1]) + raw[21:]):
         assert s.f("fmi2DeSerializeFMUstate", corrupt, len(corrupt), C.byref(bad)) == ERROR

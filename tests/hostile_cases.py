@@ -9,7 +9,7 @@ import sys
 import threading
 
 from raw_fmu import (CO_SIMULATION, DISCARD, ERROR, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE,
-                     OK, SIGNATURES, TERMINATED, WARNING, EventInfo, Instance, Library, reals,
+                     OK, SIGNATURES, TERMINATED, EventInfo, Instance, Library, reals,
                      vrs)
 
 NULL = None
@@ -182,6 +182,7 @@ def case_a_huge_circle_starts_and_follows_like_the_line(lib):
     line.initialize(e_y_0=0.01)
     line_end = run_to(line, 10.0, 0.1)
     line_end = [line_end[OUTPUTS.index(n)] for n in ("e_y", "e_theta", "e_omega", "v")]
+    line.free()
     # at 1e10 m the pose's absolute coordinates keep increments to ulp(1e10) = 2e-6 m per
     # internal step: the run is that much noisier, still as close as 1e-3
     for radius, within in ((1e8, None), (1e10, 1e-3)):
@@ -354,12 +355,7 @@ def case_rollback_and_restore_into_a_fresh_instance_continue_bit_identically(lib
     a = Instance(lib)
     a.initialize()
     run_to(a, 1.0, 0.01)
-    state = C.c_void_p()
-    assert a.f("fmi2GetFMUstate", C.byref(state)) == OK
-    size = C.c_size_t()
-    assert a.f("fmi2SerializedFMUstateSize", state, C.byref(size)) == OK
-    buf = C.create_string_buffer(size.value)
-    assert a.f("fmi2SerializeFMUstate", state, buf, size.value) == OK
+    state, raw = a.save()
     first = run_to(a, 1.5, 0.01, t=1.0)
     # rollback
     assert a.f("fmi2SetFMUstate", state) == OK
@@ -367,7 +363,7 @@ def case_rollback_and_restore_into_a_fresh_instance_continue_bit_identically(lib
     # restore into a fresh instance (still in the instantiated state)
     b = Instance(lib, name=b"fresh")
     restored = C.c_void_p()
-    assert b.f("fmi2DeSerializeFMUstate", buf.raw, size.value, C.byref(restored)) == OK
+    assert b.f("fmi2DeSerializeFMUstate", raw, len(raw), C.byref(restored)) == OK
     assert b.f("fmi2SetFMUstate", restored) == OK
     assert run_to(b, 1.5, 0.01, t=1.0) == first
     for inst, st in ((a, state), (b, restored)):

@@ -174,6 +174,16 @@ class Instance:
     def step(self, t, h):
         return self.f("fmi2DoStep", t, h, 1)
 
+    def save(self):
+        """fmi2GetFMUstate, then fmi2SerializeFMUstate of it: (the state, its bytes)."""
+        state = C.c_void_p()
+        assert self.f("fmi2GetFMUstate", C.byref(state)) == OK, self.lib.text()
+        size = C.c_size_t()
+        assert self.f("fmi2SerializedFMUstateSize", state, C.byref(size)) == OK
+        buf = C.create_string_buffer(size.value)
+        assert self.f("fmi2SerializeFMUstate", state, buf, size.value) == OK
+        return state, buf.raw
+
     def to_continuous_time_mode(self):
         """Model Exchange: event mode after initialization, one event iteration, then
         continuous-time mode (section 3.2.3)."""

@@ -165,13 +165,7 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
     s = Instance(lib)
     s.initialize()
     assert s.step(0.0, 0.2) == OK
-    state = C.c_void_p()
-    assert s.f("fmi2GetFMUstate", C.byref(state)) == OK
-    size = C.c_size_t()
-    assert s.f("fmi2SerializedFMUstateSize", state, C.byref(size)) == OK
-    buf = C.create_string_buffer(size.value)
-    assert s.f("fmi2SerializeFMUstate", state, buf, size.value) == OK
-    raw = buf.raw
+    state, raw = s.save()
 
     def value(name, x, fmt="<d"):
         return lambda b, f: struct.pack_into(fmt, b, settable_offsets(lib, f)[name], x)

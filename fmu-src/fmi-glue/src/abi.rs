@@ -13,7 +13,7 @@
 use std::cell::UnsafeCell;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::atomic::{AtomicU8, AtomicUsize, Ordering};
 
 use super::instance::{self, Fault, Instance, Log, Status};
 use super::saved::Handle;
@@ -136,8 +136,9 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
 /// An instance, behind its fmi2Component.
 #[repr(C)]
 struct Shell<M> {
-    /// the fmi2Component value this instance was handed out as (see [`components`])
-    handle: usize,
+    /// the fmi2Component value this instance was handed out as (see [`components`]); set
+    /// once, right after the slot is taken
+    handle: AtomicUsize,
     /// the model type's tag: one process may link several models' glue
     kind: u64,
     /// 1 + the [`Func`] running on the instance (as u8), 0 when idle
@@ -213,7 +214,8 @@ unsafe fn shell<'a, M: Model>(c: Component) -> Option<&'a Shell<M>> {
     // in this library); handle and kind, the first fields of every Shell<_> (repr(C)), say
     // whether it is this one and of this model
     let shell = p.as_ref()?;
-    (shell.handle == c.addr() && shell.kind == const { kind::<M>() }).then_some(shell)
+    (shell.handle.load(Ordering::Relaxed) == c.addr() && shell.kind == const { kind::<M>() })
+        .then_some(shell)
 }
 
 /// Runs `f` on the instance behind `c`: NULL, freed or another FMU's instance gives
@@ -294,7 +296,7 @@ pub unsafe fn instantiate<M: Model>(
         match Instance::<M>::new(Box::new(log.clone()), fmu_type, guid, logging_on != 0) {
             Ok(inst) => {
                 let shell = Box::into_raw(Box::new(Shell {
-                    handle: 0,
+                    handle: AtomicUsize::new(0),
                     kind: kind::<M>(),
                     running: AtomicU8::new(0),
                     log,
@@ -302,9 +304,8 @@ pub unsafe fn instantiate<M: Model>(
                 }));
                 match components::insert(shell as *mut c_void) {
                     Some((_, handle)) => {
-                        // SAFETY: the shell was just allocated; no call can reach it before
-                        // its handle is returned
-                        (*shell).handle = handle;
+                        // SAFETY: the shell was just allocated and is in the table
+                        (*shell).handle.store(handle, Ordering::Relaxed);
                         Some(std::ptr::without_provenance_mut(handle))
                     }
                     None => {
@@ -342,7 +343,7 @@ pub unsafe fn free_instance<M: Model>(c: Component) {
         return;
     }
     let p = shell as *const Shell<M> as *mut Shell<M>;
-    if components::remove(shell.handle, p as *mut c_void) {
+    if components::remove(shell.handle.load(Ordering::Relaxed), p as *mut c_void) {
         // SAFETY: p came from Box::into_raw in instantiate; removing it from the table
         // succeeded once, so this is the one free
         let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(p))));
@@ -611,12 +612,10 @@ mod tests {
     use super::*;
     use crate::dahlquist::Dahlquist;
 
-    /// No panic crosses the C boundary: it becomes fmi2Fatal, after which only
-    /// fmi2FreeInstance is accepted.
-    #[test]
-    fn a_panic_inside_a_call_becomes_fatal_and_only_free_instance_remains() {
+    /// A Co-Simulation instance of the test model, without a logger.
+    fn co_simulation_instance() -> Component {
         let guid = CString::new(Dahlquist::INFO.guid).unwrap();
-        let name = CString::new("panicky").unwrap();
+        let name = CString::new("test").unwrap();
         let cb = CallbackFunctions {
             logger: None,
             allocate_memory: None,
@@ -624,10 +623,19 @@ mod tests {
             step_finished: None,
             component_environment: std::ptr::null_mut(),
         };
-        // SAFETY: valid strings and callbacks; the component is used until freed below
+        // SAFETY: valid strings and callbacks (copied by instantiate)
+        let c = unsafe { instantiate::<Dahlquist>(name.as_ptr(), 1, guid.as_ptr(), &cb, 0) };
+        assert!(!c.is_null());
+        c
+    }
+
+    /// No panic crosses the C boundary: it becomes fmi2Fatal, after which only
+    /// fmi2FreeInstance is accepted.
+    #[test]
+    fn a_panic_inside_a_call_becomes_fatal_and_only_free_instance_remains() {
+        let c = co_simulation_instance();
+        // SAFETY: the component is used until freed below
         unsafe {
-            let c = instantiate::<Dahlquist>(name.as_ptr(), 1, guid.as_ptr(), &cb, 0);
-            assert!(!c.is_null());
             let status = call::<Dahlquist>(c, Func::DoStep, |_| panic!("a bug"));
             assert_eq!(status, Status::Fatal as c_int);
             assert_eq!(do_step::<Dahlquist>(c, 0.0, 0.1), Status::Error as c_int);
@@ -641,18 +649,9 @@ mod tests {
     /// and the running call completes.
     #[test]
     fn an_overlapping_call_is_refused_and_the_running_one_completes() {
-        let guid = CString::new(Dahlquist::INFO.guid).unwrap();
-        let name = CString::new("overlap").unwrap();
-        let cb = CallbackFunctions {
-            logger: None,
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: std::ptr::null_mut(),
-        };
-        // SAFETY: valid strings and callbacks; the component is used until freed below
+        let c = co_simulation_instance();
+        // SAFETY: the component is used until freed below
         unsafe {
-            let c = instantiate::<Dahlquist>(name.as_ptr(), 1, guid.as_ptr(), &cb, 0);
             let outer = call::<Dahlquist>(c, Func::SetupExperiment, |inst| {
                 let inner = setup_experiment::<Dahlquist>(c, 0.0, 0, 0.0);
                 assert_eq!(inner, Status::Error as c_int);

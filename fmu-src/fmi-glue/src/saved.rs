@@ -9,6 +9,7 @@ use std::num::NonZeroUsize;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::instance::Core;
+use super::serialize::fnv1a;
 use super::Model;
 
 /// The value of an fmi2FMUstate this glue hands out. The high bits lie in the kernel's half
@@ -47,14 +48,7 @@ static COUNTER: AtomicUsize = AtomicUsize::new(0);
 /// The GUID's bits in a handle: tells this FMU's states from another's of this glue. A
 /// const fn: computed at compile time where it is used on the hot path.
 pub const fn salt(guid: &str) -> usize {
-    let bytes = guid.as_bytes();
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
-    let mut i = 0;
-    while i < bytes.len() {
-        h = (h ^ bytes[i] as u64).wrapping_mul(0x100_0000_01b3);
-        i += 1;
-    }
-    ((h as usize) << SALT_SHIFT) & SALT_MASK
+    ((fnv1a(guid.as_bytes()) as usize) << SALT_SHIFT) & SALT_MASK
 }
 
 impl Handle {
@@ -102,18 +96,15 @@ impl<M: Model> Saved<M> {
     }
 
     pub fn get(&self, handle: Handle) -> Result<&Core<M>, String> {
-        self.states.get(&handle).ok_or_else(|| self.unknown(handle))
+        self.states.get(&handle).ok_or_else(|| Self::unknown(handle))
     }
 
     pub fn get_mut(&mut self, handle: Handle) -> Result<&mut Core<M>, String> {
-        match self.states.contains_key(&handle) {
-            true => Ok(self.states.get_mut(&handle).expect("present")),
-            false => Err(self.unknown(handle)),
-        }
+        self.states.get_mut(&handle).ok_or_else(|| Self::unknown(handle))
     }
 
     pub fn remove(&mut self, handle: Handle) -> Result<Core<M>, String> {
-        self.states.remove(&handle).ok_or_else(|| self.unknown(handle))
+        self.states.remove(&handle).ok_or_else(|| Self::unknown(handle))
     }
 
     pub fn len(&self) -> usize {
@@ -128,7 +119,7 @@ impl<M: Model> Saved<M> {
     /// addresses can have the handles' high bits (a 32-bit process on a 64-bit kernel has
     /// all 4 GB), so a foreign pointer cannot be told apart there: the message says so.
     #[cold]
-    fn unknown(&self, handle: Handle) -> String {
+    fn unknown(handle: Handle) -> String {
         let a = handle.address();
         let wide = usize::BITS == 64;
         let why = if a & MARK_MASK != MARK {

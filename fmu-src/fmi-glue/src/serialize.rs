@@ -16,8 +16,15 @@ use super::Model;
 const MAGIC: &[u8; 8] = b"RSFMU2ST";
 const VERSION: u32 = 2;
 
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ *b as u64).wrapping_mul(0x100_0000_01b3))
+/// FNV-1a, 64 bits: the state's checksum, and (at compile time) the GUID bits of handles.
+pub(crate) const fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut i = 0;
+    while i < bytes.len() {
+        h = (h ^ bytes[i] as u64).wrapping_mul(0x100_0000_01b3);
+        i += 1;
+    }
+    h
 }
 
 /// The settable variables' values (parameters and inputs), in table order.
