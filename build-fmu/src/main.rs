@@ -136,8 +136,8 @@ fn cross_check(root: &Path, dir: &Path, fmu: &Path, md: &ModelDescription) -> Re
     fs::copy(fmu, out.join(format!("{id}.fmu"))).map_err(|e| e.to_string())?;
     let de = &md.default_experiment;
     let opt = format!(
-        "StartTime,{}\nStopTime,{}\nStepSize,{}\nRelTol,1e-6\n",
-        de.start_time, de.stop_time, de.step_size
+        "StartTime,{}\nStopTime,{}\nStepSize,{}\nRelTol,{}\n",
+        de.start_time, de.stop_time, de.step_size, de.tolerance
     );
     fs::write(out.join(format!("{id}_ref.opt")), opt).map_err(|e| e.to_string())?;
     let python = root.join(".venv/bin/python");

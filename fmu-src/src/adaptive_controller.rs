@@ -145,7 +145,9 @@ impl Model for AdaptivePathController {
 
     /// Integrates rho_hat over the step with the measurements held (its rate is then
     /// constant) and remembers the side of the centre of curvature they were on.
-    fn step(&mut self, h: f64) -> Result<(), StepFailure> {
+    /// Exact for held measurements: rho_hat' of eq. (33) does not depend on rho_hat, so the
+    /// adaptive solver has nothing to do here (no `solver` parameter).
+    fn step(&mut self, h: f64, _: f64) -> Result<(), StepFailure> {
         let before = self.internal;
         let v = &self.values;
         let (x, y) = (v[const { at("x") }], v[const { at("y") }]);

@@ -25,7 +25,12 @@ pub const C: V = V::parameter(
     0.0,
     "Distance of the centre of mass ahead of P (0: the paper's linearized case)",
 );
-pub const H_MAX: V = V::parameter("h_max", Some("s"), 1e-3, "Longest internal RK4 step; each communication step is split into equal steps no longer than this");
+pub const H_MAX: V = V::parameter("h_max", Some("s"), 0.0, "Longest internal step (0: automatic, RK4 steps of 1 ms and no cap on the adaptive solver); RK4 splits each communication step into equal steps no longer than this");
+pub const SOLVER: V = V::integer_parameter(
+    "solver",
+    (1, 0, 1),
+    "Integrator of a communication step: 0 fixed-step RK4 (steps of at most h_max), 1 adaptive Dormand-Prince 5(4) to the experiment's tolerance",
+);
 
 // controller parameters
 pub const K1: V = V::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)").tunable();

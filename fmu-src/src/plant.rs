@@ -1,13 +1,17 @@
 //! DiffDrivePlant: the robot's dynamics alone (eq. 5, 12-16) as an FMU, driven by the wheel
 //! torques as inputs; [`VARIABLES`] is the one declaration of its variables.
 
-use nalgebra::Vector2;
+use nalgebra::{SVector, Vector2};
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
-use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
+use crate::shared::{check_carried_step, check_internal_step, check_substeps, integrator};
+use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
 use diffdrive_model::integrator;
+
+/// The state and the step size the adaptive solver carries (0: none yet).
+type Kept = SVector<f64, 6>;
 
 const N: usize = VARIABLES.len();
 
@@ -25,16 +29,26 @@ const RATE: [usize; 5] =
 pub struct DiffDrivePlant {
     values: [f64; N],
     plant: Plant,
-    state: PlantState,
+    /// the state [`PlantState`], then the carried step size
+    kept: Kept,
 }
 
 impl Default for DiffDrivePlant {
     fn default() -> Self {
-        DiffDrivePlant { values: [0.0; N], plant: Plant::default(), state: PlantState::zeros() }
+        DiffDrivePlant { values: [0.0; N], plant: Plant::default(), kept: Kept::zeros() }
     }
 }
 
 impl DiffDrivePlant {
+    fn state(&self) -> PlantState {
+        self.kept.fixed_rows::<5>(0).into_owned()
+    }
+
+    fn keep(&mut self, state: &PlantState, carried_step: f64) {
+        self.kept.fixed_rows_mut::<5>(0).copy_from(state);
+        self.kept[5] = carried_step;
+    }
+
     fn tau(&self) -> Vector2<f64> {
         Vector2::new(self.values[const { at("tau1") }], self.values[const { at("tau2") }])
     }
@@ -53,7 +67,7 @@ impl DiffDrivePlant {
 
     /// Writes the state, its derivative `rate` and the body velocity into the value array.
     fn store(&mut self, rate: &PlantState) {
-        let s = self.state;
+        let s = self.kept;
         let (v, omega) = self.plant.body_velocity(&Vector2::new(s[3], s[4]));
         let out = &mut self.values;
         for k in 0..STATE.len() {
@@ -101,45 +115,57 @@ impl Model for DiffDrivePlant {
             let phi = params.wheel_speeds(v[const { at("v_0") }], v[const { at("omega_0") }]);
             let (x, y, theta) =
                 (v[const { at("x_0") }], v[const { at("y_0") }], v[const { at("theta_0") }]);
-            self.state = PlantState::from([x, y, theta, phi[0], phi[1]]);
+            self.keep(&PlantState::from([x, y, theta, phi[0], phi[1]]), 0.0);
         }
-        let (rate, ()) = self.evaluate(&self.state, &self.tau())?;
+        let (rate, ()) = self.evaluate(&self.state(), &self.tau())?;
         self.store(&rate);
         Ok(())
     }
 
-    fn step(&mut self, h: f64) -> Result<(), StepFailure> {
-        let (tau, h_max) = (self.tau(), self.values[const { at("h_max") }]);
-        check_substeps(h, h_max)?;
+    fn step(&mut self, h: f64, tolerance: f64) -> Result<(), StepFailure> {
+        let v = &self.values;
+        let solver = integrator(
+            v[const { at("solver") }],
+            v[const { at("h_max") }],
+            tolerance,
+            self.kept[5],
+        );
+        check_substeps(h, &solver)?;
+        let tau = self.tau();
         // the derivative at the state under these torques, stored by the update or the last
         // step (the glue updates after every Set): the first stage of this step
         let k0 = PlantState::from_fn(|k, _| self.values[RATE[k]]);
-        let end =
-            integrator::integrate(|s| self.evaluate(s, &tau), self.state, Some(k0), 0.0, h, h_max);
-        match end {
+        let f = |s: &PlantState| self.evaluate(s, &tau);
+        match integrator::advance(f, self.state(), Some(k0), h, solver) {
             Ok(end) => {
-                self.state = end.state;
+                self.keep(&end.state, end.step);
                 self.store(&end.rate);
                 Ok(())
             }
             Err(stop) => {
-                self.state = stop.state;
+                self.keep(&stop.state, self.kept[5]);
                 let rate = self.plant.derivative(&stop.state, &tau);
                 self.store(&rate);
-                Err(StepFailure { advanced: stop.time, message: stop.error, retry: false })
+                let (message, retry) = (stop.error.to_string(), stop.error.retry());
+                Err(StepFailure { advanced: stop.time, message, retry })
             }
         }
     }
 
+    /// The state vector, then the carried step size.
     fn continuous_state(&self) -> &[f64] {
-        self.state.as_slice()
+        self.kept.as_slice()
     }
 
     fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
-        if x.len() != self.state.len() {
-            return Err(format!("{} state values, the plant has {}", x.len(), self.state.len()));
+        let n = self.kept.len();
+        if x.len() != n && x.len() != n - 1 {
+            return Err(format!("{} state values, the plant has {}", x.len(), n - 1));
         }
-        self.state.copy_from_slice(x);
+        if let Some(&h) = x.get(n - 1) {
+            self.kept[n - 1] = check_carried_step(h)?;
+        }
+        self.kept.rows_mut(0, n - 1).copy_from_slice(&x[..n - 1]);
         Ok(())
     }
 }
@@ -151,7 +177,7 @@ type V = Variable;
 /// The plant's variables; a value reference is the index here (append only). The initial
 /// state defaults to the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
-const VARIABLES: [V; 25] = [
+const VARIABLES: [V; 26] = [
     cat::M, cat::J, cat::B, cat::R, cat::C,
     V::computed_parameter("x_0", Some("m"), paper_start::x, "Initial x position of P"),
     V::computed_parameter("y_0", Some("m"), paper_start::y, "Initial y position of P"),
@@ -163,6 +189,7 @@ const VARIABLES: [V; 25] = [
     cat::TAU2.as_input(Value(0.0)).described("Torque of the left wheel"),
     cat::X, cat::Y, cat::THETA, cat::VEL, cat::OMEGA, cat::PHI1_DOT, cat::PHI2_DOT,
     cat::DER_X, cat::DER_Y, cat::DER_THETA, cat::DER_PHI1_DOT, cat::DER_PHI2_DOT,
+    cat::SOLVER,
 ];
 
 #[cfg(test)]

@@ -4,11 +4,13 @@
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
-use crate::shared::{check_internal_step, check_substeps, PAPER_EXPERIMENT, UNITS};
+use crate::shared::{check_carried_step, check_internal_step, check_substeps, integrator};
+use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
 use diffdrive_model::controller::{Controller, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
 use diffdrive_model::path::{Path, LEAST_CLEARANCE};
+use nalgebra::SVector;
 
 const N: usize = VARIABLES.len();
 
@@ -43,7 +45,9 @@ pub struct Robot {
     /// every variable's value, indexed by value reference
     values: [f64; N],
     closed_loop: ClosedLoop,
-    state: LoopState,
+    /// the state ([`LoopState`]) and the step size the adaptive solver carries to the next
+    /// communication step (0: none yet), which an FMU state keeps too
+    kept: SVector<f64, 10>,
     /// the derivative at `state`, for the next step's first stage (dropped by any change)
     rate: Option<LoopState>,
 }
@@ -53,7 +57,7 @@ impl Default for Robot {
         Robot {
             values: [0.0; N],
             closed_loop: ClosedLoop::default(),
-            state: LoopState::zeros(),
+            kept: SVector::zeros(),
             rate: None,
         }
     }
@@ -65,6 +69,15 @@ const fn at(name: &str) -> usize {
 }
 
 impl Robot {
+    fn state(&self) -> LoopState {
+        self.kept.fixed_rows::<9>(0).into_owned()
+    }
+
+    fn keep(&mut self, state: &LoopState, carried_step: f64) {
+        self.kept.fixed_rows_mut::<9>(0).copy_from(state);
+        self.kept[9] = carried_step;
+    }
+
     fn build(&self) -> Result<ClosedLoop, String> {
         let v = &self.values;
         let path = Path::from_parameters(
@@ -111,7 +124,7 @@ impl Robot {
         let c = &o.control;
         let v = &mut self.values;
         for k in 0..STATE.len() {
-            v[STATE[k]] = self.state[k];
+            v[STATE[k]] = self.kept[k];
             v[RATE[k]] = rate[k];
         }
         v[const { at("clearance") }] = o.clearance;
@@ -158,50 +171,66 @@ impl Model for Robot {
     fn update(&mut self, phase: Phase) -> Result<(), String> {
         self.closed_loop = self.build()?;
         if phase == Phase::Start {
-            self.state =
+            let start =
                 self.closed_loop.initial_state(&self.initial_errors()).map_err(cat::named)?;
+            self.keep(&start, 0.0);
         }
         let v_ref = self.values[const { at("v_ref") }];
         let (rate, out) =
-            self.closed_loop.evaluate_continued(&self.state, v_ref).map_err(|e| e.to_string())?;
+            self.closed_loop.evaluate_continued(&self.state(), v_ref).map_err(|e| e.to_string())?;
         // the first stage of the next step, only where the step itself may start
         self.rate = (out.clearance > 0.0).then_some(rate);
         self.store(&out, &rate);
         Ok(())
     }
 
-    fn step(&mut self, h: f64) -> Result<(), StepFailure> {
-        let (v_ref, h_max) =
-            (self.values[const { at("v_ref") }], self.values[const { at("h_max") }]);
-        check_substeps(h, h_max)?;
+    fn step(&mut self, h: f64, tolerance: f64) -> Result<(), StepFailure> {
+        let v = &self.values;
+        let v_ref = v[const { at("v_ref") }];
+        let solver = integrator(
+            v[const { at("solver") }],
+            v[const { at("h_max") }],
+            tolerance,
+            self.kept[9],
+        );
+        check_substeps(h, &solver)?;
         let cl = self.closed_loop;
-        match cl.advance(self.state, self.rate.take(), v_ref, (0.0, h), h_max) {
+        match cl.advance(self.state(), self.rate.take(), v_ref, h, solver) {
             Ok(end) => {
-                (self.state, self.rate) = (end.state, Some(end.rate));
+                self.keep(&end.state, end.step);
+                self.rate = Some(end.rate);
                 self.store(&end.read, &end.rate);
                 Ok(())
             }
             Err(stop) => {
                 // the stopped state passed its evaluation, so its outputs exist
+                let mut advanced = 0.0;
                 if let Ok((rate, out)) = cl.evaluate(&stop.state, v_ref) {
-                    (self.state, self.rate) = (stop.state, Some(rate));
+                    self.keep(&stop.state, self.kept[9]);
+                    self.rate = Some(rate);
                     self.store(&out, &rate);
+                    advanced = stop.time;
                 }
-                let advanced = if self.state == stop.state { stop.time } else { 0.0 };
-                Err(StepFailure { advanced, message: stop.error.to_string(), retry: false })
+                let (message, retry) = (stop.error.to_string(), stop.error.retry());
+                Err(StepFailure { advanced, message, retry })
             }
         }
     }
 
+    /// The state vector, then the carried step size.
     fn continuous_state(&self) -> &[f64] {
-        self.state.as_slice()
+        self.kept.as_slice()
     }
 
     fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
-        if x.len() != self.state.len() {
-            return Err(format!("{} state values, the robot has {}", x.len(), self.state.len()));
+        let n = self.kept.len();
+        if x.len() != n && x.len() != n - 1 {
+            return Err(format!("{} state values, the robot has {}", x.len(), n - 1));
         }
-        self.state.copy_from_slice(x);
+        if let Some(&h) = x.get(n - 1) {
+            self.kept[n - 1] = check_carried_step(h)?;
+        }
+        self.kept.rows_mut(0, n - 1).copy_from_slice(&x[..n - 1]);
         self.rate = None;
         Ok(())
     }
@@ -212,7 +241,7 @@ type V = Variable;
 
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-const VARIABLES: [V; 49] = [
+const VARIABLES: [V; 50] = [
     cat::M, cat::J, cat::B, cat::R, cat::C,
     cat::K1, cat::K2, cat::GAMMA_RHO, cat::K_V, cat::A_HAT_0, cat::PATH_RADIUS,
     cat::E_Y_0, cat::E_THETA_0, cat::E_OMEGA_0,
@@ -231,6 +260,7 @@ const VARIABLES: [V; 49] = [
     V::derivative("der(b_x)", "b_x", Some("1/s"), "b_x' = -omega_r b_y, eq. (20)"),
     V::derivative("der(b_y)", "b_y", Some("1/s"), "b_y' = omega_r b_x, eq. (20)"),
     cat::CLEARANCE, cat::CLEARANCE_LEFT,
+    cat::SOLVER,
 ];
 
 #[cfg(test)]
@@ -247,14 +277,15 @@ mod tests {
 
     fn initialized() -> Instance<Robot> {
         let mut i = Instance::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false).ok().unwrap();
-        i.setup_experiment(0.0, Some(20.0)).unwrap();
+        i.setup_experiment(None, 0.0, Some(20.0)).unwrap();
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
         i
     }
 
     fn outputs(i: &mut Instance<Robot>) -> Vec<f64> {
-        let vrs: Vec<u32> = (0..VARIABLES.len() as u32).filter(|&v| v != vr("path_type")).collect();
+        let vrs: Vec<u32> =
+            (0..VARIABLES.len() as u32).filter(|&v| VARIABLES[v as usize].is_real()).collect();
         let mut out = vec![0.0; vrs.len()];
         i.get_real(&vrs, &mut out).unwrap();
         out
@@ -272,10 +303,15 @@ mod tests {
         }
         robot.update(Phase::Start).unwrap();
         assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
-        robot.values.iter_mut().skip(vr("x") as usize).for_each(|x| *x = f64::NAN);
-        robot.step(0.01).unwrap();
+        let after_x = robot.values.iter_mut().zip(&VARIABLES).skip(vr("x") as usize);
+        after_x.filter(|(_, v)| v.is_real()).for_each(|(x, _)| *x = f64::NAN);
+        robot.step(0.01, 1e-9).unwrap();
         assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
-        assert_eq!(robot.continuous_state().len(), LoopState::zeros().len());
+        assert_eq!(
+            robot.continuous_state().len(),
+            LoopState::zeros().len() + 1,
+            "and the step size"
+        );
     }
 
     #[test]
@@ -362,7 +398,8 @@ mod tests {
         }
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
-        assert!(matches!(i.do_step(0.0, 1.0), Err(Fault::Discard(m)) if m.contains("centre")));
+        let r = i.do_step(0.0, 1.0);
+        assert!(matches!(&r, Err(Fault::Discard(m)) if m.contains("centre")), "{r:?}");
         assert_eq!(i.boolean_status(TERMINATED), Ok(true));
     }
 

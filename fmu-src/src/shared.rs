@@ -1,9 +1,10 @@
-//! What the three FMUs of this crate share: their unit definitions and the rules on the
-//! internal step.
+//! What the three FMUs of this crate share: their unit definitions, the default experiment,
+//! and the choice of integrator with its rules.
 
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
 use crate::fmi::StepFailure;
+use diffdrive_model::integrator::Solver;
 use diffdrive_model::Num;
 
 const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
@@ -27,28 +28,63 @@ pub const UNITS: &[Unit] = &[
     u("kg.m2/s", 1, 2, -1, 0),
 ];
 
-/// The paper's Section 5 run: 0 to 20 s, communication step 0.01 s.
+/// The paper's Section 5 run: 0 to 20 s, communication step 0.01 s; the tolerance of the
+/// adaptive solver (README, "Accuracy and speed").
 pub const PAPER_EXPERIMENT: DefaultExperiment =
-    DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01 };
+    DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01, tolerance: 1e-9 };
 
 /// The shortest internal step a user may ask for.
 pub const MIN_STEP: f64 = 1e-9;
+
+/// RK4's step when `h_max` = 0 (automatic).
+pub const RK4_STEP: f64 = 1e-3;
+
+/// The tightest tolerance the adaptive solver works to (scipy's limit, 100 eps): a tighter
+/// one is raised to it.
+pub const MIN_TOLERANCE: f64 = 100.0 * f64::EPSILON;
+
+/// The integrator the parameters `solver` (0 RK4, 1 Dormand-Prince 5(4)) and `h_max` (0:
+/// automatic) choose, with the experiment's `tolerance` and the step size `carried` from
+/// the previous communication step (0: none).
+pub fn integrator(solver: f64, h_max: f64, tolerance: f64, carried: f64) -> Solver {
+    let cap = |automatic| if h_max == 0.0 { automatic } else { h_max };
+    if solver == 0.0 {
+        Solver::Rk4 { max_step: cap(RK4_STEP) }
+    } else {
+        Solver::Dp5 {
+            tolerance: tolerance.max(MIN_TOLERANCE),
+            max_step: cap(f64::INFINITY),
+            first_step: (carried > 0.0).then_some(carried),
+        }
+    }
+}
+
+/// The step size a model carries between communication steps: finite and >= 0 (a forged
+/// FMU state may hold anything).
+pub fn check_carried_step(h: f64) -> Result<f64, String> {
+    if h.is_finite() && h >= 0.0 {
+        Ok(h)
+    } else {
+        Err(format!("the carried step size {h:?} must be finite and >= 0 (a forged state)"))
+    }
+}
 
 /// The most internal steps one fmi2DoStep may take (about 10 s of computing).
 pub const MAX_SUBSTEPS: u64 = 10_000_000;
 
 /// The rule on the parameter h_max.
 pub fn check_internal_step(h_max: f64) -> Result<(), String> {
-    if h_max.is_finite() && h_max >= MIN_STEP {
+    if h_max == 0.0 || (h_max.is_finite() && h_max >= MIN_STEP) {
         Ok(())
     } else {
-        Err(format!("h_max = {h_max:?} must be finite and >= {MIN_STEP:e} s"))
+        Err(format!("h_max = {h_max:?} must be 0 (automatic) or finite and >= {MIN_STEP:e} s"))
     }
 }
 
-/// A communication step that needs more than [`MAX_SUBSTEPS`] internal steps ends with
-/// fmi2Discard at its start, fmi2Terminated false: the importer can take shorter ones.
-pub fn check_substeps(h: f64, h_max: f64) -> Result<(), StepFailure> {
+/// A communication step that needs more than [`MAX_SUBSTEPS`] internal steps of h_max ends
+/// with fmi2Discard at its start, fmi2Terminated false: the importer can take shorter ones.
+pub fn check_substeps(h: f64, solver: &Solver) -> Result<(), StepFailure> {
+    let (&Solver::Rk4 { max_step: h_max } | &Solver::Dp5 { max_step: h_max, .. }) = solver;
     // one division on the hot path; the integrator counts its substeps itself
     if h / h_max > MAX_SUBSTEPS as f64 {
         let message = format!(

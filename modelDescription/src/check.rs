@@ -125,9 +125,12 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
         expect("ModelExchange modelIdentifier", me.get("modelIdentifier"), md.model_identifier);
     }
     let de = &md.default_experiment;
-    for (k, v) in
-        [("startTime", de.start_time), ("stopTime", de.stop_time), ("stepSize", de.step_size)]
-    {
+    for (k, v) in [
+        ("startTime", de.start_time),
+        ("stopTime", de.stop_time),
+        ("tolerance", de.tolerance),
+        ("stepSize", de.step_size),
+    ] {
         expect(k, p.default_experiment.get(k), &crate::write::real(v));
     }
     if p.variables.len() != md.variables.len() {
@@ -264,6 +267,7 @@ mod tests {
                 start_time: 0.0,
                 stop_time: 1.0,
                 step_size: 0.1,
+                tolerance: 1e-6,
             },
             variables: vec![
                 ScalarVariable {

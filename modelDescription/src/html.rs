@@ -51,12 +51,13 @@ pub fn to_html(md: &ModelDescription, intro: &str) -> String {
          <h1>{name}</h1>\n<p><i>{description}</i></p>\n{intro}\n\
          <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>value reference</th><th>causality</th>\
          <th>type</th><th>unit</th><th>default</th><th>meaning</th></tr>\n{rows}</table>\n\
-         <h2>Default experiment</h2>\n<p>From {} s to {} s, communication step {} s.</p>\n\
+         <h2>Default experiment</h2>\n<p>From {} s to {} s, communication step {} s, tolerance {}.</p>\n\
          <p>FMI 2.0 {interfaces}, model identifier <code>{id}</code>, GUID <code>{guid}</code>, \
          version {version}.</p>\n</body>\n</html>\n",
         de.start_time,
         de.stop_time,
         de.step_size,
+        de.tolerance,
         interfaces = match md.model_exchange {
             Some(_) => format!(
                 "Co-Simulation and Model Exchange (continuous states: {}, event indicators: {})",

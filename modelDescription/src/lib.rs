@@ -105,6 +105,8 @@ pub struct DefaultExperiment {
     pub start_time: f64,
     pub stop_time: f64,
     pub step_size: f64,
+    /// the relative tolerance an importer's solver, or the FMU's own, works to
+    pub tolerance: f64,
 }
 
 /// Capability flags of the `<CoSimulation>` element (section 4.3.1).

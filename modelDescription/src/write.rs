@@ -207,6 +207,7 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
             w.create_element("DefaultExperiment")
                 .with_attribute(("startTime", real(de.start_time).as_str()))
                 .with_attribute(("stopTime", real(de.stop_time).as_str()))
+                .with_attribute(("tolerance", real(de.tolerance).as_str()))
                 .with_attribute(("stepSize", real(de.step_size).as_str()))
                 .write_empty()?;
             w.create_element("ModelVariables").write_inner_content(|w| {

@@ -363,14 +363,16 @@ pub unsafe fn set_debug_logging<M: Model>(
     })
 }
 
+/// `tolerance` and `stop` are (defined, value) pairs.
 pub unsafe fn setup_experiment<M: Model>(
     c: Component,
+    tolerance: (c_int, f64),
     start: f64,
-    stop_defined: c_int,
-    stop: f64,
+    stop: (c_int, f64),
 ) -> c_int {
+    let defined = |(flag, value): (c_int, f64)| (flag != 0).then_some(value);
     call::<M>(c, Func::SetupExperiment, |inst| {
-        inst.setup_experiment(start, (stop_defined != 0).then_some(stop))
+        inst.setup_experiment(defined(tolerance), start, defined(stop))
     })
 }
 
@@ -653,10 +655,10 @@ mod tests {
         // SAFETY: the component is used until freed below
         unsafe {
             let outer = call::<Dahlquist>(c, Func::SetupExperiment, |inst| {
-                let inner = setup_experiment::<Dahlquist>(c, 0.0, 0, 0.0);
+                let inner = setup_experiment::<Dahlquist>(c, (0, 0.0), 0.0, (0, 0.0));
                 assert_eq!(inner, Status::Error as c_int);
                 free_instance::<Dahlquist>(c); // refused: the instance is in a call
-                inst.setup_experiment(0.0, None)
+                inst.setup_experiment(None, 0.0, None)
             });
             assert_eq!(outer, Status::Ok as c_int);
             let enter = simple::<Dahlquist>(c, Func::EnterInitializationMode, |i| {

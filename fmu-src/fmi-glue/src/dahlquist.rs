@@ -43,7 +43,12 @@ impl Model for Dahlquist {
         guid: "{00000000-0000-4000-8000-00000000da11}",
         description: "x' = -k x",
         units: &[Unit { name: "1/s", base: BaseUnit { kg: 0, m: 0, s: -1, rad: 0 } }],
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+            tolerance: 1e-6,
+        },
     };
     const VARIABLES: &'static [Variable] = &VARIABLES;
 
@@ -67,7 +72,7 @@ impl Model for Dahlquist {
         Ok(())
     }
 
-    fn step(&mut self, h: f64) -> Result<(), StepFailure> {
+    fn step(&mut self, h: f64, _: f64) -> Result<(), StepFailure> {
         self.x[0] *= (-self.values[const { at("k") }] * h).exp();
         self.store();
         Ok(())
@@ -108,7 +113,7 @@ mod tests {
 
     fn initialized(interface: Interface) -> Instance<Dahlquist> {
         let mut i = instance(interface);
-        i.setup_experiment(0.0, Some(1.0)).unwrap();
+        i.setup_experiment(None, 0.0, Some(1.0)).unwrap();
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
         i
@@ -475,7 +480,7 @@ mod tests {
             fn update(&mut self, _: Phase) -> Result<(), String> {
                 Ok(())
             }
-            fn step(&mut self, _: f64) -> Result<(), StepFailure> {
+            fn step(&mut self, _: f64, _: f64) -> Result<(), StepFailure> {
                 Ok(())
             }
             fn continuous_state(&self) -> &[f64] {

@@ -98,13 +98,13 @@ macro_rules! export_fmi2 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetupExperiment(
                 c: Component,
-                _tol_defined: c_int,
-                _tol: f64,
+                tol_defined: c_int,
+                tol: f64,
                 start: f64,
                 stop_defined: c_int,
                 stop: f64,
             ) -> c_int {
-                abi::setup_experiment::<M>(c, start, stop_defined, stop)
+                abi::setup_experiment::<M>(c, (tol_defined, tol), start, (stop_defined, stop))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> c_int {

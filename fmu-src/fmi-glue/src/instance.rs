@@ -89,6 +89,8 @@ pub struct Core<M> {
     pub(super) state: State,
     pub(super) time: f64,
     pub(super) stop_time: Option<f64>,
+    /// fmi2SetupExperiment's tolerance, if defined there
+    pub(super) tolerance: Option<f64>,
     /// a Set happened since the model last updated
     pub(super) dirty: bool,
     /// the model asked to end the simulation (GetBooleanStatus(fmi2Terminated))
@@ -105,6 +107,7 @@ impl<M: Model> Core<M> {
             state: State::Instantiated,
             time: 0.0,
             stop_time: None,
+            tolerance: None,
             dirty: true,
             wants_to_terminate: false,
             initialized: false,
@@ -346,8 +349,20 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), Fault> {
+    /// fmi2SetupExperiment (section 2.1.6): a defined tolerance is what [`Model::step`]
+    /// works to, instead of the default experiment's.
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), Fault> {
         self.require(Func::SetupExperiment)?;
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return Err(refused(format!("tolerance = {tol} must be finite and > 0")));
+            }
+        }
         if !start.is_finite() {
             return Err(refused(format!("startTime = {start} must be finite")));
         }
@@ -360,6 +375,7 @@ impl<M: Model> Instance<M> {
         }
         self.core.time = start;
         self.core.stop_time = stop;
+        self.core.tolerance = tolerance;
         Ok(())
     }
 
@@ -540,7 +556,8 @@ impl<M: Model> Instance<M> {
             }
         }
         self.refresh()?;
-        let result = self.core.model.step(h);
+        let tolerance = self.core.tolerance.unwrap_or(M::INFO.default_experiment.tolerance);
+        let result = self.core.model.step(h, tolerance);
         if let Err(e) = all_finite(&self.core.model) {
             // a model bug: its claim of a valid state is false, nothing can be trusted
             return Err(Fault::Error(format!("{e} after a step from t = {t}")));

@@ -88,8 +88,9 @@ pub trait Model: Default + Clone + 'static {
     fn update(&mut self, phase: Phase) -> Result<(), String>;
 
     /// Advances the model by `h` seconds, inputs held (Co-Simulation), leaving every value
-    /// up to date as [`Model::update`] does.
-    fn step(&mut self, h: f64) -> Result<(), StepFailure>;
+    /// up to date as [`Model::update`] does. `tolerance` is the relative tolerance of
+    /// fmi2SetupExperiment if defined there, else the default experiment's (section 2.1.6).
+    fn step(&mut self, h: f64, tolerance: f64) -> Result<(), StepFailure>;
 
     /// The model's state; with the settable values it is all an FMU state holds. Its first
     /// nx values (nx = the derivative variables in the table, in their order) are the Model

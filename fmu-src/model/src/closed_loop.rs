@@ -9,9 +9,9 @@ use nalgebra::{SVector, Vector2};
 
 use crate::controller::{Control, Controller, Measurement};
 use crate::dynamics::Plant;
-use crate::integrator::{self, Reached, Stopped};
-use crate::path::{Heading, Path, Singular};
-use crate::{Invalid, Quantity, Rule};
+use crate::integrator::{self, Halt, Reached, Solver, Stopped};
+use crate::path::{Heading, Path, Singular, LEAST_CLEARANCE};
+use crate::{Invalid, Num, Quantity, Rule};
 
 /// The closed loop's state `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y]`.
 pub type LoopState = SVector<f64, 9>;
@@ -34,6 +34,9 @@ pub mod at {
 pub enum Breakdown {
     /// at or past the path's centre of curvature (eq. 20)
     Singular(Singular),
+    /// so close to the centre of curvature (clearance below [`LEAST_CLEARANCE`]) that the
+    /// adaptive solver's steps shrank to nothing
+    NearlySingular(Singular),
     /// the state overflowed (parameters far outside the physical range)
     NonFinite,
 }
@@ -48,6 +51,15 @@ impl std::fmt::Display for Breakdown {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Breakdown::Singular(s) => s.fmt(f),
+            Breakdown::NearlySingular(s) => write!(
+                f,
+                "the robot reached the path's centre of curvature, where eq. (20) is singular: \
+                 1 - c_r e_y = {} (e_y = {} m, c_r = {} 1/m), and the solver's steps shrank to \
+                 nothing",
+                Num(1.0 - s.curvature * s.e_y),
+                Num(s.e_y),
+                Num(s.curvature)
+            ),
             Breakdown::NonFinite => write!(f, "the state is no longer finite (overflow)"),
         }
     }
@@ -222,19 +234,31 @@ impl ClosedLoop {
         Ok((rate, outputs))
     }
 
-    /// Advances `s` from `t0` over `span` with RK4 steps of at most `max_step`, `v_ref` held;
-    /// `rate` is the derivative at `s` if known from the previous advance. Returns the new
-    /// state with its derivative and outputs, or where a breakdown stopped it.
+    /// Advances `s` over `span` seconds with `solver`, `v_ref` held; `rate` is the
+    /// derivative at `s` if known from the previous advance. Returns the new state with its
+    /// derivative and outputs, or where a breakdown stopped it.
     #[inline]
     pub fn advance(
         &self,
         s: LoopState,
         rate: Option<LoopState>,
         v_ref: f64,
-        (t0, span): (f64, f64),
-        max_step: f64,
-    ) -> Result<Reached<Outputs, 9>, Stopped<Breakdown, 9>> {
-        integrator::integrate(|y| self.evaluate(y, v_ref), s, rate, t0, span, max_step)
+        span: f64,
+        solver: Solver,
+    ) -> Result<Reached<Outputs, 9>, Stopped<Halt<Breakdown>, 9>> {
+        integrator::advance(|y| self.evaluate(y, v_ref), s, rate, span, solver).map_err(
+            |mut stop| {
+                if let Halt::StepTooSmall { .. } = stop.error {
+                    // steps that shrink towards the centre of curvature: say so
+                    let p = self.measure::<true>(&stop.state).ok().map(|m| m.0.projection);
+                    if let Some(p) = p.filter(|p| p.clearance() < LEAST_CLEARANCE) {
+                        let at = Singular { e_y: p.e_y, curvature: p.curvature };
+                        stop.error = Halt::Model(Breakdown::NearlySingular(at));
+                    }
+                }
+                stop
+            },
+        )
     }
 }
 
@@ -273,7 +297,7 @@ mod tests {
     fn paper_scenario_converges_to_the_path() {
         let cl = paper_loop(0.0);
         let s0 = cl.initial_state(&PAPER).unwrap();
-        let o = cl.advance(s0, None, 1.0, (0.0, 20.0), 1e-3).unwrap().read;
+        let o = cl.advance(s0, None, 1.0, 20.0, Solver::Rk4 { max_step: 1e-3 }).unwrap().read;
         assert!(o.e_y.abs() < 1e-3 && o.e_theta.abs() < 1e-3 && o.control.e_omega.abs() < 1e-3);
         assert!((o.x.hypot(o.y) - 2.0).abs() < 1e-3);
     }
@@ -293,7 +317,7 @@ mod tests {
             a_hat: 1.0,
         };
         let s0 = cl.initial_state(&init).unwrap();
-        let stop = cl.advance(s0, None, 1.0, (0.0, 1.0), 1e-3).unwrap_err();
+        let stop = cl.advance(s0, None, 1.0, 1.0, Solver::Rk4 { max_step: 1e-3 }).unwrap_err();
         assert!(stop.time > 0.45 && stop.time <= 0.5, "stopped at {}", stop.time);
         let (_, o) = cl.evaluate(&stop.state, 1.0).unwrap();
         assert!(o.e_y < 2.0 && o.x >= 0.0 && o.x < 0.06, "{o:?}");

@@ -6,7 +6,7 @@
 //! - [`path`]: reference paths and the error posture, eq. (17), (20).
 //! - [`controller`]: the kinematic loop (22), the adaptive inner loop (32), (33).
 //! - [`closed_loop`]: all of it as one ODE.
-//! - [`integrator`]: RK4 with steps that end on the communication points.
+//! - [`integrator`]: RK4 and Dormand-Prince 5(4), steps that end on the communication points.
 #![forbid(unsafe_code)]
 
 pub mod closed_loop;

@@ -20,7 +20,12 @@ impl Model for PanicProbe {
         guid: "{panic-probe-0000-4000-8000-000000000000}",
         description: "fmi2DoStep panics",
         units: &[],
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+            tolerance: 1e-6,
+        },
     };
     const VARIABLES: &'static [Variable] = &VARIABLES;
 
@@ -36,7 +41,7 @@ impl Model for PanicProbe {
         Ok(())
     }
 
-    fn step(&mut self, _h: f64) -> Result<(), StepFailure> {
+    fn step(&mut self, _h: f64, _tolerance: f64) -> Result<(), StepFailure> {
         panic!("deliberate panic inside fmi2DoStep")
     }
 

@@ -1,25 +1,9 @@
-//! Classical fourth-order Runge-Kutta with internal steps that end exactly on the
+//! Classical fourth-order Runge-Kutta in equal internal steps that end exactly on the
 //! communication point (no "hold the last value" grid).
 
 use nalgebra::SVector;
 
-/// Why an integration stopped early: the error of the right-hand side and the time and
-/// state of the last valid state.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Stopped<E, const N: usize> {
-    pub error: E,
-    pub time: f64,
-    pub state: SVector<f64, N>,
-}
-
-/// Where an integration ended: the state, its derivative (to start the next integration
-/// with) and what the caller reads there.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Reached<T, const N: usize> {
-    pub state: SVector<f64, N>,
-    pub rate: SVector<f64, N>,
-    pub read: T,
-}
+use super::{Reached, Stopped};
 
 /// One RK4 step of size h from y, whose derivative `k1` may already be known; an error
 /// carries the index (0-3) of the failing stage.
@@ -82,7 +66,7 @@ pub fn integrate<E, T, const N: usize>(
         }
     }
     match f(&y) {
-        Ok((rate, read)) => Ok(Reached { state: y, rate, read }),
+        Ok((rate, read)) => Ok(Reached { state: y, rate, read, step: h }),
         Err(error) => Err(Stopped { error, time: time(n - 1), state: previous }),
     }
 }
