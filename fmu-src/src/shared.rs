@@ -31,7 +31,7 @@ pub const UNITS: &[Unit] = &[
 /// The paper's Section 5 run: 0 to 20 s, communication step 0.01 s; the tolerance of the
 /// adaptive solver (README, "Accuracy and speed").
 pub const PAPER_EXPERIMENT: DefaultExperiment =
-    DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01, tolerance: 1e-9 };
+    DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01, tolerance: 1e-10 };
 
 /// The shortest internal step a user may ask for.
 pub const MIN_STEP: f64 = 1e-9;

@@ -9,7 +9,7 @@ use nalgebra::{SVector, Vector2};
 
 use crate::controller::{Control, Controller, Measurement};
 use crate::dynamics::Plant;
-use crate::integrator::{self, Halt, Reached, Solver, Stopped};
+use crate::integrator::{self, Halt, Reached, Solver, Stopped, System};
 use crate::path::{Heading, Path, Singular, LEAST_CLEARANCE};
 use crate::{Invalid, Num, Quantity, Rule};
 
@@ -246,19 +246,37 @@ impl ClosedLoop {
         span: f64,
         solver: Solver,
     ) -> Result<Reached<Outputs, 9>, Stopped<Halt<Breakdown>, 9>> {
-        integrator::advance(|y| self.evaluate(y, v_ref), s, rate, span, solver).map_err(
-            |mut stop| {
-                if let Halt::StepTooSmall { .. } = stop.error {
-                    // steps that shrink towards the centre of curvature: say so
-                    let p = self.measure::<true>(&stop.state).ok().map(|m| m.0.projection);
-                    if let Some(p) = p.filter(|p| p.clearance() < LEAST_CLEARANCE) {
-                        let at = Singular { e_y: p.e_y, curvature: p.curvature };
-                        stop.error = Halt::Model(Breakdown::NearlySingular(at));
-                    }
+        let driven = Driven { closed_loop: self, v_ref };
+        integrator::advance(driven, s, rate, span, solver).map_err(|mut stop| {
+            if let Halt::StepTooSmall { .. } = stop.error {
+                // steps that shrink towards the centre of curvature: say so
+                let p = self.measure::<true>(&stop.state).ok().map(|m| m.0.projection);
+                if let Some(p) = p.filter(|p| p.clearance() < LEAST_CLEARANCE) {
+                    let at = Singular { e_y: p.e_y, curvature: p.curvature };
+                    stop.error = Halt::Model(Breakdown::NearlySingular(at));
                 }
-                stop
-            },
-        )
+            }
+            stop
+        })
+    }
+}
+
+/// The closed loop with `v_ref` held, as the integrator sees it.
+struct Driven<'a> {
+    closed_loop: &'a ClosedLoop,
+    v_ref: f64,
+}
+
+impl System<9> for Driven<'_> {
+    type Error = Breakdown;
+    type Read = Outputs;
+    /// The rate alone: the outputs are left uncomputed (dead code once inlined here).
+    fn rate(&self, s: &LoopState) -> Result<LoopState, Breakdown> {
+        self.closed_loop.evaluate_with::<false>(s, self.v_ref).map(|r| r.0)
+    }
+    #[inline]
+    fn evaluate(&self, s: &LoopState) -> Result<(LoopState, Outputs), Breakdown> {
+        self.closed_loop.evaluate(s, self.v_ref)
     }
 }
 

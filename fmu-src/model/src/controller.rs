@@ -85,10 +85,10 @@ impl Controller {
         let v_dot = k_v * (v_ref - v);
         let e_y_dot = v * sin_e;
         let e_theta_dot = omega - omega_r;
-        let c_r_dot = p.curvature_slope * s_dot;
-        let d_dot = -(c_r_dot * p.e_y + c_r * e_y_dot);
+        // both paths have a constant curvature: c_r' = 0
+        let d_dot = -(c_r * e_y_dot);
         let s_ddot = ((v_dot * cos_e - v * sin_e * e_theta_dot) * d - v * cos_e * d_dot) / (d * d);
-        let omega_r_dot = c_r_dot * s_dot + c_r * s_ddot;
+        let omega_r_dot = c_r * s_ddot;
         let omega_d_dot = -(e_y_dot * v + p.e_y * v_dot) + omega_r_dot - k1 * e_theta_dot;
 
         // eq. (32), (33)
@@ -132,7 +132,6 @@ mod tests {
                 sin_e: e_theta.sin(),
                 cos_e: e_theta.cos(),
                 curvature: 0.5,
-                curvature_slope: 0.0,
             },
             v,
             omega,

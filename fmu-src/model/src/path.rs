@@ -28,8 +28,6 @@ pub struct Projection {
     pub cos_e: f64,
     /// curvature c_r at R (eq. 20), positive for a left turn
     pub curvature: f64,
-    /// d c_r / d s at R
-    pub curvature_slope: f64,
 }
 
 impl Projection {
@@ -202,14 +200,7 @@ impl Path {
                 let (cp, sp) = (x * inv_rho, y * inv_rho);
                 let cos_e = -sp * heading.cos + cp * heading.sin;
                 let sin_e = -sp * heading.sin - cp * heading.cos;
-                Projection {
-                    e_y,
-                    e_theta: sin_e.atan2(cos_e),
-                    sin_e,
-                    cos_e,
-                    curvature,
-                    curvature_slope: 0.0,
-                }
+                Projection { e_y, e_theta: sin_e.atan2(cos_e), sin_e, cos_e, curvature }
             }
             Path::Line => Projection {
                 e_y: y,
@@ -217,7 +208,6 @@ impl Path {
                 sin_e: heading.sin,
                 cos_e: heading.cos,
                 curvature: 0.0,
-                curvature_slope: 0.0,
             },
         }
     }

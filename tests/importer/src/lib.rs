@@ -182,6 +182,26 @@ impl Library {
     }
 }
 
+/// A plain shared library (not an FMU): the benchmark's C limit.
+#[cfg(unix)]
+pub struct Plain {
+    handle: *mut c_void,
+}
+
+#[cfg(unix)]
+impl Plain {
+    pub fn open(path: &str) -> Result<Self, String> {
+        // SAFETY: loading runs the library's initializers, which a C limit does not have.
+        unsafe { sys::open(path).map(|handle| Plain { handle }) }
+    }
+
+    /// The address of `name`, or NULL.
+    pub fn symbol(&self, name: &std::ffi::CStr) -> *mut c_void {
+        // SAFETY: dlsym on a live handle only looks up a name.
+        unsafe { sys::symbol(self.handle, name) }
+    }
+}
+
 impl Drop for Library {
     fn drop(&mut self) {
         // SAFETY: the handle came from sys::open and no instance outlives the library.

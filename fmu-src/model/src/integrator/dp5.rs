@@ -4,10 +4,12 @@
 //! the error scaled by `tol (1 + max(|y|, |y_new|))`, factor `0.9 err^(-1/5)` within
 //! [0.2, 10], no growth right after a rejection. Steps end exactly on the span's end; the
 //! step size the error control proposes there is returned to start the next span with.
+//! The fifth root of the rules is computed with basic arithmetic ([`inverse_fifth_root`]), not
+//! libm's pow, so that every platform takes the same steps.
 
 use nalgebra::SVector;
 
-use super::{Halt, Reached, Stopped};
+use super::{Halt, Reached, Stopped, System};
 
 /// The shortest step relative to the span; an error test that still fails there ends the
 /// advance ([`Halt::StepTooSmall`]).
@@ -59,6 +61,22 @@ pub struct Settings {
     pub first_step: Option<f64>,
 }
 
+/// `x^(-1/5)` for positive `x`, to about 1e-11 (a step-size factor needs far less): Newton's
+/// method without division from a guess read off the exponent bits. Only correctly rounded
+/// operations, so the same on every platform (libm's pow differs in the last bit between
+/// glibc and msvcrt, and would change the steps).
+pub fn inverse_fifth_root(x: f64) -> f64 {
+    let x = x.clamp(1e-300, 1e300);
+    // log2 of an f64 is about bits / 2^52 - 1023: times -1/5
+    const MAGIC: u64 = (1023 << 52) / 5 * 6;
+    let mut w = f64::from_bits(MAGIC - x.to_bits() / 5);
+    for _ in 0..4 {
+        let w2 = w * w;
+        w *= (6.0 - x * (w2 * w2 * w)) * 0.2;
+    }
+    w
+}
+
 /// RMS norm of `e` scaled by `tol (1 + max(|a|, |b|))`.
 #[inline(always)]
 fn scaled_norm<const N: usize>(
@@ -77,8 +95,8 @@ fn scaled_norm<const N: usize>(
 }
 
 /// Hairer, Norsett and Wanner's starting step (scipy's `select_initial_step`, order 4).
-fn first_step<E, T, const N: usize>(
-    f: &impl Fn(&SVector<f64, N>) -> Result<(SVector<f64, N>, T), E>,
+fn first_step<S: System<N>, const N: usize>(
+    f: &S,
     y0: &SVector<f64, N>,
     k0: &SVector<f64, N>,
     tol: f64,
@@ -87,12 +105,12 @@ fn first_step<E, T, const N: usize>(
     let d0 = scaled_norm(y0, y0, &zero, tol);
     let d1 = scaled_norm(k0, y0, &zero, tol);
     let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-    let Ok((k1, _)) = f(&(y0 + k0 * h0)) else { return h0 };
+    let Ok(k1) = f.rate(&(y0 + k0 * h0)) else { return h0 };
     let d2 = scaled_norm(&(k1 - k0), y0, &zero, tol) / h0;
     let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
         (h0 * 1e-3).max(1e-6)
     } else {
-        (0.01 / d1.max(d2)).powf(1.0 / 5.0)
+        1.0 / inverse_fifth_root(0.01 / d1.max(d2))
     };
     (100.0 * h0).min(h1)
 }
@@ -100,13 +118,13 @@ fn first_step<E, T, const N: usize>(
 /// Integrates `y' = f(y).0` over `span` from `y0` (its derivative `k0` if known) with error
 /// control. A stage that `f` refuses rejects the step like a failed error test.
 #[inline]
-pub fn integrate<E, T, const N: usize>(
-    f: impl Fn(&SVector<f64, N>) -> Result<(SVector<f64, N>, T), E>,
+pub fn integrate<S: System<N>, const N: usize>(
+    f: S,
     y0: SVector<f64, N>,
     k0: Option<SVector<f64, N>>,
     span: f64,
     settings: Settings,
-) -> Result<Reached<T, N>, Stopped<Halt<E>, N>> {
+) -> Result<Reached<S::Read, N>, Stopped<Halt<S::Error>, N>> {
     let Settings { tolerance: tol, max_step, .. } = settings;
     let stop = |error, time, state| Err(Stopped { error, time, state });
     let mut evaluations = 0u64;
@@ -114,8 +132,8 @@ pub fn integrate<E, T, const N: usize>(
         Some(k) => k,
         None => {
             evaluations += 1;
-            match f(&y0) {
-                Ok((k, _)) => k,
+            match f.rate(&y0) {
+                Ok(k) => k,
                 Err(e) => return stop(Halt::Model(e), 0.0, y0),
             }
         }
@@ -151,7 +169,8 @@ pub fn integrate<E, T, const N: usize>(
         if error < 1.0 {
             let Ok((y_new, k7, out, _)) = trial else { unreachable!("error < 1 is a success") };
             let mut factor =
-                if error == 0.0 { MAX_FACTOR } else { SAFETY * error.powf(-0.2) }.min(MAX_FACTOR);
+                if error == 0.0 { MAX_FACTOR } else { SAFETY * inverse_fifth_root(error) }
+                    .min(MAX_FACTOR);
             if rejected {
                 factor = factor.min(1.0);
             }
@@ -162,7 +181,7 @@ pub fn integrate<E, T, const N: usize>(
             }
             (t, y, k1, h, rejected) = (t + step, y_new, k7, proposal, false);
         } else {
-            let factor = if error.is_finite() { SAFETY * error.powf(-0.2) } else { 0.25 };
+            let factor = if error.is_finite() { SAFETY * inverse_fifth_root(error) } else { 0.25 };
             h = step * factor.max(MIN_FACTOR);
             rejected = true;
             if let Err(e) = trial {
@@ -180,20 +199,20 @@ type Trial<T, const N: usize> = (SVector<f64, N>, SVector<f64, N>, T, SVector<f6
 /// The six new stages of one step of size h from y (derivative k1): the fifth-order
 /// solution, its derivative and outputs (FSAL), and the local error estimate.
 #[inline(always)]
-fn stages<E, T, const N: usize>(
-    f: &impl Fn(&SVector<f64, N>) -> Result<(SVector<f64, N>, T), E>,
+fn stages<S: System<N>, const N: usize>(
+    f: &S,
     y: &SVector<f64, N>,
     k1: &SVector<f64, N>,
     h: f64,
-) -> Result<Trial<T, N>, E> {
-    let rate = |y: &SVector<f64, N>| f(y).map(|r| r.0);
+) -> Result<Trial<S::Read, N>, S::Error> {
+    let rate = |y: &SVector<f64, N>| f.rate(y);
     let k2 = rate(&(y + k1 * (h * A21)))?;
     let k3 = rate(&(y + (k1 * A31 + k2 * A32) * h))?;
     let k4 = rate(&(y + (k1 * A41 + k2 * A42 + k3 * A43) * h))?;
     let k5 = rate(&(y + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h))?;
     let k6 = rate(&(y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h))?;
     let y_new = y + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
-    let (k7, out) = f(&y_new)?;
+    let (k7, out) = f.evaluate(&y_new)?;
     let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
     Ok((y_new, k7, out, err))
 }
@@ -287,6 +306,16 @@ mod tests {
         let s = integrate(f, Vector2::new(1.0, 0.0), None, 1.0, settings(1e-6)).unwrap_err();
         assert!(matches!(s.error, Halt::StepTooSmall { .. } | Halt::Budget), "{:?}", s.error);
         assert!(s.state.iter().all(|x| x.is_finite()));
+    }
+
+    #[test]
+    fn inverse_fifth_root_agrees_with_pow_where_the_rules_use_it() {
+        // the error norms the factors 0.2..10 come from, and the first step's range
+        for k in -1200..=400 {
+            let x = 10f64.powf(k as f64 * 0.01);
+            let (w, want) = (inverse_fifth_root(x), x.powf(-0.2));
+            assert!(((w - want) / want).abs() < 1e-10, "{x:e}: {w} vs {want}");
+        }
     }
 
     #[test]

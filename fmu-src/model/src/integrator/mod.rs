@@ -9,6 +9,35 @@ pub use rk4::{integrate, rk4_step, substeps};
 
 use nalgebra::SVector;
 
+/// An autonomous ODE `y' = f(y)` and what the caller reads at a state. The stages of a
+/// step need only [`System::rate`]; the state a step ends on is evaluated fully, so a model
+/// computes its outputs once per step, not per stage. A closure returning (rate, read) is a
+/// system.
+pub trait System<const N: usize> {
+    type Error;
+    type Read;
+    /// `f(y)`, or why `y` is not a valid state
+    fn rate(&self, y: &SVector<f64, N>) -> Result<SVector<f64, N>, Self::Error>;
+    /// `f(y)` and what the caller reads at `y`
+    fn evaluate(&self, y: &SVector<f64, N>) -> Result<(SVector<f64, N>, Self::Read), Self::Error>;
+}
+
+impl<F, E, T, const N: usize> System<N> for F
+where
+    F: Fn(&SVector<f64, N>) -> Result<(SVector<f64, N>, T), E>,
+{
+    type Error = E;
+    type Read = T;
+    #[inline(always)]
+    fn rate(&self, y: &SVector<f64, N>) -> Result<SVector<f64, N>, E> {
+        self(y).map(|r| r.0)
+    }
+    #[inline(always)]
+    fn evaluate(&self, y: &SVector<f64, N>) -> Result<(SVector<f64, N>, T), E> {
+        self(y)
+    }
+}
+
 /// Which integrator takes a communication step, and its settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Solver {
@@ -79,17 +108,17 @@ pub struct Reached<T, const N: usize> {
     pub step: f64,
 }
 
-/// Integrates the autonomous system `y' = f(y).0` over `span` from `y0` with `solver`;
-/// `k0` is `f(y0).0` when the caller knows it. A state is valid when `f` accepts it; on
-/// failure the result is the last valid state and its time.
+/// Integrates `system` over `span` from `y0` with `solver`; `k0` is the rate at `y0` when
+/// the caller knows it. A state is valid when the system accepts it; on failure the result
+/// is the last valid state and its time.
 #[inline]
-pub fn advance<E, T, const N: usize>(
-    f: impl Fn(&SVector<f64, N>) -> Result<(SVector<f64, N>, T), E>,
+pub fn advance<S: System<N>, const N: usize>(
+    f: S,
     y0: SVector<f64, N>,
     k0: Option<SVector<f64, N>>,
     span: f64,
     solver: Solver,
-) -> Result<Reached<T, N>, Stopped<Halt<E>, N>> {
+) -> Result<Reached<S::Read, N>, Stopped<Halt<S::Error>, N>> {
     match solver {
         Solver::Rk4 { max_step } => integrate(f, y0, k0, 0.0, span, max_step)
             .map_err(|s| Stopped { error: Halt::Model(s.error), time: s.time, state: s.state }),

@@ -3,17 +3,18 @@
 
 use nalgebra::SVector;
 
-use super::{Reached, Stopped};
+use super::{Reached, Stopped, System};
 
 /// One RK4 step of size h from y, whose derivative `k1` may already be known; an error
 /// carries the index (0-3) of the failing stage.
-pub fn rk4_step<E, T, const N: usize>(
-    f: &impl Fn(&SVector<f64, N>) -> Result<(SVector<f64, N>, T), E>,
+#[inline(always)]
+pub fn rk4_step<S: System<N>, const N: usize>(
+    f: &S,
     y: &SVector<f64, N>,
     k1: Option<SVector<f64, N>>,
     h: f64,
-) -> Result<SVector<f64, N>, (u8, E)> {
-    let rate = |stage: u8, y: &SVector<f64, N>| f(y).map(|r| r.0).map_err(|e| (stage, e));
+) -> Result<SVector<f64, N>, (u8, S::Error)> {
+    let rate = |stage: u8, y: &SVector<f64, N>| f.rate(y).map_err(|e| (stage, e));
     let k1 = match k1 {
         Some(k) => k,
         None => rate(0, y)?,
@@ -35,22 +36,22 @@ pub fn substeps(span: f64, max_step: f64) -> u64 {
     }
 }
 
-/// Integrates the autonomous system `y' = f(y).0` from `t0` over `span` in equal steps of at
-/// most `max_step`; internal times are `t0 + i span / n`, so the last one is `t0 + span`.
-/// `k0` is `f(y0).0` when the caller has it from the previous integration (saving one
-/// evaluation); `f` also returns what the caller reads at a state, which is kept for the end.
+/// Integrates the autonomous system `f` from `t0` over `span` in equal steps of at most
+/// `max_step`; internal times are `t0 + i span / n`, so the last one is `t0 + span`. `k0`
+/// is the rate at `y0` when the caller has it from the previous integration (saving one
+/// evaluation); what the caller reads is evaluated at the end.
 ///
 /// A state is valid when `f` accepts it. On failure the result is the last valid state and
 /// its time.
 #[inline]
-pub fn integrate<E, T, const N: usize>(
-    f: impl Fn(&SVector<f64, N>) -> Result<(SVector<f64, N>, T), E>,
+pub fn integrate<S: System<N>, const N: usize>(
+    f: S,
     y0: SVector<f64, N>,
     k0: Option<SVector<f64, N>>,
     t0: f64,
     span: f64,
     max_step: f64,
-) -> Result<Reached<T, N>, Stopped<E, N>> {
+) -> Result<Reached<S::Read, N>, Stopped<S::Error, N>> {
     let n = substeps(span, max_step);
     let h = span / n as f64;
     let time = |i: u64| t0 + span * (i as f64 / n as f64);
@@ -65,7 +66,7 @@ pub fn integrate<E, T, const N: usize>(
             }
         }
     }
-    match f(&y) {
+    match f.evaluate(&y) {
         Ok((rate, read)) => Ok(Reached { state: y, rate, read, step: h }),
         Err(error) => Err(Stopped { error, time: time(n - 1), state: previous }),
     }
@@ -108,7 +109,8 @@ mod tests {
     #[test]
     fn a_failing_stage_reports_the_last_valid_state() {
         // steps of 0.1 from 0: the step from 0.5 has its second stage at 0.55 > 0.52
-        let s = integrate(|y| past(y, 0.52), Vector2::zeros(), None, 1.0, 1.0, 0.1).unwrap_err();
+        let s = integrate(|y: &Vector2<f64>| past(y, 0.52), Vector2::zeros(), None, 1.0, 1.0, 0.1)
+            .unwrap_err();
         assert_eq!(s.error, "past");
         assert!((s.time - 1.5).abs() < 1e-12, "{}", s.time);
         assert!((s.state[0] - 0.5).abs() < 1e-12);
@@ -117,10 +119,12 @@ mod tests {
     #[test]
     fn a_final_state_that_fails_its_check_is_not_reported_valid() {
         // the last stage of the step from 0.4 is at 0.5 > 0.499
-        let s = integrate(|y| past(y, 0.499), Vector2::zeros(), None, 0.0, 1.0, 0.1).unwrap_err();
+        let s = integrate(|y: &Vector2<f64>| past(y, 0.499), Vector2::zeros(), None, 0.0, 1.0, 0.1)
+            .unwrap_err();
         assert!((s.time - 0.4).abs() < 1e-12 && (s.state[0] - 0.4).abs() < 1e-12, "{s:?}");
         // the step to 1.0 fails at its last stage: 0.75 is the last valid state
-        let s = integrate(|y| past(y, 0.95), Vector2::zeros(), None, 0.0, 1.0, 0.25).unwrap_err();
+        let s = integrate(|y: &Vector2<f64>| past(y, 0.95), Vector2::zeros(), None, 0.0, 1.0, 0.25)
+            .unwrap_err();
         assert!((s.time - 0.75).abs() < 1e-12 && (s.state[0] - 0.75).abs() < 1e-12, "{s:?}");
     }
 
