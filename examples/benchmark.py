@@ -1,6 +1,9 @@
 """Benchmark of DiffDriveRobot.fmu: stepping cost through the C ABI against the model's own
-step function, instruction counts, accuracy per communication step, and the share of an
-fmpy run spent inside the FMU. Run it with `scripts/bench` (which builds everything first).
+step function, instruction counts, accuracy per communication step, the share of an fmpy
+run spent inside the FMU, and the work-precision table and plot (issue 11): error against
+time per 20 s run for the FMU's RK4 and adaptive solvers, the C limit
+(tests/harness/c/limit.c, built by scripts/bench) and fmpy's CVode on the Model Exchange
+interface. Run it with `scripts/bench` (which builds everything first).
 
 Timings come from tests/harness/src/bin/bench.rs (native, dlopen, interleaved runs, medians);
 instruction counts from valgrind's callgrind (repeatable on a noisy machine); accuracy from
@@ -26,6 +29,9 @@ import reference  # noqa: E402
 
 FMU = ROOT / "target" / "fmu" / "DiffDriveRobot.fmu"
 BENCH = ROOT / "target" / "release" / "bench"
+LIMIT = ROOT / "target" / "limit" / "liblimit.so"
+OUT = ROOT / "target" / "bench"
+ERRORS = ("e_y", "e_theta", "e_omega", "rho_hat")
 
 
 def cpu_name():
@@ -97,7 +103,66 @@ def main():
     fmpy_s = min(runs)
     fmu_s = timing[str(h)]["fmu_ns"] * 20000 * 1e-9
     print(f"\nfmpy.simulate_fmu at 1 ms (20000 steps): {fmpy_s:.3f} s, of which the FMU's own "
-          f"stepping and output reads {fmu_s * 1e3:.1f} ms = {100 * fmu_s / fmpy_s:.1f} %")
+          f"stepping and output reads {fmu_s * 1e3:.1f} ms = {100 * fmu_s / fmpy_s:.1f} %\n")
+
+    if LIMIT.exists():
+        work_precision(so, xml)
+
+
+def work_precision(so, xml):
+    """The FMU's solvers and the C limit timed interleaved by the native bench; CVode (Model
+    Exchange through fmpy) timed here, best of three. Errors against the long-double
+    reference the bench writes."""
+    OUT.mkdir(parents=True, exist_ok=True)
+    ref_csv = OUT / "reference.csv"
+    proc = subprocess.run([str(BENCH), so, xml, "precision", str(LIMIT), str(ref_csv)],
+                          capture_output=True, text=True, check=True)
+    rows = []
+    for line in proc.stdout.splitlines():
+        if line.startswith("wp "):
+            f = dict(kv.split("=") for kv in line.split()[1:])
+            rows.append((f["kind"], float(f["setting"]), float(f["ns"]) / 1e3, float(f["error"])))
+        elif line.startswith("reference:"):
+            print(line)
+    ref = np.genfromtxt(ref_csv, delimiter=",", names=True)
+    for rtol in (1e-6, 1e-8, 1e-10, 1e-12):
+        best = float("inf")
+        for _ in range(3):
+            start = time.perf_counter()
+            res = simulate_fmu(str(FMU), fmi_type="ModelExchange", relative_tolerance=rtol,
+                               output_interval=0.01, output=list(ERRORS))
+            best = min(best, time.perf_counter() - start)
+        err = max(np.max(np.abs(res[n] - ref[n])) for n in ERRORS)
+        rows.append(("fmpy-cvode", rtol, best * 1e6, err))
+    print("\nwork-precision, 0..20 s at 10 ms communication steps (max error of e_y, e_theta, "
+          "e_omega, rho_hat over the 2001 points):\n")
+    print("| integrator | h_max or tolerance | us per 20 s run | max error |")
+    print("|---|---|---|---|")
+    for kind, setting, us, err in rows:
+        print(f"| {kind} | {setting:.0e} | {us:.0f} | {err:.1e} |")
+    by = {(k, s): (us, e) for k, s, us, e in rows}
+    if ("fmu-rk4", 1e-3) in by and ("c-rk4", 1e-3) in by:
+        fmu, c, direct = by[("fmu-rk4", 1e-3)][0], by[("c-rk4", 1e-3)][0], by[("direct-rk4", 1e-3)][0]
+        print(f"\nRK4 at 1 ms (80 000 evaluations): FMU / C limit {fmu / c:.3f}, "
+              f"model's own step / C limit {direct / c:.3f}")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    styles = {"fmu-rk4": "o-", "c-rk4": "o--", "fmu-dp5": "s-", "c-dp5": "s--",
+              "fmpy-cvode": "^-", "direct-rk4": "x"}
+    for kind, style in styles.items():
+        pts = sorted((us, e) for k, _, us, e in rows if k == kind)
+        if pts:
+            ax.loglog([p[0] for p in pts], [p[1] for p in pts], style, label=kind)
+    ax.set_xlabel("microseconds per 20 s run (10 ms communication steps)")
+    ax.set_ylabel("max error of e_y, e_theta, e_omega, rho_hat")
+    ax.set_title(f"DiffDriveRobot work-precision ({cpu_name()})", fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(OUT / "work-precision.png", dpi=110)
+    print(f"plot: {OUT / 'work-precision.png'}")
 
 
 if __name__ == "__main__":

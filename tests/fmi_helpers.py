@@ -54,8 +54,8 @@ class Slave:
     def real(self, *names):
         return self.fmu.getReal([self.vr[n] for n in names])
 
-    def initialize(self, start=0.0, stop=None, **values):
-        self.fmu.setupExperiment(startTime=start, stopTime=stop)
+    def initialize(self, start=0.0, stop=None, tolerance=None, **values):
+        self.fmu.setupExperiment(tolerance=tolerance, startTime=start, stopTime=stop)
         for name, value in values.items():
             if isinstance(value, int) and self.var[name].type == "Integer":
                 self.fmu.setInteger([self.vr[name]], [value])

@@ -48,6 +48,22 @@ def solve(t_eval, **overrides):
     return dict(e_y=e_y, e_theta=e_theta, e_omega=e_omega, rho_hat=rho_hat)
 
 
+def solve_tight(t_eval, **overrides):
+    """The same solution integrated from each point of `t_eval` to the next (steps end on
+    them, no dense output): converges to about 1e-13, where `solve`'s interpolant between
+    steps is good to about 1e-9 in e_omega."""
+    p = dict(PAPER, **overrides)
+    s = np.array([p["e_y0"], p["e_theta0"], p["e_omega0"], 1.0 / p["a_hat0"]])
+    out = [s]
+    for a, b in zip(t_eval[:-1], t_eval[1:]):
+        sol = solve_ivp(rhs, (a, b), s, method="DOP853", rtol=1e-13, atol=1e-13, args=(p,))
+        assert sol.success, sol.message
+        s = sol.y[:, -1]
+        out.append(s)
+    e_y, e_theta, e_omega, rho_hat = np.array(out).T
+    return dict(e_y=e_y, e_theta=e_theta, e_omega=e_omega, rho_hat=rho_hat)
+
+
 # ---- references for the cross-check layout (python tests/reference.py MODEL OUT.csv) ----
 
 def paper_start(p=PAPER):

@@ -144,8 +144,9 @@ def forged(raw, patch):
     b = bytearray(raw[:struct.unpack_from("<Q", raw, 12)[0]])
     guid_len = struct.unpack_from("<I", b, 20)[0]
     flags = 24 + guid_len + 2
-    n = struct.unpack_from("<I", b, flags + 17)[0]
-    fields = {"flags": flags, "values": flags + 21, "n": n}
+    # flags u8, time f64, stop time f64, tolerance f64, then the settable values' count
+    n = struct.unpack_from("<I", b, flags + 25)[0]
+    fields = {"flags": flags, "values": flags + 29, "n": n}
     patch(b, fields)
     struct.pack_into("<Q", b, len(b) - 8, fnv1a(b[:-8]))
     return bytes(b)

@@ -369,6 +369,28 @@ mod tests {
         assert_eq!(outputs(&mut b), expected);
     }
 
+    /// The carried step size is restored with the state (a serialized FMU state holds it)
+    /// and must be finite and >= 0; Model Exchange sets the state vector alone and keeps it.
+    #[test]
+    fn the_carried_step_size_is_part_of_the_state_and_checked() {
+        let mut robot: Robot = crate::fmi::variables::with_start_values();
+        robot.update(Phase::Start).unwrap();
+        robot.step(0.01, 1e-8).unwrap();
+        let kept: Vec<f64> = robot.continuous_state().to_vec();
+        assert!(kept[9] > 0.0, "the adaptive solver carried a step: {kept:?}");
+        let mut other: Robot = crate::fmi::variables::with_start_values();
+        other.set_continuous_state(&kept).unwrap();
+        assert_eq!(other.continuous_state(), &kept[..]);
+        other.set_continuous_state(&kept[..9]).unwrap();
+        assert_eq!(other.continuous_state()[9], kept[9], "the state vector alone keeps it");
+        for forged in [f64::NAN, -1e-3, f64::INFINITY] {
+            let mut x = kept.clone();
+            x[9] = forged;
+            let err = other.set_continuous_state(&x).unwrap_err();
+            assert!(err.contains("carried step size") && err.contains("forged"), "{err}");
+        }
+    }
+
     /// Too many internal steps is a Discard the importer can answer with shorter steps
     /// (fmi2Terminated false); the centre of curvature ends the run (fmi2Terminated true).
     #[test]

@@ -318,9 +318,11 @@ mod tests {
         i.do_step(0.0, 0.5).unwrap();
         let h = i.get_fmu_state(None).unwrap();
         let bytes = serialized(&i, h);
-        // layout of serialize.rs: header, GUID, interface, state, flags, time, stop, values
+        // layout of serialize.rs: header, GUID, interface, state, flags, time, stop,
+        // tolerance, values
         let flags = 8 + 4 + 8 + 4 + Dahlquist::INFO.guid.len() + 2;
-        let first_value = flags + 1 + 8 + 8 + 4;
+        let tolerance = flags + 1 + 8 + 8;
+        let first_value = tolerance + 8 + 4;
         let forge = |at: usize, patch: &[u8]| {
             let mut b = bytes.clone();
             b[at..at + patch.len()].copy_from_slice(patch);
@@ -336,6 +338,10 @@ mod tests {
         assert!(refused(forge(k, &f64::NAN.to_le_bytes())).contains("k = NaN"));
         let cleared = bytes[flags] & !8;
         assert!(refused(forge(flags, &[cleared])).contains("initialized = false"));
+        let mut b = forge(flags, &[bytes[flags] | 16]);
+        b[tolerance..tolerance + 8].copy_from_slice(&(-1.0f64).to_le_bytes());
+        crate::serialize::reseal(&mut b);
+        assert!(refused(b).contains("tolerance = -1.0 in the state"));
         assert_eq!(i.saved_states(), 1, "no forged state was kept");
         assert!(i.deserialize(&forge(k, &2.0f64.to_le_bytes()), None).is_ok(), "a valid k");
     }

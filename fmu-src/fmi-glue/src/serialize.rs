@@ -3,8 +3,8 @@
 //!
 //! ```text
 //! magic "RSFMU2ST" | version u32 | total length u64 | GUID (u32 length + bytes)
-//! | interface u8 (0 ME, 1 CS) | FMI state u8 (index in State::ALL) | flags u8 (stop time defined, dirty, wants to terminate, initialized)
-//! | time f64 | stop time f64 | n u32 + n settable values f64 | m u32 + m state values f64
+//! | interface u8 (0 ME, 1 CS) | FMI state u8 (index in State::ALL) | flags u8 (stop time defined, dirty, wants to terminate, initialized, tolerance defined)
+//! | time f64 | stop time f64 | tolerance f64 | n u32 + n settable values f64 | m u32 + m state values f64
 //! | FNV-1a 64 checksum of everything before it
 //! ```
 //! Values are bit copies, so a restored instance continues bit-identically.
@@ -14,7 +14,7 @@ use super::state::{Interface, State};
 use super::Model;
 
 const MAGIC: &[u8; 8] = b"RSFMU2ST";
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 /// FNV-1a, 64 bits: the state's checksum, and (at compile time) the GUID bits of handles.
 pub(crate) const fn fnv1a(bytes: &[u8]) -> u64 {
@@ -50,10 +50,12 @@ impl<M: Model> Core<M> {
         let flags = self.stop_time.is_some() as u8
             | (self.dirty as u8) << 1
             | (self.wants_to_terminate as u8) << 2
-            | (self.initialized as u8) << 3;
+            | (self.initialized as u8) << 3
+            | (self.tolerance.is_some() as u8) << 4;
         b.push(flags);
         b.extend_from_slice(&self.time.to_le_bytes());
         b.extend_from_slice(&self.stop_time.unwrap_or(0.0).to_le_bytes());
+        b.extend_from_slice(&self.tolerance.unwrap_or(0.0).to_le_bytes());
         for list in [&values[..], x] {
             b.extend_from_slice(&(list.len() as u32).to_le_bytes());
             for v in list {
@@ -107,6 +109,10 @@ impl<M: Model> Core<M> {
         let flags = r.take(1)?[0];
         let time = r.f64()?;
         let stop = r.f64()?;
+        let tolerance = r.f64()?;
+        if flags & 16 != 0 && !(tolerance.is_finite() && tolerance > 0.0) {
+            return Err(format!("tolerance = {tolerance:?} in the state: a forged state"));
+        }
         let mut core = Core::<M>::fresh(interface);
         let values = r.list()?;
         let settable: Vec<usize> =
@@ -137,6 +143,7 @@ impl<M: Model> Core<M> {
         core.state = state;
         core.time = time;
         core.stop_time = (flags & 1 != 0).then_some(stop);
+        core.tolerance = (flags & 16 != 0).then_some(tolerance);
         core.wants_to_terminate = flags & 4 != 0;
         core.initialized = initialized;
         // The rules of initialization and fmi2SetReal hold for what is restored: an

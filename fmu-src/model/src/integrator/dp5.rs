@@ -154,12 +154,15 @@ pub fn integrate<S: System<N>, const N: usize>(
         // the last step ends on the span's end exactly
         let last = h >= remaining;
         let step = if last { remaining } else { h };
+        evaluations += 6;
+        // the budget is spent, or could not cover the span from the start even if the
+        // steps grew a millionfold
+        let steps_left = (MAX_EVALUATIONS.saturating_sub(evaluations) / 6) as f64;
+        if evaluations > MAX_EVALUATIONS || (t == 0.0 && remaining > 1e6 * step * steps_left) {
+            return stop(Halt::Budget, t, y);
+        }
         if step < floor && !last {
             return stop(Halt::StepTooSmall { step, tolerance: tol }, t, y);
-        }
-        evaluations += 6;
-        if evaluations > MAX_EVALUATIONS {
-            return stop(Halt::Budget, t, y);
         }
         let trial = stages(&f, &y, &k1, step);
         let error = match &trial {
@@ -316,6 +319,23 @@ mod tests {
             let (w, want) = (inverse_fifth_root(x), x.powf(-0.2));
             assert!(((w - want) / want).abs() < 1e-10, "{x:e}: {w} vs {want}");
         }
+    }
+
+    /// A span no budget can cover ends at once with [`Halt::Budget`] (shorter communication
+    /// steps would do); a long span from a tiny first step still completes.
+    #[test]
+    fn a_span_beyond_the_budget_is_refused_at_once_and_a_long_one_completes() {
+        let calls = std::cell::Cell::new(0u32);
+        let f = |y: &Vector2<f64>| {
+            calls.set(calls.get() + 1);
+            oscillator(y)
+        };
+        let s = integrate(f, Vector2::new(1.0, 0.0), None, 1e300, settings(1e-10)).unwrap_err();
+        assert_eq!(s.error, Halt::Budget);
+        assert!(s.error.retry() && calls.get() < 100, "{} evaluations", calls.get());
+        let tiny = Settings { first_step: Some(1e-9), ..settings(1e-8) };
+        let end = integrate(oscillator, Vector2::new(1.0, 0.0), None, 100.0, tiny).unwrap();
+        assert!((end.state[0] - 100f64.cos()).abs() < 1e-6);
     }
 
     #[test]

@@ -113,7 +113,7 @@ fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
     let mut out = vec![0.0; outputs.len()];
     let start = Instant::now();
     for _ in 0..n {
-        let _ = robot.step(h, 1e-9);
+        let _ = robot.step(h, Robot::INFO.default_experiment.tolerance);
         out.copy_from_slice(&robot.values()[first..first + outputs.len()]);
     }
     let secs = start.elapsed().as_secs_f64();
