@@ -152,7 +152,8 @@ def work_precision(so, xml):
     styles = {"fmu-rk4": "o-", "c-rk4": "o--", "fmu-dp5": "s-", "c-dp5": "s--",
               "fmpy-cvode": "^-", "direct-rk4": "x"}
     for kind, style in styles.items():
-        pts = sorted((us, e) for k, _, us, e in rows if k == kind)
+        # joined in the order of the setting (h_max or tolerance)
+        pts = [(us, e) for k, _, us, e in sorted(rows, key=lambda r: r[1]) if k == kind]
         if pts:
             ax.loglog([p[0] for p in pts], [p[1] for p in pts], style, label=kind)
     ax.set_xlabel("microseconds per 20 s run (10 ms communication steps)")

@@ -23,14 +23,18 @@ FMI2_FUNCTIONS = set(SIGNATURES)
 
 # msvcrt (wine's build, like Windows' own) and i386 glibc round a few libm results (atan2,
 # sin, cos) differently from x86-64 glibc in the last bit. Measured with
-# examples/platform_diff.py: DiffDriveRobot's values differ in 39 (linux32) and 100 (win64,
-# win32) of 98049, by at most 6.1e-15 relative, and do not grow; DiffDrivePlant's only in 6
-# values of der(y) = v sin(theta) on Windows, by 1.1e-16 (its states are bit-identical). There
-# the trajectories must agree to 1e-12. Everything else, aarch64 included, is bit-identical.
+# examples/platform_diff.py at the default (adaptive) solver: DiffDriveRobot's values differ
+# in 69 (linux32) and 117 (win64, win32) of 98049, by at most 6.1e-15 relative, and do not
+# grow; DiffDrivePlant's only in 2 (linux32) and 5 (Windows) values of der(x) = v cos(theta)
+# and der(y) = v sin(theta), by 1.1e-16 (its states are bit-identical). There the
+# trajectories must agree to 1e-12. Everything else, aarch64 included, is bit-identical (the
+# adaptive solver's step-size rules use no libm function, so every platform takes the same
+# steps).
 LIBM_ROUNDS_DIFFERENTLY = {
     ("DiffDriveRobot", "linux32"): "i386 glibc's libm",
     ("DiffDriveRobot", "win64"): "msvcrt's libm",
     ("DiffDriveRobot", "win32"): "msvcrt's libm",
+    ("DiffDrivePlant", "linux32"): "i386 glibc's sin and cos",
     ("DiffDrivePlant", "win64"): "msvcrt's sin",
     ("DiffDrivePlant", "win32"): "msvcrt's sin",
 }

@@ -128,6 +128,11 @@ impl<M: Model> Core<M> {
         if x.iter().any(|v| !v.is_finite()) || !time.is_finite() || stop.is_nan() {
             return Err("the state holds a non-finite number".into());
         }
+        // the whole state: the state vector and the memory after it (Model::continuous_state)
+        let whole = core.model.continuous_state().len();
+        if x.len() != whole {
+            return Err(format!("{} state values, the model's state has {whole}", x.len()));
+        }
         core.model.set_continuous_state(&x)?;
         if r.at != body.len() {
             return Err(format!("{} bytes after the state's end", body.len() - r.at));

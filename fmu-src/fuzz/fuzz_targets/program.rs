@@ -68,7 +68,7 @@ fuzz_target!(|data: &[u8]| {
                 break;
             }
             match input.byte() % 31 {
-                0 => check(fmi::fmi2SetupExperiment(c, 0, 0.0, input.f64(), input.byte() as c_int & 1, input.f64())),
+                0 => check(fmi::fmi2SetupExperiment(c, input.byte() as c_int & 1, input.f64(), input.f64(), input.byte() as c_int & 1, input.f64())),
                 1 => check(fmi::fmi2EnterInitializationMode(c)),
                 2 => check(fmi::fmi2ExitInitializationMode(c)),
                 3..=5 => {

@@ -69,25 +69,40 @@ struct Bench {
     lib: Library,
     guid: CString,
     outputs: Vec<u32>,
+    /// the value reference of `solver`
+    solver: u32,
     callbacks: Callbacks,
 }
 
 impl Bench {
     unsafe fn instantiate(&self) -> Component {
+        self.instantiate_with(None)
+    }
+
+    /// An initialized instance, with `solver` set if given.
+    unsafe fn instantiate_with(&self, solver: Option<i32>) -> Component {
         let f = &self.lib.f;
         let name = c"bench".as_ptr();
         let c = (f.fmi2Instantiate)(name, 1, self.guid.as_ptr(), null(), &self.callbacks, 0, 0);
         assert!(!c.is_null());
+        if let Some(k) = solver {
+            assert_eq!((f.fmi2SetInteger)(c, &self.solver, 1, &k), OK);
+        }
         assert_eq!((f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, STOP), OK);
         assert_eq!((f.fmi2EnterInitializationMode)(c), OK);
         assert_eq!((f.fmi2ExitInitializationMode)(c), OK);
         c
     }
 
-    /// Seconds for the whole scenario through the C ABI; the final e_y as a check.
+    /// Seconds for the whole scenario through the C ABI at the FMU's defaults (or with
+    /// `solver` set); the final e_y as a check.
     unsafe fn run_fmu(&self, h: f64) -> (f64, f64) {
+        self.run_fmu_with(h, None)
+    }
+
+    unsafe fn run_fmu_with(&self, h: f64, solver: Option<i32>) -> (f64, f64) {
         let f = &self.lib.f;
-        let c = self.instantiate();
+        let c = self.instantiate_with(solver);
         let n = (STOP / h).round() as usize;
         let mut out = vec![0.0; self.outputs.len()];
         let start = Instant::now();
@@ -211,6 +226,7 @@ fn main() {
         lib: Library::open(&args[1]).unwrap_or_else(|e| panic!("{e}")),
         guid: CString::new(guid).unwrap(),
         outputs,
+        solver: vars.iter().find(|(n, _)| n == "solver").expect("solver in the XML").1,
         callbacks: Callbacks {
             logger: Some(quiet),
             allocate_memory: null_mut(),
@@ -245,30 +261,44 @@ fn main() {
         println!("{} {h}: final e_y {e_y:e}", args[3]);
         return;
     }
-    println!("DiffDriveRobot benchmark: paper scenario 0..20 s, every output read at every step");
     println!(
-        "{:>8} {:>8} {:>14} {:>14} {:>10} {:>14}",
-        "step", "steps", "FMU ns/step", "direct ns/step", "FMU/direct", "(of medians)"
+        "DiffDriveRobot benchmark: paper scenario 0..20 s, every output read at every step \
+         (the default adaptive solver; RK4 = solver 0 at h_max 1 ms)"
+    );
+    println!(
+        "{:>8} {:>8} {:>14} {:>14} {:>10} {:>14} {:>14}",
+        "step",
+        "steps",
+        "FMU ns/step",
+        "direct ns/step",
+        "FMU/direct",
+        "(of medians)",
+        "RK4 ns/step"
     );
     for h in [1e-4, 1e-3, 1e-2] {
         let n = (STOP / h).round();
         let reps = if h < 1e-3 { 9 } else { 41 };
-        let (mut fmu, mut direct) = (Vec::new(), Vec::new());
+        let (mut fmu, mut direct, mut rk4) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..reps {
-            // interleaved, so that machine noise hits both alike
+            // interleaved, so that machine noise hits all alike
             let (a, e_fmu) = unsafe { bench.run_fmu(h) };
             let (b, e_direct) = run_direct(h, &bench.outputs);
+            let (c, _) = unsafe { bench.run_fmu_with(h, Some(0)) };
             assert_eq!(e_fmu, e_direct, "FMU and direct runs must compute the same numbers");
             fmu.push(a / n * 1e9);
             direct.push(b / n * 1e9);
+            rk4.push(c / n * 1e9);
         }
         // the fastest of many interleaved runs estimates the cost without the machine's noise
         let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
-        let (fm, dm) = (min(&fmu), min(&direct));
+        let (fm, dm, rm) = (min(&fmu), min(&direct), min(&rk4));
         let ratio_median = median(fmu) / median(direct);
-        println!("{h:>8} {n:>8} {fm:>14.1} {dm:>14.1} {:>10.3} {ratio_median:>14.3}", fm / dm);
         println!(
-            "result step={h} fmu_ns={fm:.2} direct_ns={dm:.2} ratio={:.4} ratio_median={ratio_median:.4}",
+            "{h:>8} {n:>8} {fm:>14.1} {dm:>14.1} {:>10.3} {ratio_median:>14.3} {rm:>14.1}",
+            fm / dm
+        );
+        println!(
+            "result step={h} fmu_ns={fm:.2} direct_ns={dm:.2} ratio={:.4} ratio_median={ratio_median:.4} rk4_ns={rm:.2}",
             fm / dm
         );
     }
