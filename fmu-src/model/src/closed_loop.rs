@@ -112,10 +112,8 @@ impl ClosedLoop {
         &self,
         s: &LoopState,
     ) -> Result<(Measurement, Vector2<f64>, Heading), Breakdown> {
-        // NaN and infinities survive a sum (a finite overflow to inf is an overflow too)
-        if !s.sum().is_finite() {
-            return Err(Breakdown::NonFinite);
-        }
+        // a state that is not finite fails the one finite test of the evaluation (below);
+        // here it must not pass for a singular one
         let phi_dot = Vector2::new(s[at::PHI1_DOT], s[at::PHI2_DOT]);
         let (v, omega) = self.plant.body_velocity(&phi_dot);
         let heading = Heading::new(s[at::THETA]);
@@ -123,7 +121,13 @@ impl ClosedLoop {
         let projection = if CONTINUED {
             self.path.project_continued(s[at::X], s[at::Y], &heading, branch)
         } else {
-            self.path.project(s[at::X], s[at::Y], &heading, branch)?
+            self.path.project(s[at::X], s[at::Y], &heading, branch).map_err(|singular| {
+                if singular.e_y.is_finite() && s.sum().is_finite() {
+                    Breakdown::Singular(singular)
+                } else {
+                    Breakdown::NonFinite
+                }
+            })?
         };
         Ok((Measurement { projection, v, omega }, phi_dot, heading))
     }
@@ -210,10 +214,12 @@ impl ClosedLoop {
             -c.omega_r * s[at::B_Y],
             c.omega_r * s[at::B_X],
         ]);
-        // One test for all: a NaN or inf of the control law (omega_d' and rho_hat' enter the
-        // rates) or of the plant (a barely invertible inertia matrix, u2 = rho_hat w past
-        // f64) reaches this sum; a finite sum that overflows is an overflow too.
-        if !(rate.sum() + c.omega_d + c.u1 + c.u2).is_finite() {
+        // One test for all: a NaN or inf of the state (each component but s enters a rate:
+        // x, y, theta, b through the projection, the wheel speeds through v and omega,
+        // rho_hat through u2), of the control law (omega_d' and rho_hat' enter the rates) or
+        // of the plant (a barely invertible inertia matrix, u2 = rho_hat w past f64)
+        // survives this sum; a finite sum that overflows is an overflow too.
+        if !(s[at::S] + rate.sum() + c.omega_d + c.u1 + c.u2).is_finite() {
             return Err(Breakdown::NonFinite);
         }
         let outputs = Outputs {
@@ -352,6 +358,23 @@ mod tests {
         s[at::RHO_HAT] = 5e307;
         assert_eq!(cl.evaluate_continued(&s, 1.0).unwrap_err(), Breakdown::NonFinite);
         assert_eq!(cl.evaluate(&s, 1.0).unwrap_err(), Breakdown::NonFinite);
+    }
+
+    /// The one finite test of an evaluation sees every state component: each NaN or
+    /// infinite component is a NonFinite breakdown (never a result, nor "singular").
+    #[test]
+    fn a_state_component_that_is_not_finite_is_a_breakdown() {
+        let cl = paper_loop(0.05);
+        let s0 = cl.initial_state(&PAPER).unwrap();
+        for k in 0..9 {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut s = s0;
+                s[k] = bad;
+                assert_eq!(cl.evaluate(&s, 1.0).unwrap_err(), Breakdown::NonFinite, "{k} {bad}");
+                let continued = cl.evaluate_continued(&s, 1.0).unwrap_err();
+                assert_eq!(continued, Breakdown::NonFinite, "{k} {bad}");
+            }
+        }
     }
 
     #[test]

@@ -61,16 +61,18 @@ pub struct Settings {
     pub first_step: Option<f64>,
 }
 
-/// `x^(-1/5)` for positive `x`, to about 1e-11 (a step-size factor needs far less): Newton's
+/// `x^(-1/5)` for positive `x`, to about 3e-3 (a step-size factor, itself times a safety
+/// factor of 0.9, needs no more): two steps of Newton's
 /// method without division from a guess read off the exponent bits. Only correctly rounded
 /// operations, so the same on every platform (libm's pow differs in the last bit between
 /// glibc and msvcrt, and would change the steps).
+#[inline]
 pub fn inverse_fifth_root(x: f64) -> f64 {
     let x = x.clamp(1e-300, 1e300);
     // log2 of an f64 is about bits / 2^52 - 1023: times -1/5
     const MAGIC: u64 = (1023 << 52) / 5 * 6;
     let mut w = f64::from_bits(MAGIC - x.to_bits() / 5);
-    for _ in 0..4 {
+    for _ in 0..2 {
         let w2 = w * w;
         w *= (6.0 - x * (w2 * w2 * w)) * 0.2;
     }
@@ -317,7 +319,7 @@ mod tests {
         for k in -1200..=400 {
             let x = 10f64.powf(k as f64 * 0.01);
             let (w, want) = (inverse_fifth_root(x), x.powf(-0.2));
-            assert!(((w - want) / want).abs() < 1e-10, "{x:e}: {w} vs {want}");
+            assert!(((w - want) / want).abs() < 3e-3, "{x:e}: {w} vs {want}");
         }
     }
 

@@ -69,8 +69,8 @@ struct Bench {
     lib: Library,
     guid: CString,
     outputs: Vec<u32>,
-    /// the value reference of `solver`
-    solver: u32,
+    /// the value reference of `solver` (an FMU of an older release has none: RK4 only)
+    solver: Option<u32>,
     callbacks: Callbacks,
 }
 
@@ -85,8 +85,8 @@ impl Bench {
         let name = c"bench".as_ptr();
         let c = (f.fmi2Instantiate)(name, 1, self.guid.as_ptr(), null(), &self.callbacks, 0, 0);
         assert!(!c.is_null());
-        if let Some(k) = solver {
-            assert_eq!((f.fmi2SetInteger)(c, &self.solver, 1, &k), OK);
+        if let (Some(k), Some(vr)) = (solver, self.solver) {
+            assert_eq!((f.fmi2SetInteger)(c, &vr, 1, &k), OK);
         }
         assert_eq!((f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, STOP), OK);
         assert_eq!((f.fmi2EnterInitializationMode)(c), OK);
@@ -226,7 +226,7 @@ fn main() {
         lib: Library::open(&args[1]).unwrap_or_else(|e| panic!("{e}")),
         guid: CString::new(guid).unwrap(),
         outputs,
-        solver: vars.iter().find(|(n, _)| n == "solver").expect("solver in the XML").1,
+        solver: vars.iter().find(|(n, _)| n == "solver").map(|v| v.1),
         callbacks: Callbacks {
             logger: Some(quiet),
             allocate_memory: null_mut(),
@@ -360,8 +360,8 @@ type LimitRun = unsafe extern "C" fn(f64, f64, *mut f64) -> std::ffi::c_long;
 enum Config {
     /// through the C ABI: `solver` 0 with h_max = setting, 1 with tolerance = setting
     Fmu { solver: i32, setting: f64 },
-    /// the model's own step function, RK4 with h_max = setting
-    Direct { setting: f64 },
+    /// the model's own step function, like `Fmu`
+    Direct { solver: i32, setting: f64 },
     /// the C limit
     C { run: LimitRun, dp5: bool, setting: f64 },
 }
@@ -371,7 +371,8 @@ impl Config {
         match *self {
             Config::Fmu { solver: 0, setting } => ("fmu-rk4", setting),
             Config::Fmu { setting, .. } => ("fmu-dp5", setting),
-            Config::Direct { setting } => ("direct-rk4", setting),
+            Config::Direct { solver: 0, setting } => ("direct-rk4", setting),
+            Config::Direct { setting, .. } => ("direct-dp5", setting),
             Config::C { dp5: false, setting, .. } => ("c-rk4", setting),
             Config::C { setting, .. } => ("c-dp5", setting),
         }
@@ -380,7 +381,7 @@ impl Config {
 
 /// Value references of the work-precision run, looked up by name.
 struct Names {
-    solver: u32,
+    solver: Option<u32>,
     h_max: u32,
     /// positions of [`ERRORS`] among the outputs
     read: [usize; 4],
@@ -396,7 +397,9 @@ impl Bench {
                 let name = c"wp".as_ptr();
                 let c =
                     (f.fmi2Instantiate)(name, 1, self.guid.as_ptr(), null(), &self.callbacks, 0, 0);
-                assert_eq!((f.fmi2SetInteger)(c, &names.solver, 1, &solver), OK);
+                if let Some(vr) = names.solver {
+                    assert_eq!((f.fmi2SetInteger)(c, &vr, 1, &solver), OK);
+                }
                 let tol = if solver == 0 {
                     assert_eq!((f.fmi2SetReal)(c, &names.h_max, 1, &setting), OK);
                     (0, 0.0)
@@ -424,15 +427,18 @@ impl Bench {
                 (f.fmi2FreeInstance)(c);
                 secs
             }
-            Config::Direct { setting } => {
+            Config::Direct { solver, setting } => {
                 let mut robot: Robot = with_start_values();
-                robot.values_mut()[names.solver as usize] = 0.0;
-                robot.values_mut()[names.h_max as usize] = setting;
+                let vr = names.solver.expect("this release's model has a solver");
+                robot.values_mut()[vr as usize] = solver as f64;
+                if solver == 0 {
+                    robot.values_mut()[names.h_max as usize] = setting;
+                }
                 robot.update(Phase::Start).unwrap();
                 let first = self.outputs[0] as usize;
                 let start = Instant::now();
                 for i in 0..n {
-                    let _ = robot.step(COMM, 0.0);
+                    let _ = robot.step(COMM, setting);
                     let o = &robot.values()[first..first + self.outputs.len()];
                     for (k, &j) in names.read.iter().enumerate() {
                         out[4 * (i + 1) + k] = o[j];
@@ -476,7 +482,8 @@ fn precision(
         let v = vr(name);
         bench.outputs.iter().position(|&o| o == v).expect("an output")
     });
-    let names = Names { solver: vr("solver"), h_max: vr("h_max"), read };
+    let solver = vars.iter().find(|(n, _)| n == "solver").map(|v| v.1);
+    let names = Names { solver, h_max: vr("h_max"), read };
 
     let mut reference = vec![0.0; 4 * POINTS];
     let mut coarser = vec![0.0; 4 * POINTS];
@@ -503,7 +510,8 @@ fn precision(
         configs.push(Config::Fmu { solver: 0, setting: h });
         configs.push(Config::C { run: rk4, dp5: false, setting: h });
     }
-    configs.push(Config::Direct { setting: 1e-3 });
+    configs.push(Config::Direct { solver: 0, setting: 1e-3 });
+    configs.push(Config::Direct { solver: 1, setting: 1e-8 });
     for tol in [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12] {
         configs.push(Config::Fmu { solver: 1, setting: tol });
         configs.push(Config::C { run: dp5, dp5: true, setting: tol });
@@ -512,7 +520,11 @@ fn precision(
         // one run of one configuration, for callgrind or perf
         let cfg = configs.iter().find(|c| c.label() == pick).expect("a configuration");
         let mut out = vec![0.0; 4 * POINTS];
-        let secs = unsafe { bench.run_config(&names, *cfg, &mut out) };
+        // BENCH_REPEAT runs (default 1; more for perf), the fastest printed
+        let repeat = std::env::var("BENCH_REPEAT").ok().and_then(|r| r.parse().ok()).unwrap_or(1);
+        let secs = (0..repeat.max(1))
+            .map(|_| unsafe { bench.run_config(&names, *cfg, &mut out) })
+            .fold(f64::INFINITY, f64::min);
         println!("{pick:?}: {:.1} us, error {:.2e}", secs * 1e6, deviation(&out, &reference));
         return;
     }
