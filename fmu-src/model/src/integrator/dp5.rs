@@ -14,8 +14,9 @@ use super::{Halt, Reached, Stopped, System};
 /// The shortest step relative to the span; an error test that still fails there ends the
 /// advance ([`Halt::StepTooSmall`]).
 pub const STEP_FLOOR: f64 = 1e-12;
-/// Right-hand-side evaluations one advance may make (about ten seconds of computing).
-pub const MAX_EVALUATIONS: u64 = 40_000_000;
+/// Right-hand-side evaluations one advance may make (well under a second of computing;
+/// shorter communication steps go on where it ends).
+pub const MAX_EVALUATIONS: u64 = 4_000_000;
 
 const SAFETY: f64 = 0.9;
 const MIN_FACTOR: f64 = 0.2;
