@@ -150,7 +150,7 @@ def work_precision(so, xml):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 4.5))
     styles = {"fmu-rk4": "o-", "c-rk4": "o--", "fmu-dp5": "s-", "c-dp5": "s--",
-              "fmpy-cvode": "^-", "direct-rk4": "x"}
+              "fmpy-cvode": "^-", "direct-rk4": "x", "direct-dp5": "+"}
     for kind, style in styles.items():
         # joined in the order of the setting (h_max or tolerance)
         pts = [(us, e) for k, _, us, e in sorted(rows, key=lambda r: r[1]) if k == kind]
