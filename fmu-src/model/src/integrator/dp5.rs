@@ -167,33 +167,35 @@ pub fn integrate<S: System<N>, const N: usize>(
         if step < floor && !last {
             return stop(Halt::StepTooSmall { step, tolerance: tol }, t, y);
         }
-        let trial = stages(&f, &y, &k1, step);
-        let error = match &trial {
-            Ok((y_new, _, _, err)) => scaled_norm(err, &y, y_new, tol),
-            Err(_) => f64::INFINITY,
-        };
-        if error < 1.0 {
-            let Ok((y_new, k7, out, _)) = trial else { unreachable!("error < 1 is a success") };
-            let mut factor =
-                if error == 0.0 { MAX_FACTOR } else { SAFETY * inverse_fifth_root(error) }
-                    .min(MAX_FACTOR);
-            if rejected {
-                factor = factor.min(1.0);
+        let outcome = stages(&f, &y, &k1, step)
+            .map(|(y_new, k7, out, err)| (scaled_norm(&err, &y, &y_new, tol), y_new, k7, out));
+        match outcome {
+            Ok((error, y_new, k7, out)) if error < 1.0 => {
+                let mut factor =
+                    if error == 0.0 { MAX_FACTOR } else { SAFETY * inverse_fifth_root(error) }
+                        .min(MAX_FACTOR);
+                if rejected {
+                    factor = factor.min(1.0);
+                }
+                // a step shortened to end on the span keeps the size the rules gave before
+                let proposal = (step * factor).max(if last { h } else { 0.0 }).min(max_step);
+                if last {
+                    return Ok(Reached { state: y_new, rate: k7, read: out, step: proposal });
+                }
+                (t, y, k1, h, rejected) = (t + step, y_new, k7, proposal, false);
             }
-            // a step shortened to end on the span keeps the size the rules gave before
-            let proposal = (step * factor).max(if last { h } else { 0.0 }).min(max_step);
-            if last {
-                return Ok(Reached { state: y_new, rate: k7, read: out, step: proposal });
-            }
-            (t, y, k1, h, rejected) = (t + step, y_new, k7, proposal, false);
-        } else {
-            let factor = if error.is_finite() { SAFETY * inverse_fifth_root(error) } else { 0.25 };
-            h = step * factor.max(MIN_FACTOR);
-            rejected = true;
-            if let Err(e) = trial {
-                // a refused stage: steps shrink towards the refused state, up to the floor
-                if h < floor && h < span - t {
-                    return stop(Halt::Model(e), t, y);
+            outcome => {
+                // a failed error test (NaN included), or a refused stage
+                let error = outcome.as_ref().map_or(f64::INFINITY, |o| o.0);
+                let factor =
+                    if error.is_finite() { SAFETY * inverse_fifth_root(error) } else { 0.25 };
+                h = step * factor.max(MIN_FACTOR);
+                rejected = true;
+                if let Err(e) = outcome {
+                    // steps shrink towards the refused state, up to the floor
+                    if h < floor && h < span - t {
+                        return stop(Halt::Model(e), t, y);
+                    }
                 }
             }
         }
