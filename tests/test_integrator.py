@@ -100,7 +100,6 @@ def test_every_communication_point_is_reached_exactly_and_never_passed():
     rng = np.random.default_rng(7)
     steps = rng.uniform(1e-3, 0.05, 200)
     torques = rng.uniform(-0.1, 0.1, (200, 2))
-    md = read_model_description(PLANT)
     p = dict(reference.PLANT)
     with Slave(PLANT, "plant") as s:
         s.initialize()
@@ -122,7 +121,6 @@ def test_every_communication_point_is_reached_exactly_and_never_passed():
             got = s.real("x", "y", "theta", "v", "omega")
             worst = max(worst, np.max(np.abs(np.array(got) - state)))
             t += h
-    assert md.defaultExperiment.tolerance == "1e-10"
     assert worst <= 1e-9, worst
 
 

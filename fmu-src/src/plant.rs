@@ -1,17 +1,14 @@
 //! DiffDrivePlant: the robot's dynamics alone (eq. 5, 12-16) as an FMU, driven by the wheel
 //! torques as inputs; [`VARIABLES`] is the one declaration of its variables.
 
-use nalgebra::{SVector, Vector2};
+use nalgebra::Vector2;
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
-use crate::shared::{check_carried_step, check_internal_step, check_substeps, integrator};
+use crate::shared::{check_internal_step, check_substeps, integrator, Kept};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
 use diffdrive_model::integrator;
-
-/// The state and the step size the adaptive solver carries (0: none yet).
-type Kept = SVector<f64, 6>;
 
 const N: usize = VARIABLES.len();
 
@@ -30,25 +27,16 @@ pub struct DiffDrivePlant {
     values: [f64; N],
     plant: Plant,
     /// the state [`PlantState`], then the carried step size
-    kept: Kept,
+    kept: Kept<6>,
 }
 
 impl Default for DiffDrivePlant {
     fn default() -> Self {
-        DiffDrivePlant { values: [0.0; N], plant: Plant::default(), kept: Kept::zeros() }
+        DiffDrivePlant { values: [0.0; N], plant: Plant::default(), kept: Kept::default() }
     }
 }
 
 impl DiffDrivePlant {
-    fn state(&self) -> PlantState {
-        self.kept.fixed_rows::<5>(0).into_owned()
-    }
-
-    fn keep(&mut self, state: &PlantState, carried_step: f64) {
-        self.kept.fixed_rows_mut::<5>(0).copy_from(state);
-        self.kept[5] = carried_step;
-    }
-
     fn tau(&self) -> Vector2<f64> {
         Vector2::new(self.values[const { at("tau1") }], self.values[const { at("tau2") }])
     }
@@ -67,7 +55,7 @@ impl DiffDrivePlant {
 
     /// Writes the state, its derivative `rate` and the body velocity into the value array.
     fn store(&mut self, rate: &PlantState) {
-        let s = self.kept;
+        let s = self.kept.as_slice();
         let (v, omega) = self.plant.body_velocity(&Vector2::new(s[3], s[4]));
         let out = &mut self.values;
         for k in 0..STATE.len() {
@@ -115,9 +103,9 @@ impl Model for DiffDrivePlant {
             let phi = params.wheel_speeds(v[const { at("v_0") }], v[const { at("omega_0") }]);
             let (x, y, theta) =
                 (v[const { at("x_0") }], v[const { at("y_0") }], v[const { at("theta_0") }]);
-            self.keep(&PlantState::from([x, y, theta, phi[0], phi[1]]), 0.0);
+            self.kept.keep(&PlantState::from([x, y, theta, phi[0], phi[1]]), 0.0);
         }
-        let (rate, ()) = self.evaluate(&self.state(), &self.tau())?;
+        let (rate, ()) = self.evaluate(&self.kept.state(), &self.tau())?;
         self.store(&rate);
         Ok(())
     }
@@ -128,7 +116,7 @@ impl Model for DiffDrivePlant {
             v[const { at("solver") }],
             v[const { at("h_max") }],
             tolerance,
-            self.kept[5],
+            self.kept.carried_step(),
         );
         check_substeps(h, &solver)?;
         let tau = self.tau();
@@ -136,14 +124,14 @@ impl Model for DiffDrivePlant {
         // step (the glue updates after every Set): the first stage of this step
         let k0 = PlantState::from_fn(|k, _| self.values[RATE[k]]);
         let f = |s: &PlantState| self.evaluate(s, &tau);
-        match integrator::advance(f, self.state(), Some(k0), h, solver) {
+        match integrator::advance(f, self.kept.state(), Some(k0), h, solver) {
             Ok(end) => {
-                self.keep(&end.state, end.step);
+                self.kept.keep(&end.state, end.step);
                 self.store(&end.rate);
                 Ok(())
             }
             Err(stop) => {
-                self.keep(&stop.state, self.kept[5]);
+                self.kept.keep(&stop.state, self.kept.carried_step());
                 let rate = self.plant.derivative(&stop.state, &tau);
                 self.store(&rate);
                 let (message, retry) = (stop.error.to_string(), stop.error.retry());
@@ -158,15 +146,7 @@ impl Model for DiffDrivePlant {
     }
 
     fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
-        let n = self.kept.len();
-        if x.len() != n && x.len() != n - 1 {
-            return Err(format!("{} state values, the plant has {}", x.len(), n - 1));
-        }
-        if let Some(&h) = x.get(n - 1) {
-            self.kept[n - 1] = check_carried_step(h)?;
-        }
-        self.kept.rows_mut(0, n - 1).copy_from_slice(&x[..n - 1]);
-        Ok(())
+        self.kept.restore(x, "plant")
     }
 }
 

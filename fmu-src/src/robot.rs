@@ -4,13 +4,12 @@
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
-use crate::shared::{check_carried_step, check_internal_step, check_substeps, integrator};
+use crate::shared::{check_internal_step, check_substeps, integrator, Kept};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
 use diffdrive_model::controller::{Controller, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
 use diffdrive_model::path::{Path, LEAST_CLEARANCE};
-use nalgebra::SVector;
 
 const N: usize = VARIABLES.len();
 
@@ -47,7 +46,7 @@ pub struct Robot {
     closed_loop: ClosedLoop,
     /// the state ([`LoopState`]) and the step size the adaptive solver carries to the next
     /// communication step (0: none yet), which an FMU state keeps too
-    kept: SVector<f64, 10>,
+    kept: Kept<10>,
     /// the derivative at `state`, for the next step's first stage (dropped by any change)
     rate: Option<LoopState>,
 }
@@ -57,7 +56,7 @@ impl Default for Robot {
         Robot {
             values: [0.0; N],
             closed_loop: ClosedLoop::default(),
-            kept: SVector::zeros(),
+            kept: Kept::default(),
             rate: None,
         }
     }
@@ -69,15 +68,6 @@ const fn at(name: &str) -> usize {
 }
 
 impl Robot {
-    fn state(&self) -> LoopState {
-        self.kept.fixed_rows::<9>(0).into_owned()
-    }
-
-    fn keep(&mut self, state: &LoopState, carried_step: f64) {
-        self.kept.fixed_rows_mut::<9>(0).copy_from(state);
-        self.kept[9] = carried_step;
-    }
-
     fn build(&self) -> Result<ClosedLoop, String> {
         let v = &self.values;
         let path = Path::from_parameters(
@@ -123,8 +113,9 @@ impl Robot {
     fn store(&mut self, o: &Outputs, rate: &LoopState) {
         let c = &o.control;
         let v = &mut self.values;
+        let state = self.kept.as_slice();
         for k in 0..STATE.len() {
-            v[STATE[k]] = self.kept[k];
+            v[STATE[k]] = state[k];
             v[RATE[k]] = rate[k];
         }
         v[const { at("clearance") }] = o.clearance;
@@ -173,11 +164,13 @@ impl Model for Robot {
         if phase == Phase::Start {
             let start =
                 self.closed_loop.initial_state(&self.initial_errors()).map_err(cat::named)?;
-            self.keep(&start, 0.0);
+            self.kept.keep(&start, 0.0);
         }
         let v_ref = self.values[const { at("v_ref") }];
-        let (rate, out) =
-            self.closed_loop.evaluate_continued(&self.state(), v_ref).map_err(|e| e.to_string())?;
+        let (rate, out) = self
+            .closed_loop
+            .evaluate_continued(&self.kept.state(), v_ref)
+            .map_err(|e| e.to_string())?;
         // the first stage of the next step, only where the step itself may start
         self.rate = (out.clearance > 0.0).then_some(rate);
         self.store(&out, &rate);
@@ -191,13 +184,13 @@ impl Model for Robot {
             v[const { at("solver") }],
             v[const { at("h_max") }],
             tolerance,
-            self.kept[9],
+            self.kept.carried_step(),
         );
         check_substeps(h, &solver)?;
         let cl = self.closed_loop;
-        match cl.advance(self.state(), self.rate.take(), v_ref, h, solver) {
+        match cl.advance(self.kept.state(), self.rate.take(), v_ref, h, solver) {
             Ok(end) => {
-                self.keep(&end.state, end.step);
+                self.kept.keep(&end.state, end.step);
                 self.rate = Some(end.rate);
                 self.store(&end.read, &end.rate);
                 Ok(())
@@ -206,7 +199,7 @@ impl Model for Robot {
                 // the stopped state passed its evaluation, so its outputs exist
                 let mut advanced = 0.0;
                 if let Ok((rate, out)) = cl.evaluate(&stop.state, v_ref) {
-                    self.keep(&stop.state, self.kept[9]);
+                    self.kept.keep(&stop.state, self.kept.carried_step());
                     self.rate = Some(rate);
                     self.store(&out, &rate);
                     advanced = stop.time;
@@ -223,14 +216,7 @@ impl Model for Robot {
     }
 
     fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
-        let n = self.kept.len();
-        if x.len() != n && x.len() != n - 1 {
-            return Err(format!("{} state values, the robot has {}", x.len(), n - 1));
-        }
-        if let Some(&h) = x.get(n - 1) {
-            self.kept[n - 1] = check_carried_step(h)?;
-        }
-        self.kept.rows_mut(0, n - 1).copy_from_slice(&x[..n - 1]);
+        self.kept.restore(x, "robot")?;
         self.rate = None;
         Ok(())
     }

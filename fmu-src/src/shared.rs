@@ -6,6 +6,7 @@ use model_description::{BaseUnit, DefaultExperiment, Unit};
 use crate::fmi::StepFailure;
 use diffdrive_model::integrator::Solver;
 use diffdrive_model::Num;
+use nalgebra::SVector;
 
 const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
     Unit { name, base: BaseUnit { kg, m, s, rad } }
@@ -29,7 +30,7 @@ pub const UNITS: &[Unit] = &[
 ];
 
 /// The paper's Section 5 run: 0 to 20 s, communication step 0.01 s; the tolerance of the
-/// adaptive solver (README, "Accuracy and speed").
+/// adaptive solver (README, "Solvers and tolerance").
 pub const PAPER_EXPERIMENT: DefaultExperiment =
     DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01, tolerance: 1e-10 };
 
@@ -59,13 +60,59 @@ pub fn integrator(solver: f64, h_max: f64, tolerance: f64, carried: f64) -> Solv
     }
 }
 
-/// The step size a model carries between communication steps: finite and >= 0 (a forged
-/// FMU state may hold anything).
-pub fn check_carried_step(h: f64) -> Result<f64, String> {
-    if h.is_finite() && h >= 0.0 {
-        Ok(h)
-    } else {
-        Err(format!("the carried step size {h:?} must be finite and >= 0 (a forged state)"))
+/// A model's state vector and, after it, the step size the adaptive solver carries to the
+/// next communication step (0: none yet), in one array: what [`Model::continuous_state`]
+/// hands to an FMU state. `M` is the state vector's length plus one.
+///
+/// [`Model::continuous_state`]: crate::fmi::Model::continuous_state
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Kept<const M: usize>(SVector<f64, M>);
+
+impl<const M: usize> Default for Kept<M> {
+    fn default() -> Self {
+        Kept(SVector::zeros())
+    }
+}
+
+impl<const M: usize> Kept<M> {
+    pub fn state<const N: usize>(&self) -> SVector<f64, N> {
+        const { assert!(N + 1 == M, "a state vector of M - 1 values") };
+        self.0.fixed_rows::<N>(0).into_owned()
+    }
+
+    pub fn carried_step(&self) -> f64 {
+        self.0[M - 1]
+    }
+
+    pub fn keep<const N: usize>(&mut self, state: &SVector<f64, N>, carried_step: f64) {
+        const { assert!(N + 1 == M, "a state vector of M - 1 values") };
+        self.0.fixed_rows_mut::<N>(0).copy_from(state);
+        self.0[M - 1] = carried_step;
+    }
+
+    pub fn as_slice(&self) -> &[f64] {
+        self.0.as_slice()
+    }
+
+    /// [`Model::set_continuous_state`]: all `M` values (an FMU state), or the state vector
+    /// alone (Model Exchange), which keeps the carried step. A carried step that is negative
+    /// or not finite is refused (a forged FMU state may hold anything).
+    ///
+    /// [`Model::set_continuous_state`]: crate::fmi::Model::set_continuous_state
+    pub fn restore(&mut self, x: &[f64], model: &str) -> Result<(), String> {
+        if x.len() != M && x.len() != M - 1 {
+            return Err(format!("{} state values, the {model} has {}", x.len(), M - 1));
+        }
+        if let Some(&h) = x.get(M - 1) {
+            if !(h.is_finite() && h >= 0.0) {
+                return Err(format!(
+                    "the carried step size {h:?} must be finite and >= 0 (a forged state)"
+                ));
+            }
+            self.0[M - 1] = h;
+        }
+        self.0.rows_mut(0, M - 1).copy_from_slice(&x[..M - 1]);
+        Ok(())
     }
 }
 

@@ -235,7 +235,8 @@ mod tests {
             let rhs = |s: &PlantState| Ok::<_, ()>((plant.derivative(s, &Vector2::zeros()), ()));
             let w0 = p.wheel_speeds(1.0, 0.8);
             let s0 = PlantState::from([0.0, 0.0, 0.0, w0[0], w0[1]]);
-            let s = crate::integrator::integrate(rhs, s0, None, 0.0, 100.0, 1e-3).unwrap().state;
+            let s =
+                crate::integrator::rk4::integrate(rhs, s0, None, 0.0, 100.0, 1e-3).unwrap().state;
             let e0 = p.kinetic_energy(&w0);
             let e1 = p.kinetic_energy(&Vector2::new(s[3], s[4]));
             let drift = ((e1 - e0) / e0).abs();

@@ -141,15 +141,20 @@ pub fn integrate<S: System<N>, const N: usize>(
             }
         }
     };
-    let mut h = match settings.first_step {
-        Some(h) if h > 0.0 => h,
+    let floor = STEP_FLOOR * span;
+    // a carried step below the floor (a tiny or forged one) says nothing: estimate afresh
+    let natural = match settings.first_step {
+        Some(h) if h >= floor && h > 0.0 => h,
         _ => {
             evaluations += 1;
             first_step(&f, &y0, &k1, tol)
         }
+    };
+    // a span the budget could not cover even if the steps grew by 1e12: refused at once
+    if span > 1e12 * natural * (MAX_EVALUATIONS / 6) as f64 {
+        return stop(Halt::Budget, 0.0, y0);
     }
-    .min(max_step);
-    let floor = STEP_FLOOR * span;
+    let mut h = natural.max(floor).min(max_step);
     let (mut t, mut y) = (0.0, y0);
     let mut rejected = false;
     loop {
@@ -158,10 +163,7 @@ pub fn integrate<S: System<N>, const N: usize>(
         let last = h >= remaining;
         let step = if last { remaining } else { h };
         evaluations += 6;
-        // the budget is spent, or could not cover the span from the start even if the
-        // steps grew a millionfold
-        let steps_left = (MAX_EVALUATIONS.saturating_sub(evaluations) / 6) as f64;
-        if evaluations > MAX_EVALUATIONS || (t == 0.0 && remaining > 1e6 * step * steps_left) {
+        if evaluations > MAX_EVALUATIONS {
             return stop(Halt::Budget, t, y);
         }
         if step < floor && !last {
@@ -341,6 +343,13 @@ mod tests {
         let tiny = Settings { first_step: Some(1e-9), ..settings(1e-8) };
         let end = integrate(oscillator, Vector2::new(1.0, 0.0), None, 100.0, tiny).unwrap();
         assert!((end.state[0] - 100f64.cos()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_carried_step_below_the_floor_is_estimated_afresh() {
+        let s = Settings { first_step: Some(1e-300), ..settings(1e-8) };
+        let end = integrate(oscillator, Vector2::new(1.0, 0.0), None, 1.0, s).unwrap();
+        assert!((end.state[0] - 1f64.cos()).abs() < 1e-7, "{}", end.state[0]);
     }
 
     #[test]

@@ -5,8 +5,6 @@
 pub mod dp5;
 pub mod rk4;
 
-pub use rk4::{integrate, rk4_step, substeps};
-
 use nalgebra::SVector;
 
 /// An autonomous ODE `y' = f(y)` and what the caller reads at a state. The stages of a
@@ -120,7 +118,7 @@ pub fn advance<S: System<N>, const N: usize>(
     solver: Solver,
 ) -> Result<Reached<S::Read, N>, Stopped<Halt<S::Error>, N>> {
     match solver {
-        Solver::Rk4 { max_step } => integrate(f, y0, k0, 0.0, span, max_step)
+        Solver::Rk4 { max_step } => rk4::integrate(f, y0, k0, 0.0, span, max_step)
             .map_err(|s| Stopped { error: Halt::Model(s.error), time: s.time, state: s.state }),
         Solver::Dp5 { tolerance, max_step, first_step } => {
             dp5::integrate(f, y0, k0, span, dp5::Settings { tolerance, max_step, first_step })

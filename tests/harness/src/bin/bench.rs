@@ -436,13 +436,17 @@ impl Bench {
                 }
                 robot.update(Phase::Start).unwrap();
                 let first = self.outputs[0] as usize;
+                let copy = |robot: &Robot, at: &mut [f64]| {
+                    let o = &robot.values()[first..first + self.outputs.len()];
+                    for (k, &j) in names.read.iter().enumerate() {
+                        at[k] = o[j];
+                    }
+                };
+                copy(&robot, &mut out[..4]);
                 let start = Instant::now();
                 for i in 0..n {
                     let _ = robot.step(COMM, setting);
-                    let o = &robot.values()[first..first + self.outputs.len()];
-                    for (k, &j) in names.read.iter().enumerate() {
-                        out[4 * (i + 1) + k] = o[j];
-                    }
+                    copy(&robot, &mut out[4 * (i + 1)..4 * (i + 2)]);
                 }
                 start.elapsed().as_secs_f64()
             }
@@ -493,7 +497,9 @@ fn precision(
         assert!(rk4_ld(COMM, 2.0 * fine, coarser.as_mut_ptr()) > 0);
     }
     println!(
-        "reference: long-double RK4 of the C limit at 10 us; its distance to the one at 20 us: {:.1e}",
+        "reference: long-double RK4 of the C limit at {} us; its distance to the one at {} us: {:.1e}",
+        fine * 1e6,
+        2.0 * fine * 1e6,
         deviation(&reference, &coarser)
     );
     println!("result reference_change={:e}", deviation(&reference, &coarser));
@@ -534,7 +540,6 @@ fn precision(
     for _ in 0..31 {
         // round-robin: machine noise hits every configuration alike
         for (k, cfg) in configs.iter().enumerate() {
-            out[..4].copy_from_slice(&reference[..4]);
             times[k].push(unsafe { bench.run_config(&names, *cfg, &mut out) });
             errors[k] = deviation(&out, &reference);
         }
