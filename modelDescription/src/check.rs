@@ -200,6 +200,15 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
                     problems.push(format!("{n}: only Real variables may be continuous"));
                 }
             }
+            Type::Boolean { start: s } => {
+                // xs:boolean (section 2.2.7): true, false, 1 or 0; written as true/false
+                if start.map(|s| s.parse::<bool>().ok()) != s.map(Some) {
+                    problems.push(format!("{n}: start {start:?} differs from {s:?}"));
+                }
+                if dv.variability == Variability::Continuous {
+                    problems.push(format!("{n}: only Real variables may be continuous"));
+                }
+            }
         }
         let needs_start = matches!(dv.causality, Causality::Parameter | Causality::Input)
             || matches!(

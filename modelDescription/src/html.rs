@@ -23,6 +23,9 @@ pub fn to_html(md: &ModelDescription, intro: &str) -> String {
                 };
                 ("Integer", "", start.map(|s| format!("{s}{range}")).unwrap_or_default())
             }
+            Type::Boolean { start } => {
+                ("Boolean", "", start.map(|s| s.to_string()).unwrap_or_default())
+            }
         };
         let causality = match (v.causality, v.variability) {
             (Causality::Parameter, Variability::Tunable) => "tunable parameter",

@@ -41,6 +41,7 @@ pub enum Initial {
 pub enum Type {
     Real { unit: Option<&'static str>, start: Option<f64> },
     Integer { start: Option<i32>, min: Option<i32>, max: Option<i32> },
+    Boolean { start: Option<bool> },
 }
 
 impl Type {
@@ -48,12 +49,14 @@ impl Type {
         match self {
             Type::Real { .. } => "Real",
             Type::Integer { .. } => "Integer",
+            Type::Boolean { .. } => "Boolean",
         }
     }
     pub fn has_start(&self) -> bool {
         match self {
             Type::Real { start, .. } => start.is_some(),
             Type::Integer { start, .. } => start.is_some(),
+            Type::Boolean { start } => start.is_some(),
         }
     }
 }

@@ -74,6 +74,9 @@ fn write_variable(w: &mut Writer<Vec<u8>>, v: &ScalarVariable) -> io::Result<()>
                 .chain(max.map(|m| ("max", m.to_string())))
                 .chain(start.map(|s| ("start", s.to_string())))
                 .collect(),
+            Type::Boolean { start } => {
+                start.map(|s| ("start", s.to_string())).into_iter().collect()
+            }
         };
         for (k, val) in &text {
             t = t.with_attribute((*k, val.as_str()));

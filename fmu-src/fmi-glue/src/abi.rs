@@ -426,7 +426,33 @@ pub unsafe fn set_integer<M: Model>(
     })
 }
 
-/// Get/Set of Boolean and String: this glue's models have no such variables.
+pub unsafe fn get_boolean<M: Model>(
+    c: Component,
+    vr: *const u32,
+    n: usize,
+    v: *mut c_int,
+) -> c_int {
+    call::<M>(c, Func::GetBoolean, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice_mut(v, n).ok_or_else(|| null("value[]"))?;
+        inst.get_boolean(vr, v)
+    })
+}
+
+pub unsafe fn set_boolean<M: Model>(
+    c: Component,
+    vr: *const u32,
+    n: usize,
+    v: *const c_int,
+) -> c_int {
+    call::<M>(c, Func::SetBoolean, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice(v, n).ok_or_else(|| null("value[]"))?;
+        inst.set_boolean(vr, v)
+    })
+}
+
+/// Get/Set of String: this glue's models have no such variables.
 pub unsafe fn no_such_type<M: Model, T>(
     c: Component,
     func: Func,

@@ -1,13 +1,14 @@
 //! The glue's own test model, Dahlquist's `x' = -k x`, solved exactly over each step: the
 //! glue's state machines, refusals, rollback and FMU states are tested on it, without any
-//! robot. Its event indicator `x - x_end` ends a Model Exchange run where x falls to x_end.
+//! robot. Its event indicator `x - x_end` ends a Model Exchange run where x falls to x_end;
+//! the Boolean `held` stops the decay.
 
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
 use crate::variables::index_of;
 use crate::{Model, ModelInfo, Phase, StepFailure, Variable};
 
-const VARIABLES: [Variable; 6] = [
+const VARIABLES: [Variable; 7] = [
     Variable::parameter("k", Some("1/s"), 1.0, "Decay rate").tunable(),
     Variable::parameter("x0", None, 1.0, "Initial value"),
     Variable::output("x", None, "The decaying value"),
@@ -15,6 +16,7 @@ const VARIABLES: [Variable; 6] = [
     Variable::parameter("x_end", None, 0.0, "The value at which a run ends"),
     Variable::local("above_end", None, "x - x_end: the run ends where it reaches 0")
         .event_indicator(),
+    Variable::boolean_parameter("held", false, "x is held (no decay) while true").tunable(),
 ];
 
 const fn at(name: &str) -> usize {
@@ -28,10 +30,20 @@ pub struct Dahlquist {
 }
 
 impl Dahlquist {
+    fn rate(&self) -> f64 {
+        let held = self.values[const { at("held") }] != 0.0;
+        if held {
+            0.0
+        } else {
+            self.values[const { at("k") }]
+        }
+    }
+
     fn store(&mut self) {
+        let rate = self.rate();
         let v = &mut self.values;
         v[const { at("x") }] = self.x[0];
-        v[const { at("der(x)") }] = -v[const { at("k") }] * self.x[0];
+        v[const { at("der(x)") }] = -rate * self.x[0];
         v[const { at("above_end") }] = self.x[0] - v[const { at("x_end") }];
     }
 }
@@ -73,7 +85,7 @@ impl Model for Dahlquist {
     }
 
     fn step(&mut self, h: f64, _: f64) -> Result<(), StepFailure> {
-        self.x[0] *= (-self.values[const { at("k") }] * h).exp();
+        self.x[0] *= (-self.rate() * h).exp();
         self.store();
         Ok(())
     }
@@ -142,6 +154,32 @@ mod tests {
         i.do_step(0.0, 0.5).unwrap();
         assert!((real(&mut i, "x") - (-0.5f64).exp()).abs() < 1e-15);
         assert!((real(&mut i, "der(x)") + (-0.5f64).exp()).abs() < 1e-15);
+    }
+
+    /// fmi2SetBoolean stores any nonzero fmi2Boolean as fmi2True, fmi2GetBoolean reads 1
+    /// or 0, the tunable Boolean takes effect in the next step, and a Boolean is neither a
+    /// Real nor an Integer.
+    #[test]
+    fn a_tunable_boolean_is_read_as_zero_or_one_and_takes_effect() {
+        let mut i = initialized(Interface::CoSimulation);
+        let mut b = [7];
+        i.get_boolean(&[vr("held")], &mut b).unwrap();
+        assert_eq!(b, [0], "the start value false");
+        i.set_boolean(&[vr("held")], &[-5]).unwrap();
+        i.get_boolean(&[vr("held")], &mut b).unwrap();
+        assert_eq!(b, [1], "nonzero is fmi2True");
+        i.do_step(0.0, 0.5).unwrap();
+        assert_eq!(real(&mut i, "x"), 1.0, "held");
+        assert_eq!(real(&mut i, "der(x)"), 0.0);
+        i.set_boolean(&[vr("held")], &[0]).unwrap();
+        i.do_step(0.5, 0.5).unwrap();
+        assert!((real(&mut i, "x") - (-0.5f64).exp()).abs() < 1e-15);
+        let r = i.get_boolean(&[vr("k")], &mut b);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("is Real k, not Boolean")));
+        let r = i.set_integer(&[vr("held")], &[1]);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("is Boolean held, not Integer")));
+        let r = i.get_real(&[vr("held")], &mut [0.0]);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("not Real")));
     }
 
     #[test]
@@ -342,6 +380,9 @@ mod tests {
         b[tolerance..tolerance + 8].copy_from_slice(&(-1.0f64).to_le_bytes());
         crate::serialize::reseal(&mut b);
         assert!(refused(b).contains("tolerance = -1.0 in the state"));
+        let held = first_value + 8 * 3; // after k, x0 and x_end
+        let half = refused(forge(held, &0.5f64.to_le_bytes()));
+        assert!(half.contains("held = 0.5 is neither fmi2False (0) nor fmi2True (1)"), "{half}");
         assert_eq!(i.saved_states(), 1, "no forged state was kept");
         assert!(i.deserialize(&forge(k, &2.0f64.to_le_bytes()), None).is_ok(), "a valid k");
     }
@@ -366,17 +407,19 @@ mod tests {
     }
 
     /// The one-copy path of fmi2GetReal answers exactly like reading one by one, and a run
-    /// past the table is refused.
+    /// into a Boolean or past the table is refused.
     #[test]
     fn get_real_of_a_run_equals_reading_one_by_one() {
         let mut i = initialized(Interface::CoSimulation);
         i.do_step(0.0, 0.5).unwrap();
-        let run: Vec<u32> = (0..VARIABLES.len() as u32).collect();
+        let run: Vec<u32> = (0..vr("held")).collect();
         let mut bulk = vec![0.0; run.len()];
         i.get_real(&run, &mut bulk).unwrap();
         let single: Vec<f64> =
             run.iter().map(|v| real(&mut i, VARIABLES[*v as usize].name)).collect();
         assert_eq!(bulk, single);
+        let into_boolean = [vr("held") - 1, vr("held")];
+        assert!(i.get_real(&into_boolean, &mut [0.0; 2]).is_err());
         let beyond = [VARIABLES.len() as u32 - 1, VARIABLES.len() as u32];
         assert!(i.get_real(&beyond, &mut [0.0; 2]).is_err());
     }

@@ -149,7 +149,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut c_int,
             ) -> c_int {
-                abi::no_such_type::<M, c_int>(c, Func::GetBoolean, "Boolean", vr, n, v)
+                abi::get_boolean::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(
@@ -185,7 +185,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const c_int,
             ) -> c_int {
-                abi::no_such_type::<M, c_int>(c, Func::SetBoolean, "Boolean", vr, n, v)
+                abi::set_boolean::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(

@@ -465,6 +465,17 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// fmi2GetBoolean: fmi2True (1) or fmi2False (0).
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), Fault> {
+        self.require(Func::GetBoolean)?;
+        self.refresh()?;
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+            self.variable(*vr, "Boolean")?;
+            *out = i32::from(self.core.model.values()[*vr as usize] != 0.0);
+        }
+        Ok(())
+    }
+
     /// Get/Set of a type this model has no variables of.
     pub fn no_variables_of_type(
         &self,
@@ -531,6 +542,17 @@ impl<M: Model> Instance<M> {
             tunes |= self.check_set(*vr, "Integer", *x as f64)?.causality == Causality::Parameter;
         }
         self.store(vrs.iter().copied().zip(values.iter().map(|x| *x as f64)), tunes)
+    }
+
+    /// fmi2SetBoolean: any nonzero fmi2Boolean is fmi2True, as in C.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Fault> {
+        self.require(Func::SetBoolean)?;
+        let as_real = |b: &i32| if *b != 0 { 1.0 } else { 0.0 };
+        let mut tunes = false;
+        for (vr, b) in vrs.iter().zip(values) {
+            tunes |= self.check_set(*vr, "Boolean", as_real(b))?.causality == Causality::Parameter;
+        }
+        self.store(vrs.iter().copied().zip(values.iter().map(as_real)), tunes)
     }
 
     /// fmi2DoStep (section 4.2.2).

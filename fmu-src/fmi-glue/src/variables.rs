@@ -39,6 +39,10 @@ pub enum VariableKind {
         min: i32,
         max: i32,
     },
+    /// stored as 1.0 (fmi2True) or 0.0 (fmi2False) in the value array
+    Boolean {
+        start: Option<bool>,
+    },
 }
 
 /// What a variable is to Model Exchange (chapter 3).
@@ -136,6 +140,22 @@ impl Variable {
         }
     }
 
+    /// A fixed Boolean parameter.
+    pub const fn boolean_parameter(
+        name: &'static str,
+        start: bool,
+        description: &'static str,
+    ) -> Self {
+        Self {
+            name,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            kind: VariableKind::Boolean { start: Some(start) },
+            role: Role::Plain,
+        }
+    }
+
     /// A continuous Real input.
     pub const fn input(
         name: &'static str,
@@ -214,7 +234,8 @@ impl Variable {
     }
 
     /// The rule of fmi2SetReal and fmi2SetInteger for a value of this variable: a finite
-    /// Real, an Integer within [min, max]. The same rule holds for a restored FMU state.
+    /// Real, an Integer within [min, max], a Boolean 0 or 1 (fmi2SetBoolean stores any
+    /// nonzero fmi2Boolean as 1). The same rule holds for a restored FMU state.
     pub fn check_value(&self, x: f64) -> Result<(), String> {
         match self.kind {
             VariableKind::Real { .. } if !x.is_finite() => {
@@ -225,6 +246,9 @@ impl Variable {
             {
                 Err(format!("{} = {x} is outside [{min}, {max}]", self.name))
             }
+            VariableKind::Boolean { .. } if x != 0.0 && x != 1.0 => {
+                Err(format!("{} = {x} is neither fmi2False (0) nor fmi2True (1)", self.name))
+            }
             _ => Ok(()),
         }
     }
@@ -233,6 +257,7 @@ impl Variable {
         match self.kind {
             VariableKind::Real { .. } => "Real",
             VariableKind::Integer { .. } => "Integer",
+            VariableKind::Boolean { .. } => "Boolean",
         }
     }
 
@@ -240,6 +265,7 @@ impl Variable {
         match self.kind {
             VariableKind::Real { start, .. } => start.map(Start::value),
             VariableKind::Integer { start, .. } => start.map(f64::from),
+            VariableKind::Boolean { start } => start.map(|b| if b { 1.0 } else { 0.0 }),
         }
     }
 
@@ -252,6 +278,7 @@ impl Variable {
             VariableKind::Integer { start, min, max } => {
                 Type::Integer { start, min: Some(min), max: Some(max) }
             }
+            VariableKind::Boolean { start } => Type::Boolean { start },
         };
         ScalarVariable {
             name: self.name,
