@@ -1,7 +1,8 @@
 //! AdaptivePathController: the two-layer controller of Section 4 alone as an FMU, a digital
 //! controller. At each communication point it reads the measured pose and velocities,
 //! outputs the torques of eq. (22), (32) and (26), and over the step integrates its own
-//! state, rho_hat of eq. (33), from the sampled, held measurements. It also keeps the side of
+//! state, rho_hat of eq. (33) (and with `adapt_coupling` beta_hat and mu_hat of the coupling
+//! extension), from the sampled, held measurements. It also keeps the side of
 //! the path's centre of curvature the last measurement was on, so that a robot that crossed
 //! it between two samples is refused (eq. 20 singular) rather than projected on the far side.
 //! The control law is the one of [`diffdrive_model::controller`].
@@ -9,7 +10,7 @@
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
-use diffdrive_model::controller::{Control, Controller, Gains, Measurement};
+use diffdrive_model::controller::{Control, Controller, Coupling, Estimates, Gains, Measurement};
 use diffdrive_model::path::{Heading, Path, LEAST_CLEARANCE};
 use diffdrive_model::{Invalid, Quantity, Rule};
 
@@ -19,10 +20,17 @@ const fn at(name: &str) -> usize {
     index_of(&VARIABLES, name)
 }
 
-/// The controller's own state `[rho_hat, b_x, b_y]`: the estimate of eq. (33) and the branch
-/// vector of the last accepted measurement (see [`Path::project`]).
-type Internal = [f64; 3];
+/// The controller's own state `[rho_hat, beta_hat, mu_hat, b_x, b_y]`: the estimates (eq. 33
+/// and the coupling extension's; the Model Exchange state vector) and the branch vector of
+/// the last accepted measurement (see [`Path::project`]).
+type Internal = [f64; 5];
 const RHO_HAT: usize = 0;
+const BETA_HAT: usize = 1;
+const MU_HAT: usize = 2;
+/// The estimates, the Model Exchange state vector.
+const ESTIMATES: usize = 3;
+const B_X: usize = 3;
+const B_Y: usize = 4;
 
 #[derive(Clone, Debug)]
 pub struct AdaptivePathController {
@@ -39,7 +47,7 @@ impl Default for AdaptivePathController {
             values: [0.0; N],
             controller: Controller::default(),
             path: Path::default(),
-            internal: [0.0; 3],
+            internal: [0.0; 5],
             control: Control::default(),
         }
     }
@@ -64,7 +72,15 @@ impl AdaptivePathController {
         for (q, x) in [(Quantity::Mass, m), (Quantity::WheelRadius, r)] {
             Invalid::check(q, x, Rule::FiniteAndPositive).map_err(cat::named)?;
         }
-        self.controller = Controller { gains, mass_times_radius: m * r };
+        let coupling = Coupling {
+            gamma_beta: v[const { at("gamma_beta") }],
+            gamma_mu: v[const { at("gamma_mu") }],
+            radius: r,
+        };
+        coupling.validate().map_err(cat::named)?;
+        let adapt = v[const { at("adapt_coupling") }] != 0.0;
+        self.controller =
+            Controller { gains, mass_times_radius: m * r, coupling: adapt.then_some(coupling) };
         Ok(())
     }
 
@@ -75,7 +91,7 @@ impl AdaptivePathController {
         let v = &self.values;
         let heading = Heading::new(v[const { at("theta") }]);
         let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
-        let branch = (self.internal[1], self.internal[2]);
+        let branch = (self.internal[B_X], self.internal[B_Y]);
         let projection = if continued {
             self.path.project_continued(x, y, &heading, branch)
         } else {
@@ -83,9 +99,16 @@ impl AdaptivePathController {
         };
         let meas =
             Measurement { projection, v: v[const { at("v") }], omega: v[const { at("omega") }] };
-        let rho_hat = self.internal[RHO_HAT];
-        let c = self.controller.control(&meas, v[const { at("v_ref") }], rho_hat);
-        if ![c.u1, c.u2, c.rho_hat_dot, c.s_dot].iter().all(|x| x.is_finite()) {
+        let est = Estimates {
+            rho_hat: self.internal[RHO_HAT],
+            beta_hat: self.internal[BETA_HAT],
+            mu_hat: self.internal[MU_HAT],
+        };
+        let c = self.controller.control(&meas, v[const { at("v_ref") }], &est);
+        let rates = [c.rho_hat_dot, c.beta_hat_dot, c.mu_hat_dot];
+        if !(c.u1 + c.u2 + c.s_dot + rates.iter().sum::<f64>() + est.beta_hat + est.mu_hat)
+            .is_finite()
+        {
             return Err("the control law is no longer finite (overflow)".into());
         }
         self.control = c;
@@ -98,10 +121,14 @@ impl AdaptivePathController {
         out[const { at("omega_d") }] = c.omega_d;
         out[const { at("u1") }] = c.u1;
         out[const { at("u2") }] = c.u2;
-        out[const { at("rho_hat") }] = rho_hat;
-        out[const { at("a_hat") }] = 1.0 / rho_hat;
-        // the continuous-time law (Model Exchange), eq. (33)
+        out[const { at("rho_hat") }] = est.rho_hat;
+        out[const { at("a_hat") }] = 1.0 / est.rho_hat;
+        out[const { at("beta_hat") }] = est.beta_hat;
+        out[const { at("mu_hat") }] = est.mu_hat;
+        // the continuous-time law (Model Exchange), eq. (33) and the extension's
         out[const { at("der(rho_hat)") }] = c.rho_hat_dot;
+        out[const { at("der(beta_hat)") }] = c.beta_hat_dot;
+        out[const { at("der(mu_hat)") }] = c.mu_hat_dot;
         out[const { at("clearance") }] = projection.clearance();
         out[const { at("clearance_left") }] = projection.clearance() - LEAST_CLEARANCE;
         Ok(())
@@ -132,27 +159,37 @@ impl Model for AdaptivePathController {
     fn update(&mut self, phase: Phase) -> Result<(), String> {
         self.build()?;
         if phase == Phase::Start {
-            let a_hat_0 = self.values[const { at("a_hat_0") }];
+            let v = &self.values;
+            let a_hat_0 = v[const { at("a_hat_0") }];
             Invalid::check(Quantity::InitialEstimate, a_hat_0, Rule::FiniteAndPositive)
                 .map_err(cat::named)?;
+            let (beta_0, mu_0) = (v[const { at("beta_hat_0") }], v[const { at("mu_hat_0") }]);
+            // finite, as every Real parameter (fmi2SetReal's rule)
             // before the first sample there is no history: the branch is the measurement's
-            let (x, y) = (self.values[const { at("x") }], self.values[const { at("y") }]);
+            let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
             let (bx, by) = self.path.branch_at(x, y).unwrap_or(self.path.start_branch());
-            self.internal = [1.0 / a_hat_0, bx, by];
+            self.internal = [1.0 / a_hat_0, beta_0, mu_0, bx, by];
         }
         self.control(phase == Phase::ModelExchange)
     }
 
-    /// Integrates rho_hat over the step with the measurements held (its rate is then
-    /// constant) and remembers the side of the centre of curvature they were on.
-    /// Exact for held measurements: rho_hat' of eq. (33) does not depend on rho_hat, so the
-    /// adaptive solver has nothing to do here (no `solver` parameter).
+    /// Integrates the estimates over the step with the measurements held (their rates are
+    /// then constant) and remembers the side of the centre of curvature they were on.
+    /// Exact for held measurements: no estimate's rate (eq. 33 and the extension's) depends
+    /// on an estimate, so the adaptive solver has nothing to do here (no `solver` parameter).
     fn step(&mut self, h: f64, _: f64) -> Result<(), StepFailure> {
         let before = self.internal;
         let v = &self.values;
         let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
-        let (bx, by) = self.path.branch_at(x, y).unwrap_or((before[1], before[2]));
-        self.internal = [before[RHO_HAT] + h * self.control.rho_hat_dot, bx, by];
+        let (bx, by) = self.path.branch_at(x, y).unwrap_or((before[B_X], before[B_Y]));
+        let c = &self.control;
+        self.internal = [
+            before[RHO_HAT] + h * c.rho_hat_dot,
+            before[BETA_HAT] + h * c.beta_hat_dot,
+            before[MU_HAT] + h * c.mu_hat_dot,
+            bx,
+            by,
+        ];
         self.control(false).map_err(|message| {
             self.internal = before;
             StepFailure { advanced: 0.0, message, retry: false }
@@ -164,13 +201,13 @@ impl Model for AdaptivePathController {
         &self.internal
     }
 
-    /// The whole internal state, or rho_hat alone (the Model Exchange state vector).
+    /// The whole internal state, or the estimates alone (the Model Exchange state vector).
     fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
-        match *x {
-            [rho_hat] => self.internal[RHO_HAT] = rho_hat,
-            [rho_hat, bx, by] => self.internal = [rho_hat, bx, by],
-            _ => return Err(format!("{} state values, the controller has 3", x.len())),
+        let n = self.internal.len();
+        if x.len() != ESTIMATES && x.len() != n {
+            return Err(format!("{} state values, the controller has {n}", x.len()));
         }
+        self.internal[..x.len()].copy_from_slice(x);
         Ok(())
     }
 
@@ -182,7 +219,7 @@ impl Model for AdaptivePathController {
         let (x, y) = (self.values[const { at("x") }], self.values[const { at("y") }]);
         let projection_ok = self.values[const { at("clearance") }] > 0.0;
         if let (true, Some((bx, by))) = (projection_ok, self.path.branch_at(x, y)) {
-            (self.internal[1], self.internal[2]) = (bx, by);
+            (self.internal[B_X], self.internal[B_Y]) = (bx, by);
         }
     }
 }
@@ -195,7 +232,7 @@ type V = Variable;
 /// The controller's variables; a value reference is the index here (append only). The
 /// measurement inputs start at the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
-const VARIABLES: [V; 28] = [
+const VARIABLES: [V; 37] = [
     cat::K1, cat::K2, cat::GAMMA_RHO, cat::K_V, cat::A_HAT_0, cat::PATH_RADIUS, cat::PATH_TYPE,
     cat::M.described("Nominal mass of the robot for the speed loop"),
     cat::R.described("Wheel radius for the speed loop"),
@@ -210,6 +247,8 @@ const VARIABLES: [V; 28] = [
     cat::DER_RHO_HAT,
     V::local("clearance", None, "1 - c_r e_y, eq. (20), on the side of the centre of curvature of the last accepted measurement: 0 at the centre, where eq. (20) is singular"),
     cat::CLEARANCE_LEFT,
+    cat::ADAPT_COUPLING, cat::GAMMA_BETA, cat::GAMMA_MU, cat::BETA_HAT_0, cat::MU_HAT_0,
+    cat::BETA_HAT, cat::MU_HAT, cat::DER_BETA_HAT, cat::DER_MU_HAT,
 ];
 
 #[cfg(test)]

@@ -25,6 +25,12 @@ pub const C: V = V::parameter(
     0.0,
     "Distance of the centre of mass ahead of P (0: the paper's linearized case)",
 );
+pub const M_NOM: V = V::parameter(
+    "m_nom",
+    Some("kg"),
+    0.0,
+    "Nominal mass the controller's speed loop assumes (0: the plant's m, the paper's assumption)",
+);
 pub const H_MAX: V = V::parameter("h_max", Some("s"), 0.0, "Longest internal step (0: automatic, RK4 steps of 1 ms and no cap on the adaptive solver); RK4 splits each communication step into equal steps no longer than this");
 pub const SOLVER: V = V::integer_parameter(
     "solver",
@@ -47,6 +53,58 @@ pub const A_HAT_0: V = V::parameter(
     1.0,
     "Initial estimate a_hat(0) = 1/rho_hat(0) of a = b/(2 r J)",
 );
+
+// the coupling extension (README, "Beyond the paper")
+pub const ADAPT_COUPLING: V = V::boolean_parameter(
+    "adapt_coupling",
+    false,
+    "Use the coupling-adaptive law that also estimates beta = 2 r m c / b and mu = m c (README, Beyond the paper); false: the paper's law, the coupling estimates neither used nor adapted",
+);
+pub const GAMMA_BETA: V = V::parameter(
+    "gamma_beta",
+    Some("kg.s2"),
+    10.0,
+    "Adaptation gain of beta_hat' = -gamma_beta e_omega v omega (with adapt_coupling)",
+)
+.tunable();
+pub const GAMMA_MU: V = V::parameter(
+    "gamma_mu",
+    Some("kg.s2"),
+    200.0,
+    "Adaptation gain of mu_hat' = gamma_mu omega^2 (e_v - g e_omega), g = d omega_d / d v (with adapt_coupling)",
+)
+.tunable();
+pub const BETA_HAT_0: V = V::parameter(
+    "beta_hat_0",
+    Some("kg.m"),
+    0.0,
+    "Initial estimate beta_hat(0) of beta = 2 r m c / b",
+);
+pub const MU_HAT_0: V =
+    V::parameter("mu_hat_0", Some("kg.m"), 0.0, "Initial estimate mu_hat(0) of mu = m c");
+pub const BETA_HAT: V = V::output(
+    "beta_hat",
+    Some("kg.m"),
+    "Estimate of beta = 2 r m c / b, the coupling m c v omega of the turning equation in u2 (held without adapt_coupling)",
+);
+pub const MU_HAT: V = V::output(
+    "mu_hat",
+    Some("kg.m"),
+    "Estimate of mu = m c, the centripetal term m c omega^2 of the speed equation in u1 (held without adapt_coupling)",
+);
+pub const DER_BETA_HAT: V = V::derivative(
+    "der(beta_hat)",
+    "beta_hat",
+    Some("kg.m/s"),
+    "beta_hat' = -gamma_beta e_omega v omega (0 without adapt_coupling)",
+);
+pub const DER_MU_HAT: V = V::derivative(
+    "der(mu_hat)",
+    "mu_hat",
+    Some("kg.m/s"),
+    "mu_hat' = gamma_mu omega^2 (e_v - g e_omega) (0 without adapt_coupling)",
+);
+
 pub const PATH_RADIUS: V = V::parameter(
     "path_radius",
     Some("m"),
@@ -153,6 +211,11 @@ pub fn variable_of(q: Quantity) -> &'static str {
         InitialRateError => E_OMEGA_0,
         InitialSpeed => V_REF,
         InitialEstimate => A_HAT_0,
+        GammaBeta => GAMMA_BETA,
+        GammaMu => GAMMA_MU,
+        NominalMass => M_NOM,
+        InitialCouplingEstimate => BETA_HAT_0,
+        InitialMassOffsetEstimate => MU_HAT_0,
     };
     row.name
 }

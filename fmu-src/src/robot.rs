@@ -7,15 +7,16 @@ use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::shared::{check_internal_step, check_substeps, integrator, Kept};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
-use diffdrive_model::controller::{Controller, Gains};
+use diffdrive_model::controller::{Controller, Coupling, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
 use diffdrive_model::path::{Path, LEAST_CLEARANCE};
+use diffdrive_model::{Invalid, Quantity, Rule};
 
 const N: usize = VARIABLES.len();
 
 /// The value references of the state vector's variables and of their derivatives, in the
 /// order of [`LoopState`].
-const STATE: [usize; 9] = [
+const STATE: [usize; 11] = [
     at("x"),
     at("y"),
     at("theta"),
@@ -25,8 +26,10 @@ const STATE: [usize; 9] = [
     at("s"),
     at("b_x"),
     at("b_y"),
+    at("beta_hat"),
+    at("mu_hat"),
 ];
-const RATE: [usize; 9] = [
+const RATE: [usize; 11] = [
     at("der(x)"),
     at("der(y)"),
     at("der(theta)"),
@@ -36,6 +39,8 @@ const RATE: [usize; 9] = [
     at("der(s)"),
     at("der(b_x)"),
     at("der(b_y)"),
+    at("der(beta_hat)"),
+    at("der(mu_hat)"),
 ];
 
 /// Value array, closed loop and simulated state of one robot.
@@ -46,7 +51,7 @@ pub struct Robot {
     closed_loop: ClosedLoop,
     /// the state ([`LoopState`]) and the step size the adaptive solver carries to the next
     /// communication step (0: none yet), which an FMU state keeps too
-    kept: Kept<10>,
+    kept: Kept<12>,
     /// the derivative at `state`, for the next step's first stage (dropped by any change)
     rate: Option<LoopState>,
 }
@@ -90,11 +95,30 @@ impl Robot {
             r: v[const { at("r") }],
             c: v[const { at("c") }],
         };
-        Ok(ClosedLoop {
-            plant: Plant::new(robot).map_err(cat::named)?,
-            path,
-            controller: Controller { gains, mass_times_radius: robot.m * robot.r },
-        })
+        let plant = Plant::new(robot).map_err(cat::named)?;
+        let coupling = Coupling {
+            gamma_beta: v[const { at("gamma_beta") }],
+            gamma_mu: v[const { at("gamma_mu") }],
+            radius: robot.r,
+        };
+        coupling.validate().map_err(cat::named)?;
+        let adapt = v[const { at("adapt_coupling") }] != 0.0;
+        let m_nom = v[const { at("m_nom") }];
+        Invalid::check(Quantity::NominalMass, m_nom, Rule::FiniteAndNonNegative)
+            .map_err(cat::named)?;
+        let m_nom = if m_nom == 0.0 { robot.m } else { m_nom };
+        let mass_times_radius = m_nom * robot.r;
+        if !mass_times_radius.is_finite() {
+            let what = "m_nom r, the speed loop's gain";
+            return Err(cat::named(Invalid::new(
+                Quantity::NominalMass,
+                m_nom,
+                Rule::Overflows(what),
+            )));
+        }
+        let controller =
+            Controller { gains, mass_times_radius, coupling: adapt.then_some(coupling) };
+        Ok(ClosedLoop { plant, path, controller })
     }
 
     fn initial_errors(&self) -> InitialErrors {
@@ -105,6 +129,8 @@ impl Robot {
             e_omega: v[const { at("e_omega_0") }],
             v: v[const { at("v_ref") }],
             a_hat: v[const { at("a_hat_0") }],
+            beta_hat: v[const { at("beta_hat_0") }],
+            mu_hat: v[const { at("mu_hat_0") }],
         }
     }
 
@@ -227,7 +253,7 @@ type V = Variable;
 
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-const VARIABLES: [V; 50] = [
+const VARIABLES: [V; 60] = [
     cat::M, cat::J, cat::B, cat::R, cat::C,
     cat::K1, cat::K2, cat::GAMMA_RHO, cat::K_V, cat::A_HAT_0, cat::PATH_RADIUS,
     cat::E_Y_0, cat::E_THETA_0, cat::E_OMEGA_0,
@@ -247,6 +273,8 @@ const VARIABLES: [V; 50] = [
     V::derivative("der(b_y)", "b_y", Some("1/s"), "b_y' = omega_r b_x, eq. (20)"),
     cat::CLEARANCE, cat::CLEARANCE_LEFT,
     cat::SOLVER,
+    cat::ADAPT_COUPLING, cat::GAMMA_BETA, cat::GAMMA_MU, cat::BETA_HAT_0, cat::MU_HAT_0, cat::M_NOM,
+    cat::BETA_HAT, cat::MU_HAT, cat::DER_BETA_HAT, cat::DER_MU_HAT,
 ];
 
 #[cfg(test)]
@@ -255,7 +283,7 @@ mod tests {
     use crate::fmi::state::State;
     use crate::fmi::Silent;
     use crate::fmi::{Fault, Instance};
-    use diffdrive_model::closed_loop::LoopState;
+    use diffdrive_model::closed_loop::{LoopState, FULL};
 
     fn vr(name: &str) -> u32 {
         VARIABLES.iter().position(|v| v.name == name).unwrap() as u32
@@ -289,13 +317,14 @@ mod tests {
         }
         robot.update(Phase::Start).unwrap();
         assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
-        let after_x = robot.values.iter_mut().zip(&VARIABLES).skip(vr("x") as usize);
-        after_x.filter(|(_, v)| v.is_real()).for_each(|(x, _)| *x = f64::NAN);
+        let computed = robot.values.iter_mut().zip(&VARIABLES).skip(vr("x") as usize);
+        let computed = computed.filter(|(_, v)| v.is_real() && !v.is_settable());
+        computed.for_each(|(x, _)| *x = f64::NAN);
         robot.step(0.01, 1e-9).unwrap();
         assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
         assert_eq!(
             robot.continuous_state().len(),
-            LoopState::zeros().len() + 1,
+            LoopState::<FULL>::zeros().len() + 1,
             "and the step size"
         );
     }
@@ -303,7 +332,7 @@ mod tests {
     #[test]
     fn model_description_written_from_the_table_has_no_problems() {
         let md = crate::shared::testing::check_description::<Robot>();
-        assert_eq!(md.output_indices().len(), 19);
+        assert_eq!(md.output_indices().len(), 21);
     }
 
     #[test]
@@ -363,15 +392,15 @@ mod tests {
         robot.update(Phase::Start).unwrap();
         robot.step(0.01, 1e-8).unwrap();
         let kept: Vec<f64> = robot.continuous_state().to_vec();
-        assert!(kept[9] > 0.0, "the adaptive solver carried a step: {kept:?}");
+        assert!(kept[11] > 0.0, "the adaptive solver carried a step: {kept:?}");
         let mut other: Robot = crate::fmi::variables::with_start_values();
         other.set_continuous_state(&kept).unwrap();
         assert_eq!(other.continuous_state(), &kept[..]);
-        other.set_continuous_state(&kept[..9]).unwrap();
-        assert_eq!(other.continuous_state()[9], kept[9], "the state vector alone keeps it");
+        other.set_continuous_state(&kept[..11]).unwrap();
+        assert_eq!(other.continuous_state()[11], kept[11], "the state vector alone keeps it");
         for forged in [f64::NAN, -1e-3, f64::INFINITY] {
             let mut x = kept.clone();
-            x[9] = forged;
+            x[11] = forged;
             let err = other.set_continuous_state(&x).unwrap_err();
             assert!(err.contains("carried step size") && err.contains("forged"), "{err}");
         }
@@ -430,10 +459,10 @@ mod tests {
     fn the_centre_of_curvature_is_a_state_event_that_terminates_the_run() {
         use crate::fmi::instance::EventInfo;
         let mut i = crate::shared::testing::continuous_time_instance::<Robot>();
-        let mut x = [0.0; 9];
+        let mut x = [0.0; 11];
         i.get_continuous_states(&mut x).unwrap();
         let mut z = [0.0];
-        let (mut dx, mut seen) = ([0.0; 9], vec![]);
+        let (mut dx, mut seen) = ([0.0; 11], vec![]);
         for (px, py) in [(1e-3, 0.0), (-1e-3, 0.0)] {
             (x[0], x[1]) = (px, py);
             i.set_continuous_states(&x).unwrap();

@@ -27,6 +27,9 @@ pub const UNITS: &[Unit] = &[
     u("kg.m2.s2", 1, 2, 2, 0),
     u("rad/s2", 0, 0, -2, 1),
     u("kg.m2/s", 1, 2, -1, 0),
+    u("kg.m", 1, 1, 0, 0),
+    u("kg.m/s", 1, 1, -1, 0),
+    u("kg.s2", 1, 0, 2, 0),
 ];
 
 /// The paper's Section 5 run: 0 to 20 s, communication step 0.01 s; the tolerance of the

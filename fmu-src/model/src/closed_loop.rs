@@ -1,20 +1,27 @@
 //! The closed loop: plant (eq. 12), path projection (eq. 17, 20) and controller (eq. 22,
 //! 32, 33) as one autonomous ODE over the state
-//! `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y]`: s is the arc length of the projection
-//! point and b the unit vector from the centre of curvature to it, both followed along
-//! eq. (20), so that the projection stays on its branch and a pass through the centre of
-//! curvature is seen (eq. 20 singular) without trigonometry.
+//! `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y, beta_hat, mu_hat]`: s is the arc
+//! length of the projection point and b the unit vector from the centre of curvature to it,
+//! both followed along eq. (20), so that the projection stays on its branch and a pass
+//! through the centre of curvature is seen (eq. 20 singular) without trigonometry. The last
+//! two are the coupling extension's estimates ([`crate::controller::Coupling`]); the paper's
+//! law integrates the first [`PAPER`] components alone, exactly as before the extension.
 
 use nalgebra::{SVector, Vector2};
 
-use crate::controller::{Control, Controller, Measurement};
+use crate::controller::{Control, Controller, Estimates, Measurement};
 use crate::dynamics::Plant;
 use crate::integrator::{self, Halt, Reached, Solver, Stopped, System};
 use crate::path::{Heading, Path, Singular, LEAST_CLEARANCE};
 use crate::{Invalid, Num, Quantity, Rule};
 
-/// The closed loop's state `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y]`.
-pub type LoopState = SVector<f64, 9>;
+/// The closed loop's state `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y, beta_hat,
+/// mu_hat]`; `LoopState<PAPER>` is its first nine, the paper's law.
+pub type LoopState<const N: usize = FULL> = SVector<f64, N>;
+
+/// The length of the paper's state, and of the state with the coupling estimates.
+pub const PAPER: usize = 9;
+pub const FULL: usize = 11;
 
 /// Positions in [`LoopState`].
 pub mod at {
@@ -27,6 +34,8 @@ pub mod at {
     pub const S: usize = 6;
     pub const B_X: usize = 7;
     pub const B_Y: usize = 8;
+    pub const BETA_HAT: usize = 9;
+    pub const MU_HAT: usize = 10;
 }
 
 /// Why the closed loop cannot be evaluated at a state.
@@ -96,6 +105,9 @@ pub struct InitialErrors {
     pub v: f64,
     /// a_hat(0) = 1 / rho_hat(0)
     pub a_hat: f64,
+    /// beta_hat(0) and mu_hat(0) of the coupling extension
+    pub beta_hat: f64,
+    pub mu_hat: f64,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -108,9 +120,9 @@ pub struct ClosedLoop {
 impl ClosedLoop {
     /// `CONTINUED`: past the centre of curvature too ([`Path::project_continued`]).
     #[inline(always)]
-    fn measure<const CONTINUED: bool>(
+    fn measure<const CONTINUED: bool, const N: usize>(
         &self,
-        s: &LoopState,
+        s: &LoopState<N>,
     ) -> Result<(Measurement, Vector2<f64>, Heading), Breakdown> {
         // a state that is not finite fails the one finite test of the evaluation (below);
         // here it must not pass for a singular one
@@ -140,6 +152,8 @@ impl ClosedLoop {
             (InitialHeadingError, init.e_theta),
             (InitialRateError, init.e_omega),
             (InitialSpeed, init.v),
+            (InitialCouplingEstimate, init.beta_hat),
+            (InitialMassOffsetEstimate, init.mu_hat),
         ] {
             Invalid::check(q, value, Rule::Finite)?;
         }
@@ -169,17 +183,19 @@ impl ClosedLoop {
         let rho_hat = 1.0 / init.a_hat;
         // omega_d(0) does not depend on omega itself (eq. 22)
         let meas = Measurement { projection, v: init.v, omega: 0.0 };
-        let omega_d = self.controller.control(&meas, init.v, rho_hat).omega_d;
+        let est = Estimates { rho_hat, beta_hat: init.beta_hat, mu_hat: init.mu_hat };
+        let omega_d = self.controller.control(&meas, init.v, &est).omega_d;
         let phi = self.plant.params.wheel_speeds(init.v, omega_d + init.e_omega);
         let (bx, by) = self.path.start_branch();
-        Ok(LoopState::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0, bx, by]))
+        let (beta, mu) = (init.beta_hat, init.mu_hat);
+        Ok(LoopState::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0, bx, by, beta, mu]))
     }
 
     /// The closed-loop right-hand side and the outputs at one state, from one evaluation; a
     /// state at or past the centre of curvature is refused.
     #[inline]
     pub fn evaluate(&self, s: &LoopState, v_ref: f64) -> Result<(LoopState, Outputs), Breakdown> {
-        self.evaluate_with::<false>(s, v_ref)
+        self.evaluate_with::<false, FULL>(s, v_ref)
     }
 
     /// [`ClosedLoop::evaluate`] continued past the centre of curvature, where the
@@ -189,21 +205,29 @@ impl ClosedLoop {
         s: &LoopState,
         v_ref: f64,
     ) -> Result<(LoopState, Outputs), Breakdown> {
-        self.evaluate_with::<true>(s, v_ref)
+        self.evaluate_with::<true, FULL>(s, v_ref)
     }
 
+    /// `N` = [`PAPER`] (the paper's law, no coupling estimates) or [`FULL`].
     #[inline(always)]
-    fn evaluate_with<const CONTINUED: bool>(
+    fn evaluate_with<const CONTINUED: bool, const N: usize>(
         &self,
-        s: &LoopState,
+        s: &LoopState<N>,
         v_ref: f64,
-    ) -> Result<(LoopState, Outputs), Breakdown> {
-        let (meas, phi_dot, heading) = self.measure::<CONTINUED>(s)?;
-        let control = self.controller.control(&meas, v_ref, s[at::RHO_HAT]);
+    ) -> Result<(LoopState<N>, Outputs), Breakdown> {
+        const { assert!(N == PAPER || N == FULL) };
+        let (meas, phi_dot, heading) = self.measure::<CONTINUED, N>(s)?;
+        let coupled = |k| if N == FULL { s[k] } else { 0.0 };
+        let est = Estimates {
+            rho_hat: s[at::RHO_HAT],
+            beta_hat: coupled(at::BETA_HAT),
+            mu_hat: coupled(at::MU_HAT),
+        };
+        let control = self.controller.control(&meas, v_ref, &est);
         let c = &control;
         let tau = Vector2::new(c.tau1, c.tau2);
         let r = self.plant.rates((heading.sin, heading.cos), &phi_dot, &tau);
-        let rate = LoopState::from([
+        let full = [
             r.x_dot,
             r.y_dot,
             r.theta_dot,
@@ -213,13 +237,18 @@ impl ClosedLoop {
             c.s_dot,
             -c.omega_r * s[at::B_Y],
             c.omega_r * s[at::B_X],
-        ]);
+            c.beta_hat_dot,
+            c.mu_hat_dot,
+        ];
+        let rate = LoopState::<N>::from_fn(|i, _| full[i]);
         // One test for all: a NaN or inf of the state (each component but s enters a rate:
         // x, y, theta, b through the projection, the wheel speeds through v and omega,
-        // rho_hat through u2), of the control law (omega_d' and rho_hat' enter the rates) or
-        // of the plant (a barely invertible inertia matrix, u2 = rho_hat w past f64)
+        // rho_hat through u2; the coupling estimates are added, as the paper's law leaves
+        // them out), of the control law (omega_d' and the estimates' rates enter the rates)
+        // or of the plant (a barely invertible inertia matrix, u2 = rho_hat w past f64)
         // survives this sum; a finite sum that overflows is an overflow too.
-        if !(s[at::S] + rate.sum() + c.omega_d + c.u1 + c.u2).is_finite() {
+        let held = coupled(at::BETA_HAT) + coupled(at::MU_HAT);
+        if !(s[at::S] + held + rate.sum() + c.omega_d + c.u1 + c.u2).is_finite() {
             return Err(Breakdown::NonFinite);
         }
         let outputs = Outputs {
@@ -242,7 +271,8 @@ impl ClosedLoop {
 
     /// Advances `s` over `span` seconds with `solver`, `v_ref` held; `rate` is the
     /// derivative at `s` if known from the previous advance. Returns the new state with its
-    /// derivative and outputs, or where a breakdown stopped it.
+    /// derivative and outputs, or where a breakdown stopped it. Without the coupling
+    /// extension the paper's nine components are integrated and the estimates kept.
     #[inline]
     pub fn advance(
         &self,
@@ -251,12 +281,42 @@ impl ClosedLoop {
         v_ref: f64,
         span: f64,
         solver: Solver,
-    ) -> Result<Reached<Outputs, 9>, Stopped<Halt<Breakdown>, 9>> {
+    ) -> Result<Reached<Outputs, FULL>, Stopped<Halt<Breakdown>, FULL>> {
+        if self.controller.coupling.is_some() {
+            return self.advance_with::<FULL>(s, rate, v_ref, span, solver);
+        }
+        let paper = |x: &LoopState| x.fixed_rows::<PAPER>(0).into_owned();
+        let lift = |x: &LoopState<PAPER>, tail: [f64; 2]| {
+            LoopState::from_fn(|i, _| if i < PAPER { x[i] } else { tail[i - PAPER] })
+        };
+        let held = [s[at::BETA_HAT], s[at::MU_HAT]];
+        match self.advance_with::<PAPER>(paper(&s), rate.as_ref().map(paper), v_ref, span, solver) {
+            Ok(end) => Ok(Reached {
+                state: lift(&end.state, held),
+                rate: lift(&end.rate, [0.0; 2]),
+                read: end.read,
+                step: end.step,
+            }),
+            Err(stop) => {
+                Err(Stopped { error: stop.error, time: stop.time, state: lift(&stop.state, held) })
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn advance_with<const N: usize>(
+        &self,
+        s: LoopState<N>,
+        rate: Option<LoopState<N>>,
+        v_ref: f64,
+        span: f64,
+        solver: Solver,
+    ) -> Result<Reached<Outputs, N>, Stopped<Halt<Breakdown>, N>> {
         let driven = Driven { closed_loop: self, v_ref };
         integrator::advance(driven, s, rate, span, solver).map_err(|mut stop| {
             if let Halt::StepTooSmall { .. } = stop.error {
                 // steps that shrink towards the centre of curvature: say so
-                let p = self.measure::<true>(&stop.state).ok().map(|m| m.0.projection);
+                let p = self.measure::<true, N>(&stop.state).ok().map(|m| m.0.projection);
                 if let Some(p) = p.filter(|p| p.clearance() < LEAST_CLEARANCE) {
                     let at = Singular { e_y: p.e_y, curvature: p.curvature };
                     stop.error = Halt::Model(Breakdown::NearlySingular(at));
@@ -273,16 +333,16 @@ struct Driven<'a> {
     v_ref: f64,
 }
 
-impl System<9> for Driven<'_> {
+impl<const N: usize> System<N> for Driven<'_> {
     type Error = Breakdown;
     type Read = Outputs;
     /// The rate alone: the outputs are left uncomputed (dead code once inlined here).
-    fn rate(&self, s: &LoopState) -> Result<LoopState, Breakdown> {
-        self.closed_loop.evaluate_with::<false>(s, self.v_ref).map(|r| r.0)
+    fn rate(&self, s: &LoopState<N>) -> Result<LoopState<N>, Breakdown> {
+        self.closed_loop.evaluate_with::<false, N>(s, self.v_ref).map(|r| r.0)
     }
     #[inline]
-    fn evaluate(&self, s: &LoopState) -> Result<(LoopState, Outputs), Breakdown> {
-        self.closed_loop.evaluate(s, self.v_ref)
+    fn evaluate(&self, s: &LoopState<N>) -> Result<(LoopState<N>, Outputs), Breakdown> {
+        self.closed_loop.evaluate_with::<false, N>(s, self.v_ref)
     }
 }
 
@@ -300,17 +360,25 @@ mod tests {
             controller: Controller {
                 gains: Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 },
                 mass_times_radius: 0.9,
+                coupling: None,
             },
         }
     }
 
-    const PAPER: InitialErrors =
-        InitialErrors { e_y: 0.5, e_theta: 0.2, e_omega: 0.1, v: 1.0, a_hat: 1.0 };
+    const START: InitialErrors = InitialErrors {
+        e_y: 0.5,
+        e_theta: 0.2,
+        e_omega: 0.1,
+        v: 1.0,
+        a_hat: 1.0,
+        beta_hat: 0.0,
+        mu_hat: 0.0,
+    };
 
     #[test]
     fn initial_state_reproduces_the_requested_errors() {
         let cl = paper_loop(0.0);
-        let s = cl.initial_state(&PAPER).unwrap();
+        let s = cl.initial_state(&START).unwrap();
         let (_, o) = cl.evaluate(&s, 1.0).unwrap();
         assert!((o.e_y - 0.5).abs() < 1e-15 && (o.e_theta - 0.2).abs() < 1e-15);
         assert!((o.control.e_omega - 0.1).abs() < 1e-12);
@@ -320,7 +388,7 @@ mod tests {
     #[test]
     fn paper_scenario_converges_to_the_path() {
         let cl = paper_loop(0.0);
-        let s0 = cl.initial_state(&PAPER).unwrap();
+        let s0 = cl.initial_state(&START).unwrap();
         let o = cl.advance(s0, None, 1.0, 20.0, Solver::Rk4 { max_step: 1e-3 }).unwrap().read;
         assert!(o.e_y.abs() < 1e-3 && o.e_theta.abs() < 1e-3 && o.control.e_omega.abs() < 1e-3);
         assert!((o.x.hypot(o.y) - 2.0).abs() < 1e-3);
@@ -333,13 +401,8 @@ mod tests {
         let mut cl = paper_loop(0.0);
         cl.plant = Plant::new(RobotParams { m: 9.0, j: 1e6, b: 0.5, r: 0.1, c: 0.0 }).unwrap();
         cl.controller.gains.k1 = 1e-9;
-        let init = InitialErrors {
-            e_y: 1.5,
-            e_theta: std::f64::consts::FRAC_PI_2,
-            e_omega: 1.5,
-            v: 1.0,
-            a_hat: 1.0,
-        };
+        let init =
+            InitialErrors { e_y: 1.5, e_theta: std::f64::consts::FRAC_PI_2, e_omega: 1.5, ..START };
         let s0 = cl.initial_state(&init).unwrap();
         let stop = cl.advance(s0, None, 1.0, 1.0, Solver::Rk4 { max_step: 1e-3 }).unwrap_err();
         assert!(stop.time > 0.45 && stop.time <= 0.5, "stopped at {}", stop.time);
@@ -354,7 +417,7 @@ mod tests {
     #[test]
     fn non_finite_rates_are_a_breakdown_not_a_result() {
         let cl = paper_loop(0.0);
-        let mut s = cl.initial_state(&PAPER).unwrap();
+        let mut s = cl.initial_state(&START).unwrap();
         s[at::RHO_HAT] = 5e307;
         assert_eq!(cl.evaluate_continued(&s, 1.0).unwrap_err(), Breakdown::NonFinite);
         assert_eq!(cl.evaluate(&s, 1.0).unwrap_err(), Breakdown::NonFinite);
@@ -365,8 +428,8 @@ mod tests {
     #[test]
     fn a_state_component_that_is_not_finite_is_a_breakdown() {
         let cl = paper_loop(0.05);
-        let s0 = cl.initial_state(&PAPER).unwrap();
-        for k in 0..9 {
+        let s0 = cl.initial_state(&START).unwrap();
+        for k in 0..FULL {
             for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                 let mut s = s0;
                 s[k] = bad;
@@ -381,11 +444,11 @@ mod tests {
     fn starting_past_the_centre_of_curvature_is_refused() {
         let cl = paper_loop(0.0);
         for e_y in [2.0, 2.5, 1e9] {
-            let err = cl.initial_state(&InitialErrors { e_y, ..PAPER }).unwrap_err();
+            let err = cl.initial_state(&InitialErrors { e_y, ..START }).unwrap_err();
             assert_eq!(err.quantity, Quantity::InitialLateralError);
             assert!(err.to_string().contains("1 - c_r e_y"), "{err}");
         }
-        assert!(cl.initial_state(&InitialErrors { e_y: -3.0, ..PAPER }).is_ok());
+        assert!(cl.initial_state(&InitialErrors { e_y: -3.0, ..START }).is_ok());
     }
 
     /// Issue 8, point 2: a large circle is a legal path. The start's e_y = R - |P| rounds at
@@ -396,7 +459,7 @@ mod tests {
         let mut cl = paper_loop(0.0);
         for radius in [1e7, 1e8, 1e10, 1e150] {
             cl.path = Path::Circle { radius };
-            let init = InitialErrors { e_y: 0.01, ..PAPER };
+            let init = InitialErrors { e_y: 0.01, ..START };
             let s = cl.initial_state(&init).unwrap_or_else(|e| panic!("R = {radius}: {e}"));
             let (_, o) = cl.evaluate(&s, 1.0).unwrap();
             assert!((o.e_y - 0.01).abs() <= 4.0 * f64::EPSILON * radius, "R = {radius}: {o:?}");
@@ -404,7 +467,7 @@ mod tests {
         let err = Path::from_parameters(0, 1e308).unwrap_err().to_string();
         assert!(err.starts_with("R = 1e308 must be at most 1e150") && err.contains("overflows"));
         cl.path = Path::Circle { radius: 2.0 };
-        let err = cl.initial_state(&InitialErrors { e_y: -1e300, ..PAPER }).unwrap_err();
+        let err = cl.initial_state(&InitialErrors { e_y: -1e300, ..START }).unwrap_err();
         assert_eq!(err.rule, Rule::Overflows("the start pose's distance from the path (eq. 17)"));
     }
 }

@@ -9,6 +9,19 @@
 //! `v' = k_v (v_ref - v)` for c = 0. Torques invert eq. (26).
 //! Eq. (22) adds `-e_y v` (m^2/s) to an angular velocity: the paper's implicit gain of
 //! 1 1/m^2 is kept.
+//!
+//! Beyond the paper, [`Coupling`]: with the centre of mass c ahead of the axle the plant is
+//! `m v' - m c omega^2 = u1 / r`, `J omega' + m c v omega = b u2 / (2 r)` (see
+//! [`crate::dynamics`]), whose coupling terms eq. (25) drops. The extended law (README,
+//! "Beyond the paper") adds two estimates: `u2 = rho_hat nu + beta_hat v omega` with
+//! `nu = omega_d' - k2 e_omega`, `beta_hat' = -gamma_beta e_omega v omega` (ideal
+//! beta = 2 r m c / b), and `u1 = r (m_nom nu_v - mu_hat omega^2)` with
+//! `nu_v = -k_v (v - v_ref)`, `mu_hat' = gamma_mu omega^2 (e_v - g e_omega)`,
+//! `g = d omega_d / d v` (ideal mu = m c). omega_d' is taken along `v' = nu_v`, as before.
+//! With the Lyapunov function
+//! `V = e_omega^2/2 + e_v^2/2 + a rho~^2/(2 gamma_rho) + a beta~^2/(2 gamma_beta) + mu~^2/(2 m gamma_mu)`
+//! every parameter term cancels and `V' = -k2 e_omega^2 - k_v e_v^2` when m_nom = m
+//! (v_ref held).
 
 use crate::path::Projection;
 use crate::{Invalid, Quantity, Rule};
@@ -33,6 +46,36 @@ impl Gains {
     }
 }
 
+/// The coupling extension's adaptation gains and the wheel radius of its speed loop.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Coupling {
+    /// gain of beta_hat' = -gamma_beta e_omega v omega [kg.s2]
+    pub gamma_beta: f64,
+    /// gain of mu_hat' = gamma_mu omega^2 (e_v - g e_omega) [kg.s2]
+    pub gamma_mu: f64,
+    /// r [m] of u1 = r (m_nom nu_v - mu_hat omega^2)
+    pub radius: f64,
+}
+
+impl Coupling {
+    pub fn validate(&self) -> Result<(), Invalid> {
+        use Quantity::*;
+        for (q, value) in [(GammaBeta, self.gamma_beta), (GammaMu, self.gamma_mu)] {
+            Invalid::check(q, value, Rule::FiniteAndNonNegative)?;
+        }
+        Invalid::check(WheelRadius, self.radius, Rule::FiniteAndPositive)
+    }
+}
+
+/// The adaptive estimates: rho_hat of eq. (33); beta_hat and mu_hat of the coupling
+/// extension (unused without it).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Estimates {
+    pub rho_hat: f64,
+    pub beta_hat: f64,
+    pub mu_hat: f64,
+}
+
 /// What the controller measures.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Measurement {
@@ -55,19 +98,25 @@ pub struct Control {
     pub tau1: f64,
     pub tau2: f64,
     pub rho_hat_dot: f64,
+    /// 0 without the coupling extension
+    pub beta_hat_dot: f64,
+    /// 0 without the coupling extension
+    pub mu_hat_dot: f64,
 }
 
-/// The controller: gains and what it assumes of the robot (m r for the speed loop).
+/// The controller: gains and what it assumes of the robot (m r for the speed loop); the
+/// paper's law, or with `coupling` the extended one.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Controller {
     pub gains: Gains,
     /// nominal m r [kg.m] of the speed loop
     pub mass_times_radius: f64,
+    pub coupling: Option<Coupling>,
 }
 
 impl Controller {
-    /// The control law at one instant; `rho_hat` is the adaptive estimate.
-    pub fn control(&self, meas: &Measurement, v_ref: f64, rho_hat: f64) -> Control {
+    /// The control law at one instant with the adaptive estimates `est`.
+    pub fn control(&self, meas: &Measurement, v_ref: f64, est: &Estimates) -> Control {
         let Gains { k1, k2, gamma_rho, k_v } = self.gains;
         let p = &meas.projection;
         let (v, omega) = (meas.v, meas.omega);
@@ -94,9 +143,22 @@ impl Controller {
         // eq. (32), (33)
         let e_omega = omega - omega_d;
         let w = -k2 * e_omega + omega_d_dot;
-        let u2 = rho_hat * w;
         let rho_hat_dot = -gamma_rho * e_omega * w;
-        let u1 = self.mass_times_radius * v_dot;
+        let (u1, u2, beta_hat_dot, mu_hat_dot) = match self.coupling {
+            None => (self.mass_times_radius * v_dot, est.rho_hat * w, 0.0, 0.0),
+            Some(Coupling { gamma_beta, gamma_mu, radius }) => {
+                let (v_omega, omega2) = (v * omega, omega * omega);
+                // g = d omega_d / d v of eq. (22): -e_y + c_r cos e_theta / (1 - c_r e_y)
+                let g = -p.e_y + c_r * cos_e / d;
+                let e_v = v - v_ref;
+                (
+                    self.mass_times_radius * v_dot - radius * est.mu_hat * omega2,
+                    est.rho_hat * w + est.beta_hat * v_omega,
+                    -gamma_beta * e_omega * v_omega,
+                    gamma_mu * omega2 * (e_v - g * e_omega),
+                )
+            }
+        };
         // inverse of eq. (26)
         Control {
             s_dot,
@@ -109,6 +171,8 @@ impl Controller {
             tau1: 0.5 * (u1 + u2),
             tau2: 0.5 * (u1 - u2),
             rho_hat_dot,
+            beta_hat_dot,
+            mu_hat_dot,
         }
     }
 }
@@ -121,7 +185,12 @@ mod tests {
         Controller {
             gains: Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 },
             mass_times_radius: 0.9,
+            coupling: None,
         }
+    }
+
+    fn rho(rho_hat: f64) -> Estimates {
+        Estimates { rho_hat, ..Estimates::default() }
     }
 
     fn measurement(e_y: f64, e_theta: f64, v: f64, omega: f64) -> Measurement {
@@ -143,7 +212,7 @@ mod tests {
     fn omega_d_dot_matches_central_difference_along_eq18() {
         let ctl = controller();
         let (e_y, e_theta, v, omega, v_ref) = (0.4, 0.3, 0.8, 0.7, 1.0);
-        let c = ctl.control(&measurement(e_y, e_theta, v, omega), v_ref, 1.0);
+        let c = ctl.control(&measurement(e_y, e_theta, v, omega), v_ref, &rho(1.0));
         let h = 1e-6;
         let at = |t: f64| {
             let m = measurement(
@@ -152,7 +221,7 @@ mod tests {
                 v + t * 5.0 * (v_ref - v),
                 omega,
             );
-            ctl.control(&m, v_ref, 1.0).omega_d
+            ctl.control(&m, v_ref, &rho(1.0)).omega_d
         };
         let fd = (at(h) - at(-h)) / (2.0 * h);
         assert!((fd - c.omega_d_dot).abs() < 1e-7, "{fd} vs {}", c.omega_d_dot);
@@ -164,16 +233,60 @@ mod tests {
         let ctl = controller();
         let a = 5.0;
         let rho_hat = 0.6;
-        let c = ctl.control(&measurement(0.2, -0.1, 1.0, 0.9), 1.0, rho_hat);
+        let c = ctl.control(&measurement(0.2, -0.1, 1.0, 0.9), 1.0, &rho(rho_hat));
         let e_omega_dot = a * c.u2 - c.omega_d_dot;
         let rho_tilde = 1.0 / a - rho_hat;
         let v2_dot = c.e_omega * e_omega_dot - a / 2.0 * rho_tilde * c.rho_hat_dot;
         assert!((v2_dot + 2.0 * c.e_omega * c.e_omega).abs() < 1e-12);
     }
 
+    /// The coupling extension on the plant `m v' - m c omega^2 = u1 / r`,
+    /// `J omega' + m c v omega = b u2 / (2 r)` with m_nom = m: the Lyapunov function of the
+    /// module doc has `V' = -k2 e_omega^2 - k_v e_v^2`, at any estimates and state. Here
+    /// omega_d' along the true v' is the formula's plus g (v' - nu_v), g by a difference.
+    #[test]
+    fn coupling_law_gives_a_lyapunov_rate_of_minus_k2_e_omega2_minus_k_v_e_v2() {
+        let (m, j, b, r, c_com) = (9.0, 0.5, 0.5, 0.1, 0.07);
+        let (gamma_beta, gamma_mu) = (10.0, 200.0);
+        let mut ctl = controller();
+        ctl.mass_times_radius = m * r;
+        ctl.coupling = Some(Coupling { gamma_beta, gamma_mu, radius: r });
+        let a = b / (2.0 * r * j);
+        let (rho, beta, mu) = (1.0 / a, 2.0 * r * m * c_com / b, m * c_com);
+        let est = Estimates { rho_hat: 0.6, beta_hat: 0.1, mu_hat: 0.3 };
+        let (e_y, e_theta, v, omega, v_ref) = (0.2, -0.1, 0.8, 0.9, 1.0);
+        let k = ctl.control(&measurement(e_y, e_theta, v, omega), v_ref, &est);
+        let v_dot = k.u1 / (m * r) + c_com * omega * omega;
+        let omega_dot = (b * k.u2 / (2.0 * r) - m * c_com * v * omega) / j;
+        let nu_v = 5.0 * (v_ref - v);
+        let h = 1e-6;
+        let omega_d_at = |v: f64| ctl.control(&measurement(e_y, e_theta, v, omega), v_ref, &est);
+        let g = (omega_d_at(v + h).omega_d - omega_d_at(v - h).omega_d) / (2.0 * h);
+        let e_omega_dot = omega_dot - (k.omega_d_dot + g * (v_dot - nu_v));
+        let e_v = v - v_ref;
+        let (rho_t, beta_t, mu_t) = (rho - est.rho_hat, beta - est.beta_hat, mu - est.mu_hat);
+        let v_rate = k.e_omega * e_omega_dot + e_v * v_dot
+            - a * rho_t * k.rho_hat_dot / 2.0
+            - a * beta_t * k.beta_hat_dot / gamma_beta
+            - mu_t * k.mu_hat_dot / (m * gamma_mu);
+        let expected = -2.0 * k.e_omega * k.e_omega - 5.0 * e_v * e_v;
+        assert!((v_rate - expected).abs() < 1e-8, "{v_rate} vs {expected}");
+    }
+
+    /// With zero gains and estimates the extension is the paper's law, bit for bit.
+    #[test]
+    fn coupling_with_zero_gains_and_estimates_is_the_papers_law() {
+        let paper = controller();
+        let mut ext = paper;
+        ext.coupling = Some(Coupling { gamma_beta: 0.0, gamma_mu: 0.0, radius: 0.1 });
+        let m = measurement(0.3, 0.2, 0.9, 0.4);
+        let (a, b) = (paper.control(&m, 1.0, &rho(0.7)), ext.control(&m, 1.0, &rho(0.7)));
+        assert_eq!(a, b);
+    }
+
     #[test]
     fn torques_invert_eq26() {
-        let c = controller().control(&measurement(0.2, 0.1, 0.7, 0.3), 1.0, 0.8);
+        let c = controller().control(&measurement(0.2, 0.1, 0.7, 0.3), 1.0, &rho(0.8));
         assert!((c.tau1 + c.tau2 - c.u1).abs() < 1e-15);
         assert!((c.tau1 - c.tau2 - c.u2).abs() < 1e-15);
     }

@@ -24,6 +24,11 @@ pub enum Quantity {
     InitialRateError,
     InitialSpeed,
     InitialEstimate,
+    GammaBeta,
+    GammaMu,
+    NominalMass,
+    InitialCouplingEstimate,
+    InitialMassOffsetEstimate,
 }
 
 impl Quantity {
@@ -46,6 +51,11 @@ impl Quantity {
             Quantity::InitialRateError => "e_omega(0)",
             Quantity::InitialSpeed => "v(0)",
             Quantity::InitialEstimate => "a_hat(0)",
+            Quantity::GammaBeta => "gamma_beta",
+            Quantity::GammaMu => "gamma_mu",
+            Quantity::NominalMass => "m_nom",
+            Quantity::InitialCouplingEstimate => "beta_hat(0)",
+            Quantity::InitialMassOffsetEstimate => "mu_hat(0)",
         }
     }
 }
