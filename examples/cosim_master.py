@@ -18,7 +18,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMUS = ROOT / "target" / "fmu"
 MEASURED = ["x", "y", "theta", "v", "omega"]
 TORQUES = ["tau1", "tau2"]
-RECORDED = ["e_y", "e_theta", "e_omega", "rho_hat", "a_hat", "u2"]
+RECORDED = ["e_y", "e_theta", "e_omega", "rho_hat", "a_hat", "u2", "beta_hat", "mu_hat"]
 
 
 class Slave:
@@ -38,16 +38,32 @@ class Slave:
     def set(self, names, values):
         self.fmu.setReal([self.vr[n] for n in names], list(values))
 
+    def set_start(self, start):
+        """Those of the start values `start` this FMU has, each by its type."""
+        for name, value in start.items():
+            var = next((v for v in self.md.modelVariables if v.name == name), None)
+            if var is None:
+                continue
+            if var.type == "Boolean":
+                self.fmu.setBoolean([var.valueReference], [bool(value)])
+            elif var.type == "Integer":
+                self.fmu.setInteger([var.valueReference], [int(value)])
+            else:
+                self.fmu.setReal([var.valueReference], [float(value)])
+
     def close(self):
         self.fmu.terminate()
         self.fmu.freeInstance()
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def simulate_coupled(step, stop=20.0, v_ref=None):
-    """The coupled run; `v_ref(t)` optionally drives the controller's speed reference."""
+def simulate_coupled(step, stop=20.0, v_ref=None, start=None):
+    """The coupled run; `v_ref(t)` optionally drives the controller's speed reference;
+    `start` holds start values, each given to the FMUs that have it (c to the plant,
+    adapt_coupling to the controller, ...)."""
     plant, ctrl = Slave("DiffDrivePlant"), Slave("AdaptivePathController")
     for s in (plant, ctrl):
+        s.set_start(start or {})
         s.fmu.setupExperiment(startTime=0.0, stopTime=stop)
         s.fmu.enterInitializationMode()
         s.fmu.exitInitializationMode()
@@ -73,9 +89,9 @@ def simulate_coupled(step, stop=20.0, v_ref=None):
     return {name: table[:, i] for i, name in enumerate(names)}
 
 
-def simulate_monolithic(step, stop=20.0):
+def simulate_monolithic(step, stop=20.0, start=None):
     return simulate_fmu(str(FMUS / "DiffDriveRobot.fmu"), stop_time=stop, step_size=step,
-                        output_interval=step)
+                        output_interval=step, start_values=start or {})
 
 
 def deviation(coupled, mono, names=("x", "y", "e_y", "e_theta")):

@@ -157,3 +157,67 @@ if __name__ == "__main__":
     if model in INPUTS and len(sys.argv) > 3:
         write_csv(sys.argv[3], np.array([0.0, 20.0]),
                   {k: np.array([v, v]) for k, v in INPUTS[model].items()})
+
+
+# ---- the coupling extension (README, "Beyond the paper"), on the body-frame plant ----
+
+COUPLED = dict(PAPER, m=9.0, c=0.1, m_nom=None, k_v=5.0, v_ref=1.0, adapt=True,
+               gamma_beta=10.0, gamma_mu=200.0, beta_hat0=0.0, mu_hat0=0.0)
+
+
+def coupled_rhs(_t, s, p):
+    """The robot with its centre of mass c ahead of the axle, m v' - m c omega^2 = u1 / r,
+    J omega' + m c v omega = b u2 / (2 r), on the circle's error kinematics (18), (20),
+    under eq. (22) and the extended inner loops (or the paper's with adapt False).
+    omega_d' and g = d omega_d / d v by complex steps of eq. (22)."""
+    e_y, e_theta, v, omega, rho_hat, beta_hat, mu_hat = s
+    c_r = 1.0 / p["R"]
+    m_nom = p["m"] if p["m_nom"] is None else p["m_nom"]
+
+    def w_d(e_y, e_theta, v):
+        return -e_y * v + c_r * v * np.cos(e_theta) / (1.0 - c_r * e_y) - p["k1"] * e_theta
+
+    e_v = v - p["v_ref"]
+    nu_v = -p["k_v"] * e_v
+    e_y_dot = v * np.sin(e_theta)
+    e_theta_dot = omega - c_r * v * np.cos(e_theta) / (1.0 - c_r * e_y)
+    h = 1e-30
+    w_d_dot = np.imag(w_d(e_y + 1j * h * e_y_dot, e_theta + 1j * h * e_theta_dot,
+                          v + 1j * h * nu_v)) / h
+    g = np.imag(w_d(e_y, e_theta, v + 1j * h)) / h
+    e_omega = omega - w_d(e_y, e_theta, v)
+    nu = w_d_dot - p["k2"] * e_omega
+    if p["adapt"]:
+        u2 = rho_hat * nu + beta_hat * v * omega
+        u1 = p["r"] * (m_nom * nu_v - mu_hat * omega ** 2)
+        beta_dot = -p["gamma_beta"] * e_omega * v * omega
+        mu_dot = p["gamma_mu"] * omega ** 2 * (e_v - g * e_omega)
+    else:
+        u2 = rho_hat * nu
+        u1 = p["r"] * m_nom * nu_v
+        beta_dot = mu_dot = 0.0
+    v_dot = u1 / (p["m"] * p["r"]) + p["c"] * omega ** 2
+    omega_dot = (p["b"] * u2 / (2 * p["r"]) - p["m"] * p["c"] * v * omega) / p["J"]
+    rho_dot = -p["gamma"] * e_omega * nu
+    return [e_y_dot, e_theta_dot, v_dot, omega_dot, rho_dot, beta_dot, mu_dot]
+
+
+def coupled_solution(t_eval, **overrides):
+    """coupled_rhs integrated from each point of `t_eval` to the next (DOP853, 1e-13)."""
+    p = dict(COUPLED, **overrides)
+    v0 = p["v_ref"]
+    c_r = 1.0 / p["R"]
+    w_d0 = (-p["e_y0"] * v0 + c_r * v0 * np.cos(p["e_theta0"]) / (1.0 - c_r * p["e_y0"])
+            - p["k1"] * p["e_theta0"])
+    s = np.array([p["e_y0"], p["e_theta0"], v0, w_d0 + p["e_omega0"], 1.0 / p["a_hat0"],
+                  p["beta_hat0"], p["mu_hat0"]])
+    out = [s]
+    for a, b in zip(t_eval[:-1], t_eval[1:]):
+        sol = solve_ivp(coupled_rhs, (a, b), s, method="DOP853", rtol=1e-13, atol=1e-13,
+                        args=(p,))
+        assert sol.success, sol.message
+        s = sol.y[:, -1]
+        out.append(s)
+    names = ["e_y", "e_theta", "v", "omega", "rho_hat", "beta_hat", "mu_hat"]
+    table = np.array(out).T
+    return dict(zip(names, table))

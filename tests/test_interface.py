@@ -11,14 +11,16 @@ from fmi_helpers import ENV_TOKEN, Slave
 
 PARAMETERS = {"m": 9.0, "J": 0.5, "b": 0.5, "r": 0.1, "c": 0.0, "k1": 2.0, "k2": 2.0,
               "gamma_rho": 2.0, "a_hat_0": 1.0, "path_radius": 2.0, "e_y_0": 0.5,
-              "e_theta_0": 0.2, "e_omega_0": 0.1}
+              "e_theta_0": 0.2, "e_omega_0": 0.1, "gamma_beta": 10.0, "gamma_mu": 200.0,
+              "beta_hat_0": 0.0, "mu_hat_0": 0.0, "m_nom": 0.0}
 OUTPUTS = ["x", "y", "theta", "v", "omega", "e_y", "e_theta", "e_omega", "omega_d", "u1",
-           "u2", "tau1", "tau2", "rho_hat", "a_hat"]
+           "u2", "tau1", "tau2", "rho_hat", "a_hat", "beta_hat", "mu_hat"]
 UNITS = {"m": "kg", "J": "kg.m2", "b": "m", "r": "m", "c": "m", "path_radius": "m",
          "e_y_0": "m", "e_theta_0": "rad", "e_omega_0": "rad/s", "v_ref": "m/s", "x": "m",
          "y": "m", "theta": "rad", "v": "m/s", "omega": "rad/s", "e_y": "m", "e_theta": "rad",
          "e_omega": "rad/s", "omega_d": "rad/s", "u1": "N.m", "u2": "N.m", "tau1": "N.m",
-         "tau2": "N.m", "rho_hat": "kg.m2"}
+         "tau2": "N.m", "rho_hat": "kg.m2", "beta_hat": "kg.m", "mu_hat": "kg.m",
+         "gamma_beta": "kg.s2", "gamma_mu": "kg.s2"}
 
 
 def test_fmpy_validate_finds_no_problems(fmu_path):
@@ -32,7 +34,8 @@ def test_model_description_declares_the_paper_interface(model_description):
     assert md.modelExchange.modelIdentifier == "DiffDriveRobot", "one library, both interfaces"
     assert not md.modelExchange.needsCompletedIntegratorStep
     assert [d.variable.derivative.name for d in md.derivatives] == [
-        "x", "y", "theta", "phi1_dot", "phi2_dot", "rho_hat", "s", "b_x", "b_y"]
+        "x", "y", "theta", "phi1_dot", "phi2_dot", "rho_hat", "s", "b_x", "b_y", "beta_hat",
+        "mu_hat"]
     de = md.defaultExperiment
     assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 20.0, 0.01)
     var = {v.name: v for v in md.modelVariables}
@@ -40,6 +43,9 @@ def test_model_description_declares_the_paper_interface(model_description):
         assert var[name].causality == "parameter", name
         assert float(var[name].start) == start, name
     assert var["v_ref"].causality == "input" and float(var["v_ref"].start) == 1.0
+    adapt = var["adapt_coupling"]
+    assert (adapt.type, adapt.causality, adapt.start) == ("Boolean", "parameter", "false")
+    assert var["gamma_beta"].variability == var["gamma_mu"].variability == "tunable"
     assert [u.variable.name for u in md.outputs] == [n for n in var if var[n].causality == "output"]
     for name in OUTPUTS:
         assert var[name].causality == "output", name
@@ -73,6 +79,11 @@ def test_every_start_value_in_the_xml_is_what_the_library_reports(fmu_path):
                     assert got == float(v.start), v.name
                 else:
                     assert math.isfinite(got), v.name
+                with pytest.raises(FMICallException):
+                    s.fmu.getInteger([v.valueReference])
+            elif v.type == "Boolean":
+                (got,) = s.fmu.getBoolean([v.valueReference])
+                assert got == (v.start == "true"), v.name
                 with pytest.raises(FMICallException):
                     s.fmu.getInteger([v.valueReference])
             else:

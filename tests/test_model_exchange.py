@@ -20,9 +20,10 @@ def me(name, **kwargs):
 
 
 STATES = {
-    "DiffDriveRobot": ["x", "y", "theta", "phi1_dot", "phi2_dot", "rho_hat", "s", "b_x", "b_y"],
+    "DiffDriveRobot": ["x", "y", "theta", "phi1_dot", "phi2_dot", "rho_hat", "s", "b_x", "b_y",
+                       "beta_hat", "mu_hat"],
     "DiffDrivePlant": ["x", "y", "theta", "phi1_dot", "phi2_dot"],
-    "AdaptivePathController": ["rho_hat"],
+    "AdaptivePathController": ["rho_hat", "beta_hat", "mu_hat"],
 }
 
 

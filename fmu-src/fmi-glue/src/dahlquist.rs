@@ -406,8 +406,8 @@ mod tests {
         assert_eq!(real(&mut i, "k"), 1.0);
     }
 
-    /// The one-copy path of fmi2GetReal answers exactly like reading one by one, and a run
-    /// into a Boolean or past the table is refused.
+    /// The one-copy-per-run path of fmi2GetReal answers exactly like reading one by one,
+    /// and a run into a Boolean or past the table is refused.
     #[test]
     fn get_real_of_a_run_equals_reading_one_by_one() {
         let mut i = initialized(Interface::CoSimulation);
@@ -418,6 +418,9 @@ mod tests {
         let single: Vec<f64> =
             run.iter().map(|v| real(&mut i, VARIABLES[*v as usize].name)).collect();
         assert_eq!(bulk, single);
+        let (gapped, mut two_runs) = ([0, 1, 3, 4, 2], [0.0; 5]);
+        i.get_real(&gapped, &mut two_runs).unwrap();
+        assert_eq!(two_runs, gapped.map(|v| single[v as usize]), "runs with gaps");
         let into_boolean = [vr("held") - 1, vr("held")];
         assert!(i.get_real(&into_boolean, &mut [0.0; 2]).is_err());
         let beyond = [VARIABLES.len() as u32 - 1, VARIABLES.len() as u32];

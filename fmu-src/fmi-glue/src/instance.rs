@@ -427,30 +427,25 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// fmi2GetReal: array reads, after the model brought derived values up to date. A run
-    /// of consecutive Real value references (as importers ask for the outputs) is one copy.
+    /// fmi2GetReal: array reads, after the model brought derived values up to date. Each
+    /// run of consecutive Real value references (as importers ask for the outputs) is one
+    /// copy.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Fault> {
         self.require(Func::GetReal)?;
         self.refresh()?;
         let store = self.core.model.values();
-        if let Some(&first) = vrs.first() {
-            // branch-free check that vrs is first, first + 1, ...
-            let gaps = vrs.iter().zip(first..).fold(0, |acc, (vr, k)| acc | (vr ^ k));
-            let run = self.real_runs.get(first as usize).copied().unwrap_or(0) as usize;
-            if gaps == 0 && run >= vrs.len() {
-                let first = first as usize;
-                if let Some(src) = store.get(first..first + vrs.len()) {
-                    values.copy_from_slice(src);
-                    return Ok(());
-                }
+        let n = vrs.len().min(values.len());
+        let (mut vrs, mut values) = (&vrs[..n], &mut values[..n]);
+        while let Some(&first) = vrs.first() {
+            let start = first as usize;
+            let run = self.real_runs.get(start).copied().unwrap_or(0) as usize;
+            let len = vrs.iter().take(run).zip(first..).take_while(|(vr, k)| **vr == *k).count();
+            match store.get(start..start + len) {
+                Some(src) if len > 0 => values[..len].copy_from_slice(src),
+                _ => return self.variable(first, "Real").map(|_| ()),
             }
-        }
-        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let i = *vr as usize;
-            match (M::VARIABLES.get(i), store.get(i)) {
-                (Some(v), Some(x)) if v.is_real() => *out = *x,
-                _ => return self.variable(*vr, "Real").map(|_| ()),
-            }
+            vrs = &vrs[len..];
+            values = &mut values[len..];
         }
         Ok(())
     }

@@ -28,7 +28,7 @@ use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use diffdrive_fmu::fmi::variables::with_start_values;
+use diffdrive_fmu::fmi::variables::{states_and_derivatives, with_start_values};
 use diffdrive_fmu::fmi::{Model, Phase};
 use diffdrive_fmu::robot::Robot;
 use diffdrive_robot::fmi2_exports as linked;
@@ -123,13 +123,13 @@ impl Bench {
 fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
     let mut robot: Robot = with_start_values();
     robot.update(Phase::Start).unwrap();
-    let first = outputs[0] as usize;
     let n = (STOP / h).round() as usize;
     let mut out = vec![0.0; outputs.len()];
     let start = Instant::now();
     for _ in 0..n {
         let _ = robot.step(h, Robot::INFO.default_experiment.tolerance);
-        out.copy_from_slice(&robot.values()[first..first + outputs.len()]);
+        let values = robot.values();
+        out.iter_mut().zip(outputs).for_each(|(o, vr)| *o = values[*vr as usize]);
     }
     let secs = start.elapsed().as_secs_f64();
     black_box(&out);
@@ -181,7 +181,7 @@ unsafe fn model_exchange_allocations(guid: &CString) -> f64 {
     let mut info = diffdrive_fmu::fmi::abi::EventInfo::default();
     linked::fmi2NewDiscreteStates(c, &mut info);
     linked::fmi2EnterContinuousTimeMode(c);
-    let nx = 9;
+    let nx = states_and_derivatives(Robot::VARIABLES).len();
     let (mut x, mut dx, mut z) = (vec![0.0; nx], vec![0.0; nx], [0.0]);
     linked::fmi2GetContinuousStates(c, x.as_mut_ptr(), nx);
     let n = 10_000;
@@ -221,7 +221,6 @@ fn main() {
         .filter(|v| v.causality == model_description_causality_output())
         .map(|v| vars.iter().find(|(n, _)| n == v.name).expect("in the XML").1)
         .collect();
-    assert!(outputs.windows(2).all(|w| w[1] == w[0] + 1), "outputs are contiguous");
     let bench = Bench {
         lib: Library::open(&args[1]).unwrap_or_else(|e| panic!("{e}")),
         guid: CString::new(guid).unwrap(),
