@@ -1,81 +1,255 @@
-"""Robustness of the adaptive path controller: a sweep over the true inertia parameter
-a = b/(2 r J), the centre-of-mass offset c (where the paper's eq. 25 is no longer exact) and
-the initial errors, each run the paper's 20 s scenario in DiffDriveRobot. Prints a table
-of the worst final tracking error and the final estimate a_hat, writes out/sweep.csv and
-out/sweep.png.
+"""Robustness sweep on Dask: the paper's 20 s scenario in DiffDriveRobot over the centre-of-mass
+offset c, the true a = b/(2 r J), the initial errors and both laws (the paper's, and the
+coupling-adaptive one of the README's "Beyond the paper"). Each run is summarized by its
+steady lateral error max |e_y| over [15, 20] s; the table goes to out/robustness_sweep.csv,
+the plots (steady |e_y| against c for both laws, the estimates over time) to
+out/robustness_sweep.png.
 
-    python examples/robustness_sweep.py [--quick]
+By default the runs go to an in-process LocalCluster (nothing to set up); on an existing
+cluster pass its scheduler, and the script ships the FMU to the workers itself:
+
+    python examples/robustness_sweep.py [--quick] [--workers 2]
+    python examples/robustness_sweep.py --scheduler tcp://HOST:8786
 """
 import argparse
+import csv
 import itertools
+import os
 import pathlib
+import shutil
+import sys
+import tempfile
+import time
 
 import numpy as np
-from fmpy import simulate_fmu
-from tqdm import tqdm
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-FMU = str(ROOT / "target" / "fmu" / "DiffDriveRobot.fmu")
-B, R = 0.5, 0.1
+FMU = ROOT / "target" / "fmu" / "DiffDriveRobot.fmu"
+B, R, M = 0.5, 0.1, 9.0
+STEP, STOP, STEADY = 0.05, 20.0, 15.0
+RECORDED = ["e_y", "beta_hat", "mu_hat", "a_hat", "tau1", "tau2"]
+PLUGIN = "diffdrive-robot-fmu"
+COLUMNS = ["law", "c", "a", "e_y_0", "e_theta_0", "status", "steady_e_y", "final_e_y",
+           "max_e_y", "beta_hat", "mu_hat", "a_hat", "peak_torque"]
 
 
-def run(a, c, e_y_0, e_theta_0):
-    start = {"J": B / (2 * R * a), "c": c, "e_y_0": e_y_0, "e_theta_0": e_theta_0}
-    res = simulate_fmu(FMU, stop_time=20.0, output_interval=0.05, start_values=start)
-    return {"a": a, "c": c, "e_y_0": e_y_0, "e_theta_0": e_theta_0,
-            "final_e_y": abs(res["e_y"][-1]), "final_e_theta": abs(res["e_theta"][-1]),
-            "max_e_y": np.max(np.abs(res["e_y"])), "final_a_hat": res["a_hat"][-1]}
+def grid(quick):
+    """Cases as dicts: every combination of c, a, e_y(0), e_theta(0) and the two laws."""
+    if quick:
+        axes = ([0.0, 0.05, 0.1], [2.5, 10.0], [0.5], [0.2])
+    else:
+        axes = (list(np.round(np.linspace(0.0, 0.1, 11), 3)), [1.0, 2.5, 5.0, 10.0, 20.0],
+                [-0.5, 0.0, 0.5, 1.0], [-0.5, -0.2, 0.0, 0.2, 0.5])
+    return [dict(law=law, c=c, a=a, e_y_0=e_y, e_theta_0=e_theta)
+            for law in ("paper", "coupling")
+            for c, a, e_y, e_theta in itertools.product(*axes)]
+
+
+def traced(case):
+    """The runs whose estimates are kept over time: the paper's start and a, three c."""
+    return (case["law"] == "coupling" and case["a"] == 2.5 and case["e_y_0"] == 0.5
+            and case["e_theta_0"] == 0.2 and case["c"] in (0.02, 0.05, 0.1))
+
+
+try:
+    from distributed import WorkerPlugin
+except ImportError:  # the module's helpers stay importable without dask
+    WorkerPlugin = object
+
+
+class RobotOnWorker(WorkerPlugin):
+    """Carries the FMU's bytes to each worker, unpacks them there once and keeps one
+    instance of DiffDriveRobot per worker, reset between runs (fmi2Reset)."""
+
+    name = PLUGIN
+
+    def __init__(self, fmu_bytes):
+        self.fmu_bytes = fmu_bytes
+        self.slave = None
+
+    def setup(self, worker=None):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        base = worker.local_directory if worker is not None else None
+        self.dir = tempfile.mkdtemp(prefix="diffdrive-", dir=base)
+        path = os.path.join(self.dir, "DiffDriveRobot.fmu")
+        with open(path, "wb") as f:
+            f.write(self.fmu_bytes)
+        md = read_model_description(path)
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(path, self.dir + "/fmu"),
+                               modelIdentifier=md.coSimulation.modelIdentifier,
+                               instanceName="sweep")
+        self.slave.instantiate()
+        self.fresh = True
+
+    def teardown(self, worker=None):
+        if self.slave is not None:
+            self.slave.freeInstance()
+            self.slave = None
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def run(self, case):
+        """One 20 s run: the summary row, and for traced cases the estimates over time."""
+        from fmpy.fmi1 import FMICallException
+
+        s, vr = self.slave, self.vr
+        if not self.fresh:
+            s.reset()
+        self.fresh = False
+        s.setupExperiment(startTime=0.0, stopTime=STOP)
+        names = ["J", "c", "e_y_0", "e_theta_0"]
+        s.setReal([vr[n] for n in names],
+                  [B / (2 * R * case["a"]), case["c"], case["e_y_0"], case["e_theta_0"]])
+        s.setBoolean([vr["adapt_coupling"]], [case["law"] == "coupling"])
+        read = [vr[n] for n in RECORDED]
+        n = int(round(STOP / STEP))
+        rows = np.full((n + 1, len(RECORDED)), np.nan)
+        status = "ok"
+        try:
+            s.enterInitializationMode()
+            s.exitInitializationMode()
+            rows[0] = s.getReal(read)
+            for k in range(n):
+                s.doStep(k * STEP, STEP)
+                rows[k + 1] = s.getReal(read)
+        except FMICallException as e:  # the robot reached the centre of curvature, say
+            status = f"stopped: {e}"
+        t = np.arange(n + 1) * STEP
+        e_y = np.abs(rows[:, 0])
+        last = rows[-1]
+        summary = dict(case, status=status,
+                       steady_e_y=np.max(e_y[t >= STEADY]), final_e_y=e_y[-1],
+                       max_e_y=np.max(e_y), beta_hat=last[1], mu_hat=last[2], a_hat=last[3],
+                       peak_torque=np.max(np.abs(rows[:, 4:6])))
+        trace = rows[:, 1:4] if traced(case) else None
+        return summary, trace
+
+
+def run_chunk(cases):
+    """On a worker: the cases of one task through its plugin's FMU instance."""
+    from distributed import get_worker
+
+    robot = get_worker().plugins[PLUGIN]
+    return [robot.run(case) for case in cases]
+
+
+def sweep(cases, client, chunk=16, progress=True):
+    """Summaries (in the order of `cases`) and traces, run on `client`'s workers."""
+    from distributed import as_completed
+    from tqdm import tqdm
+
+    chunks = [cases[i:i + chunk] for i in range(0, len(cases), chunk)]
+    futures = client.map(run_chunk, chunks, pure=False)
+    index = {f.key: i for i, f in enumerate(futures)}
+    results = [None] * len(chunks)
+    with tqdm(total=len(cases), unit="run", disable=not progress, desc="sweep") as bar:
+        for future in as_completed(futures):
+            results[index[future.key]] = future.result()
+            bar.update(len(chunks[index[future.key]]))
+    flat = [r for part in results for r in part]
+    return [r[0] for r in flat], {i: r[1] for i, r in enumerate(flat) if r[1] is not None}
+
+
+def connect(scheduler, workers, fmu):
+    """A client on `scheduler` (or on a new LocalCluster of `workers` processes) whose
+    workers all carry the FMU."""
+    import cloudpickle
+    from distributed import Client, LocalCluster
+
+    # the plugin and the task function travel by value: workers need not see this file
+    if __name__ != "__main__":
+        cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    if scheduler:
+        client = Client(scheduler)
+        client.wait_for_workers(1, timeout=120)
+    else:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    client.register_plugin(RobotOnWorker(pathlib.Path(fmu).read_bytes()), name=PLUGIN)
+    return client
+
+
+def write_table(rows, path):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (repr(float(r[k])) if isinstance(r[k], (float, np.floating))
+                            else r[k]) for k in COLUMNS})
+
+
+def by_c(rows):
+    """Worst steady |e_y| over a and the initial errors, for each law and c."""
+    table = {}
+    for r in rows:
+        key = (r["law"], r["c"])
+        table[key] = max(table.get(key, 0.0), r["steady_e_y"])
+    return table
+
+
+def plot(rows, traces, cases, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    table = by_c(rows)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for law, label in (("paper", "paper's law (eq. 32-33)"), ("coupling", "coupling-adaptive")):
+        cs = sorted(c for (lw, c) in table if lw == law)
+        axes[0].semilogy(cs, [max(table[(law, c)], 1e-12) for c in cs], "o-", label=label)
+    axes[0].set(xlabel="centre-of-mass offset c [m]",
+                ylabel="worst max |e_y| over [15, 20] s [m]", title="Steady lateral error")
+    t = np.arange(int(round(STOP / STEP)) + 1) * STEP
+    for i, trace in sorted(traces.items(), key=lambda kv: cases[kv[0]]["c"]):
+        c = cases[i]["c"]
+        line, = axes[1].plot(t, trace[:, 0], label=f"beta_hat, c = {c:g} m")
+        axes[1].axhline(2 * R * M * c / B, color=line.get_color(), ls=":", lw=1)
+        line, = axes[1].plot(t, trace[:, 1], "--", label=f"mu_hat, c = {c:g} m")
+        axes[1].axhline(M * c, color=line.get_color(), ls=":", lw=1)
+    axes[1].set(xlabel="t [s]", ylabel="[kg m]",
+                title="Estimates (dotted: true 2 r m c / b and m c)")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.4)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="a small sweep (for the tests)")
+    parser.add_argument("--scheduler", help="address of a running dask scheduler "
+                        "(tcp://HOST:PORT); default: an in-process LocalCluster")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="worker processes of the LocalCluster")
+    parser.add_argument("--quick", action="store_true", help="a 12-run sweep (for the tests)")
+    parser.add_argument("--fmu", default=str(FMU))
     parser.add_argument("--out", default=str(ROOT / "out"))
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    if args.quick:
-        grid = list(itertools.product([2.5, 10.0], [0.0, 0.05], [0.5], [0.2]))
-    else:
-        grid = list(itertools.product([1.0, 2.5, 5.0, 10.0, 20.0], [0.0, 0.02, 0.05],
-                                      [-0.5, 0.5, 1.0], [-0.5, 0.2]))
-    rows = [run(*case) for case in tqdm(grid, desc="sweep", unit="run")]
-    names = list(rows[0])
-    np.savetxt(out / "sweep.csv", np.array([[r[n] for n in names] for r in rows]),
-               delimiter=",", header=",".join(names), comments="")
-
-    print(f"\n{'a':>6} {'c [m]':>6} {'worst |e_y(20)| [m]':>20} {'worst max|e_y| [m]':>19} "
-          f"{'a_hat(20)':>10}")
-    table = {}
-    for (a, c), group in itertools.groupby(rows, key=lambda r: (r["a"], r["c"])):
-        group = list(group)
-        table[(a, c)] = group
-        print(f"{a:>6g} {c:>6g} {max(r['final_e_y'] for r in group):>20.2e} "
-              f"{max(r['max_e_y'] for r in group):>19.3f} "
-              f"{np.mean([r['final_a_hat'] for r in group]):>10.3f}")
-
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    for c in sorted({k[1] for k in table}):
-        a_values = sorted(k[0] for k in table if k[1] == c)
-        axes[0].semilogy(a_values, [max(r["final_e_y"] for r in table[(a, c)]) for a in a_values],
-                         "o-", label=f"c = {c:g} m")
-        axes[1].plot(a_values, [np.mean([r["final_a_hat"] for r in table[(a, c)]])
-                                for a in a_values], "o-", label=f"c = {c:g} m")
-    axes[0].set(xlabel="true a = b/(2 r J)", ylabel="worst |e_y| at t = 20 s [m]",
-                title="Final tracking error")
-    axes[1].plot([min(k[0] for k in table), max(k[0] for k in table)],
-                 [min(k[0] for k in table), max(k[0] for k in table)], "k--", lw=1,
-                 label="a_hat = a")
-    axes[1].set(xlabel="true a", ylabel="a_hat at t = 20 s", title="Estimate (mean)")
-    for ax in axes:
-        ax.grid(True)
-        ax.legend()
-    fig.tight_layout()
-    fig.savefig(out / "sweep.png", dpi=110)
-    print(f"wrote {out / 'sweep.csv'} and {out / 'sweep.png'}")
+    cases = grid(args.quick)
+    client = connect(args.scheduler, args.workers, args.fmu)
+    try:
+        workers = len(client.scheduler_info()["workers"])
+        start = time.perf_counter()
+        rows, traces = sweep(cases, client)
+        seconds = time.perf_counter() - start
+    finally:
+        client.close()
+    write_table(rows, out / "robustness_sweep.csv")
+    plot(rows, traces, cases, out / "robustness_sweep.png")
+    table = by_c(rows)
+    print(f"\n{'c [m]':>6} {'paper: steady |e_y| [m]':>24} {'coupling: steady |e_y| [m]':>27}")
+    for c in sorted({c for _, c in table}):
+        print(f"{c:>6g} {table[('paper', c)]:>24.2e} {table[('coupling', c)]:>27.2e}")
+    stopped = sum(r["status"] != "ok" for r in rows)
+    print(f"{len(rows)} runs ({stopped} stopped early) on {workers} workers in {seconds:.1f} s: "
+          f"{len(rows) / seconds:.1f} runs/s")
+    print(f"wrote {out / 'robustness_sweep.csv'} and {out / 'robustness_sweep.png'}")
 
 
 if __name__ == "__main__":

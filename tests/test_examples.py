@@ -1,8 +1,10 @@
 """The user-facing examples run and produce what they promise."""
 import csv
+import json
 import pathlib
 import subprocess
 import sys
+import time
 
 import numpy as np
 
@@ -41,14 +43,60 @@ def test_speed_profile_is_followed_through_the_v_ref_input():
     run("speed_profile.py")
 
 
-def test_robustness_sweep_tabulates_final_errors_and_estimates(tmp_path):
-    text = run("robustness_sweep.py", "--quick", "--out", str(tmp_path))
-    data = np.genfromtxt(tmp_path / "sweep.csv", delimiter=",", names=True)
-    assert len(data) == 4 and (tmp_path / "sweep.png").exists()
-    on_axle = data[data["c"] == 0.0]
-    assert np.all(on_axle["final_e_y"] < 1e-3), "c = 0: the paper's case converges"
-    assert np.all(data["final_e_y"] < 0.1)
-    assert "a_hat(20)" in text
+def sweep_table(out):
+    with open(out / "robustness_sweep.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def test_robustness_sweep_on_a_dask_cluster_gives_the_numbers_of_the_in_process_run(tmp_path):
+    """A real `dask scheduler` and two `dask worker` processes on 127.0.0.1, started in a
+    directory without the FMU or the script: the sweep through --scheduler ships the FMU
+    itself and gives the in-process LocalCluster's table, byte for byte."""
+    local, remote, cluster = tmp_path / "local", tmp_path / "remote", tmp_path / "cluster"
+    cluster.mkdir()
+    text = run("robustness_sweep.py", "--quick", "--workers", "1", "--out", str(local))
+    assert "12 runs (0 stopped early) on 1 workers" in text
+    dask = pathlib.Path(sys.executable).parent / "dask"
+    file = cluster / "scheduler.json"
+    procs = [subprocess.Popen([str(dask), "scheduler", "--host", "127.0.0.1", "--port", "0",
+                               "--no-dashboard", "--scheduler-file", str(file)], cwd=cluster,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        for _ in range(2):
+            procs.append(subprocess.Popen(
+                [str(dask), "worker", "--scheduler-file", str(file), "--nthreads", "1",
+                 "--no-dashboard", "--local-directory", str(cluster)], cwd=cluster,
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        from distributed import Client
+        for _ in range(600):
+            if file.exists():
+                break
+            time.sleep(0.1)
+        address = json.loads(file.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        with Client(address) as client:
+            client.wait_for_workers(2, timeout=120)
+        text = run("robustness_sweep.py", "--quick", "--scheduler", address, "--out",
+                   str(remote))
+        assert "12 runs (0 stopped early) on 2 workers" in text
+    finally:
+        for p in procs:
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=60)
+    assert (remote / "robustness_sweep.csv").read_bytes() == \
+        (local / "robustness_sweep.csv").read_bytes()
+    assert (remote / "robustness_sweep.png").stat().st_size > 10000
+    rows = sweep_table(remote)
+    assert len(rows) == 12
+    coupling = [r for r in rows if r["law"] == "coupling"]
+    assert all(float(r["steady_e_y"]) < 1e-3 for r in coupling)
+    paper_off_axle = [r for r in rows if r["law"] == "paper" and float(r["c"]) == 0.1]
+    assert all(float(r["steady_e_y"]) > 5e-2 for r in paper_off_axle), "the paper's law keeps c"
+    estimates = [(float(r["beta_hat"]), float(r["mu_hat"])) for r in coupling
+                 if float(r["c"]) == 0.1]
+    for beta_hat, mu_hat in estimates:
+        assert abs(beta_hat - 2 * 0.1 * 9 * 0.1 / 0.5) < 0.05 and abs(mu_hat - 0.9) < 0.1
 
 
 def test_cosim_examples_write_csv_and_plot_against_the_monolithic_fmu(tmp_path):
