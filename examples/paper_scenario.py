@@ -3,9 +3,11 @@
 a_hat(0) = 1 against the true a = 5.
 
 Writes out/paper_scenario.csv and PNG plots like the paper's Fig. 3 (error coordinates) and
-Fig. 4 (control u2), plus the x-y trajectory over the path and the estimate a_hat.
+Fig. 4 (control u2), plus the x-y trajectory over the path and the estimate a_hat. With
+--c the centre of mass sits c ahead of the axle; --adapt-coupling runs the coupling-adaptive
+law (README, "Beyond the paper") beside the paper's, in every plot, and its estimates.
 
-    python examples/paper_scenario.py [--fmu target/fmu/DiffDriveRobot.fmu] [--out out]
+    python examples/paper_scenario.py [--c 0.1] [--adapt-coupling] [--out out]
 """
 import argparse
 import pathlib
@@ -19,72 +21,118 @@ from fmpy import simulate_fmu  # noqa: E402
 from fmpy.util import write_csv  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+PAPER, COUPLING = "paper's law", "coupling-adaptive"
+M, B, R = 9.0, 0.5, 0.1
 
 
-def plot(res, out):
-    t = res["time"]
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for name, label in (("e_y", "$e_y$ [m]"), ("e_theta", r"$e_\theta$ [rad]"),
-                        ("e_omega", r"$e_\omega$ [rad/s]")):
-        ax.plot(t, res[name], label=label)
-    ax.set(xlabel="t [s]", title="Fig. 3: state coordinates of the closed loop")
-    ax.grid(True)
-    ax.legend()
+def plot(runs, c, out):
+    fig, axes = plt.subplots(1, len(runs), figsize=(7 * len(runs), 4), sharey=True,
+                             squeeze=False)
+    for ax, (law, res) in zip(axes[0], runs.items()):
+        for name, label in (("e_y", "$e_y$ [m]"), ("e_theta", r"$e_\theta$ [rad]"),
+                            ("e_omega", r"$e_\omega$ [rad/s]")):
+            ax.plot(res["time"], res[name], label=label)
+        ax.set(xlabel="t [s]", title=f"Fig. 3: state coordinates, {law}, c = {c:g} m")
+        ax.grid(True)
+        ax.legend()
     fig.tight_layout()
     fig.savefig(out / "fig3_errors.png", dpi=120)
 
     fig, ax = plt.subplots(figsize=(7, 3.5))
-    ax.plot(t, res["u2"], color="C3")
+    for k, (law, res) in enumerate(runs.items()):
+        ax.plot(res["time"], res["u2"], color=f"C{3 + k}", label=law)
     ax.set(xlabel="t [s]", ylabel="$u_2$ [N.m]", title="Fig. 4: control input $u_2$")
-    ax.grid(True)
-    fig.tight_layout()
-    fig.savefig(out / "fig4_u2.png", dpi=120)
-
-    fig, ax = plt.subplots(figsize=(5.5, 5.5))
-    psi = np.linspace(0, 2 * np.pi, 400)
-    ax.plot(2 * np.cos(psi), 2 * np.sin(psi), "k--", lw=1, label="path (R = 2 m)")
-    ax.plot(res["x"], res["y"], "C0", label="robot P")
-    ax.plot(res["x"][0], res["y"][0], "C0o", label="start")
-    ax.set(xlabel="x [m]", ylabel="y [m]", title="Trajectory", aspect="equal")
-    ax.grid(True)
-    ax.legend(loc="upper right")
-    fig.tight_layout()
-    fig.savefig(out / "trajectory.png", dpi=120)
-
-    fig, ax = plt.subplots(figsize=(7, 3.5))
-    ax.plot(t, res["a_hat"], label=r"$\hat a$")
-    ax.axhline(5.0, color="k", ls="--", lw=1, label="true a = b/(2 r J) = 5")
-    ax.set(xlabel="t [s]", ylabel=r"$\hat a$ [1/(kg m$^2$)]", title="Adaptive estimate")
     ax.grid(True)
     ax.legend()
     fig.tight_layout()
+    fig.savefig(out / "fig4_u2.png", dpi=120)
+
+    # the robot's lines are wide and translucent under the dashed path, so that the path
+    # stays visible where the robot follows it; the legend sits in the empty centre
+    fig, ax = plt.subplots(figsize=(5.5, 5.5))
+    for k, (law, res) in enumerate(runs.items()):
+        ax.plot(res["x"], res["y"], f"C{k}", lw=4, alpha=0.45, label=f"robot P, {law}")
+    psi = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(2 * np.cos(psi), 2 * np.sin(psi), "k--", lw=1.2, label="path (R = 2 m)", zorder=3)
+    first = next(iter(runs.values()))
+    ax.plot(first["x"][0], first["y"][0], "ko", ms=5, label="start", zorder=4)
+    ax.set(xlabel="x [m]", ylabel="y [m]", title=f"Trajectory, c = {c:g} m", aspect="equal")
+    ax.grid(True)
+    ax.legend(loc="center", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "trajectory.png", dpi=120)
+
+    fig, axes = plt.subplots(1, 2 if COUPLING in runs else 1, figsize=(12, 3.5), squeeze=False)
+    ax = axes[0][0]
+    for law, res in runs.items():
+        ax.plot(res["time"], res["a_hat"], label=rf"$\hat a$, {law}")
+    ax.axhline(5.0, color="k", ls="--", lw=1, label="true a = b/(2 r J) = 5")
+    ax.set(xlabel="t [s]", ylabel=r"$\hat a$ [1/(kg m$^2$)]", title="Adaptive estimate")
+    ax.grid(True)
+    ax.legend(fontsize=8)
+    if COUPLING in runs:
+        ax = axes[0][1]
+        res = runs[COUPLING]
+        for name, true, label in (("beta_hat", 2 * R * M * c / B, "2 r m c / b"),
+                                  ("mu_hat", M * c, "m c")):
+            line, = ax.plot(res["time"], res[name], label=name)
+            ax.axhline(true, color=line.get_color(), ls="--", lw=1, label=f"true {label}")
+        ax.set(xlabel="t [s]", ylabel="[kg m]", title="Coupling estimates")
+        ax.grid(True)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
     fig.savefig(out / "a_hat.png", dpi=120)
     plt.close("all")
+
+
+def summary(law, res):
+    t = res["time"]
+    above = np.nonzero(np.abs(res["e_y"]) >= 0.01)[0]
+    settle = t[above[-1] + 1] if above.size and above[-1] + 1 < len(t) else None
+    print(f"  {law}:")
+    print(f"    final e_y     = {res['e_y'][-1]: .3e} m")
+    print(f"    final e_theta = {res['e_theta'][-1]: .3e} rad")
+    print(f"    final e_omega = {res['e_omega'][-1]: .3e} rad/s")
+    print(f"    max |e_y| over [15, 20] s = {np.max(np.abs(res['e_y'][t >= 15.0])):.3e} m")
+    print(f"    |e_y| < 1 cm from t = {settle:.2f} s on" if settle is not None
+          else "    |e_y| >= 1 cm at the end")
+    print(f"    max |u2|      = {np.max(np.abs(res['u2'])):.3f} N.m")
+    print(f"    a_hat: {res['a_hat'][0]:.3f} -> {res['a_hat'][-1]:.3f} (true a = 5)")
+    print(f"    distance from the circle at the end: "
+          f"{abs(np.hypot(res['x'][-1], res['y'][-1]) - 2.0):.3e} m")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fmu", default=str(ROOT / "target" / "fmu" / "DiffDriveRobot.fmu"))
     parser.add_argument("--out", default=str(ROOT / "out"))
+    parser.add_argument("--c", type=float, default=0.0,
+                        help="centre-of-mass offset ahead of the axle [m] (0: the paper's)")
+    parser.add_argument("--adapt-coupling", action="store_true",
+                        help="also run the coupling-adaptive law, beside the paper's")
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 
-    res = simulate_fmu(args.fmu)  # the DefaultExperiment: 0..20 s, step 0.01 s
-    write_csv(str(out / "paper_scenario.csv"), res)
-    plot(res, out)
+    # the DefaultExperiment: 0..20 s, step 0.01 s
+    runs = {PAPER: simulate_fmu(args.fmu, start_values={"c": args.c})}
+    if args.adapt_coupling:
+        runs[COUPLING] = simulate_fmu(args.fmu, start_values={"c": args.c,
+                                                              "adapt_coupling": True})
+    write_csv(str(out / "paper_scenario.csv"), runs[PAPER])
+    if COUPLING in runs:
+        write_csv(str(out / "paper_scenario_coupling.csv"), runs[COUPLING])
+        est = runs[COUPLING]
+    plot(runs, args.c, out)
 
-    t = res["time"]
-    settle = t[np.argmax(np.abs(res["e_y"]) < 0.01)] if np.any(np.abs(res["e_y"]) < 0.01) else None
-    print("DiffDriveRobot, paper Section 5 scenario (0..20 s, communication step 0.01 s)")
-    print(f"  final e_y     = {res['e_y'][-1]: .3e} m")
-    print(f"  final e_theta = {res['e_theta'][-1]: .3e} rad")
-    print(f"  final e_omega = {res['e_omega'][-1]: .3e} rad/s")
-    print(f"  |e_y| < 1 cm from t = {settle:.2f} s" if settle is not None else "  |e_y| >= 1 cm")
-    print(f"  max |u2|      = {np.max(np.abs(res['u2'])):.3f} N.m")
-    print(f"  a_hat: {res['a_hat'][0]:.3f} -> {res['a_hat'][-1]:.3f} (true a = 5)")
-    print(f"  distance from the circle at the end: "
-          f"{abs(np.hypot(res['x'][-1], res['y'][-1]) - 2.0):.3e} m")
+    print(f"DiffDriveRobot, paper Section 5 scenario (0..20 s, communication step 0.01 s), "
+          f"c = {args.c:g} m")
+    for law, res in runs.items():
+        summary(law, res)
+    if COUPLING in runs:
+        print(f"    beta_hat -> {est['beta_hat'][-1]:.4f} (true 2 r m c / b = "
+              f"{2 * R * M * args.c / B:.4f}), mu_hat -> {est['mu_hat'][-1]:.4f} "
+              f"(true m c = {M * args.c:.4f})")
     print(f"wrote {out / 'paper_scenario.csv'} and fig3_errors.png, fig4_u2.png, "
           f"trajectory.png, a_hat.png in {out}")
 

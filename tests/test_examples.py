@@ -30,6 +30,19 @@ def test_paper_scenario_writes_csv_and_the_papers_figures(tmp_path):
     assert abs(float(rows[-1]["e_y"])) < 1e-3 and float(rows[-1]["time"]) == 20.0
 
 
+def test_paper_scenario_shows_both_laws_side_by_side_for_an_offset_centre_of_mass(tmp_path):
+    text = run("paper_scenario.py", "--c", "0.1", "--adapt-coupling", "--out", str(tmp_path))
+    steady = [float(line.split("= ")[1].split()[0]) for line in text.splitlines()
+              if "max |e_y| over [15, 20] s" in line]
+    assert len(steady) == 2 and steady[0] > 5e-2 and steady[1] < 1e-3, text
+    with open(tmp_path / "paper_scenario_coupling.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert abs(float(rows[-1]["e_y"])) < 1e-4 and float(rows[-1]["time"]) == 20.0
+    assert abs(float(rows[-1]["mu_hat"]) - 0.9) < 0.01, "mu_hat -> m c"
+    for name in ("fig3_errors.png", "trajectory.png", "a_hat.png"):
+        assert (tmp_path / name).stat().st_size > 1000, name
+
+
 def test_speed_profile_is_followed_through_the_v_ref_input():
     from speed_profile import PROFILE, simulate
 
