@@ -131,6 +131,10 @@ RULES = [
     ({"gamma_rho": -1.0}, "gamma_rho = -1 must be finite and >= 0"),
     ({"k_v": -5.0}, "k_v = -5 must be finite and > 0"),
     ({"a_hat_0": 0.0}, "a_hat_0 = 0 must be finite and > 0"),
+    ({"gamma_beta": -1.0}, "gamma_beta = -1 must be finite and >= 0"),
+    ({"gamma_mu": -200.0}, "gamma_mu = -200 must be finite and >= 0"),
+    ({"m_nom": -10.0}, "m_nom = -10 must be finite and >= 0"),
+    ({"m_nom": 1e308, "r": 10.0}, "m_nom = 1e308 makes m_nom r, the speed loop's gain overflow"),
     ({"h_max": -1.0}, "h_max = -1.0 must be 0 (automatic) or finite and >= 1e-9 s"),
     ({"h_max": 1e-300}, "h_max = 1e-300 must be 0 (automatic) or finite and >= 1e-9 s"),
     ({"c": 1.0}, "must be at least m c^2"),
@@ -204,6 +208,34 @@ def case_tunable_parameters_are_checked_while_stepping(lib):
     assert s.set(x=1.0) == ERROR
     assert s.set(k1=3.0) == OK and s.get("k1") == [3.0]
     assert s.step(0.5, 0.5) == OK
+    s.free()
+
+
+def case_booleans_follow_the_fmi2_rules(lib):
+    """adapt_coupling: fmi2False at the start, any nonzero fmi2Boolean is fmi2True, a fixed
+    parameter cannot change after initialization, a Boolean is not a Real, NULL arrays are
+    refused; with the coupling law on, its estimates move."""
+    s = Instance(lib)
+    adapt = vrs(lib.vr["adapt_coupling"])
+    b = (C.c_int * 1)(5)
+    assert s.f("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
+    assert s.f("fmi2EnterInitializationMode") == OK
+    assert s.f("fmi2GetBoolean", adapt, 1, b) == OK and b[0] == 0
+    assert s.f("fmi2SetBoolean", adapt, 1, (C.c_int * 1)(-7)) == OK
+    assert s.f("fmi2GetBoolean", adapt, 1, b) == OK and b[0] == 1, "nonzero is fmi2True"
+    assert s.f("fmi2SetBoolean", adapt, 1, None) == ERROR and "value[] is NULL" in lib.text()
+    assert s.f("fmi2GetBoolean", None, 1, b) == ERROR and "vr[] is NULL" in lib.text()
+    assert s.f("fmi2SetReal", adapt, 1, reals(1.0)) == ERROR
+    assert "is Boolean adapt_coupling, not Real" in lib.text()
+    assert s.f("fmi2GetInteger", adapt, 1, b) == ERROR
+    assert s.set(c=0.1) == OK
+    assert s.f("fmi2ExitInitializationMode") == OK, lib.text()
+    assert s.f("fmi2SetBoolean", adapt, 1, (C.c_int * 1)(0)) == ERROR
+    assert "cannot be set in state stepComplete" in lib.text()
+    assert s.step(0.0, 0.5) == OK
+    beta_hat, mu_hat = s.get("beta_hat", "mu_hat")
+    assert beta_hat != 0.0 and mu_hat != 0.0
+    assert s.f("fmi2GetBoolean", adapt, 1, b) == OK and b[0] == 1
     s.free()
 
 

@@ -50,7 +50,10 @@ const FMUS: [Fmu; 3] = [
     Fmu {
         package: "diffdrive-robot",
         description: fmi::description::<Robot>,
-        intro: include_str!("../../modelDescription/docs/DiffDriveRobot.html"),
+        intro: concat!(
+            include_str!("../../modelDescription/docs/DiffDriveRobot.html"),
+            include_str!("../../modelDescription/docs/coupling-adaptive.html")
+        ),
     },
     Fmu {
         package: "diffdrive-plant",
@@ -60,7 +63,10 @@ const FMUS: [Fmu; 3] = [
     Fmu {
         package: "adaptive-path-controller",
         description: fmi::description::<AdaptivePathController>,
-        intro: include_str!("../../modelDescription/docs/AdaptivePathController.html"),
+        intro: concat!(
+            include_str!("../../modelDescription/docs/AdaptivePathController.html"),
+            include_str!("../../modelDescription/docs/coupling-adaptive.html")
+        ),
     },
 ];
 

@@ -94,9 +94,14 @@ fuzz_target!(|data: &[u8]| {
                     check(fmi::fmi2GetReal(c, &vr, 1, &mut x));
                 }
                 9 => {
+                    // Integer and Boolean, on any variable
                     let vr = input.byte() as u32 % (n_vars + 2);
-                    let k = input.byte() as c_int - 128;
-                    check(fmi::fmi2SetInteger(c, &vr, 1, &k));
+                    let mut k = input.byte() as c_int - 128;
+                    match input.byte() % 3 {
+                        0 => check(fmi::fmi2SetInteger(c, &vr, 1, &k)),
+                        1 => check(fmi::fmi2SetBoolean(c, &vr, 1, &k)),
+                        _ => check(fmi::fmi2GetBoolean(c, &vr, 1, &mut k)),
+                    }
                 }
                 10 => check(fmi::fmi2Terminate(c)),
                 11 => {
