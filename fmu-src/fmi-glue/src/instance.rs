@@ -183,6 +183,24 @@ fn real_runs(variables: &[Variable]) -> Box<[u32]> {
     runs.into_boxed_slice()
 }
 
+/// How many of `vrs` from the first on are consecutive (first, first + 1, ...), at most
+/// `max`: eight at a time by a branch-free test, then one by one in the eight with the gap.
+fn run_length(vrs: &[u32], max: usize) -> usize {
+    let Some(&first) = vrs.first() else { return 0 };
+    let vrs = &vrs[..max.min(vrs.len())];
+    let offset = |at: usize, i: usize| first.wrapping_add((at + i) as u32);
+    let mut at = 0;
+    for chunk in vrs.chunks_exact(8) {
+        let gaps = (0..8).fold(0, |acc, i| acc | (chunk[i] ^ offset(at, i)));
+        if gaps != 0 {
+            break;
+        }
+        at += 8;
+    }
+    let rest = &vrs[at..];
+    at + rest.iter().enumerate().position(|(i, vr)| *vr != offset(at, i)).unwrap_or(rest.len())
+}
+
 const ALL_CATEGORIES: u8 = (1 << LOG_CATEGORIES.len()) - 1;
 
 #[cold]
@@ -439,7 +457,7 @@ impl<M: Model> Instance<M> {
         while let Some(&first) = vrs.first() {
             let start = first as usize;
             let run = self.real_runs.get(start).copied().unwrap_or(0) as usize;
-            let len = vrs.iter().take(run).zip(first..).take_while(|(vr, k)| **vr == *k).count();
+            let len = run_length(vrs, run);
             match store.get(start..start + len) {
                 Some(src) if len > 0 => values[..len].copy_from_slice(src),
                 _ => return self.variable(first, "Real").map(|_| ()),
@@ -832,5 +850,29 @@ impl<M: Model> Instance<M> {
     pub fn unsupported(&self, func: Func, why: &str) -> Result<(), Fault> {
         self.require(func)?;
         Err(refused(format!("not supported: {why}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::run_length;
+
+    /// The run ends at the first gap wherever it is (in a chunk of eight or the rest), and
+    /// at `max`.
+    #[test]
+    fn run_length_ends_at_the_first_gap_or_at_max() {
+        assert_eq!(run_length(&[], 5), 0);
+        for len in 1..20usize {
+            for gap in 1..=len {
+                let mut vrs: Vec<u32> = (5..5 + len as u32).collect();
+                if gap < len {
+                    vrs[gap] += 7;
+                }
+                assert_eq!(run_length(&vrs, usize::MAX), gap, "len {len}, gap at {gap}");
+                assert_eq!(run_length(&vrs, 3), gap.min(3), "len {len}, gap at {gap}");
+            }
+        }
+        // wrapping arithmetic, no overflow panic (in use max is a run within the table)
+        assert_eq!(run_length(&[u32::MAX, 0, 1], 3), 3);
     }
 }

@@ -240,7 +240,7 @@ impl ClosedLoop {
             c.beta_hat_dot,
             c.mu_hat_dot,
         ];
-        let rate = LoopState::<N>::from_fn(|i, _| full[i]);
+        let rate = LoopState::<N>::from(std::array::from_fn(|i| full[i]));
         // One test for all: a NaN or inf of the state (each component but s enters a rate:
         // x, y, theta, b through the projection, the wheel speeds through v and omega,
         // rho_hat through u2; the coupling estimates are added, as the paper's law leaves
@@ -285,9 +285,10 @@ impl ClosedLoop {
         if self.controller.coupling.is_some() {
             return self.advance_with::<FULL>(s, rate, v_ref, span, solver);
         }
-        let paper = |x: &LoopState| x.fixed_rows::<PAPER>(0).into_owned();
+        // arrays, not nalgebra's from_fn or into_owned, which are not inlined here
+        let paper = |x: &LoopState| LoopState::<PAPER>::from(std::array::from_fn(|i| x[i]));
         let lift = |x: &LoopState<PAPER>, tail: [f64; 2]| {
-            LoopState::from_fn(|i, _| if i < PAPER { x[i] } else { tail[i - PAPER] })
+            LoopState::from(std::array::from_fn(|i| if i < PAPER { x[i] } else { tail[i - PAPER] }))
         };
         let held = [s[at::BETA_HAT], s[at::MU_HAT]];
         match self.advance_with::<PAPER>(paper(&s), rate.as_ref().map(paper), v_ref, span, solver) {

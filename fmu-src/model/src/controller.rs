@@ -115,7 +115,9 @@ pub struct Controller {
 }
 
 impl Controller {
-    /// The control law at one instant with the adaptive estimates `est`.
+    /// The control law at one instant with the adaptive estimates `est`. Inlined into the
+    /// closed loop's rate, where the outputs it does not need are never computed.
+    #[inline(always)]
     pub fn control(&self, meas: &Measurement, v_ref: f64, est: &Estimates) -> Control {
         let Gains { k1, k2, gamma_rho, k_v } = self.gains;
         let p = &meas.projection;
