@@ -21,8 +21,9 @@ def refs(name):
     return {v.name: v.valueReference for v in md.modelVariables}
 
 
-def simulate_libcosim(step, stop=20.0):
-    """Samples every variable of interest at every communication point after the start."""
+def simulate_libcosim(step, stop=20.0, start=None):
+    """Samples every variable of interest at every communication point after the start;
+    `start` holds Real start values, each given to the FMUs that have it."""
     log_output_level(CosimLogLevel.WARNING)
     ns = int(round(step * 1e9))
     execution = CosimExecution.from_step_size(step_size=ns)
@@ -31,6 +32,10 @@ def simulate_libcosim(step, stop=20.0):
     ctrl = execution.add_local_slave(
         CosimLocalSlave(fmu_path=str(FMUS / "AdaptivePathController.fmu"), instance_name="ctrl"))
     pv, cv = refs("DiffDrivePlant"), refs("AdaptivePathController")
+    for name, value in (start or {}).items():
+        for slave, vrs in ((plant, pv), (ctrl, cv)):
+            if name in vrs:
+                execution.real_initial_value(slave, vrs[name], float(value))
     for name in MEASURED:
         execution.connect_real_variables(plant, pv[name], ctrl, cv[name])
     for name in TORQUES:

@@ -113,7 +113,8 @@ def test_robustness_sweep_on_a_dask_cluster_gives_the_numbers_of_the_in_process_
 
 
 def test_cosim_examples_write_csv_and_plot_against_the_monolithic_fmu(tmp_path):
-    for script, stem in (("cosim_master.py", "cosim"), ("cosim_libcosim.py", "libcosim")):
+    for script, stem in (("cosim_master.py", "cosim"), ("cosim_libcosim.py", "libcosim"),
+                         ("cosim_ssp.py", "ssp")):
         text = run(script, "--step", "0.01", "--out", str(tmp_path))
         assert "max deviation" in text
         assert (tmp_path / f"{stem}_0.01.csv").stat().st_size > 10000

@@ -16,6 +16,7 @@
 //! project's `.venv`), `_in.csv` for the FMUs with inputs, and a README.
 
 mod platforms;
+mod ssp;
 
 use std::fs;
 use std::io::Write;
@@ -69,6 +70,56 @@ const FMUS: [Fmu; 3] = [
         ),
     },
 ];
+
+/// The plant + controller system of the co-simulation examples, `target/fmu/DiffDriveSystem.ssp`:
+/// its components (names and model identifiers of [`FMUS`]), the master's step, and the
+/// variants: the paper's Section 5 start and one robustness case.
+const SYSTEM: (&str, &str, [(&str, &str); 2], f64) = (
+    "DiffDriveSystem",
+    "DiffDrivePlant and AdaptivePathController coupled at a fixed step",
+    [("plant", "DiffDrivePlant"), ("controller", "AdaptivePathController")],
+    1e-3,
+);
+const VARIANTS: [ssp::Variant; 2] = [
+    ssp::Variant {
+        file: "SystemStructure.ssd",
+        set: "paper",
+        description: "the paper's Section 5 start",
+        overrides: &[],
+    },
+    ssp::Variant {
+        file: "OffsetCentreOfMass.ssd",
+        set: "c005",
+        description: "the centre of mass 0.05 m ahead of the axle",
+        overrides: &[("plant", "c", 0.05)],
+    },
+];
+
+/// Writes and checks `target/fmu/<SYSTEM>.ssp` from the FMUs just built.
+fn build_system(root: &Path) -> Result<PathBuf> {
+    let (name, description, components, step_size) = SYSTEM;
+    let out = root.join("target").join("fmu");
+    let mut mds = Vec::new();
+    let mut fmus = Vec::new();
+    for (_, identifier) in components {
+        let fmu = FMUS.iter().find(|f| (f.description)().model_identifier == identifier);
+        let fmu = fmu.ok_or(format!("{name}: no FMU {identifier} in the registry"))?;
+        mds.push((fmu.description)());
+        let path = out.join(format!("{identifier}.fmu"));
+        fmus.push(fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?);
+    }
+    let components =
+        components.iter().zip(&mds).map(|((name, _), md)| ssp::Component { name, md }).collect();
+    let system = ssp::System { name, description, components, step_size, variants: &VARIANTS };
+    let archive = ssp::pack(&ssp::files(&system, &fmus)?)?;
+    let problems = ssp::check(&archive);
+    if !problems.is_empty() {
+        return Err(format!("{name}.ssp has problems:\n  {}", problems.join("\n  ")));
+    }
+    let path = out.join(format!("{name}.ssp"));
+    fs::write(&path, archive).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(path)
+}
 
 /// Builds the library of the FMU crate `package` for `platform`; returns its bytes.
 fn build_library(root: &Path, platform: &Platform, package: &str) -> Result<Vec<u8>> {
@@ -245,16 +296,20 @@ struct Options {
     all_platforms: bool,
     platform_tests: bool,
     cross_check: Option<PathBuf>,
+    /// check this SSP archive only (`--check-ssp FILE`)
+    check_ssp: Option<PathBuf>,
 }
 
 fn parse(args: &[String]) -> Option<Options> {
-    let mut o = Options { all_platforms: false, platform_tests: false, cross_check: None };
+    let mut o =
+        Options { all_platforms: false, platform_tests: false, cross_check: None, check_ssp: None };
     let mut args = args.iter();
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--all-platforms" => o.all_platforms = true,
             "--platform-tests" => (o.all_platforms, o.platform_tests) = (true, true),
             "--cross-check" => o.cross_check = Some(PathBuf::from(args.next()?)),
+            "--check-ssp" => o.check_ssp = Some(PathBuf::from(args.next()?)),
             _ => return None,
         }
     }
@@ -280,6 +335,7 @@ fn run(options: &Options) -> Result<Vec<PathBuf>> {
         FMUS.iter().map(|f| (f.description)().model_identifier.to_string()).collect();
     let list = root.join("target").join("fmu").join("fmus.txt");
     fs::write(&list, names.join("\n") + "\n").map_err(|e| format!("{}: {e}", list.display()))?;
+    built.push(build_system(&root)?);
     if options.platform_tests {
         for platform in &platforms {
             platform_tests(&root, platform)?;
@@ -291,9 +347,25 @@ fn run(options: &Options) -> Result<Vec<PathBuf>> {
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(options) = parse(&args) else {
-        eprintln!("usage: build-fmu [--all-platforms] [--platform-tests] [--cross-check DIR]");
+        eprintln!(
+            "usage: build-fmu [--all-platforms] [--platform-tests] [--cross-check DIR] | --check-ssp FILE"
+        );
         return ExitCode::from(2);
     };
+    if let Some(file) = &options.check_ssp {
+        let problems = match fs::read(file) {
+            Ok(bytes) => ssp::check(&bytes),
+            Err(e) => vec![format!("cannot read it: {e}")],
+        };
+        for p in &problems {
+            eprintln!("{}: {p}", file.display());
+        }
+        if problems.is_empty() {
+            println!("{}: no problems", file.display());
+            return ExitCode::SUCCESS;
+        }
+        return ExitCode::FAILURE;
+    }
     match run(&options) {
         Ok(fmus) => {
             for fmu in fmus {
