@@ -89,3 +89,68 @@ def test_ecos_couples_plant_and_controller_like_the_fmpy_master():
                     got = sim.get_real(f"plant::{name}")
                     assert abs(got - ref[name][1000 * k]) < 2e-3, (k, name, got)
             assert abs(sim.get_real("ctrl::e_y")) < 2e-3
+
+
+# ---- fmi-sim (rust-fmi's pure-Rust simulator of one FMU; scripts/test installs it) ----
+
+def fmi_sim(tmp_path, name, mode, *args, inputs=None):
+    """Runs `fmi-sim` on target/fmu/NAME.fmu (output at every step) and reads its CSV."""
+    import shutil
+
+    import numpy as np
+
+    exe = shutil.which("fmi-sim")
+    assert exe, "fmi-sim is missing: scripts/test installs it (cargo install fmi-sim)"
+    out = tmp_path / f"{name}-{mode}.csv"
+    cmd = [exe, "--model", str(FMUS / f"{name}.fmu"), "-o", str(out)]
+    if inputs is not None:
+        cmd += ["-i", str(inputs)]
+    proc = subprocess.run([*cmd, mode, "-n", "0", *args], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    table = np.genfromtxt(out, delimiter=",", names=True)
+    # fmi-sim 0.7.0 prints the first point after the start twice in Model Exchange: keep the
+    # last row of each time
+    return table[np.r_[np.diff(table["time"]) > 0, True]]
+
+
+def test_fmi_sim_steps_the_monolithic_fmu_exactly_as_fmpy_does(tmp_path):
+    import numpy as np
+    from fmpy import simulate_fmu
+
+    got = fmi_sim(tmp_path, "DiffDriveRobot", "co-simulation", "--step", "0.01")
+    ref = simulate_fmu(str(FMUS / "DiffDriveRobot.fmu"), step_size=0.01, output_interval=0.01)
+    assert len(got) == len(ref) == 2001
+    for name in ("x", "y", "e_y", "e_theta", "rho_hat", "tau1"):
+        assert np.max(np.abs(got[name] - ref[name])) <= 1e-12, name
+
+
+def test_fmi_sim_model_exchange_euler_converges_to_the_paper_solution_at_first_order(tmp_path):
+    import numpy as np
+
+    import reference
+
+    errors = []
+    for step in ("2e-3", "1e-3"):
+        # the Euler step is the output interval's (fmi-sim 0.7.0)
+        got = fmi_sim(tmp_path, "DiffDriveRobot", "model-exchange", "--step", step,
+                      "--output-interval", step, "-f", "5")
+        ref = reference.solve(got["time"])
+        errors.append(max(np.max(np.abs(got[n] - ref[n])) for n in ("e_y", "e_theta")))
+    assert 1.8 < errors[0] / errors[1] < 2.2 and errors[1] < 1e-2, errors
+
+
+def test_fmi_sim_drives_the_plant_alone_from_an_input_file(tmp_path):
+    """The split FMUs one at a time (fmi-sim simulates a single FMU): the plant under the
+    constant torques of an input CSV follows the independent body-frame solution."""
+    import numpy as np
+
+    import reference
+
+    inputs = tmp_path / "in.csv"
+    tau1, tau2 = reference.PLANT["tau1"], reference.PLANT["tau2"]
+    inputs.write_text(f"time,tau1,tau2\n0.0,{tau1!r},{tau2!r}\n20.0,{tau1!r},{tau2!r}\n")
+    got = fmi_sim(tmp_path, "DiffDrivePlant", "co-simulation", "--step", "0.01", inputs=inputs)
+    ref = reference.plant_solution(got["time"])
+    for name in ("x", "y", "theta", "v", "omega"):
+        assert np.max(np.abs(got[name] - ref[name])) < 1e-8, name
