@@ -78,20 +78,41 @@ def test_libcosim_runs_the_archive_as_the_hand_wired_coupling_and_converges_to_t
         assert 1.7 < coarse / fine < 2.3, devs
 
 
-def test_ecos_runs_the_archive_like_the_fmpy_master():
+def ecos_deviation(h):
+    """ecos running the archive at step h: max deviation of x, y, e_y, e_theta from
+    DiffDriveRobot, every 20 ms over 20 s; and the ecos simulation's final parameters."""
     from ecospy import EcosSimulation
 
-    h = 1e-3
-    ref = simulate_coupled(h)
+    mono = simulate_monolithic(h)
+    n, dev = int(round(0.02 / h)), 0.0
     with EcosSimulation(step_size=h, ssp_path=str(SSP)) as sim:
         sim.init()
-        for k in range(1, 21):
-            sim.step(1000)
-            for name in ("x", "y"):
-                got = sim.get_real(f"plant::{name}")
-                assert abs(got - ref[name][1000 * k]) < 2e-3, (k, name, got)
-        assert abs(sim.get_real("controller::e_y")) < 2e-3
-        assert sim.get_real("plant::c") == 0.0 and sim.get_real("controller::k1") == 2.0
+        for k in range(1, 1001):
+            sim.step(n)
+            for name, var in (("x", "plant::x"), ("y", "plant::y"), ("e_y", "controller::e_y"),
+                              ("e_theta", "controller::e_theta")):
+                dev = max(dev, abs(sim.get_real(var) - mono[name][k * n]))
+        parameters = (sim.get_real("plant::c"), sim.get_real("controller::k1"))
+    return dev, parameters
+
+
+def test_ecos_runs_the_archive_and_converges_to_the_monolith_at_first_order():
+    devs = []
+    for h in (0.004, 0.002, 0.001):
+        dev, parameters = ecos_deviation(h)
+        devs.append(dev)
+        assert parameters == (0.0, 2.0), "the paper's parameter sets"
+    assert devs[-1] <= 1e-3, devs
+    for coarse, fine in zip(devs, devs[1:]):
+        assert 1.7 < coarse / fine < 2.3, devs
+    # and the fmpy master, as the hand-wired ecos coupling (tests/test_importers.py)
+    ref = simulate_coupled(1e-3)
+    from ecospy import EcosSimulation
+    with EcosSimulation(step_size=1e-3, ssp_path=str(SSP)) as sim:
+        sim.init()
+        sim.step(20000)
+        for name in ("x", "y"):
+            assert abs(sim.get_real(f"plant::{name}") - ref[name][-1]) < 2e-3, name
 
 
 def test_the_offset_parameter_set_changes_the_run_as_setting_c_directly_does():
