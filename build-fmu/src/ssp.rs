@@ -113,7 +113,7 @@ pub fn ssd(system: &System, variant: &Variant) -> Result<String> {
                     .write_inner_content(|w| {
                         w.create_element("ssd:Elements").write_inner_content(|w| {
                             for c in &system.components {
-                                component(w, c, variant)?;
+                                component(w, system, c, variant)?;
                             }
                             Ok(())
                         })?;
@@ -169,7 +169,12 @@ fn annotation(
     Ok(())
 }
 
-fn component(w: &mut Writer<Vec<u8>>, c: &Component, variant: &Variant) -> std::io::Result<()> {
+fn component(
+    w: &mut Writer<Vec<u8>>,
+    system: &System,
+    c: &Component,
+    variant: &Variant,
+) -> std::io::Result<()> {
     let source = fmu_file(c.md);
     w.create_element("ssd:Component")
         .with_attribute(("name", c.name))
@@ -187,7 +192,7 @@ fn component(w: &mut Writer<Vec<u8>>, c: &Component, variant: &Variant) -> std::
                 }
                 Ok(())
             })?;
-            let set = ssv_file(c.name, set_of(c, variant));
+            let set = ssv_file(c.name, system.set_of(c, variant));
             w.create_element("ssd:ParameterBindings").write_inner_content(|w| {
                 w.create_element("ssd:ParameterBinding")
                     .with_attribute(("type", "application/x-ssp-parameter-set"))
@@ -200,13 +205,15 @@ fn component(w: &mut Writer<Vec<u8>>, c: &Component, variant: &Variant) -> std::
     Ok(())
 }
 
-/// The set a component binds in `variant`: the variant's own where it overrides one of the
-/// component's values, else the first variant's.
-fn set_of<'a>(c: &Component, variant: &'a Variant) -> &'a str {
-    if variant.overrides.iter().any(|(name, _, _)| *name == c.name) {
-        variant.set
-    } else {
-        "paper"
+impl System<'_> {
+    /// The set a component binds in `variant`: the variant's own where it overrides one of
+    /// the component's values, else the first variant's.
+    fn set_of<'s>(&'s self, c: &Component, variant: &'s Variant) -> &'s str {
+        if variant.overrides.iter().any(|(name, _, _)| *name == c.name) {
+            variant.set
+        } else {
+            self.variants[0].set
+        }
     }
 }
 
@@ -310,7 +317,7 @@ pub fn files(system: &System, fmus: &[Vec<u8>]) -> Result<Vec<(String, Vec<u8>)>
     for variant in system.variants {
         files.push((variant.file.to_string(), ssd(system, variant)?.into_bytes()));
         for c in &system.components {
-            let set = set_of(c, variant);
+            let set = system.set_of(c, variant);
             let name = ssv_file(c.name, set);
             if !files.iter().any(|(n, _)| *n == name) {
                 files.push((name, ssv(c, set, variant)?.into_bytes()));
