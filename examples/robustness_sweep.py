@@ -51,10 +51,7 @@ def traced(case):
             and case["e_theta_0"] == 0.2 and case["c"] in (0.02, 0.05, 0.1))
 
 
-try:
-    from distributed import WorkerPlugin
-except ImportError:  # the module's helpers stay importable without dask
-    WorkerPlugin = object
+from distributed import WorkerPlugin
 
 
 class RobotOnWorker(WorkerPlugin):

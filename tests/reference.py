@@ -171,16 +171,15 @@ def coupled_rhs(_t, s, p):
     under eq. (22) and the extended inner loops (or the paper's with adapt False).
     omega_d' and g = d omega_d / d v by complex steps of eq. (22)."""
     e_y, e_theta, v, omega, rho_hat, beta_hat, mu_hat = s
-    c_r = 1.0 / p["R"]
     m_nom = p["m"] if p["m_nom"] is None else p["m_nom"]
 
-    def w_d(e_y, e_theta, v):
-        return -e_y * v + c_r * v * np.cos(e_theta) / (1.0 - c_r * e_y) - p["k1"] * e_theta
+    def w_d(e_y, e_theta, v):  # eq. (22) at the speed v
+        return omega_d(e_y, e_theta, dict(p, v=v))
 
     e_v = v - p["v_ref"]
     nu_v = -p["k_v"] * e_v
     e_y_dot = v * np.sin(e_theta)
-    e_theta_dot = omega - c_r * v * np.cos(e_theta) / (1.0 - c_r * e_y)
+    e_theta_dot = omega - omega_r(e_y, e_theta, dict(p, v=v))
     h = 1e-30
     w_d_dot = np.imag(w_d(e_y + 1j * h * e_y_dot, e_theta + 1j * h * e_theta_dot,
                           v + 1j * h * nu_v)) / h
@@ -206,9 +205,7 @@ def coupled_solution(t_eval, **overrides):
     """coupled_rhs integrated from each point of `t_eval` to the next (DOP853, 1e-13)."""
     p = dict(COUPLED, **overrides)
     v0 = p["v_ref"]
-    c_r = 1.0 / p["R"]
-    w_d0 = (-p["e_y0"] * v0 + c_r * v0 * np.cos(p["e_theta0"]) / (1.0 - c_r * p["e_y0"])
-            - p["k1"] * p["e_theta0"])
+    w_d0 = omega_d(p["e_y0"], p["e_theta0"], dict(p, v=v0))
     s = np.array([p["e_y0"], p["e_theta0"], v0, w_d0 + p["e_omega0"], 1.0 / p["a_hat0"],
                   p["beta_hat0"], p["mu_hat0"]])
     out = [s]

@@ -83,10 +83,10 @@ fn connections<'a>(components: &'a [Component]) -> Vec<(&'a str, &'a str, &'a st
     for from in components {
         for v in from.md.variables.iter().filter(|v| v.causality == Causality::Output) {
             for to in components.iter().filter(|c| c.name != from.name) {
-                let is_input = |w: &&model_description::ScalarVariable| {
+                let input = |w: &model_description::ScalarVariable| {
                     w.name == v.name && w.causality == Causality::Input
                 };
-                if to.md.variables.iter().any(|w| is_input(&w)) {
+                if to.md.variables.iter().any(input) {
                     out.push((from.name, v.name, to.name));
                 }
             }
@@ -155,7 +155,7 @@ pub fn ssd(system: &System, variant: &Variant) -> Result<String> {
 }
 
 /// `<ssd:Annotations>` with one `com.opensimulationplatform` annotation (what libcosim
-/// reads for its master algorithm; others ignore it, SSP 1.0 section 2.6).
+/// reads for its master algorithm; a tool ignores the annotation types it does not know).
 fn annotation(
     w: &mut Writer<Vec<u8>>,
     inner: impl FnOnce(&mut Writer<Vec<u8>>) -> std::io::Result<()>,
@@ -455,21 +455,18 @@ pub fn check(bytes: &[u8]) -> Vec<String> {
 fn check_archive(bytes: &[u8]) -> Result<Vec<String>> {
     let mut zip =
         zip::ZipArchive::new(Cursor::new(bytes)).map_err(|e| format!("not an SSP archive: {e}"))?;
+    let names: Vec<String> = zip.file_names().filter_map(|n| n.ok().map(String::from)).collect();
     let mut read = |name: &str| -> Option<Vec<u8>> {
         let mut f = zip.by_name(name).ok()?;
         let mut b = Vec::new();
         f.read_to_end(&mut b).ok()?;
         Some(b)
     };
-    let names: Vec<String> = {
-        let mut z = zip::ZipArchive::new(Cursor::new(bytes)).map_err(|e| e.to_string())?;
-        (0..z.len())
-            .filter_map(|i| z.by_index(i).ok().and_then(|f| f.name().ok().map(|n| n.to_string())))
-            .collect()
-    };
     let mut problems = Vec::new();
     if !names.iter().any(|n| n == "SystemStructure.ssd") {
-        problems.push("the archive has no SystemStructure.ssd (SSP 1.0, section 7)".into());
+        problems.push(
+            "the archive has no SystemStructure.ssd, the default system of an SSP archive".into(),
+        );
     }
     for ssd_name in names.iter().filter(|n| n.ends_with(".ssd") && !n.contains('/')) {
         let text = read(ssd_name).ok_or(format!("{ssd_name}: unreadable"))?;

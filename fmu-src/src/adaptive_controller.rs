@@ -10,7 +10,7 @@
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
-use diffdrive_model::controller::{Control, Controller, Coupling, Estimates, Gains, Measurement};
+use diffdrive_model::controller::{Control, Controller, Estimates, Gains, Measurement};
 use diffdrive_model::path::{Heading, Path, LEAST_CLEARANCE};
 use diffdrive_model::{Invalid, Quantity, Rule};
 
@@ -27,10 +27,10 @@ type Internal = [f64; 5];
 const RHO_HAT: usize = 0;
 const BETA_HAT: usize = 1;
 const MU_HAT: usize = 2;
-/// The estimates, the Model Exchange state vector.
+/// The estimates, the Model Exchange state vector; the branch vector follows them.
 const ESTIMATES: usize = 3;
-const B_X: usize = 3;
-const B_Y: usize = 4;
+const B_X: usize = ESTIMATES;
+const B_Y: usize = ESTIMATES + 1;
 
 #[derive(Clone, Debug)]
 pub struct AdaptivePathController {
@@ -72,15 +72,13 @@ impl AdaptivePathController {
         for (q, x) in [(Quantity::Mass, m), (Quantity::WheelRadius, r)] {
             Invalid::check(q, x, Rule::FiniteAndPositive).map_err(cat::named)?;
         }
-        let coupling = Coupling {
-            gamma_beta: v[const { at("gamma_beta") }],
-            gamma_mu: v[const { at("gamma_mu") }],
-            radius: r,
-        };
-        coupling.validate().map_err(cat::named)?;
-        let adapt = v[const { at("adapt_coupling") }] != 0.0;
-        self.controller =
-            Controller { gains, mass_times_radius: m * r, coupling: adapt.then_some(coupling) };
+        let coupling = crate::shared::coupling(
+            v[const { at("adapt_coupling") }],
+            v[const { at("gamma_beta") }],
+            v[const { at("gamma_mu") }],
+            r,
+        )?;
+        self.controller = Controller { gains, mass_times_radius: m * r, coupling };
         Ok(())
     }
 
@@ -163,8 +161,8 @@ impl Model for AdaptivePathController {
             let a_hat_0 = v[const { at("a_hat_0") }];
             Invalid::check(Quantity::InitialEstimate, a_hat_0, Rule::FiniteAndPositive)
                 .map_err(cat::named)?;
-            let (beta_0, mu_0) = (v[const { at("beta_hat_0") }], v[const { at("mu_hat_0") }]);
             // finite, as every Real parameter (fmi2SetReal's rule)
+            let (beta_0, mu_0) = (v[const { at("beta_hat_0") }], v[const { at("mu_hat_0") }]);
             // before the first sample there is no history: the branch is the measurement's
             let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
             let (bx, by) = self.path.branch_at(x, y).unwrap_or(self.path.start_branch());

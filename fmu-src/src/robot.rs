@@ -7,7 +7,7 @@ use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::shared::{check_internal_step, check_substeps, integrator, Kept};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
-use diffdrive_model::controller::{Controller, Coupling, Gains};
+use diffdrive_model::controller::{Controller, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
 use diffdrive_model::path::{Path, LEAST_CLEARANCE};
 use diffdrive_model::{Invalid, Quantity, Rule};
@@ -96,13 +96,12 @@ impl Robot {
             c: v[const { at("c") }],
         };
         let plant = Plant::new(robot).map_err(cat::named)?;
-        let coupling = Coupling {
-            gamma_beta: v[const { at("gamma_beta") }],
-            gamma_mu: v[const { at("gamma_mu") }],
-            radius: robot.r,
-        };
-        coupling.validate().map_err(cat::named)?;
-        let adapt = v[const { at("adapt_coupling") }] != 0.0;
+        let coupling = crate::shared::coupling(
+            v[const { at("adapt_coupling") }],
+            v[const { at("gamma_beta") }],
+            v[const { at("gamma_mu") }],
+            robot.r,
+        )?;
         let m_nom = v[const { at("m_nom") }];
         Invalid::check(Quantity::NominalMass, m_nom, Rule::FiniteAndNonNegative)
             .map_err(cat::named)?;
@@ -116,8 +115,7 @@ impl Robot {
                 Rule::Overflows(what),
             )));
         }
-        let controller =
-            Controller { gains, mass_times_radius, coupling: adapt.then_some(coupling) };
+        let controller = Controller { gains, mass_times_radius, coupling };
         Ok(ClosedLoop { plant, path, controller })
     }
 

@@ -4,6 +4,7 @@
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
 use crate::fmi::StepFailure;
+use diffdrive_model::controller::Coupling;
 use diffdrive_model::integrator::Solver;
 use diffdrive_model::Num;
 use nalgebra::SVector;
@@ -46,6 +47,19 @@ pub const RK4_STEP: f64 = 1e-3;
 /// The tightest tolerance the adaptive solver works to (scipy's limit, 100 eps): a tighter
 /// one is raised to it.
 pub const MIN_TOLERANCE: f64 = 100.0 * f64::EPSILON;
+
+/// The coupling extension the parameters choose (README, "Beyond the paper"): `None`, the
+/// paper's law, unless `adapt_coupling` is set; the gains are checked either way.
+pub fn coupling(
+    adapt_coupling: f64,
+    gamma_beta: f64,
+    gamma_mu: f64,
+    radius: f64,
+) -> Result<Option<Coupling>, String> {
+    let coupling = Coupling { gamma_beta, gamma_mu, radius };
+    coupling.validate().map_err(crate::catalogue::named)?;
+    Ok((adapt_coupling != 0.0).then_some(coupling))
+}
 
 /// The integrator the parameters `solver` (0 RK4, 1 Dormand-Prince 5(4)) and `h_max` (0:
 /// automatic) choose, with the experiment's `tolerance` and the step size `carried` from

@@ -469,22 +469,28 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), Fault> {
-        self.require(Func::GetInteger)?;
-        self.refresh()?;
-        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            self.variable(*vr, "Integer")?;
-            *out = self.core.model.values()[*vr as usize] as i32;
-        }
-        Ok(())
+        self.get_stored(Func::GetInteger, "Integer", vrs, values, |x| x as i32)
     }
 
     /// fmi2GetBoolean: fmi2True (1) or fmi2False (0).
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), Fault> {
-        self.require(Func::GetBoolean)?;
+        self.get_stored(Func::GetBoolean, "Boolean", vrs, values, |x| i32::from(x != 0.0))
+    }
+
+    /// An Integer or Boolean Get: each value of `type_name`, as `read` turns it into C's int.
+    fn get_stored(
+        &mut self,
+        func: Func,
+        type_name: &str,
+        vrs: &[u32],
+        values: &mut [i32],
+        read: fn(f64) -> i32,
+    ) -> Result<(), Fault> {
+        self.require(func)?;
         self.refresh()?;
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            self.variable(*vr, "Boolean")?;
-            *out = i32::from(self.core.model.values()[*vr as usize] != 0.0);
+            self.variable(*vr, type_name)?;
+            *out = read(self.core.model.values()[*vr as usize]);
         }
         Ok(())
     }
@@ -549,23 +555,36 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Fault> {
-        self.require(Func::SetInteger)?;
-        let mut tunes = false;
-        for (vr, x) in vrs.iter().zip(values) {
-            tunes |= self.check_set(*vr, "Integer", *x as f64)?.causality == Causality::Parameter;
-        }
-        self.store(vrs.iter().copied().zip(values.iter().map(|x| *x as f64)), tunes)
+        self.set_stored(Func::SetInteger, "Integer", vrs, values, f64::from)
     }
 
     /// fmi2SetBoolean: any nonzero fmi2Boolean is fmi2True, as in C.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Fault> {
-        self.require(Func::SetBoolean)?;
-        let as_real = |b: &i32| if *b != 0 { 1.0 } else { 0.0 };
+        self.set_stored(
+            Func::SetBoolean,
+            "Boolean",
+            vrs,
+            values,
+            |b| if b != 0 { 1.0 } else { 0.0 },
+        )
+    }
+
+    /// An Integer or Boolean Set: all values checked, as `stored` turns them into the value
+    /// array's f64, before any is stored.
+    fn set_stored(
+        &mut self,
+        func: Func,
+        type_name: &str,
+        vrs: &[u32],
+        values: &[i32],
+        stored: fn(i32) -> f64,
+    ) -> Result<(), Fault> {
+        self.require(func)?;
         let mut tunes = false;
-        for (vr, b) in vrs.iter().zip(values) {
-            tunes |= self.check_set(*vr, "Boolean", as_real(b))?.causality == Causality::Parameter;
+        for (vr, x) in vrs.iter().zip(values) {
+            tunes |= self.check_set(*vr, type_name, stored(*x))?.causality == Causality::Parameter;
         }
-        self.store(vrs.iter().copied().zip(values.iter().map(as_real)), tunes)
+        self.store(vrs.iter().copied().zip(values.iter().map(|x| stored(*x))), tunes)
     }
 
     /// fmi2DoStep (section 4.2.2).

@@ -124,20 +124,24 @@ impl Variable {
         self
     }
 
+    /// A fixed parameter of kind `kind`.
+    const fn fixed_parameter(
+        name: &'static str,
+        kind: VariableKind,
+        description: &'static str,
+    ) -> Self {
+        let (causality, variability) = (Causality::Parameter, Variability::Fixed);
+        Self { name, description, causality, variability, kind, role: Role::Plain }
+    }
+
     /// A fixed Integer parameter with bounds.
     pub const fn integer_parameter(
         name: &'static str,
         (start, min, max): (i32, i32, i32),
         description: &'static str,
     ) -> Self {
-        Self {
-            name,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            kind: VariableKind::Integer { start: Some(start), min, max },
-            role: Role::Plain,
-        }
+        let kind = VariableKind::Integer { start: Some(start), min, max };
+        Self::fixed_parameter(name, kind, description)
     }
 
     /// A fixed Boolean parameter.
@@ -146,14 +150,7 @@ impl Variable {
         start: bool,
         description: &'static str,
     ) -> Self {
-        Self {
-            name,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            kind: VariableKind::Boolean { start: Some(start) },
-            role: Role::Plain,
-        }
+        Self::fixed_parameter(name, VariableKind::Boolean { start: Some(start) }, description)
     }
 
     /// A continuous Real input.
