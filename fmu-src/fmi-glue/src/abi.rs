@@ -1,7 +1,8 @@
-//! The C ABI (FMI 2.0, section 2.1): the only module with `unsafe` code and raw pointers.
-//! [`export_fmi2!`](crate::export_fmi2) emits one `extern "C"` trampoline per FMI function;
-//! each delegates to a function here that checks its pointers, catches panics, and hands
-//! safe Rust types to [`Instance`].
+//! The C ABI of FMI 2.0 (section 2.1): with [`crate::abi3`] (FMI 3.0) the only modules with
+//! `unsafe` code and raw pointers. [`export_fmi2!`](crate::export_fmi2) emits one
+//! `extern "C"` trampoline per FMI function; each delegates to a function here that checks
+//! its pointers, catches panics, and hands safe Rust types to [`Instance`]. The instance
+//! table, the call guard and the pointer checks here serve both standards.
 //!
 //! # Safety
 //! Every `pub unsafe fn` here has the contract of the FMI function it implements (FMI 2.0,
@@ -17,7 +18,7 @@ use std::sync::atomic::{AtomicU8, AtomicUsize, Ordering};
 
 use super::instance::{self, Fault, Instance, Log, Status};
 use super::saved::Handle;
-use super::state::Func;
+use super::state::{Func, Standard};
 use super::Model;
 
 pub type Component = *mut c_void;
@@ -62,36 +63,58 @@ impl From<instance::EventInfo> for EventInfo {
     }
 }
 
-/// The importer's logger, its componentEnvironment and a copy of the instance name.
+/// fmi3LogMessageCallback: (instanceEnvironment, status, category, message), FMI 3.0
+/// section 2.3.1.
+pub type LogMessageFn = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
+/// The importer's logger and its environment pointer (FMI 2.0: also a copy of the
+/// instance name; FMI 3.0: whether loggingOn allows any call).
 #[derive(Clone)]
-pub struct LogSink {
-    logger: Option<LoggerFn>,
-    env: *mut c_void,
-    name: CString,
+pub enum LogSink {
+    Fmi2 { logger: Option<LoggerFn>, env: *mut c_void, name: CString },
+    Fmi3 { logger: Option<LogMessageFn>, env: *mut c_void, logging_on: bool },
 }
 
-fn c_string(s: &str) -> CString {
+pub(crate) fn c_string(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).unwrap_or_default()
 }
 
 impl Log for LogSink {
-    /// Sends one message; `%` is doubled because the message is the logger's format string.
+    /// Sends one message. FMI 2.0: `%` is doubled because the message is the logger's
+    /// format string; FMI 3.0: `#` is doubled, its escape character (`#vr#` names a
+    /// variable).
     fn emit(&self, status: Status, category: &str, message: &str) {
-        if let Some(logger) = self.logger {
-            let category = c_string(category);
-            let message = c_string(&message.replace('%', "%%"));
-            let status = status as c_int;
-            // SAFETY: the importer promised a valid logger; every string is NUL-terminated
-            // and outlives the call.
-            unsafe {
-                logger(self.env, self.name.as_ptr(), status, category.as_ptr(), message.as_ptr())
+        let category = c_string(category);
+        let status = status as c_int;
+        match self {
+            LogSink::Fmi2 { logger: Some(logger), env, name } => {
+                let message = c_string(&message.replace('%', "%%"));
+                // SAFETY: the importer promised a valid logger; every string is
+                // NUL-terminated and outlives the call.
+                unsafe { logger(*env, name.as_ptr(), status, category.as_ptr(), message.as_ptr()) }
             }
+            LogSink::Fmi3 { logger: Some(logger), env, .. } => {
+                let message = c_string(&message.replace('#', "##"));
+                // SAFETY: as above
+                unsafe { logger(*env, status, category.as_ptr(), message.as_ptr()) }
+            }
+            _ => {}
+        }
+    }
+}
+
+impl LogSink {
+    /// For messages outside an instance's own logging (a refused overlapping call): FMI
+    /// 3.0 calls no logger when loggingOn was false.
+    fn emit_outside(&self, status: Status, category: &str, message: &str) {
+        if !matches!(self, LogSink::Fmi3 { logging_on: false, .. }) {
+            self.emit(status, category, message);
         }
     }
 }
 
 /// A borrowed C string; `None` for NULL or invalid UTF-8.
-unsafe fn str_arg<'a>(p: *const c_char) -> Option<&'a str> {
+pub(crate) unsafe fn str_arg<'a>(p: *const c_char) -> Option<&'a str> {
     if p.is_null() {
         None
     } else {
@@ -100,7 +123,7 @@ unsafe fn str_arg<'a>(p: *const c_char) -> Option<&'a str> {
 }
 
 /// `n` elements at `p`; `None` for a NULL or misaligned pointer with n > 0.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if p.is_null() || !p.is_aligned() || n > isize::MAX as usize / size_of::<T>() {
@@ -110,7 +133,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     }
 }
 
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if p.is_null() || !p.is_aligned() || n > isize::MAX as usize / size_of::<T>() {
@@ -121,7 +144,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
 }
 
 #[cold]
-fn null(what: &str) -> Fault {
+pub(crate) fn null(what: &str) -> Fault {
     Fault::Refused(format!("{what} is NULL, misaligned or too long"))
 }
 
@@ -143,8 +166,10 @@ struct Shell<M> {
     kind: u64,
     /// 1 + the [`Func`] running on the instance (as u8), 0 when idle
     running: AtomicU8,
-    /// the instance's logger, for refusing an overlapping call (the instance is busy)
+    /// the instance's logger and standard, for refusing an overlapping call (the instance
+    /// is busy)
     log: LogSink,
+    standard: Standard,
     instance: UnsafeCell<Instance<M>>,
 }
 
@@ -222,7 +247,7 @@ unsafe fn shell<'a, M: Model>(c: Component) -> Option<&'a Shell<M>> {
 /// fmi2Error, a panic fmi2Fatal. A call while another runs on the same instance (from
 /// the logger callback, or from another thread) is refused with fmi2Error: an instance's
 /// functions must not overlap (section 2.1.2), and the running call is unaffected.
-unsafe fn call<M: Model>(
+pub(crate) unsafe fn call<M: Model>(
     c: Component,
     func: Func,
     f: impl FnOnce(&mut Instance<M>) -> Result<(), Fault>,
@@ -257,16 +282,17 @@ unsafe fn call<M: Model>(
 
 #[cold]
 fn overlapping<M>(shell: &Shell<M>, func: Func, running: u8) {
+    let standard = shell.standard;
     let other = Func::ALL.iter().find(|g| **g as u8 + 1 == running);
-    let other = other.map_or("another function", |g| g.name());
+    let other = other.map_or("another function", |g| g.name(standard));
     let msg = format!(
         "{}: called while {other} runs on this instance (from the logger callback or another \
-         thread); calls on one instance must not overlap (section 2.1.2); refused, the \
-         running call is unaffected",
-        func.name()
+         thread); calls on one instance must not overlap; refused, the running call is \
+         unaffected",
+        func.name(standard)
     );
-    let _ =
-        catch_unwind(AssertUnwindSafe(|| shell.log.emit(Status::Error, "logStatusError", &msg)));
+    let emit = || shell.log.emit_outside(Status::Error, "logStatusError", &msg);
+    let _ = catch_unwind(AssertUnwindSafe(emit));
 }
 
 pub unsafe fn instantiate<M: Model>(
@@ -279,54 +305,69 @@ pub unsafe fn instantiate<M: Model>(
     let result = catch_unwind(AssertUnwindSafe(|| {
         let cb = callbacks.as_ref()?;
         let instance_name = str_arg(name);
-        let log = LogSink {
+        let log = LogSink::Fmi2 {
             logger: cb.logger,
             env: cb.component_environment,
             name: c_string(instance_name.unwrap_or("?")),
         };
-        if instance_name.is_none_or(str::is_empty) {
-            log.emit(
-                Status::Error,
-                "logStatusError",
-                "fmi2Instantiate: instanceName is NULL or empty",
-            );
-            return None;
-        }
         let guid = (!guid.is_null()).then(|| str_arg(guid).unwrap_or("<not UTF-8>"));
-        match Instance::<M>::new(Box::new(log.clone()), fmu_type, guid, logging_on != 0) {
-            Ok(inst) => {
-                let shell = Box::into_raw(Box::new(Shell {
-                    handle: AtomicUsize::new(0),
-                    kind: kind::<M>(),
-                    running: AtomicU8::new(0),
-                    log,
-                    instance: UnsafeCell::new(inst),
-                }));
-                match components::insert(shell as *mut c_void) {
-                    Some((_, handle)) => {
-                        // SAFETY: the shell was just allocated and is in the table
-                        (*shell).handle.store(handle, Ordering::Relaxed);
-                        Some(std::ptr::without_provenance_mut(handle))
-                    }
-                    None => {
-                        let shell = Box::from_raw(shell);
-                        let msg = format!(
-                            "fmi2Instantiate: {} instances of this FMU are alive in this \
-                             process: free some",
-                            components::SLOTS
-                        );
-                        shell.log.emit(Status::Error, "logStatusError", &msg);
-                        None
-                    }
-                }
-            }
-            Err((log, msg)) => {
-                log.emit(Status::Error, "logStatusError", &format!("fmi2Instantiate: {msg}"));
-                None
-            }
-        }
+        let new = |log| Instance::<M>::new(log, fmu_type, guid, logging_on != 0);
+        make_shell::<M>(log, Standard::Fmi2, instance_name, new)
     }));
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
+}
+
+/// The instance `new` makes, in a shell in the table, as the handle an importer gets;
+/// `None` (NULL) with the reason logged for an empty name, a refused instantiation or a
+/// full table. Both standards' fmi*Instantiate* end here.
+pub(crate) fn make_shell<M: Model>(
+    log: LogSink,
+    standard: Standard,
+    instance_name: Option<&str>,
+    new: impl FnOnce(Box<dyn Log>) -> Result<Instance<M>, (Box<dyn Log>, String)>,
+) -> Option<Component> {
+    let prefix = match standard {
+        Standard::Fmi2 => "fmi2Instantiate",
+        Standard::Fmi3 => "fmi3Instantiate",
+    };
+    if instance_name.is_none_or(|n| n.trim().is_empty()) {
+        let msg = format!("{prefix}: instanceName is NULL, empty or blank");
+        log.emit(Status::Error, "logStatusError", &msg);
+        return None;
+    }
+    match new(Box::new(log.clone())) {
+        Ok(inst) => {
+            let shell = Box::into_raw(Box::new(Shell {
+                handle: AtomicUsize::new(0),
+                kind: kind::<M>(),
+                running: AtomicU8::new(0),
+                log,
+                standard,
+                instance: UnsafeCell::new(inst),
+            }));
+            match components::insert(shell as *mut c_void) {
+                Some((_, handle)) => {
+                    // SAFETY: the shell was just allocated and is in the table
+                    unsafe { (*shell).handle.store(handle, Ordering::Relaxed) };
+                    Some(std::ptr::without_provenance_mut(handle))
+                }
+                None => {
+                    // SAFETY: the shell was just allocated and never handed out
+                    let shell = unsafe { Box::from_raw(shell) };
+                    let msg = format!(
+                        "{prefix}: {} instances of this FMU are alive in this process: free some",
+                        components::SLOTS
+                    );
+                    shell.log.emit(Status::Error, "logStatusError", &msg);
+                    None
+                }
+            }
+        }
+        Err((log, msg)) => {
+            log.emit(Status::Error, "logStatusError", &format!("{prefix}: {msg}"));
+            None
+        }
+    }
 }
 
 /// fmi2FreeInstance: also frees every FMU state the instance still holds. NULL, a freed or

@@ -1,7 +1,9 @@
 //! The glue's own test model, Dahlquist's `x' = -k x`, solved exactly over each step: the
 //! glue's state machines, refusals, rollback and FMU states are tested on it, without any
-//! robot. Its event indicator `x - x_end` ends a Model Exchange run where x falls to x_end;
-//! the Boolean `held` stops the decay.
+//! robot. Its event indicator `x - x_end` ends a Model Exchange run where x falls to x_end,
+//! and a Co-Simulation step stops there (the edge of the model's domain); steps longer than
+//! [`BUDGET`] stop after it, and longer than [`LONGEST`] are refused at their start (shorter
+//! steps would pass); the Boolean `held` stops the decay.
 
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
@@ -28,6 +30,11 @@ pub struct Dahlquist {
     values: [f64; VARIABLES.len()],
     x: [f64; 1],
 }
+
+/// A step stops after this many seconds (as a solver's budget), its state valid there.
+pub const BUDGET: f64 = 10.0;
+/// A longer step is refused before it starts.
+pub const LONGEST: f64 = 100.0;
 
 impl Dahlquist {
     fn rate(&self) -> f64 {
@@ -85,8 +92,24 @@ impl Model for Dahlquist {
     }
 
     fn step(&mut self, h: f64, _: f64) -> Result<(), StepFailure> {
-        self.x[0] *= (-self.rate() * h).exp();
+        let retry = |advanced, message| Err(StepFailure { advanced, message, retry: true });
+        if h > LONGEST {
+            return retry(0.0, format!("a step of {h} s is longer than {LONGEST} s"));
+        }
+        let (span, rate, end) = (h.min(BUDGET), self.rate(), self.values[const { at("x_end") }]);
+        let x = self.x[0] * (-rate * span).exp();
+        if end > 0.0 && self.x[0] > end && x <= end {
+            let advanced = (self.x[0] / end).ln() / rate;
+            self.x[0] = end;
+            self.store();
+            let message = "x reached x_end".into();
+            return Err(StepFailure { advanced, message, retry: false });
+        }
+        self.x[0] = x;
         self.store();
+        if span < h {
+            return retry(span, format!("the step's budget ends after {BUDGET} s"));
+        }
         Ok(())
     }
 
@@ -109,7 +132,7 @@ impl Model for Dahlquist {
 mod tests {
     use super::*;
     use crate::instance::Silent;
-    use crate::instance::{EventInfo, LAST_SUCCESSFUL_TIME};
+    use crate::instance::{EventInfo, StepEnd, LAST_SUCCESSFUL_TIME};
     use crate::saved::Handle;
     use crate::state::{Func, Interface, State};
     use crate::{description, Fault, Instance};
@@ -356,9 +379,9 @@ mod tests {
         i.do_step(0.0, 0.5).unwrap();
         let h = i.get_fmu_state(None).unwrap();
         let bytes = serialized(&i, h);
-        // layout of serialize.rs: header, GUID, interface, state, flags, time, stop,
-        // tolerance, values
-        let flags = 8 + 4 + 8 + 4 + Dahlquist::INFO.guid.len() + 2;
+        // layout of serialize.rs: header, GUID, interface, standard, state, flags, time,
+        // stop, tolerance, values
+        let flags = 8 + 4 + 8 + 4 + Dahlquist::INFO.guid.len() + 3;
         let tolerance = flags + 1 + 8 + 8;
         let first_value = tolerance + 8 + 4;
         let forge = |at: usize, patch: &[u8]| {
@@ -382,7 +405,7 @@ mod tests {
         assert!(refused(b).contains("tolerance = -1.0 in the state"));
         let held = first_value + 8 * 3; // after k, x0 and x_end
         let half = refused(forge(held, &0.5f64.to_le_bytes()));
-        assert!(half.contains("held = 0.5 is neither fmi2False (0) nor fmi2True (1)"), "{half}");
+        assert!(half.contains("held = 0.5 is neither false (0) nor true (1)"), "{half}");
         assert_eq!(i.saved_states(), 1, "no forged state was kept");
         assert!(i.deserialize(&forge(k, &2.0f64.to_le_bytes()), None).is_ok(), "a valid k");
     }
@@ -547,5 +570,133 @@ mod tests {
         let me = Instance::<Constant>::new(Box::new(Silent), 0, guid, false);
         assert!(me.err().unwrap().1.contains("offers Co-Simulation only"));
         assert!(Instance::<Constant>::new(Box::new(Silent), 1, guid, false).is_ok());
+    }
+
+    fn instance3(interface: Interface, options: (bool, bool)) -> Instance<Dahlquist> {
+        let token = Some(Dahlquist::INFO.guid);
+        Instance::new_fmi3(Box::new(Silent), interface, token, false, options).ok().unwrap()
+    }
+
+    fn initialized3(interface: Interface, options: (bool, bool)) -> Instance<Dahlquist> {
+        let mut i = instance3(interface, options);
+        i.enter_initialization_mode_with(None, 0.0, Some(1000.0)).unwrap();
+        i.exit_initialization_mode().unwrap();
+        i
+    }
+
+    /// fmi3DoStep of a whole step: the exact solution, lastSuccessfulTime = t + h, no flags;
+    /// time (value reference after the model's variables) reads the instance's time.
+    #[test]
+    fn fmi3_co_simulation_steps_follow_the_exact_solution_and_report_the_time() {
+        let mut i = initialized3(Interface::CoSimulation, (false, false));
+        assert_eq!(i.state(), State::StepComplete, "Step Mode without eventModeUsed");
+        let mut end = StepEnd::default();
+        i.do_step_fmi3(0.0, 0.5, &mut end).unwrap();
+        assert_eq!(end, StepEnd { last_successful_time: 0.5, ..StepEnd::default() });
+        assert!((real(&mut i, "x") - (-0.5f64).exp()).abs() < 1e-15);
+        let mut t = [0.0];
+        i.get_real(&[Instance::<Dahlquist>::TIME], &mut t).unwrap();
+        assert_eq!(t, [0.5]);
+    }
+
+    /// The edge of the domain ends an FMI 3.0 step with terminateSimulation at the time
+    /// x reached x_end (ln 2 for x0 = 1, x_end = 1/2, k = 1), earlyReturn only when allowed.
+    #[test]
+    fn fmi3_a_step_to_the_domain_edge_terminates_at_the_time_reached() {
+        for early in [false, true] {
+            let mut i = instance3(Interface::CoSimulation, (false, early));
+            i.set_real(&[vr("x_end")], &[0.5]).unwrap();
+            i.enter_initialization_mode_with(None, 0.0, None).unwrap();
+            i.exit_initialization_mode().unwrap();
+            let mut end = StepEnd::default();
+            let r = i.do_step_fmi3(0.0, 1.0, &mut end);
+            assert!(matches!(r, Err(Fault::Warning(m)) if m.contains("terminateSimulation")));
+            assert!(end.terminate_simulation && end.early_return == early);
+            assert!((end.last_successful_time - 2f64.ln()).abs() < 1e-15);
+            assert!(i.terminate().is_ok(), "the importer then terminates");
+        }
+    }
+
+    /// fmi3Discard leaves the FMU as before the call (section 4.2.1): a step refused at its
+    /// start is fmi3Discard; one stopped midway returns early when allowed, else fmi3Error
+    /// (the FMU is not where the importer thinks), which enters Terminated.
+    #[test]
+    fn fmi3_a_step_that_ends_short_is_discard_early_return_or_error() {
+        let mut i = initialized3(Interface::CoSimulation, (false, false));
+        let mut end = StepEnd::default();
+        let r = i.do_step_fmi3(0.0, 2.0 * LONGEST, &mut end);
+        assert!(matches!(r, Err(Fault::Discard(_))));
+        assert_eq!((end.last_successful_time, real(&mut i, "x")), (0.0, 1.0));
+        let r = i.do_step_fmi3(0.0, 2.0 * BUDGET, &mut end);
+        assert!(matches!(r, Err(Fault::Error(m)) if m.contains("earlyReturnAllowed is false")));
+        let mut early = initialized3(Interface::CoSimulation, (false, true));
+        let r = early.do_step_fmi3(0.0, 2.0 * BUDGET, &mut end);
+        assert!(matches!(r, Err(Fault::Warning(m)) if m.contains("returned early")));
+        assert!(end.early_return && !end.terminate_simulation);
+        assert_eq!(end.last_successful_time, BUDGET);
+        let mut next = StepEnd::default();
+        early.do_step_fmi3(BUDGET, 1.0, &mut next).unwrap();
+        assert_eq!(next.last_successful_time, BUDGET + 1.0);
+    }
+
+    /// Any fmi3Error enters Terminated (section 2.3.1), from which getters still answer
+    /// and fmi3Reset recovers; an FMI 2.0 refusal leaves the state as it was.
+    #[test]
+    fn fmi3_an_error_enters_terminated_and_reset_recovers() {
+        let mut i = initialized3(Interface::CoSimulation, (false, false));
+        let r = i.get_real(&[99], &mut [0.0]);
+        assert_eq!(i.finish(Func::GetReal, r), crate::instance::Status::Error);
+        assert_eq!(i.state(), State::Terminated);
+        assert_eq!(real(&mut i, "x"), 1.0, "values readable for debugging");
+        assert!(i.require(Func::DoStep).is_err());
+        i.reset().unwrap();
+        assert_eq!(i.state(), State::Instantiated);
+        let mut two = initialized(Interface::CoSimulation);
+        let r = two.get_real(&[99], &mut [0.0]);
+        two.finish(Func::GetReal, r);
+        assert_eq!(two.state(), State::StepComplete);
+    }
+
+    /// With eventModeUsed, initialization ends in Event Mode; fmi3UpdateDiscreteStates
+    /// needs nothing, fmi3EnterStepMode goes on, and fmi3EnterEventMode is allowed from Step
+    /// Mode; without it fmi3EnterEventMode is refused.
+    #[test]
+    fn fmi3_co_simulation_event_mode_only_with_event_mode_used() {
+        let mut i = initialized3(Interface::CoSimulation, (true, false));
+        assert_eq!(i.state(), State::EventMode);
+        let mut e = EventInfo::default();
+        i.new_discrete_states(&mut e).unwrap();
+        assert_eq!(e, EventInfo::default());
+        i.enter_step_mode().unwrap();
+        i.do_step_fmi3(0.0, 0.1, &mut StepEnd::default()).unwrap();
+        i.enter_event_mode().unwrap();
+        let mut plain = initialized3(Interface::CoSimulation, (false, false));
+        let r = plain.enter_event_mode();
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("eventModeUsed")));
+    }
+
+    /// A state taken through one standard is refused by an instance of the other, however
+    /// it travels (FMU state or serialized bytes).
+    #[test]
+    fn a_state_of_the_other_standard_is_refused() {
+        let mut two = initialized(Interface::CoSimulation);
+        let mut three = initialized3(Interface::CoSimulation, (false, false));
+        let saved = two.get_fmu_state(None).unwrap();
+        let r = three.deserialize(&serialized(&two, saved), None);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("through Fmi2")));
+        let saved = three.get_fmu_state(None).unwrap();
+        let bytes = serialized(&three, saved);
+        let mut fresh = instance3(Interface::CoSimulation, (false, false));
+        let h = fresh.deserialize(&bytes, None).unwrap();
+        fresh.set_fmu_state(h).unwrap();
+        assert_eq!(fresh.state(), State::StepComplete);
+    }
+
+    /// fmi3GetNumberOf*: the same counts as the model description's.
+    #[test]
+    fn fmi3_model_exchange_counts_states_and_event_indicators() {
+        let i = instance3(Interface::ModelExchange, (true, true));
+        assert_eq!(i.number_of_continuous_states(), Ok(1));
+        assert_eq!(i.number_of_event_indicators(), Ok(1));
     }
 }

@@ -1,16 +1,18 @@
-//! The safe implementation of every FMI 2.0 function (Co-Simulation and Model Exchange) for
-//! a [`Model`].
+//! The safe implementation of every FMI 2.0 and FMI 3.0 function (Co-Simulation and Model
+//! Exchange) for a [`Model`]: one instance type, whose [`Standard`] names its functions and
+//! states and picks the few rules that differ.
 //! Each method checks the state machine first, then its arguments, and changes nothing when
-//! it refuses. [`Instance::finish`] is the one place a result becomes an fmi2Status.
+//! it refuses. [`Instance::finish`] is the one place a result becomes a status.
 
 use model_description::Causality;
 
 use super::saved::{Handle, Saved};
-use super::state::{Func, Interface, State};
+use super::state::{Func, Interface, Standard, State};
 use super::variables::{event_indicators, states_and_derivatives, with_start_values, Variable};
-use super::{Model, Phase, LOG_CATEGORIES};
+use super::{Model, Phase, StepFailure, LOG_CATEGORIES};
 
-/// fmi2Status (section 2.1.3).
+/// fmi2Status (FMI 2.0 section 2.1.3) and fmi3Status (FMI 3.0 section 2.2.3): the same
+/// codes, without FMI 2.0's fmi2Pending, which this FMU never returns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 #[repr(i32)]
 pub enum Status {
@@ -49,6 +51,9 @@ pub enum Fault {
     /// fmi2Reset or fmi2SetFMUstate recover.
     Error(String),
     /// An internal bug (fmi2Fatal): only fmi2FreeInstance is left.
+    ///
+    /// Under FMI 3.0 a Refused or Error call enters Terminated (section 2.3.1), from which
+    /// fmi3Reset or fmi3SetFMUState recover.
     Fatal(String),
 }
 
@@ -85,6 +90,7 @@ pub struct EventInfo {
 #[derive(Clone)]
 pub struct Core<M> {
     pub(super) interface: Interface,
+    pub(super) standard: Standard,
     pub(super) model: M,
     pub(super) state: State,
     pub(super) time: f64,
@@ -100,9 +106,10 @@ pub struct Core<M> {
 }
 
 impl<M: Model> Core<M> {
-    pub(super) fn fresh(interface: Interface) -> Self {
+    pub(super) fn fresh(interface: Interface, standard: Standard) -> Self {
         Core {
             interface,
+            standard,
             model: with_start_values(),
             state: State::Instantiated,
             time: 0.0,
@@ -156,8 +163,22 @@ fn non_finite<M: Model>(values: &[f64]) -> Result<(), String> {
     Err(format!("{name} = {} is not finite (the model overflowed)", values[k]))
 }
 
+/// How an FMI 3.0 Co-Simulation step ended (the out-arguments of fmi3DoStep, section
+/// 4.2.1); `Default` for FMI 2.0 and for a step that reached its end.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepEnd {
+    pub event_handling_needed: bool,
+    pub terminate_simulation: bool,
+    pub early_return: bool,
+    pub last_successful_time: f64,
+}
+
 pub struct Instance<M> {
     core: Core<M>,
+    /// FMI 3.0 Co-Simulation: the importer handles events (fmi3InstantiateCoSimulation)
+    event_mode_used: bool,
+    /// FMI 3.0 Co-Simulation: fmi3DoStep may return early
+    early_return_allowed: bool,
     log: Box<dyn Log>,
     /// bit i enables LOG_CATEGORIES[i]
     categories: u8,
@@ -216,7 +237,6 @@ impl<M: Model> Instance<M> {
         guid: Option<&str>,
         logging_on: bool,
     ) -> Result<Self, (Box<dyn Log>, String)> {
-        let want = M::INFO.guid;
         let interface = match interface_type {
             0 => Interface::ModelExchange,
             1 => Interface::CoSimulation,
@@ -226,19 +246,55 @@ impl<M: Model> Instance<M> {
                 return Err((log, msg));
             }
         };
-        match guid {
-            Some(g) if g == want => {}
-            Some(g) => return Err((log, format!("GUID {g} does not match this FMU's {want}"))),
-            None => return Err((log, "fmuGUID is NULL".into())),
+        let guid = guid.ok_or("fmuGUID is NULL");
+        Self::build(log, interface, Standard::Fmi2, guid, logging_on)
+    }
+
+    /// fmi3InstantiateModelExchange and fmi3InstantiateCoSimulation (FMI 3.0 section
+    /// 2.3.1): refuses a foreign instantiation token; this FMU has an Event Mode in
+    /// Co-Simulation (`hasEventMode`), so `event_mode_used` may be either.
+    pub fn new_fmi3(
+        log: Box<dyn Log>,
+        interface: Interface,
+        token: Option<&str>,
+        logging_on: bool,
+        (event_mode_used, early_return_allowed): (bool, bool),
+    ) -> Result<Self, (Box<dyn Log>, String)> {
+        let token = token.ok_or("instantiationToken is NULL");
+        let mut inst = Self::build(log, interface, Standard::Fmi3, token, logging_on)?;
+        let cs = interface == Interface::CoSimulation;
+        (inst.event_mode_used, inst.early_return_allowed) =
+            (cs && event_mode_used, cs && early_return_allowed);
+        Ok(inst)
+    }
+
+    fn build(
+        log: Box<dyn Log>,
+        interface: Interface,
+        standard: Standard,
+        token: Result<&str, &str>,
+        logging_on: bool,
+    ) -> Result<Self, (Box<dyn Log>, String)> {
+        let want = M::INFO.guid;
+        let what = match standard {
+            Standard::Fmi2 => "GUID",
+            Standard::Fmi3 => "instantiationToken",
+        };
+        match token {
+            Ok(g) if g == want => {}
+            Ok(g) => return Err((log, format!("{what} {g} does not match this FMU's {want}"))),
+            Err(e) => return Err((log, e.into())),
         }
         let states = states_and_derivatives(M::VARIABLES);
         if interface == Interface::ModelExchange && states.is_empty() {
-            let msg =
-                "fmuType = 0: this FMU has no continuous states and offers Co-Simulation only";
+            let msg = "Model Exchange: this FMU has no continuous states and offers \
+                       Co-Simulation only";
             return Err((log, msg.into()));
         }
         Ok(Instance {
-            core: Core::fresh(interface),
+            core: Core::fresh(interface, standard),
+            event_mode_used: false,
+            early_return_allowed: false,
             log,
             categories: if logging_on { ALL_CATEGORIES } else { 0 },
             real_runs: real_runs(M::VARIABLES),
@@ -254,6 +310,10 @@ impl<M: Model> Instance<M> {
 
     pub fn interface(&self) -> Interface {
         self.core.interface
+    }
+
+    pub fn standard(&self) -> Standard {
+        self.core.standard
     }
 
     /// Maps a result to fmi2Status, logs its message and moves to the error or fatal state.
@@ -274,10 +334,18 @@ impl<M: Model> Instance<M> {
         | Fault::Discard(msg)
         | Fault::Error(msg)
         | Fault::Fatal(msg)) = &fault;
-        self.log(status, &format!("{}: {msg}", func.name()));
+        self.log(status, &format!("{}: {msg}", func.name(self.core.standard)));
+        let fmi3 = self.core.standard == Standard::Fmi3;
         match fault {
-            Fault::Error(_) if self.core.state != State::Fatal => self.core.state = State::Error,
+            _ if self.core.state == State::Fatal => {}
             Fault::Fatal(_) => self.core.state = State::Fatal,
+            // FMI 3.0 section 2.3.1: any fmi3Error enters Terminated; its getters then show
+            // the values as they are, for debugging
+            Fault::Error(_) | Fault::Refused(_) if fmi3 => {
+                self.core.state = State::Terminated;
+                self.core.dirty = false;
+            }
+            Fault::Error(_) => self.core.state = State::Error,
             _ => {}
         }
         status
@@ -286,18 +354,21 @@ impl<M: Model> Instance<M> {
     /// A panic caught at the C boundary: the instance can only be freed now.
     pub fn panicked(&mut self, func: Func, what: &str) -> Status {
         self.core.state = State::Fatal;
-        let msg =
-            format!("{}: internal error (panic: {what}); the instance is unusable", func.name());
+        let name = func.name(self.core.standard);
+        let msg = format!("{name}: internal error (panic: {what}); the instance is unusable");
         self.log(Status::Fatal, &msg);
         Status::Fatal
     }
 
+    /// FMI 2.0 logs errors always; FMI 3.0 only in the enabled categories (loggingOn false:
+    /// no call at all, section 2.3.1).
     fn log(&self, status: Status, msg: &str) {
         let category = match status {
             Status::Ok => EVENTS,
             s => s as usize - 1,
         };
-        if status >= Status::Error || self.categories & (1 << category) != 0 {
+        let always = status >= Status::Error && self.core.standard == Standard::Fmi2;
+        if always || self.categories & (1 << category) != 0 {
             self.log.emit(status, LOG_CATEGORIES[category].0, msg);
         }
     }
@@ -311,27 +382,28 @@ impl<M: Model> Instance<M> {
     /// Refuses a call of the other interface, or one the current state does not allow
     /// (sections 3.2.3 and 4.2.4).
     pub fn require(&self, func: Func) -> Result<(), Fault> {
-        if let Some(wanted) = func.interface().filter(|i| *i != self.core.interface) {
+        let standard = self.core.standard;
+        if let Some(wanted) = func.interface(standard).filter(|i| *i != self.core.interface) {
             return Err(refused(format!(
                 "a {wanted:?} function, but this instance was instantiated for {:?}",
                 self.core.interface
             )));
         }
-        if func.allows(self.core.state) {
+        if func.allows(standard, self.core.state) {
             Ok(())
         } else {
             Err(refused(format!(
                 "not allowed in state {} (illegal call sequence)",
-                self.core.state.name()
+                self.core.state.name(standard)
             )))
         }
     }
 
     /// Brings derived values up to date after a Set; in the error state getters show the
-    /// values as they are, for debugging. A model that cannot be evaluated at the states a
+    /// values as they are, for debugging, and in Instantiated (FMI 3.0) the start values. A model that cannot be evaluated at the states a
     /// solver tries in continuous-time mode gives fmi2Discard (the solver may try others).
     fn refresh(&mut self) -> Result<(), Fault> {
-        if self.core.dirty && self.core.state != State::Error {
+        if self.core.dirty && !matches!(self.core.state, State::Error | State::Instantiated) {
             self.core.update().map_err(|e| match self.core.state {
                 State::ContinuousTimeMode => Fault::Discard(e),
                 _ => Fault::Error(e),
@@ -376,6 +448,17 @@ impl<M: Model> Instance<M> {
         stop: Option<f64>,
     ) -> Result<(), Fault> {
         self.require(Func::SetupExperiment)?;
+        self.experiment(tolerance, start, stop)
+    }
+
+    /// The experiment's tolerance, start and stop (fmi2SetupExperiment; the arguments of
+    /// fmi3EnterInitializationMode).
+    fn experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), Fault> {
         if let Some(tol) = tolerance {
             if !(tol.is_finite() && tol > 0.0) {
                 return Err(refused(format!("tolerance = {tol} must be finite and > 0")));
@@ -397,6 +480,19 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// fmi3EnterInitializationMode (FMI 3.0 section 2.3.2): the experiment, then
+    /// Initialization Mode.
+    pub fn enter_initialization_mode_with(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), Fault> {
+        self.require(Func::EnterInitializationMode)?;
+        self.experiment(tolerance, start, stop)?;
+        self.enter_initialization_mode()
+    }
+
     pub fn enter_initialization_mode(&mut self) -> Result<(), Fault> {
         self.require(Func::EnterInitializationMode)?;
         self.core.state = State::InitializationMode;
@@ -409,6 +505,7 @@ impl<M: Model> Instance<M> {
         self.core.dirty = true;
         self.refresh()?;
         self.core.state = match self.core.interface {
+            Interface::CoSimulation if self.event_mode_used => State::EventMode,
             Interface::CoSimulation => State::StepComplete,
             Interface::ModelExchange => State::EventMode,
         };
@@ -427,10 +524,14 @@ impl<M: Model> Instance<M> {
     /// fmi2Reset: every start value again, back to the instantiated state.
     pub fn reset(&mut self) -> Result<(), Fault> {
         self.require(Func::Reset)?;
-        self.core = Core::fresh(self.core.interface);
+        self.core = Core::fresh(self.core.interface, self.core.standard);
         self.event(|| "reset to start values".into());
         Ok(())
     }
+
+    /// The independent variable's value reference under FMI 3.0 (section 2.4.7.4: `time`,
+    /// after the model's variables); FMI 2.0 has none.
+    pub const TIME: u32 = M::VARIABLES.len() as u32;
 
     #[cold]
     fn variable(&self, vr: u32, type_name: &str) -> Result<&'static Variable, Fault> {
@@ -441,6 +542,11 @@ impl<M: Model> Instance<M> {
                 v.type_name(),
                 v.name
             ))),
+            None if vr == Self::TIME && self.core.standard == Standard::Fmi3 => {
+                Err(refused(format!(
+                    "value reference {vr} is time, the independent variable: Float64, read only"
+                )))
+            }
             None => Err(refused(format!("unknown value reference {vr}"))),
         }
     }
@@ -460,6 +566,12 @@ impl<M: Model> Instance<M> {
             let len = run_length(vrs, run);
             match store.get(start..start + len) {
                 Some(src) if len > 0 => values[..len].copy_from_slice(src),
+                _ if first == Self::TIME && self.core.standard == Standard::Fmi3 => {
+                    values[0] = self.core.time;
+                    vrs = &vrs[1..];
+                    values = &mut values[1..];
+                    continue;
+                }
                 _ => return self.variable(first, "Real").map(|_| ()),
             }
             vrs = &vrs[len..];
@@ -472,19 +584,24 @@ impl<M: Model> Instance<M> {
         self.get_stored(Func::GetInteger, "Integer", vrs, values, |x| x as i32)
     }
 
-    /// fmi2GetBoolean: fmi2True (1) or fmi2False (0).
-    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), Fault> {
-        self.get_stored(Func::GetBoolean, "Boolean", vrs, values, |x| i32::from(x != 0.0))
+    /// fmi2GetBoolean and fmi3GetBoolean: true (1) or false (0), as C's int (FMI 2.0) or
+    /// bool (FMI 3.0, one byte).
+    pub fn get_boolean<B: From<bool>>(
+        &mut self,
+        vrs: &[u32],
+        values: &mut [B],
+    ) -> Result<(), Fault> {
+        self.get_stored(Func::GetBoolean, "Boolean", vrs, values, |x| B::from(x != 0.0))
     }
 
-    /// An Integer or Boolean Get: each value of `type_name`, as `read` turns it into C's int.
-    fn get_stored(
+    /// An Integer or Boolean Get: each value of `type_name`, as `read` turns it into C's type.
+    fn get_stored<T>(
         &mut self,
         func: Func,
         type_name: &str,
         vrs: &[u32],
-        values: &mut [i32],
-        read: fn(f64) -> i32,
+        values: &mut [T],
+        read: fn(f64) -> T,
     ) -> Result<(), Fault> {
         self.require(func)?;
         self.refresh()?;
@@ -518,7 +635,7 @@ impl<M: Model> Instance<M> {
                 v.name,
                 v.causality,
                 v.variability,
-                self.core.state.name()
+                self.core.state.name(self.core.standard)
             )));
         }
         v.check_value(x).map_err(refused)?;
@@ -558,26 +675,31 @@ impl<M: Model> Instance<M> {
         self.set_stored(Func::SetInteger, "Integer", vrs, values, f64::from)
     }
 
-    /// fmi2SetBoolean: any nonzero fmi2Boolean is fmi2True, as in C.
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Fault> {
-        self.set_stored(
-            Func::SetBoolean,
-            "Boolean",
-            vrs,
-            values,
-            |b| if b != 0 { 1.0 } else { 0.0 },
-        )
+    /// fmi2SetBoolean and fmi3SetBoolean: any nonzero value is true, as in C (an FMI 3.0
+    /// bool is read as its byte, so a forged one is no undefined behaviour).
+    pub fn set_boolean<B: Copy + Into<i32>>(
+        &mut self,
+        vrs: &[u32],
+        values: &[B],
+    ) -> Result<(), Fault> {
+        self.set_stored(Func::SetBoolean, "Boolean", vrs, values, |b| {
+            if b.into() != 0 {
+                1.0
+            } else {
+                0.0
+            }
+        })
     }
 
     /// An Integer or Boolean Set: all values checked, as `stored` turns them into the value
     /// array's f64, before any is stored.
-    fn set_stored(
+    fn set_stored<T: Copy>(
         &mut self,
         func: Func,
         type_name: &str,
         vrs: &[u32],
-        values: &[i32],
-        stored: fn(i32) -> f64,
+        values: &[T],
+        stored: fn(T) -> f64,
     ) -> Result<(), Fault> {
         self.require(func)?;
         let mut tunes = false;
@@ -587,9 +709,54 @@ impl<M: Model> Instance<M> {
         self.store(vrs.iter().copied().zip(values.iter().map(|x| stored(*x))), tunes)
     }
 
-    /// fmi2DoStep (section 4.2.2).
+    /// fmi2DoStep (FMI 2.0 section 4.2.2): a step that ends short is fmi2Discard, its state
+    /// valid at fmi2LastSuccessfulTime.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Fault> {
         self.require(Func::DoStep)?;
+        let Some(failure) = self.advance(t, h)? else { return Ok(()) };
+        self.core.state = State::StepFailed;
+        self.core.wants_to_terminate = !failure.retry;
+        Err(Fault::Discard(format!(
+            "{}; the state at t = {} is valid (fmi2LastSuccessfulTime)",
+            failure.message, self.core.time
+        )))
+    }
+
+    /// fmi3DoStep (FMI 3.0 section 4.2.1), its out-arguments in `end` (written also when it
+    /// warns). fmi3Discard means the FMU is as before the call, so a step that ends short
+    /// is: an end of the model's domain, terminateSimulation with the time reached (and
+    /// earlyReturn when allowed); a step shorter ones would pass, fmi3Discard if nothing
+    /// moved, else an early return when allowed, else fmi3Error (the FMU is not where the
+    /// importer thinks). This FMU has no events: eventHandlingNeeded stays false.
+    pub fn do_step_fmi3(&mut self, t: f64, h: f64, end: &mut StepEnd) -> Result<(), Fault> {
+        self.require(Func::DoStep)?;
+        let failure = self.advance(t, h)?;
+        let reached = self.core.time;
+        *end = StepEnd { last_successful_time: reached, ..StepEnd::default() };
+        let Some(f) = failure else { return Ok(()) };
+        if f.retry && f.advanced == 0.0 {
+            return Err(Fault::Discard(format!(
+                "{}; the FMU is still at t = {reached}",
+                f.message
+            )));
+        }
+        if f.retry && !self.early_return_allowed {
+            return Err(Fault::Error(format!(
+                "{}; the step stopped at t = {reached}, and earlyReturnAllowed is false: \
+                 restore an FMU state (fmi3SetFMUState) or reset",
+                f.message
+            )));
+        }
+        end.terminate_simulation = !f.retry;
+        end.early_return = self.early_return_allowed && reached < t + h;
+        self.core.wants_to_terminate = !f.retry;
+        let what = if f.retry { "returned early" } else { "terminateSimulation" };
+        Err(Fault::Warning(format!("{}; {what} at t = {reached} (lastSuccessfulTime)", f.message)))
+    }
+
+    /// The checks and the model's step of fmi2DoStep and fmi3DoStep: `Some` failure when
+    /// the step ended short, the instance's time then where the model's state is valid.
+    fn advance(&mut self, t: f64, h: f64) -> Result<Option<StepFailure>, Fault> {
         if !(h.is_finite() && h > 0.0) {
             return Err(refused(format!("communicationStepSize = {h} must be finite and > 0")));
         }
@@ -605,7 +772,7 @@ impl<M: Model> Instance<M> {
         if let Some(stop) = self.core.stop_time {
             if t + h > stop + tol {
                 return Err(refused(format!(
-                    "a step from {t} by {h} passes the stop time {stop} set in fmi2SetupExperiment"
+                    "a step from {t} by {h} passes the stop time {stop} of the experiment"
                 )));
             }
         }
@@ -619,16 +786,11 @@ impl<M: Model> Instance<M> {
         match result {
             Ok(()) => {
                 self.core.time = t + h;
-                Ok(())
+                Ok(None)
             }
             Err(failure) => {
                 self.core.time = t + failure.advanced;
-                self.core.state = State::StepFailed;
-                self.core.wants_to_terminate = !failure.retry;
-                Err(Fault::Discard(format!(
-                    "{}; the state at t = {} is valid (fmi2LastSuccessfulTime)",
-                    failure.message, self.core.time
-                )))
+                Ok(Some(failure))
             }
         }
     }
@@ -696,6 +858,12 @@ impl<M: Model> Instance<M> {
                 saved.interface, self.core.interface
             )));
         }
+        if saved.standard != self.core.standard {
+            return Err(refused(format!(
+                "the FMU state was taken through {:?}, this instance is {:?}",
+                saved.standard, self.core.standard
+            )));
+        }
         self.core = saved.clone();
         self.event(|| format!("FMU state restored to t = {}", self.core.time));
         Ok(())
@@ -731,14 +899,43 @@ impl<M: Model> Instance<M> {
     pub fn deserialize(&mut self, bytes: &[u8], into: Option<Handle>) -> Result<Handle, Fault> {
         self.require(Func::DeSerializeFMUstate)?;
         let core = Core::from_bytes(bytes).map_err(refused)?;
+        if core.standard != self.core.standard {
+            return Err(refused(format!(
+                "the state was serialized through {:?}, this instance is {:?}",
+                core.standard, self.core.standard
+            )));
+        }
         self.keep(core, into)
     }
 
-    /// fmi2EnterEventMode.
+    /// fmi2EnterEventMode and fmi3EnterEventMode (FMI 3.0 Co-Simulation: only with
+    /// eventModeUsed, section 4.2.1).
     pub fn enter_event_mode(&mut self) -> Result<(), Fault> {
         self.require(Func::EnterEventMode)?;
+        if self.core.interface == Interface::CoSimulation && !self.event_mode_used {
+            return Err(refused("eventModeUsed was false at instantiation".into()));
+        }
         self.core.state = State::EventMode;
         Ok(())
+    }
+
+    /// fmi3EnterStepMode: from Event Mode to Step Mode (FMI 3.0 section 2.3.5).
+    pub fn enter_step_mode(&mut self) -> Result<(), Fault> {
+        self.require(Func::EnterStepMode)?;
+        self.core.state = State::StepComplete;
+        Ok(())
+    }
+
+    /// fmi3GetNumberOfContinuousStates (FMI 3.0 section 2.3.2).
+    pub fn number_of_continuous_states(&self) -> Result<usize, Fault> {
+        self.require(Func::GetNumberOfContinuousStates)?;
+        Ok(self.derivatives.len())
+    }
+
+    /// fmi3GetNumberOfEventIndicators (FMI 3.0 section 2.3.2).
+    pub fn number_of_event_indicators(&self) -> Result<usize, Fault> {
+        self.require(Func::GetNumberOfEventIndicators)?;
+        Ok(self.indicators.len())
     }
 
     /// fmi2NewDiscreteStates: this glue's models have no discrete states, so the only event

@@ -17,10 +17,14 @@
 
 #[allow(unsafe_code)]
 pub mod abi;
+#[allow(unsafe_code)]
+pub mod abi3;
 #[cfg(test)]
 mod dahlquist;
 mod export;
+mod export3;
 pub mod fmi2_types;
+pub mod fmi3_types;
 pub mod instance;
 pub mod saved;
 pub mod serialize;
@@ -28,7 +32,7 @@ pub mod state;
 pub mod variables;
 
 pub use instance::{Fault, Instance, Log, Silent};
-pub use state::Interface;
+pub use state::{Interface, Standard};
 pub use variables::{Variable, VariableKind};
 
 use model_description::{

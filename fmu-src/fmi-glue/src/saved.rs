@@ -80,7 +80,7 @@ impl<M: Model> Saved<M> {
     pub fn insert(&mut self, core: Core<M>) -> Result<Handle, String> {
         if self.states.len() >= MAX_LIVE {
             return Err(format!(
-                "this instance holds {MAX_LIVE} FMU states: free some with fmi2FreeFMUstate"
+                "this instance holds {MAX_LIVE} FMU states: free some (FreeFMUstate)"
             ));
         }
         let base = MARK | const { salt(M::INFO.guid) };
@@ -131,10 +131,10 @@ impl<M: Model> Saved<M> {
                 "it is an FMU state of another FMU, or a foreign or corrupted pointer"
             }
         } else if wide {
-            "it was freed, or belongs to another instance of this FMU (fmi2SerializeFMUstate \
+            "it was freed, or belongs to another instance of this FMU (serializing an FMU state \
              moves a state between instances)"
         } else {
-            "it was freed, or belongs to another instance of this FMU (fmi2SerializeFMUstate \
+            "it was freed, or belongs to another instance of this FMU (serializing an FMU state \
              moves a state between instances), or is a foreign or corrupted pointer"
         };
         format!("FMUstate {a:#x} is not a live FMU state of this instance: {why}")

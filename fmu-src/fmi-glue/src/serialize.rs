@@ -1,20 +1,21 @@
-//! The serialized FMU state (fmi2SerializeFMUstate, section 2.1.8): a versioned,
-//! self-checking little-endian byte format.
+//! The serialized FMU state (fmi2SerializeFMUstate, FMI 2.0 section 2.1.8;
+//! fmi3SerializeFMUState, FMI 3.0 section 2.2.6.4): one versioned, self-checking
+//! little-endian byte format for both standards, tagged with the one it was taken through.
 //!
 //! ```text
 //! magic "RSFMU2ST" | version u32 | total length u64 | GUID (u32 length + bytes)
-//! | interface u8 (0 ME, 1 CS) | FMI state u8 (index in State::ALL) | flags u8 (stop time defined, dirty, wants to terminate, initialized, tolerance defined)
+//! | interface u8 (0 ME, 1 CS) | standard u8 (2 FMI 2.0, 3 FMI 3.0) | FMI state u8 (index in State::ALL) | flags u8 (stop time defined, dirty, wants to terminate, initialized, tolerance defined)
 //! | time f64 | stop time f64 | tolerance f64 | n u32 + n settable values f64 | m u32 + m state values f64
 //! | FNV-1a 64 checksum of everything before it
 //! ```
 //! Values are bit copies, so a restored instance continues bit-identically.
 
 use super::instance::Core;
-use super::state::{Interface, State};
+use super::state::{Interface, Standard, State};
 use super::Model;
 
 const MAGIC: &[u8; 8] = b"RSFMU2ST";
-const VERSION: u32 = 3;
+const VERSION: u32 = 4;
 
 /// FNV-1a, 64 bits: the state's checksum, and (at compile time) the GUID bits of handles.
 pub(crate) const fn fnv1a(bytes: &[u8]) -> u64 {
@@ -45,6 +46,7 @@ impl<M: Model> Core<M> {
         b.extend_from_slice(&(guid.len() as u32).to_le_bytes());
         b.extend_from_slice(guid);
         b.push(self.interface as u8);
+        b.push(self.standard as u8);
         let code = State::ALL.iter().position(|s| *s == self.state).expect("listed");
         b.push(code as u8);
         let flags = self.stop_time.is_some() as u8
@@ -102,8 +104,13 @@ impl<M: Model> Core<M> {
             1 => Interface::CoSimulation,
             k => return Err(format!("invalid interface code {k}")),
         };
+        let standard = match r.take(1)?[0] {
+            2 => Standard::Fmi2,
+            3 => Standard::Fmi3,
+            k => return Err(format!("invalid FMI version code {k}")),
+        };
         let code = r.take(1)?[0];
-        let state = State::of(interface)
+        let state = State::of(interface, standard)
             .find(|s| State::ALL.get(code as usize) == Some(s) && *s != State::Fatal)
             .ok_or_else(|| format!("invalid FMI state code {code} for {interface:?}"))?;
         let flags = r.take(1)?[0];
@@ -113,7 +120,7 @@ impl<M: Model> Core<M> {
         if flags & 16 != 0 && !(tolerance.is_finite() && tolerance > 0.0) {
             return Err(format!("tolerance = {tolerance:?} in the state: a forged state"));
         }
-        let mut core = Core::<M>::fresh(interface);
+        let mut core = Core::<M>::fresh(interface, standard);
         let values = r.list()?;
         let settable: Vec<usize> =
             (0..M::VARIABLES.len()).filter(|i| M::VARIABLES[*i].is_settable()).collect();
@@ -142,7 +149,7 @@ impl<M: Model> Core<M> {
         if state != State::Error && initialized == before_end_of_init {
             return Err(format!(
                 "the state says {} and initialized = {initialized}: a forged state",
-                state.name()
+                state.name(standard)
             ));
         }
         core.state = state;

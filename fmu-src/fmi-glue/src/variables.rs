@@ -244,7 +244,7 @@ impl Variable {
                 Err(format!("{} = {x} is outside [{min}, {max}]", self.name))
             }
             VariableKind::Boolean { .. } if x != 0.0 && x != 1.0 => {
-                Err(format!("{} = {x} is neither fmi2False (0) nor fmi2True (1)", self.name))
+                Err(format!("{} = {x} is neither false (0) nor true (1)", self.name))
             }
             _ => Ok(()),
         }
