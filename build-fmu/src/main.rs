@@ -1,8 +1,11 @@
 //! `cargo run --release -p build-fmu`: for each FMU of [`FMUS`] (DiffDriveRobot,
 //! DiffDrivePlant, AdaptivePathController) builds the release library, writes and checks
 //! `modelDescription.xml`, and packs `target/fmu/<modelIdentifier>.fmu` (FMI 2.0, section
-//! 2.4: a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`),
-//! and lists the model identifiers in `target/fmu/fmus.txt` for the tests.
+//! 2.4: a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`)
+//! and `target/fmu/fmi3/<modelIdentifier>.fmu` (FMI 3.0, section 2.5: the FMI 3.0 XML and
+//! the same library under `binaries/x86_64-linux/`, since each library exports both
+//! standards' functions), and lists the model identifiers in `target/fmu/fmus.txt` for the
+//! tests.
 //!
 //! `-- --all-platforms` also cross-builds each library for every platform of
 //! [`platforms::CROSS`] (linux32, win64, win32, aarch64-linux) into the same FMU;
@@ -174,13 +177,25 @@ fn build(root: &Path, platforms: &[&Platform], fmu: &Fmu) -> Result<PathBuf> {
         libraries.push((name, build_library(root, platform, fmu.package)?));
     }
     let out = root.join("target").join("fmu");
-    fs::create_dir_all(&out).map_err(|e| e.to_string())?;
+    let out3 = out.join("fmi3");
+    fs::create_dir_all(&out3).map_err(|e| e.to_string())?;
     fs::write(out.join(format!("{identifier}.xml")), &xml).map_err(|e| e.to_string())?;
     let path = out.join(format!("{identifier}.fmu"));
     let intro = format!("{}\n{CORRECTIONS}", fmu.intro);
     let extras =
         Extras { documentation: model_description::to_html(&description, &intro), icon: ICON };
     pack(&path, &xml, &libraries, &extras)?;
+    // FMI 3.0: the same libraries under the FMI 3.0 platform folders
+    let xml3 = model_description::to_xml3(&description);
+    fs::write(out3.join(format!("{identifier}.xml")), &xml3).map_err(|e| e.to_string())?;
+    let libraries3: Libraries = platforms
+        .iter()
+        .zip(libraries)
+        .map(|(platform, (name, bytes))| {
+            (name.replacen(platform.folder, platform.fmi3_folder, 1), bytes)
+        })
+        .collect();
+    pack(&out3.join(format!("{identifier}.fmu")), &xml3, &libraries3, &extras)?;
     Ok(path)
 }
 

@@ -14,26 +14,42 @@ use std::time::Instant;
 use crate::Result;
 
 pub struct Platform {
-    /// the folder under `binaries/`
+    /// the folder under `binaries/` (FMI 2.0)
     pub folder: &'static str,
+    /// the folder under `binaries/` of the FMI 3.0 FMU (section 2.5.1.4: `<arch>-<sys>`),
+    /// which packs the same library: it exports both standards' functions
+    pub fmi3_folder: &'static str,
     /// Rust's target triple; `None` for the host build
     triple: Option<&'static str>,
     /// the C linker (rustc's default for the windows-gnu targets is the right mingw gcc)
     linker: Option<&'static str>,
 }
 
-pub const HOST: Platform = Platform { folder: "linux64", triple: None, linker: None };
+pub const HOST: Platform =
+    Platform { folder: "linux64", fmi3_folder: "x86_64-linux", triple: None, linker: None };
 
 pub const CROSS: [Platform; 4] = [
     Platform {
         folder: "linux32",
+        fmi3_folder: "x86-linux",
         triple: Some("i686-unknown-linux-gnu"),
         linker: Some("i686-linux-gnu-gcc"),
     },
-    Platform { folder: "win64", triple: Some("x86_64-pc-windows-gnu"), linker: None },
-    Platform { folder: "win32", triple: Some("i686-pc-windows-gnu"), linker: None },
+    Platform {
+        folder: "win64",
+        fmi3_folder: "x86_64-windows",
+        triple: Some("x86_64-pc-windows-gnu"),
+        linker: None,
+    },
+    Platform {
+        folder: "win32",
+        fmi3_folder: "x86-windows",
+        triple: Some("i686-pc-windows-gnu"),
+        linker: None,
+    },
     Platform {
         folder: "aarch64-linux",
+        fmi3_folder: "aarch64-linux",
         triple: Some("aarch64-unknown-linux-gnu"),
         linker: Some("aarch64-linux-gnu-gcc"),
     },

@@ -116,7 +116,7 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
     expect("fmiVersion", p.root.get("fmiVersion"), "2.0");
     expect("guid", p.root.get("guid"), md.guid);
     expect("modelIdentifier", p.cs.get("modelIdentifier"), md.model_identifier);
-    let events = md.number_of_event_indicators.to_string();
+    let events = md.number_of_event_indicators().to_string();
     expect("numberOfEventIndicators", p.root.get("numberOfEventIndicators"), &events);
     let me_written = p.me.as_ref().map(|_| "written".to_string());
     let me_declared = if md.model_exchange.is_some() { "written" } else { "absent" };
@@ -269,7 +269,7 @@ mod tests {
                 provides_directional_derivative: false,
             },
             model_exchange: None,
-            number_of_event_indicators: 0,
+            event_indicators: vec![],
             units: vec![Unit { name: "m", base: BaseUnit { m: 1, ..Default::default() } }],
             log_categories: vec![("logStatusError", "errors")],
             default_experiment: DefaultExperiment {

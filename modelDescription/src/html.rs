@@ -65,7 +65,7 @@ pub fn to_html(md: &ModelDescription, intro: &str) -> String {
             Some(_) => format!(
                 "Co-Simulation and Model Exchange (continuous states: {}, event indicators: {})",
                 md.derivative_indices().len(),
-                md.number_of_event_indicators
+                md.number_of_event_indicators()
             ),
             None => "Co-Simulation".to_string(),
         },

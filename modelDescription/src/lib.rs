@@ -1,15 +1,18 @@
 //! FMI 2.0 model description (standard, section 2.2): the types a model declares its
-//! interface with, the `modelDescription.xml` writer, and a checker that reads the XML back.
+//! interface with, the `modelDescription.xml` writer, and a checker that reads the XML back;
+//! and the FMI 3.0 `modelDescription.xml` (FMI 3.0.2, section 2.4) of the same description.
 //! Knows nothing of any particular model. An FMU declares Co-Simulation, and Model Exchange
 //! too when it has [`ModelDescription::model_exchange`] (both in one library, section 2.3).
 
 mod check;
 mod html;
 mod write;
+mod write3;
 
 pub use check::check;
 pub use html::to_html;
 pub use write::to_xml;
+pub use write3::{time_value_reference, to_xml3};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
@@ -149,8 +152,9 @@ pub struct ModelDescription {
     pub capabilities: CoSimulationCapabilities,
     /// `Some`: the FMU also offers Model Exchange, with the same modelIdentifier
     pub model_exchange: Option<ModelExchangeCapabilities>,
-    /// `numberOfEventIndicators` (section 2.2.1; FMI 2 event indicators are not variables)
-    pub number_of_event_indicators: usize,
+    /// the value references of the event indicators (FMI 2.0 counts them in
+    /// `numberOfEventIndicators`, section 2.2.1; FMI 3.0 lists them, section 2.4.8)
+    pub event_indicators: Vec<u32>,
     pub units: Vec<Unit>,
     /// (name, description)
     pub log_categories: Vec<(&'static str, &'static str)>,
@@ -160,6 +164,10 @@ pub struct ModelDescription {
 }
 
 impl ModelDescription {
+    /// `numberOfEventIndicators` (FMI 2.0, section 2.2.1).
+    pub fn number_of_event_indicators(&self) -> usize {
+        self.event_indicators.len()
+    }
     /// 1-based indices of the outputs (ModelStructure/Outputs).
     pub fn output_indices(&self) -> Vec<usize> {
         self.indices_where(|v| v.causality == Causality::Output)

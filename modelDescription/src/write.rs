@@ -4,9 +4,9 @@ use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::io;
 
-use crate::{Causality, Initial, ModelDescription, ScalarVariable, Type, Variability};
+use crate::{Causality, Initial, ModelDescription, ScalarVariable, Type, Unit, Variability};
 
-fn flag(b: bool) -> &'static str {
+pub(crate) fn flag(b: bool) -> &'static str {
     if b {
         "true"
     } else {
@@ -19,7 +19,7 @@ pub(crate) fn real(x: f64) -> String {
     format!("{x:?}")
 }
 
-fn causality(c: Causality) -> &'static str {
+pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -29,7 +29,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -39,7 +39,7 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-fn initial(i: Initial) -> &'static str {
+pub(crate) fn initial(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",
@@ -115,7 +115,7 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     let caps = &md.capabilities;
     let max_order = caps.max_output_derivative_order.to_string();
-    let event_indicators = md.number_of_event_indicators.to_string();
+    let event_indicators = md.number_of_event_indicators().to_string();
     w.create_element("fmiModelDescription")
         .with_attribute(("fmiVersion", "2.0"))
         .with_attribute(("modelName", md.model_name))
@@ -178,41 +178,14 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
                 .write_empty()?;
             w.create_element("UnitDefinitions").write_inner_content(|w| {
                 for u in &md.units {
-                    w.create_element("Unit").with_attribute(("name", u.name)).write_inner_content(
-                        |w| {
-                            let mut b = w.create_element("BaseUnit");
-                            let exps = [("kg", u.base.kg), ("m", u.base.m), ("s", u.base.s)];
-                            let exps = exps.into_iter().chain([("rad", u.base.rad)]);
-                            let text: Vec<(&str, String)> = exps
-                                .filter(|(_, e)| *e != 0)
-                                .map(|(k, e)| (k, e.to_string()))
-                                .collect();
-                            for (k, e) in &text {
-                                b = b.with_attribute((*k, e.as_str()));
-                            }
-                            b.write_empty()?;
-                            Ok(())
-                        },
-                    )?;
+                    w.create_element("Unit")
+                        .with_attribute(("name", u.name))
+                        .write_inner_content(|w| base_unit(w, u))?;
                 }
                 Ok(())
             })?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, desc) in &md.log_categories {
-                    w.create_element("Category")
-                        .with_attribute(("name", *name))
-                        .with_attribute(("description", *desc))
-                        .write_empty()?;
-                }
-                Ok(())
-            })?;
-            let de = &md.default_experiment;
-            w.create_element("DefaultExperiment")
-                .with_attribute(("startTime", real(de.start_time).as_str()))
-                .with_attribute(("stopTime", real(de.stop_time).as_str()))
-                .with_attribute(("tolerance", real(de.tolerance).as_str()))
-                .with_attribute(("stepSize", real(de.step_size).as_str()))
-                .write_empty()?;
+            log_categories(w, md)?;
+            default_experiment(w, md)?;
             w.create_element("ModelVariables").write_inner_content(|w| {
                 for v in &md.variables {
                     write_variable(w, v)?;
@@ -227,5 +200,42 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
             })?;
             Ok(())
         })?;
+    Ok(())
+}
+
+/// `<BaseUnit>` with the unit's nonzero exponents (FMI 2.0 section 2.2.2, FMI 3.0 2.4.3).
+pub(crate) fn base_unit(w: &mut Writer<Vec<u8>>, u: &Unit) -> io::Result<()> {
+    let mut b = w.create_element("BaseUnit");
+    let exps = [("kg", u.base.kg), ("m", u.base.m), ("s", u.base.s), ("rad", u.base.rad)];
+    let text: Vec<(&str, String)> =
+        exps.into_iter().filter(|(_, e)| *e != 0).map(|(k, e)| (k, e.to_string())).collect();
+    for (k, e) in &text {
+        b = b.with_attribute((*k, e.as_str()));
+    }
+    b.write_empty()?;
+    Ok(())
+}
+
+pub(crate) fn log_categories(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for (name, desc) in &md.log_categories {
+            w.create_element("Category")
+                .with_attribute(("name", *name))
+                .with_attribute(("description", *desc))
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+pub(crate) fn default_experiment(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
+    let de = &md.default_experiment;
+    w.create_element("DefaultExperiment")
+        .with_attribute(("startTime", real(de.start_time).as_str()))
+        .with_attribute(("stopTime", real(de.stop_time).as_str()))
+        .with_attribute(("tolerance", real(de.tolerance).as_str()))
+        .with_attribute(("stepSize", real(de.step_size).as_str()))
+        .write_empty()?;
     Ok(())
 }

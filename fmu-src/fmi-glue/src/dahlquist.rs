@@ -166,7 +166,7 @@ mod tests {
         let xml = model_description::to_xml(&md);
         assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
         assert!(md.model_exchange.is_some());
-        assert_eq!(md.number_of_event_indicators, 1);
+        assert_eq!(md.number_of_event_indicators(), 1);
         assert_eq!(md.state_indices(), [at("x") + 1]);
         assert_eq!(md.derivative_indices(), [at("der(x)") + 1]);
     }

@@ -168,7 +168,7 @@ pub fn description<M: Model>() -> ModelDescription {
                 ..MODEL_EXCHANGE
             },
         ),
-        number_of_event_indicators: variables::event_indicators(M::VARIABLES).len(),
+        event_indicators: variables::event_indicators(M::VARIABLES),
         units: info.units.to_vec(),
         log_categories: LOG_CATEGORIES.to_vec(),
         default_experiment: info.default_experiment,

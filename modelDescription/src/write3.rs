@@ -1,0 +1,225 @@
+//! Writes the FMI 3.0 `modelDescription.xml` (FMI 3.0.2, section 2.4) from the same
+//! [`ModelDescription`] as the FMI 2.0 one: the same variables, names and value references,
+//! typed elements (`Float64`, `Int32`, `Boolean`), the independent variable `time` after the
+//! model's variables, display units derived from the units, and a `<ModelStructure>` of
+//! value references.
+
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
+use std::io;
+
+use crate::write::{causality, flag, initial, real, variability};
+use crate::{ModelDescription, ScalarVariable, Type, Unit};
+
+/// The value reference of the independent variable `time` (section 2.4.7.4): the first
+/// after the model's.
+pub fn time_value_reference(md: &ModelDescription) -> u32 {
+    md.variables.len() as u32
+}
+
+impl Unit {
+    /// Display units (section 2.4.3): an angle, or an angle per power of a second, also
+    /// in degrees (factor 180/pi).
+    pub fn display_units(&self) -> Vec<(String, f64)> {
+        let b = &self.base;
+        if b.rad == 1 && b.kg == 0 && b.m == 0 && self.name.starts_with("rad") {
+            vec![(self.name.replacen("rad", "deg", 1), 180.0 / std::f64::consts::PI)]
+        } else {
+            vec![]
+        }
+    }
+}
+
+fn write_variable(
+    w: &mut Writer<Vec<u8>>,
+    md: &ModelDescription,
+    v: &ScalarVariable,
+) -> io::Result<()> {
+    let vr = v.value_reference.to_string();
+    let tag = match v.ty {
+        Type::Real { .. } => "Float64",
+        Type::Integer { .. } => "Int32",
+        Type::Boolean { .. } => "Boolean",
+    };
+    let mut el = w
+        .create_element(tag)
+        .with_attribute(("name", v.name))
+        .with_attribute(("valueReference", vr.as_str()))
+        .with_attribute(("description", v.description))
+        .with_attribute(("causality", causality(v.causality)))
+        .with_attribute(("variability", variability(v.variability)));
+    if let Some(i) = v.initial {
+        el = el.with_attribute(("initial", initial(i)));
+    }
+    let mut text: Vec<(&str, String)> = Vec::new();
+    match v.ty {
+        Type::Real { unit, start } => {
+            text.extend(unit.map(|u| ("unit", u.to_string())));
+            text.extend(start.map(|s| ("start", real(s))));
+            let state = v.derivative.map(|d| md.variables[d - 1].value_reference);
+            text.extend(state.map(|vr| ("derivative", vr.to_string())));
+        }
+        Type::Integer { start, min, max } => {
+            text.extend(min.map(|m| ("min", m.to_string())));
+            text.extend(max.map(|m| ("max", m.to_string())));
+            text.extend(start.map(|s| ("start", s.to_string())));
+        }
+        Type::Boolean { start } => text.extend(start.map(|s| ("start", s.to_string()))),
+    }
+    for (k, val) in &text {
+        el = el.with_attribute((*k, val.as_str()));
+    }
+    el.write_empty()?;
+    Ok(())
+}
+
+fn references(w: &mut Writer<Vec<u8>>, tag: &str, refs: &[u32]) -> io::Result<()> {
+    for vr in refs {
+        w.create_element(tag)
+            .with_attribute(("valueReference", vr.to_string().as_str()))
+            .write_empty()?;
+    }
+    Ok(())
+}
+
+/// The FMI 3.0 model description as XML text.
+pub fn to_xml3(md: &ModelDescription) -> String {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    write_all(&mut w, md).expect("writing to a Vec cannot fail");
+    let mut xml = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
+    xml.push('\n');
+    xml
+}
+
+fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let caps = &md.capabilities;
+    let vr_of = |indices: Vec<usize>| -> Vec<u32> {
+        indices.iter().map(|i| md.variables[i - 1].value_reference).collect()
+    };
+    w.create_element("fmiModelDescription")
+        .with_attribute(("fmiVersion", "3.0"))
+        .with_attribute(("modelName", md.model_name))
+        .with_attribute(("instantiationToken", md.guid))
+        .with_attribute(("description", md.description))
+        .with_attribute(("author", md.author))
+        .with_attribute(("version", md.version))
+        .with_attribute(("generationTool", md.generation_tool))
+        .with_attribute(("variableNamingConvention", "flat"))
+        .write_inner_content(|w| {
+            if let Some(me) = &md.model_exchange {
+                w.create_element("ModelExchange")
+                    .with_attribute(("modelIdentifier", md.model_identifier))
+                    .with_attribute(("needsExecutionTool", "false"))
+                    .with_attribute((
+                        "canBeInstantiatedOnlyOncePerProcess",
+                        flag(me.can_be_instantiated_only_once_per_process),
+                    ))
+                    .with_attribute(("canGetAndSetFMUState", flag(me.can_get_and_set_fmu_state)))
+                    .with_attribute(("canSerializeFMUState", flag(me.can_serialize_fmu_state)))
+                    .with_attribute((
+                        "providesDirectionalDerivatives",
+                        flag(me.provides_directional_derivative),
+                    ))
+                    .with_attribute(("providesAdjointDerivatives", "false"))
+                    .with_attribute(("providesPerElementDependencies", "false"))
+                    .with_attribute((
+                        "needsCompletedIntegratorStep",
+                        flag(!me.completed_integrator_step_not_needed),
+                    ))
+                    .with_attribute(("providesEvaluateDiscreteStates", "false"))
+                    .write_empty()?;
+            }
+            let max_order = caps.max_output_derivative_order.to_string();
+            w.create_element("CoSimulation")
+                .with_attribute(("modelIdentifier", md.model_identifier))
+                .with_attribute(("needsExecutionTool", "false"))
+                .with_attribute((
+                    "canBeInstantiatedOnlyOncePerProcess",
+                    flag(caps.can_be_instantiated_only_once_per_process),
+                ))
+                .with_attribute(("canGetAndSetFMUState", flag(caps.can_get_and_set_fmu_state)))
+                .with_attribute(("canSerializeFMUState", flag(caps.can_serialize_fmu_state)))
+                .with_attribute((
+                    "providesDirectionalDerivatives",
+                    flag(caps.provides_directional_derivative),
+                ))
+                .with_attribute(("providesAdjointDerivatives", "false"))
+                .with_attribute(("providesPerElementDependencies", "false"))
+                .with_attribute((
+                    "canHandleVariableCommunicationStepSize",
+                    flag(caps.can_handle_variable_communication_step_size),
+                ))
+                .with_attribute(("maxOutputDerivativeOrder", max_order.as_str()))
+                .with_attribute(("providesIntermediateUpdate", "false"))
+                .with_attribute(("mightReturnEarlyFromDoStep", "true"))
+                .with_attribute(("canReturnEarlyAfterIntermediateUpdate", "false"))
+                .with_attribute(("hasEventMode", "true"))
+                .with_attribute(("providesEvaluateDiscreteStates", "false"))
+                .write_empty()?;
+            w.create_element("UnitDefinitions").write_inner_content(|w| {
+                for u in &md.units {
+                    w.create_element("Unit").with_attribute(("name", u.name)).write_inner_content(
+                        |w| {
+                            crate::write::base_unit(w, u)?;
+                            for (name, factor) in u.display_units() {
+                                w.create_element("DisplayUnit")
+                                    .with_attribute(("name", name.as_str()))
+                                    .with_attribute(("factor", real(factor).as_str()))
+                                    .write_empty()?;
+                            }
+                            Ok(())
+                        },
+                    )?;
+                }
+                Ok(())
+            })?;
+            crate::write::log_categories(w, md)?;
+            crate::write::default_experiment(w, md)?;
+            w.create_element("ModelVariables").write_inner_content(|w| {
+                let vr = time_value_reference(md).to_string();
+                let time = w
+                    .create_element("Float64")
+                    .with_attribute(("name", "time"))
+                    .with_attribute(("valueReference", vr.as_str()))
+                    .with_attribute(("description", "Simulation time"))
+                    .with_attribute(("causality", "independent"))
+                    .with_attribute(("variability", "continuous"));
+                let has_seconds = md.units.iter().any(|u| u.name == "s");
+                let time = if has_seconds { time.with_attribute(("unit", "s")) } else { time };
+                time.write_empty()?;
+                for v in &md.variables {
+                    write_variable(w, md, v)?;
+                }
+                Ok(())
+            })?;
+            w.create_element("ModelStructure").write_inner_content(|w| {
+                references(w, "Output", &vr_of(md.output_indices()))?;
+                if md.model_exchange.is_some() {
+                    references(w, "ContinuousStateDerivative", &vr_of(md.derivative_indices()))?;
+                }
+                references(w, "InitialUnknown", &vr_of(md.initial_unknown_indices()))?;
+                if md.model_exchange.is_some() {
+                    references(w, "EventIndicator", &md.event_indicators)?;
+                }
+                Ok(())
+            })?;
+            Ok(())
+        })?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{BaseUnit, Unit};
+
+    #[test]
+    fn angles_and_angular_rates_are_also_shown_in_degrees() {
+        let rate = Unit { name: "rad/s", base: BaseUnit { s: -1, rad: 1, ..Default::default() } };
+        let [(name, factor)] = &rate.display_units()[..] else { panic!("one display unit") };
+        assert_eq!(name, "deg/s");
+        assert!((factor * std::f64::consts::PI - 180.0).abs() < 1e-12);
+        let length = Unit { name: "m", base: BaseUnit { m: 1, ..Default::default() } };
+        assert!(length.display_units().is_empty());
+    }
+}
