@@ -36,16 +36,16 @@ pub struct EventInfo {
 }
 
 macro_rules! functions {
-    ($($name:ident: fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// The FMI 2.0 functions of both interfaces, resolved with dlsym.
+    ($(#[$doc:meta])* $struct:ident; $($name:ident: fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+        $(#[$doc])*
         #[allow(non_snake_case)]
-        pub struct Functions {
+        pub struct $struct {
             $(pub $name: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
         }
 
-        impl Functions {
+        impl $struct {
             unsafe fn resolve(handle: *mut c_void) -> Result<Self, String> {
-                Ok(Functions {
+                Ok($struct {
                     $($name: {
                         let name = CString::new(stringify!($name)).unwrap();
                         let sym = sys::symbol(handle, &name);
@@ -61,6 +61,8 @@ macro_rules! functions {
 }
 
 functions! {
+    /// The FMI 2.0 functions of both interfaces, resolved with dlsym.
+    Functions;
     fmi2GetTypesPlatform: fn() -> *const c_char;
     fmi2GetVersion: fn() -> *const c_char;
     fmi2SetDebugLogging: fn(Component, c_int, usize, *const *const c_char) -> Status;
@@ -105,6 +107,21 @@ functions! {
     fmi2GetEventIndicators: fn(Component, *mut f64, usize) -> Status;
     fmi2GetContinuousStates: fn(Component, *mut f64, usize) -> Status;
     fmi2GetNominalsOfContinuousStates: fn(Component, *mut f64, usize) -> Status;
+}
+
+/// fmi3LogMessageCallback: (instanceEnvironment, status, category, message).
+pub type Logger3 = extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
+functions! {
+    /// The FMI 3.0 functions of a Co-Simulation run, resolved with dlsym.
+    Functions3;
+    fmi3InstantiateCoSimulation: fn(*const c_char, *const c_char, *const c_char, bool, bool, bool, bool, *const u32, usize, *mut c_void, Option<Logger3>, *mut c_void) -> Component;
+    fmi3EnterInitializationMode: fn(Component, bool, f64, f64, bool, f64) -> Status;
+    fmi3ExitInitializationMode: fn(Component) -> Status;
+    fmi3DoStep: fn(Component, f64, f64, bool, *mut bool, *mut bool, *mut bool, *mut f64) -> Status;
+    fmi3GetFloat64: fn(Component, *const u32, usize, *mut f64, usize) -> Status;
+    fmi3Terminate: fn(Component) -> Status;
+    fmi3FreeInstance: fn(Component);
 }
 
 #[cfg(unix)]
@@ -179,6 +196,12 @@ impl Library {
             let f = Functions::resolve(handle)?;
             Ok(Library { handle, f })
         }
+    }
+
+    /// The library's FMI 3.0 Co-Simulation functions.
+    pub fn fmi3(&self) -> Result<Functions3, String> {
+        // SAFETY: the symbols are cast to the FMI 3.0 signatures declared above.
+        unsafe { Functions3::resolve(self.handle) }
     }
 }
 
@@ -274,6 +297,26 @@ pub fn scan_variables(xml: &str) -> Vec<Scanned> {
             })
         })
         .collect()
+}
+
+/// The instantiationToken and the value references of the Float64 variables but the
+/// independent one, in document order, of an FMI 3.0 modelDescription.xml text.
+pub fn scan_fmi3(xml: &str) -> (String, Vec<u32>) {
+    let token = xml
+        .split("<fmiModelDescription")
+        .nth(1)
+        .and_then(|t| attribute(t.split('>').next().unwrap_or(""), "instantiationToken"))
+        .unwrap_or_default();
+    let floats = xml
+        .split("<Float64 ")
+        .skip(1)
+        .filter_map(|t| {
+            let tag = format!(" {}", t.split('>').next()?);
+            let independent = attribute(&tag, "causality").as_deref() == Some("independent");
+            (!independent).then(|| attribute(&tag, "valueReference")?.parse().ok())?
+        })
+        .collect();
+    (token, floats)
 }
 
 /// (startTime, stopTime, stepSize) of the DefaultExperiment.
