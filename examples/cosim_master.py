@@ -1,9 +1,10 @@
 """A co-simulation master with fmpy's low-level API: DiffDrivePlant and
 AdaptivePathController coupled at a fixed communication step (outputs to inputs, Jacobi:
 both FMUs step from the values exchanged at the start of the step), against the monolithic
-DiffDriveRobot. Writes out/cosim_<step>.csv and out/cosim.png.
+DiffDriveRobot. Writes out/cosim_<step>.csv and out/cosim.png. The same master drives the
+FMI 3.0 FMUs of target/fmu/fmi3/ through fmpy's FMI 3.0 API (`fmi=3`, `--fmi 3`).
 
-    python examples/cosim_master.py [--step 0.001]
+    python examples/cosim_master.py [--step 0.001] [--fmi 3]
 """
 import argparse
 import pathlib
@@ -13,6 +14,7 @@ import tempfile
 import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMUS = ROOT / "target" / "fmu"
@@ -21,22 +23,53 @@ TORQUES = ["tau1", "tau2"]
 RECORDED = ["e_y", "e_theta", "e_omega", "rho_hat", "a_hat", "u2", "beta_hat", "mu_hat"]
 
 
+def fmu_path(name, fmi=2):
+    """The built FMU of `name`: FMI 2.0 in target/fmu/, FMI 3.0 in target/fmu/fmi3/."""
+    return str((FMUS if fmi == 2 else FMUS / "fmi3") / f"{name}.fmu")
+
+
 class Slave:
-    def __init__(self, name):
-        path = str(FMUS / f"{name}.fmu")
+    """One co-simulation FMU through fmpy's FMI 2.0 or FMI 3.0 API."""
+
+    def __init__(self, name, fmi=2):
+        path = fmu_path(name, fmi)
+        self.fmi = fmi
         self.md = read_model_description(path)
         self.dir = extract(path, tempfile.mkdtemp())
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier,
-                             instanceName=name)
+        token = self.md.guid if fmi == 2 else self.md.instantiationToken
+        cls = FMU2Slave if fmi == 2 else FMU3Slave
+        self.fmu = cls(guid=token, unzipDirectory=self.dir,
+                       modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.fmu.instantiate()
 
     def get(self, names):
-        return self.fmu.getReal([self.vr[n] for n in names])
+        refs = [self.vr[n] for n in names]
+        return self.fmu.getReal(refs) if self.fmi == 2 else self.fmu.getFloat64(refs)
 
     def set(self, names, values):
-        self.fmu.setReal([self.vr[n] for n in names], list(values))
+        refs = [self.vr[n] for n in names]
+        if self.fmi == 2:
+            self.fmu.setReal(refs, list(values))
+        else:
+            self.fmu.setFloat64(refs, list(values))
+
+    def initialize(self, stop):
+        if self.fmi == 2:
+            self.fmu.setupExperiment(startTime=0.0, stopTime=stop)
+            self.fmu.enterInitializationMode()
+        else:
+            self.fmu.enterInitializationMode(startTime=0.0, stopTime=stop)
+        self.fmu.exitInitializationMode()
+
+    def step(self, t, h):
+        """One communication step; FMI 3.0: it must reach t + h with no flag raised."""
+        if self.fmi == 2:
+            self.fmu.doStep(t, h)
+            return
+        event, terminate, early, last = self.fmu.doStep(t, h)
+        if event or terminate or early or last != t + h:
+            raise RuntimeError(f"fmi3DoStep from {t}: {event} {terminate} {early} {last}")
 
     def set_start(self, start):
         """Those of the start values `start` this FMU has, each by its type."""
@@ -48,8 +81,10 @@ class Slave:
                 self.fmu.setBoolean([var.valueReference], [bool(value)])
             elif var.type == "Integer":
                 self.fmu.setInteger([var.valueReference], [int(value)])
+            elif var.type == "Int32":
+                self.fmu.setInt32([var.valueReference], [int(value)])
             else:
-                self.fmu.setReal([var.valueReference], [float(value)])
+                self.set([name], [float(value)])
 
     def close(self):
         self.fmu.terminate()
@@ -57,16 +92,14 @@ class Slave:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def simulate_coupled(step, stop=20.0, v_ref=None, start=None):
+def simulate_coupled(step, stop=20.0, v_ref=None, start=None, fmi=2):
     """The coupled run; `v_ref(t)` optionally drives the controller's speed reference;
     `start` holds start values, each given to the FMUs that have it (c to the plant,
-    adapt_coupling to the controller, ...)."""
-    plant, ctrl = Slave("DiffDrivePlant"), Slave("AdaptivePathController")
+    adapt_coupling to the controller, ...); `fmi` picks the FMI 2.0 or 3.0 FMUs."""
+    plant, ctrl = Slave("DiffDrivePlant", fmi), Slave("AdaptivePathController", fmi)
     for s in (plant, ctrl):
         s.set_start(start or {})
-        s.fmu.setupExperiment(startTime=0.0, stopTime=stop)
-        s.fmu.enterInitializationMode()
-        s.fmu.exitInitializationMode()
+        s.initialize(stop)
     n = int(round(stop / step))
     rows = []
     for k in range(n + 1):
@@ -80,8 +113,8 @@ def simulate_coupled(step, stop=20.0, v_ref=None, start=None):
         if k == n:
             break
         plant.set(TORQUES, torques)
-        plant.fmu.doStep(t, step)
-        ctrl.fmu.doStep(t, step)
+        plant.step(t, step)
+        ctrl.step(t, step)
     plant.close()
     ctrl.close()
     names = ["time", *MEASURED, *TORQUES, *RECORDED]
@@ -89,8 +122,8 @@ def simulate_coupled(step, stop=20.0, v_ref=None, start=None):
     return {name: table[:, i] for i, name in enumerate(names)}
 
 
-def simulate_monolithic(step, stop=20.0, start=None):
-    return simulate_fmu(str(FMUS / "DiffDriveRobot.fmu"), stop_time=stop, step_size=step,
+def simulate_monolithic(step, stop=20.0, start=None, fmi=2):
+    return simulate_fmu(fmu_path("DiffDriveRobot", fmi), stop_time=stop, step_size=step,
                         output_interval=step, start_values=start or {})
 
 
@@ -126,10 +159,13 @@ def run_example(simulate, stem, tool, description):
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--step", type=float, default=1e-3)
     parser.add_argument("--out", default=str(ROOT / "out"))
+    if simulate is simulate_coupled:
+        parser.add_argument("--fmi", type=int, choices=(2, 3), default=2)
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    coupled = simulate(args.step)
+    fmi = getattr(args, "fmi", 2)
+    coupled = simulate(args.step, fmi=fmi) if fmi == 3 else simulate(args.step)
     mono = simulate_monolithic(args.step)
     names = list(coupled)
     csv = out / f"{stem}_{args.step:g}.csv"

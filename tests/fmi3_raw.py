@@ -124,15 +124,15 @@ class Library3:
     def token(self):
         return self.md.instantiationToken.encode()
 
-    def co_simulation(self, name=b"robot", token=None, logging_on=True, event_mode=False,
+    def co_simulation(self, name=b"robot", token=..., logging_on=True, event_mode=False,
                       early_return=False, env=None):
-        token = self.token() if token is None else token
+        token = self.token() if token is ... else token
         return self.dll.fmi3InstantiateCoSimulation(name, token, None, False, logging_on,
                                                     event_mode, early_return, None, 0, env,
                                                     self.logger, None)
 
-    def model_exchange(self, name=b"robot", token=None, logging_on=True, env=None):
-        token = self.token() if token is None else token
+    def model_exchange(self, name=b"robot", token=..., logging_on=True, env=None):
+        token = self.token() if token is ... else token
         return self.dll.fmi3InstantiateModelExchange(name, token, None, False, logging_on, env,
                                                      self.logger)
 
