@@ -90,13 +90,18 @@ fn scalars(nvr: usize, n_values: usize) -> Result<(), Fault> {
     }
 }
 
+/// The safe Get of a type: the value references, then the values to fill.
+pub type SafeGet<M, T> = fn(&mut Instance<M>, &[u32], &mut [T]) -> Result<(), Fault>;
+/// The safe Set of a type.
+pub type SafeSet<M, T> = fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Fault>;
+
 /// fmi3Get{Float64, Int32, Boolean}: `get` fills the values of the checked arrays.
 pub unsafe fn get<M: Model, T>(
     c: Component,
     func: Func,
     (vr, nvr): (*const u32, usize),
     (v, n_values): (*mut T, usize),
-    get: fn(&mut Instance<M>, &[u32], &mut [T]) -> Result<(), Fault>,
+    get: SafeGet<M, T>,
 ) -> c_int {
     call::<M>(c, func, |inst| {
         inst.require(func)?;
@@ -113,7 +118,7 @@ pub unsafe fn set<M: Model, T>(
     func: Func,
     (vr, nvr): (*const u32, usize),
     (v, n_values): (*const T, usize),
-    set: fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Fault>,
+    set: SafeSet<M, T>,
 ) -> c_int {
     call::<M>(c, func, |inst| {
         inst.require(func)?;
