@@ -21,6 +21,10 @@ PLATFORMS = {
     "win32": ("dll", ["/usr/lib/wine/wine"], "win32"),
 }
 CROSS = [p for p in PLATFORMS if p != "linux64"]
+# the same libraries' folders in the FMI 3.0 FMUs (FMI 3.0 section 2.5.1.4: <arch>-<sys>)
+FMI3_FOLDERS = {"linux64": "x86_64-linux", "linux32": "x86-linux",
+                "aarch64-linux": "aarch64-linux", "win64": "x86_64-windows",
+                "win32": "x86-windows"}
 
 
 def library_in(unzipped, platform, identifier):

@@ -2,7 +2,8 @@
 by the project's native importer built for its platform (LoadLibraryW on Windows) and run
 under wine or qemu; its trajectory is compared with linux64's, its exports and imports are
 read from the file, a panic inside it comes back as fmi2Fatal, and the Rust unit tests run
-there too."""
+there too. The FMI 3.0 FMUs carry the same libraries; each one's FMI 3.0 run gives its FMI 2.0
+run bit for bit, on every platform."""
 import re
 import shutil
 import struct
@@ -13,13 +14,16 @@ import pytest
 from fmpy import supported_platforms
 
 import platforms
-from platforms import CROSS, PLATFORMS, ROOT, command, environment
+from fmi3_raw import SIGNATURES3
+from platforms import CROSS, FMI3_FOLDERS, PLATFORMS, ROOT, command, environment
 from raw_fmu import CO_SIMULATION, ERROR, FATAL, OK, SIGNATURES, Callbacks
 from remote_fmu import RemoteLibrary
 
 from fmus import NAMES as FMUS
 # the 44 of FMI 2.0: 25 common, 9 Co-Simulation, 10 Model Exchange (fmi2FunctionTypes.h)
 FMI2_FUNCTIONS = set(SIGNATURES)
+# the 75 of FMI 3.0.2 (fmi3Functions.h), Scheduled Execution's included
+FMI3_FUNCTIONS = set(SIGNATURES3)
 
 # msvcrt (wine's build, like Windows' own) and i386 glibc round a few libm results (atan2,
 # sin, cos) differently from x86-64 glibc in the last bit. Measured with
@@ -40,8 +44,8 @@ LIBM_ROUNDS_DIFFERENTLY = {
 }
 
 
-def unzipped(name, tmp_path):
-    fmu = ROOT / "target" / "fmu" / f"{name}.fmu"
+def unzipped(name, tmp_path, fmi=2):
+    fmu = ROOT / "target" / "fmu" / ("fmi3" if fmi == 3 else "") / f"{name}.fmu"
     zipfile.ZipFile(fmu).extractall(tmp_path)
     return tmp_path
 
@@ -63,6 +67,21 @@ def test_every_fmu_carries_the_five_platforms_and_nothing_test_only(name):
     # fmpy knows the four FMI 2.0 platforms; aarch64-linux is FMI 3.0's tuple
     assert set(supported_platforms(str(ROOT / "target" / "fmu" / f"{name}.fmu"))) >= {
         "linux32", "linux64", "win32", "win64"}
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_every_fmi3_fmu_carries_the_same_five_libraries_in_fmi3_folders(name):
+    two = zipfile.ZipFile(ROOT / "target" / "fmu" / f"{name}.fmu")
+    three = zipfile.ZipFile(ROOT / "target" / "fmu" / "fmi3" / f"{name}.fmu")
+    binaries = sorted(e for e in three.namelist() if e.startswith("binaries/"))
+    expected = {f"binaries/{FMI3_FOLDERS[p]}/{name}.{PLATFORMS[p][0]}": p for p in PLATFORMS}
+    assert binaries == sorted(expected)
+    for entry, platform in expected.items():
+        assert three.read(entry) == two.read(f"binaries/{platform}/{name}.{PLATFORMS[platform][0]}")
+    # fmpy names FMI 3.0's tuples as FMI 2.0's platforms; for 32-bit Linux it looks for
+    # "i686-linux", not the standard's x86-linux (section 2.5.1.4), so it misses that one
+    assert set(supported_platforms(str(ROOT / "target" / "fmu" / "fmi3" / f"{name}.fmu"))) >= {
+        "linux64", "win32", "win64"}
 
 
 def trajectory(output):
@@ -90,6 +109,23 @@ def test_each_binary_reproduces_the_linux64_trajectory(name, platform, tmp_path)
     worst = max(abs(a - b) / max(1.0, abs(a)) for ra, rb in zip(want, got)
                 for a, b in zip(ra, rb))
     assert worst <= 1e-12, (platform, why, worst)
+
+
+@pytest.mark.parametrize("platform", list(PLATFORMS))
+@pytest.mark.parametrize("name", FMUS)
+def test_each_fmi3_run_gives_the_fmi2_run_bit_for_bit_on(name, platform, tmp_path):
+    """fmu-run through the FMI 3.0 functions (fmi3InstantiateCoSimulation, fmi3DoStep with
+    its flags checked, fmi3GetFloat64) on the FMI 3.0 FMU's library of the platform, against
+    fmu-run through the FMI 2.0 functions on the FMI 2.0 FMU's."""
+    d2, d3 = unzipped(name, tmp_path / "2"), unzipped(name, tmp_path / "3", fmi=3)
+    two = run_program(platform, "fmu-run", platforms.library_in(d2, platform, name),
+                      d2 / "modelDescription.xml")
+    assert two.returncode == 0, two.stderr.decode()[-3000:]
+    library3 = d3 / "binaries" / FMI3_FOLDERS[platform] / f"{name}.{PLATFORMS[platform][0]}"
+    three = run_program(platform, "fmu-run", "--fmi3", library3, d3 / "modelDescription.xml")
+    assert three.returncode == 0, three.stderr.decode()[-3000:]
+    assert len(trajectory(three.stdout)) == 2001
+    assert three.stdout == two.stdout
 
 
 def pe_tables(path):
@@ -123,7 +159,7 @@ GLIBC = {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "ld-
 
 @pytest.mark.parametrize("platform", list(PLATFORMS))
 @pytest.mark.parametrize("name", FMUS)
-def test_each_library_exports_exactly_the_44_fmi2_functions_and_needs_only_system_libraries(
+def test_each_library_exports_exactly_the_fmi2_and_fmi3_functions_and_needs_only_system_libraries(
         name, platform, tmp_path):
     path = platforms.library_in(unzipped(name, tmp_path), platform, name)
     if PLATFORMS[platform][0] == "dll":
@@ -132,7 +168,8 @@ def test_each_library_exports_exactly_the_44_fmi2_functions_and_needs_only_syste
     else:
         exports, imports = elf_tables(path)
         assert imports <= GLIBC, imports - GLIBC
-    assert exports == FMI2_FUNCTIONS and len(exports) == 44, exports ^ FMI2_FUNCTIONS
+    wanted = FMI2_FUNCTIONS | FMI3_FUNCTIONS
+    assert exports == wanted and len(exports) == 44 + 75, exports ^ wanted
 
 
 def probe_guid():

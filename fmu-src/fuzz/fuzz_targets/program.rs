@@ -1,8 +1,9 @@
 // The program of every fuzz target, included by each FMU's target after it named the FMU's
-// exports `fmi` and its model `M`. Random call sequences and values on the FMU's C ABI: each
-// input byte string is read as a program of FMI calls of both interfaces (any order, any
-// value, NULL pointers, wrong sizes, corrupted FMU-state buffers, made-up fmi2FMUstate
-// values); its first byte picks Co-Simulation or Model Exchange. It fails if a call crashes,
+// FMI 2.0 exports `fmi`, its FMI 3.0 exports `fmi3` and its model `M`. Random call sequences
+// and values on the FMU's C ABI: each input byte string is read as a program of FMI calls of
+// both interfaces (any order, any value, NULL pointers, wrong sizes, corrupted FMU-state
+// buffers, made-up fmi2FMUstate values); its first byte picks FMI 2.0 or FMI 3.0 (bit 1,
+// program3.rs) and Co-Simulation or Model Exchange (bit 0). It fails if a call crashes,
 // if any call returns fmi2Fatal (a caught panic: a bug), or if a successful step or
 // GetDerivatives leaves a value that is not finite.
 
@@ -38,10 +39,17 @@ impl Input<'_> {
 }
 
 fn check(status: c_int) {
-    assert!((0..=3).contains(&status), "status {status}: fmi2Fatal or out of range");
+    assert!((0..=3).contains(&status), "status {status}: fatal or out of range");
 }
 
 fuzz_target!(|data: &[u8]| {
+    match data.first() {
+        Some(b) if b & 2 != 0 => fmi3_program(data),
+        _ => fmi2_program(data),
+    }
+});
+
+fn fmi2_program(data: &[u8]) {
     let mut input = Input(data);
     let guid = CString::new(M::INFO.guid).unwrap();
     let name = CString::new("fuzz").unwrap();
@@ -238,4 +246,4 @@ fuzz_target!(|data: &[u8]| {
         }
         fmi::fmi2FreeInstance(c);
     }
-});
+}
