@@ -399,6 +399,18 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// The library exports both standards' functions on one handle table: an instance made
+    /// through one standard refuses the other's step, whose rules differ.
+    fn require_standard(&self, standard: Standard) -> Result<(), Fault> {
+        if self.core.standard == standard {
+            return Ok(());
+        }
+        Err(refused(format!(
+            "this instance was made through {:?}: call its own functions",
+            self.core.standard
+        )))
+    }
+
     /// Brings derived values up to date after a Set; in the error state getters show the
     /// values as they are, for debugging, and in Instantiated (FMI 3.0) the start values. A model that cannot be evaluated at the states a
     /// solver tries in continuous-time mode gives fmi2Discard (the solver may try others).
@@ -713,6 +725,7 @@ impl<M: Model> Instance<M> {
     /// valid at fmi2LastSuccessfulTime.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Fault> {
         self.require(Func::DoStep)?;
+        self.require_standard(Standard::Fmi2)?;
         let Some(failure) = self.advance(t, h)? else { return Ok(()) };
         self.core.state = State::StepFailed;
         self.core.wants_to_terminate = !failure.retry;
@@ -730,6 +743,7 @@ impl<M: Model> Instance<M> {
     /// importer thinks). This FMU has no events: eventHandlingNeeded stays false.
     pub fn do_step_fmi3(&mut self, t: f64, h: f64, end: &mut StepEnd) -> Result<(), Fault> {
         self.require(Func::DoStep)?;
+        self.require_standard(Standard::Fmi3)?;
         let failure = self.advance(t, h)?;
         let reached = self.core.time;
         *end = StepEnd { last_successful_time: reached, ..StepEnd::default() };

@@ -113,8 +113,25 @@ functions! {
 pub type Logger3 = extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
 
 functions! {
-    /// The FMI 3.0 functions of a Co-Simulation run, resolved with dlsym.
+    /// The FMI 3.0 functions of a Co-Simulation or Model Exchange run and FMU states,
+    /// resolved with dlsym.
     Functions3;
+    fmi3InstantiateModelExchange: fn(*const c_char, *const c_char, *const c_char, bool, bool, *mut c_void, Option<Logger3>) -> Component;
+    fmi3Reset: fn(Component) -> Status;
+    fmi3SetFloat64: fn(Component, *const u32, usize, *const f64, usize) -> Status;
+    fmi3GetFMUState: fn(Component, *mut *mut c_void) -> Status;
+    fmi3SetFMUState: fn(Component, *mut c_void) -> Status;
+    fmi3FreeFMUState: fn(Component, *mut *mut c_void) -> Status;
+    fmi3SerializedFMUStateSize: fn(Component, *mut c_void, *mut usize) -> Status;
+    fmi3SerializeFMUState: fn(Component, *mut c_void, *mut u8, usize) -> Status;
+    fmi3DeserializeFMUState: fn(Component, *const u8, usize, *mut *mut c_void) -> Status;
+    fmi3UpdateDiscreteStates: fn(Component, *mut bool, *mut bool, *mut bool, *mut bool, *mut bool, *mut f64) -> Status;
+    fmi3EnterContinuousTimeMode: fn(Component) -> Status;
+    fmi3GetNumberOfContinuousStates: fn(Component, *mut usize) -> Status;
+    fmi3SetTime: fn(Component, f64) -> Status;
+    fmi3SetContinuousStates: fn(Component, *const f64, usize) -> Status;
+    fmi3GetContinuousStates: fn(Component, *mut f64, usize) -> Status;
+    fmi3GetContinuousStateDerivatives: fn(Component, *mut f64, usize) -> Status;
     fmi3InstantiateCoSimulation: fn(*const c_char, *const c_char, *const c_char, bool, bool, bool, bool, *const u32, usize, *mut c_void, Option<Logger3>, *mut c_void) -> Component;
     fmi3EnterInitializationMode: fn(Component, bool, f64, f64, bool, f64) -> Status;
     fmi3ExitInitializationMode: fn(Component) -> Status;

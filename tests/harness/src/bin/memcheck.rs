@@ -1,15 +1,17 @@
 //! Drives an FMU's library through a full co-simulation, a Model Exchange run and the
 //! hostile calls of the Python suite, natively, so that valgrind memcheck can watch every
 //! byte: `memcheck <library> <modelDescription.xml>`, for any of the three FMUs (the robot's
-//! own scenarios only where its variables exist). Exits non-zero on a wrong status.
+//! own scenarios only where its variables exist); `memcheck --fmi3 <library> <FMI 3.0
+//! modelDescription.xml>` the same through the FMI 3.0 functions. Exits non-zero on a wrong
+//! status.
 
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use fmu_importer::{
-    model_exchange_sizes, scan_variables, Callbacks, Component, EventInfo, Library, Scanned,
-    DISCARD, ERROR, OK,
+    model_exchange_sizes, scan_fmi3, scan_variables, Callbacks, Component, EventInfo, Library,
+    Scanned, DISCARD, ERROR, OK,
 };
 
 static MESSAGES: AtomicUsize = AtomicUsize::new(0);
@@ -366,10 +368,170 @@ impl Run<'_> {
     }
 }
 
+extern "C" fn logger3(_: *mut c_void, _: c_int, _: *const c_char, _: *const c_char) {
+    MESSAGES.fetch_add(1, Ordering::Relaxed);
+}
+
+/// The FMI 3.0 interface (`memcheck --fmi3 <library> <FMI 3.0 modelDescription.xml>`): a
+/// co-simulation reading every Float64 at each step, FMU states taken, serialized, restored
+/// into a fresh instance and freed (some left to fmi3FreeInstance), a Model Exchange run,
+/// and refused calls: NULL arrays, wrong counts, an unknown value reference, NaN, a corrupted
+/// serialized state and a made-up FMU state, each followed by fmi3Reset.
+unsafe fn fmi3(lib: &Library, xml: &str) {
+    let f = lib.fmi3().unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2)
+    });
+    let (token, floats) = scan_fmi3(xml);
+    let token = CString::new(token).unwrap();
+    let name = CString::new("memcheck3").unwrap();
+    let cs = || {
+        let c = (f.fmi3InstantiateCoSimulation)(
+            name.as_ptr(),
+            token.as_ptr(),
+            null(),
+            false,
+            true,
+            false,
+            false,
+            null(),
+            0,
+            null_mut(),
+            Some(logger3),
+            null_mut(),
+        );
+        assert!(!c.is_null());
+        c
+    };
+    let init = |c: Component| {
+        expect!((f.fmi3EnterInitializationMode)(c, false, 0.0, 0.0, true, 20.0), OK);
+        expect!((f.fmi3ExitInitializationMode)(c), OK);
+    };
+    let (mut event, mut stop, mut early, mut last) = (false, false, false, 0.0);
+    let mut step = |c: Component, t: f64, h: f64| {
+        (f.fmi3DoStep)(c, t, h, true, &mut event, &mut stop, &mut early, &mut last)
+    };
+    // co-simulation with FMU states
+    let c = cs();
+    init(c);
+    let mut out = vec![0.0; floats.len()];
+    let mut kept: Vec<*mut c_void> = Vec::new();
+    let mut t = 0.0;
+    for k in 0..5000 {
+        expect!(step(c, t, 1e-3), OK);
+        t += 1e-3;
+        expect!(
+            (f.fmi3GetFloat64)(c, floats.as_ptr(), floats.len(), out.as_mut_ptr(), out.len()),
+            OK
+        );
+        if k % 1000 == 0 {
+            let mut s = null_mut();
+            expect!((f.fmi3GetFMUState)(c, &mut s), OK);
+            kept.push(s);
+        }
+    }
+    assert!(out.iter().all(|v| v.is_finite()));
+    let mut size = 0usize;
+    expect!((f.fmi3SerializedFMUStateSize)(c, kept[2], &mut size), OK);
+    let mut bytes = vec![0u8; size];
+    expect!((f.fmi3SerializeFMUState)(c, kept[2], bytes.as_mut_ptr(), size), OK);
+    let fresh = cs();
+    let mut restored = null_mut();
+    expect!((f.fmi3DeserializeFMUState)(fresh, bytes.as_ptr(), size, &mut restored), OK);
+    expect!((f.fmi3SetFMUState)(fresh, restored), OK);
+    expect!(step(fresh, 2.001, 1e-3), OK);
+    bytes[size / 2] ^= 0x55;
+    let mut rejected = null_mut();
+    expect!((f.fmi3DeserializeFMUState)(fresh, bytes.as_ptr(), size, &mut rejected), ERROR);
+    expect!((f.fmi3Reset)(fresh), OK);
+    expect!((f.fmi3SetFMUState)(fresh, 0xFA5E_0000_1234usize as *mut c_void), ERROR);
+    expect!((f.fmi3Reset)(fresh), OK);
+    (f.fmi3FreeInstance)(fresh);
+    let mut first = kept.remove(0);
+    expect!((f.fmi3FreeFMUState)(c, &mut first), OK);
+    // refused calls, each leaving Terminated, then fmi3Reset
+    let x = floats[0];
+    let nan = f64::NAN;
+    expect!((f.fmi3GetFloat64)(c, null(), 2, null_mut(), 2), ERROR);
+    expect!((f.fmi3Reset)(c), OK);
+    expect!((f.fmi3GetFloat64)(c, &x, 1, out.as_mut_ptr(), 2), ERROR);
+    expect!((f.fmi3Reset)(c), OK);
+    expect!((f.fmi3GetFloat64)(c, &999_999, 1, out.as_mut_ptr(), 1), ERROR);
+    expect!((f.fmi3Reset)(c), OK);
+    // a settable variable (a parameter or an input, in Instantiated), then NaN for it
+    let settable = floats.iter().copied().find(|vr| {
+        expect!((f.fmi3Reset)(c), OK);
+        (f.fmi3SetFloat64)(c, vr, 1, &1.0, 1) == OK
+    });
+    expect!((f.fmi3Reset)(c), OK);
+    if let Some(vr) = settable {
+        expect!((f.fmi3SetFloat64)(c, &vr, 1, &nan, 1), ERROR);
+    }
+    expect!((f.fmi3Reset)(c), OK);
+    init(c);
+    expect!(step(c, 0.0, 1e-3), OK);
+    (f.fmi3FreeInstance)(c); // frees the FMU states still kept
+                             // Model Exchange
+    let me = (f.fmi3InstantiateModelExchange)(
+        name.as_ptr(),
+        token.as_ptr(),
+        null(),
+        false,
+        true,
+        null_mut(),
+        Some(logger3),
+    );
+    assert!(!me.is_null());
+    init(me);
+    let mut flags = [false; 5];
+    let mut next = 0.0;
+    let [a, b, d, e, g] = &mut flags;
+    expect!((f.fmi3UpdateDiscreteStates)(me, a, b, d, e, g, &mut next), OK);
+    expect!((f.fmi3EnterContinuousTimeMode)(me), OK);
+    let mut n = 0usize;
+    expect!((f.fmi3GetNumberOfContinuousStates)(me, &mut n), ERROR); // not in this state
+    expect!((f.fmi3Reset)(me), OK);
+    (f.fmi3FreeInstance)(me);
+    let me = (f.fmi3InstantiateModelExchange)(
+        name.as_ptr(),
+        token.as_ptr(),
+        null(),
+        false,
+        true,
+        null_mut(),
+        Some(logger3),
+    );
+    expect!((f.fmi3GetNumberOfContinuousStates)(me, &mut n), OK);
+    init(me);
+    let [a, b, d, e, g] = &mut flags;
+    expect!((f.fmi3UpdateDiscreteStates)(me, a, b, d, e, g, &mut next), OK);
+    expect!((f.fmi3EnterContinuousTimeMode)(me), OK);
+    let mut x = vec![0.0; n];
+    let mut dx = vec![0.0; n];
+    let mut t = 0.0;
+    for _ in 0..2000 {
+        expect!((f.fmi3GetContinuousStates)(me, x.as_mut_ptr(), n), OK);
+        expect!((f.fmi3GetContinuousStateDerivatives)(me, dx.as_mut_ptr(), n), OK);
+        for (xi, di) in x.iter_mut().zip(&dx) {
+            *xi += 1e-3 * di;
+        }
+        t += 1e-3;
+        expect!((f.fmi3SetTime)(me, t), OK);
+        expect!((f.fmi3SetContinuousStates)(me, x.as_ptr(), n), OK);
+    }
+    assert!(x.iter().all(|v| v.is_finite()));
+    expect!((f.fmi3Terminate)(me), OK);
+    (f.fmi3FreeInstance)(me);
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
+    let mut args: Vec<String> = std::env::args().collect();
+    let fmi3_run = args.get(1).is_some_and(|a| a == "--fmi3");
+    if fmi3_run {
+        args.remove(1);
+    }
     if args.len() != 3 {
-        eprintln!("usage: memcheck <library> <modelDescription.xml>");
+        eprintln!("usage: memcheck [--fmi3] <library> <modelDescription.xml>");
         std::process::exit(2);
     }
     let lib = Library::open(&args[1]).unwrap_or_else(|e| {
@@ -377,6 +539,16 @@ fn main() {
         std::process::exit(2)
     });
     let xml = std::fs::read_to_string(&args[2]).expect("modelDescription.xml");
+    if fmi3_run {
+        // SAFETY: the library implements the FMI 3.0 signatures the importer declares.
+        unsafe { fmi3(&lib, &xml) };
+        drop(lib);
+        println!(
+            "memcheck driver: all calls answered as expected ({} log messages)",
+            MESSAGES.load(Ordering::Relaxed)
+        );
+        return;
+    }
     let (guid, _) = fmu_importer::scan_model_description(&xml);
     let (nx, nz) = model_exchange_sizes(&xml);
     let run = Run {
