@@ -35,7 +35,7 @@ def case_instantiate_refuses_bad_arguments(lib):
     d, guid = lib.dll, lib.md.guid.encode()
     cb = lib.callbacks()
     assert not d.fmi2Instantiate(None, CO_SIMULATION, guid, None, C.byref(cb), 0, 0)
-    assert "instanceName is NULL or empty" in lib.text()
+    assert "instanceName is NULL, empty or blank" in lib.text()
     assert not d.fmi2Instantiate(b"", CO_SIMULATION, guid, None, C.byref(cb), 0, 0)
     assert not d.fmi2Instantiate(b"r", CO_SIMULATION, None, None, C.byref(cb), 0, 0)
     assert "fmuGUID is NULL" in lib.text()

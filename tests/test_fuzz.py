@@ -1,6 +1,7 @@
 """The fuzz target of each FMU (fmu-src/fuzz, libFuzzer with AddressSanitizer) for a bounded
-time from its checked-in seed corpus (fmu-src/fuzz/seeds/<FMU>.tar.gz): no crash, no
-fmi2Fatal, no non-finite value after fmi2OK, no leak, no call over 10 s. Prints libFuzzer's
+time from its checked-in seed corpus (fmu-src/fuzz/seeds/<FMU>.tar.gz), through the FMI 2.0
+and the FMI 3.0 functions: no crash, no fmi2Fatal or fmi3Fatal, no non-finite value after
+an OK status, no leak, no call over 10 s. Prints libFuzzer's
 executions and coverage, which the README reports. FUZZ_SECONDS sets the time per FMU."""
 import os
 import pathlib

@@ -93,8 +93,9 @@ def test_ecos_couples_plant_and_controller_like_the_fmpy_master():
 
 # ---- fmi-sim (rust-fmi's pure-Rust simulator of one FMU; scripts/test installs it) ----
 
-def fmi_sim(tmp_path, name, mode, *args, inputs=None):
-    """Runs `fmi-sim` on target/fmu/NAME.fmu (output at every step) and reads its CSV."""
+def fmi_sim(tmp_path, name, mode, *args, inputs=None, fmu=None):
+    """Runs `fmi-sim` on target/fmu/NAME.fmu, or `fmu` (output at every step), and reads its
+    CSV."""
     import shutil
 
     import numpy as np
@@ -102,7 +103,7 @@ def fmi_sim(tmp_path, name, mode, *args, inputs=None):
     exe = shutil.which("fmi-sim")
     assert exe, "fmi-sim is missing: scripts/test installs it (cargo install fmi-sim)"
     out = tmp_path / f"{name}-{mode}.csv"
-    cmd = [exe, "--model", str(FMUS / f"{name}.fmu"), "-o", str(out)]
+    cmd = [exe, "--model", str(fmu or FMUS / f"{name}.fmu"), "-o", str(out)]
     if inputs is not None:
         cmd += ["-i", str(inputs)]
     proc = subprocess.run([*cmd, mode, "-n", "0", *args], capture_output=True, text=True,
@@ -154,3 +155,33 @@ def test_fmi_sim_drives_the_plant_alone_from_an_input_file(tmp_path):
     ref = reference.plant_solution(got["time"])
     for name in ("x", "y", "theta", "v", "omega"):
         assert np.max(np.abs(got[name] - ref[name])) < 1e-8, name
+
+
+def test_fmi_sim_runs_the_fmi3_fmu_through_its_fmi3_functions_as_fmpy_does(tmp_path):
+    """fmi-sim 0.7.0 (rust-fmi) reads no `unit` attribute on `<Float64>` (FMI 3.0.2 section
+    2.4.7.5 defines it) and refuses the FMI 3.0 FMUs; a copy without the units runs, through
+    the same library's FMI 3.0 functions, exactly as fmpy runs the FMU itself. The first
+    assertion says when rust-fmi has learnt units and the copy can go."""
+    import re
+    import shutil
+    import zipfile
+
+    import numpy as np
+    from fmpy import simulate_fmu
+
+    fmu = FMUS / "fmi3" / "DiffDriveRobot.fmu"
+    proc = subprocess.run([shutil.which("fmi-sim"), "--model", str(fmu), "co-simulation",
+                           "--step", "0.01"], capture_output=True, text=True, timeout=300)
+    assert proc.returncode != 0 and 'unknown field "unit"' in proc.stderr, proc.stderr[:500]
+    stripped = tmp_path / "DiffDriveRobot.fmu"
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(stripped, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "modelDescription.xml":
+                data = re.sub(rb' unit="[^"]*"', b"", data)
+            dst.writestr(item, data)
+    got = fmi_sim(tmp_path, "DiffDriveRobot", "co-simulation", "--step", "0.01", fmu=stripped)
+    ref = simulate_fmu(str(fmu), step_size=0.01, output_interval=0.01)
+    assert len(got) == len(ref) == 2001
+    for name in ("x", "y", "e_y", "e_theta", "rho_hat", "tau1"):
+        assert np.array_equal(got[name], ref[name]), name

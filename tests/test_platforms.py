@@ -78,8 +78,8 @@ def test_every_fmi3_fmu_carries_the_same_five_libraries_in_fmi3_folders(name):
     assert binaries == sorted(expected)
     for entry, platform in expected.items():
         assert three.read(entry) == two.read(f"binaries/{platform}/{name}.{PLATFORMS[platform][0]}")
-    # fmpy names FMI 3.0's tuples as FMI 2.0's platforms; for 32-bit Linux it looks for
-    # "i686-linux", not the standard's x86-linux (section 2.5.1.4), so it misses that one
+    # fmpy names FMI 3.0's tuples as FMI 2.0's platforms; its report looks for 32-bit Linux
+    # in "i686-linux", not the standard's x86-linux (section 2.5.1.4), which its loader uses
     assert set(supported_platforms(str(ROOT / "target" / "fmu" / "fmi3" / f"{name}.fmu"))) >= {
         "linux64", "win32", "win64"}
 
