@@ -143,7 +143,8 @@ def forged(raw, patch):
     fmi-glue/src/serialize.rs."""
     b = bytearray(raw[:struct.unpack_from("<Q", raw, 12)[0]])
     guid_len = struct.unpack_from("<I", b, 20)[0]
-    flags = 24 + guid_len + 2
+    # then interface u8, standard u8, FMI state u8
+    flags = 24 + guid_len + 3
     # flags u8, time f64, stop time f64, tolerance f64, then the settable values' count
     n = struct.unpack_from("<I", b, flags + 25)[0]
     fields = {"flags": flags, "values": flags + 29, "n": n}
