@@ -95,7 +95,8 @@ pub type SafeGet<M, T> = fn(&mut Instance<M>, &[u32], &mut [T]) -> Result<(), Fa
 /// The safe Set of a type.
 pub type SafeSet<M, T> = fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Fault>;
 
-/// fmi3Get{Float64, Int32, Boolean}: `get` fills the values of the checked arrays.
+/// fmi3Get{Float64, Int32, Boolean}: `get` (which checks the state) fills the values of
+/// the checked arrays.
 pub unsafe fn get<M: Model, T>(
     c: Component,
     func: Func,
@@ -104,7 +105,6 @@ pub unsafe fn get<M: Model, T>(
     get: SafeGet<M, T>,
 ) -> c_int {
     call::<M>(c, func, |inst| {
-        inst.require(func)?;
         scalars(nvr, n_values)?;
         let vr = slice(vr, nvr).ok_or_else(|| null("valueReferences[]"))?;
         let v = slice_mut(v, n_values).ok_or_else(|| null("values[]"))?;
@@ -121,7 +121,6 @@ pub unsafe fn set<M: Model, T>(
     set: SafeSet<M, T>,
 ) -> c_int {
     call::<M>(c, func, |inst| {
-        inst.require(func)?;
         scalars(nvr, n_values)?;
         let vr = slice(vr, nvr).ok_or_else(|| null("valueReferences[]"))?;
         let v = slice(v, n_values).ok_or_else(|| null("values[]"))?;

@@ -19,6 +19,10 @@
 //!   the 2001 points from the C limit's long-double RK4 at 10 us, which is written to
 //!   `reference.csv` (its distance to the one at 20 us is printed: the reference's error).
 //!
+//! - `bench <so> <xml> fmi3`: ns per step of the same scenario through fmi3DoStep +
+//!   fmi3GetFloat64 of every output against fmi2DoStep + fmi2GetReal, the same library,
+//!   interleaved.
+//!
 //! Lines starting with `result` (and `wp`) are machine-readable (examples/benchmark.py reads them).
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -119,6 +123,70 @@ impl Bench {
     }
 }
 
+impl Bench {
+    /// Seconds for the whole scenario through the FMI 3.0 functions of the same library.
+    unsafe fn run_fmi3(&self, h: f64) -> (f64, f64) {
+        let f = self.lib.fmi3().unwrap_or_else(|e| panic!("{e}"));
+        let c = (f.fmi3InstantiateCoSimulation)(
+            c"bench".as_ptr(),
+            self.guid.as_ptr(),
+            null(),
+            false,
+            false,
+            false,
+            false,
+            null(),
+            0,
+            null_mut(),
+            None,
+            null_mut(),
+        );
+        assert!(!c.is_null());
+        assert_eq!((f.fmi3EnterInitializationMode)(c, false, 0.0, 0.0, true, STOP), OK);
+        assert_eq!((f.fmi3ExitInitializationMode)(c), OK);
+        let n = (STOP / h).round() as usize;
+        let mut out = vec![0.0; self.outputs.len()];
+        let (mut event, mut stop, mut early, mut last) = (false, false, false, 0.0);
+        let start = Instant::now();
+        let mut t = 0.0;
+        for _ in 0..n {
+            (f.fmi3DoStep)(c, t, h, true, &mut event, &mut stop, &mut early, &mut last);
+            let k = self.outputs.len();
+            (f.fmi3GetFloat64)(c, self.outputs.as_ptr(), k, out.as_mut_ptr(), k);
+            t += h;
+        }
+        let secs = start.elapsed().as_secs_f64();
+        black_box(&out);
+        (f.fmi3FreeInstance)(c);
+        (secs, out[5])
+    }
+}
+
+/// `bench SO XML fmi3`: FMI 3.0 against FMI 2.0 stepping, interleaved.
+fn fmi3_against_fmi2(bench: &Bench) {
+    println!("{:>8} {:>14} {:>14} {:>10}", "step", "FMI 2 ns/step", "FMI 3 ns/step", "3/2");
+    for h in [1e-4, 1e-3, 1e-2] {
+        let n = (STOP / h).round();
+        let reps = if h < 1e-3 { 9 } else { 41 };
+        let (mut two, mut three) = (Vec::new(), Vec::new());
+        for _ in 0..reps {
+            let (a, e2) = unsafe { bench.run_fmu(h) };
+            let (b, e3) = unsafe { bench.run_fmi3(h) };
+            assert_eq!(e2, e3, "both standards compute the same numbers");
+            two.push(a / n * 1e9);
+            three.push(b / n * 1e9);
+        }
+        let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+        let (a, b) = (min(&two), min(&three));
+        let ratio_median = median(three) / median(two);
+        println!("{h:>8} {a:>14.1} {b:>14.1} {:>10.3}", b / a);
+        println!(
+            "result fmi3 step={h} fmi2_ns={a:.2} fmi3_ns={b:.2} ratio={:.4} ratio_median={ratio_median:.4}",
+            b / a
+        );
+    }
+}
+
 /// The same closed loop through the model's step function, outputs copied from the model.
 fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
     let mut robot: Robot = with_start_values();
@@ -210,7 +278,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if !(3..=8).contains(&args.len()) {
         eprintln!(
-            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
+            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
         );
         std::process::exit(2);
     }
@@ -234,6 +302,10 @@ fn main() {
             component_environment: null_mut(),
         },
     };
+    if args.len() == 4 && args[3] == "fmi3" {
+        fmi3_against_fmi2(&bench);
+        return;
+    }
     if args.len() == 4 && args[3] == "alloc" {
         let (per_step, per_get) = unsafe { allocations(&bench.guid, &bench.outputs) };
         let per_me = unsafe { model_exchange_allocations(&bench.guid) };
