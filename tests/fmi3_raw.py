@@ -10,6 +10,8 @@ import zipfile
 
 from fmpy import read_model_description
 
+from raw_fmu import reals as doubles, vrs  # noqa: F401 (re-exported for fmi3_cases.py)
+
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 LOG3 = C.CFUNCTYPE(None, C.c_void_p, C.c_int, C.c_char_p, C.c_char_p)
 P, U, B, D, I32 = C.c_void_p, C.c_size_t, C.c_bool, C.c_double, C.c_int32
@@ -84,14 +86,6 @@ SIGNATURES3 = {
     "fmi3ActivateModelPartition": (S, [P, C.c_uint, D]),
 }
 assert len(SIGNATURES3) == 75
-
-
-def vrs(*values):
-    return (C.c_uint * len(values))(*values)
-
-
-def doubles(*values):
-    return (C.c_double * len(values))(*values)
 
 
 class Library3:

@@ -47,42 +47,78 @@ pub(crate) fn initial(i: Initial) -> &'static str {
     }
 }
 
+/// An attribute list: (name, text).
+pub(crate) type Attributes = Vec<(&'static str, String)>;
+
+/// An empty element with `attributes`.
+pub(crate) fn empty(w: &mut Writer<Vec<u8>>, tag: &str, attributes: &Attributes) -> io::Result<()> {
+    let mut el = w.create_element(tag);
+    for (k, v) in attributes {
+        el = el.with_attribute((*k, v.as_str()));
+    }
+    el.write_empty()?;
+    Ok(())
+}
+
+/// A variable's own attributes (FMI 2.0 `<ScalarVariable>`, FMI 3.0 the typed element).
+pub(crate) fn variable_attributes(v: &ScalarVariable) -> Attributes {
+    let mut a: Attributes = vec![
+        ("name", v.name.into()),
+        ("valueReference", v.value_reference.to_string()),
+        ("description", v.description.into()),
+        ("causality", causality(v.causality).into()),
+        ("variability", variability(v.variability).into()),
+    ];
+    a.extend(v.initial.map(|i| ("initial", initial(i).into())));
+    a
+}
+
+/// The type's attributes: unit, start, the state a derivative is of (`derivative`, an index
+/// in FMI 2.0, a value reference in FMI 3.0), bounds.
+pub(crate) fn type_attributes(v: &ScalarVariable, derivative: Option<String>) -> Attributes {
+    let mut a = Attributes::new();
+    match v.ty {
+        Type::Real { unit, start } => {
+            a.extend(unit.map(|u| ("unit", u.to_string())));
+            a.extend(start.map(|s| ("start", real(s))));
+            a.extend(derivative.map(|d| ("derivative", d)));
+        }
+        Type::Integer { start, min, max } => {
+            a.extend(min.map(|m| ("min", m.to_string())));
+            a.extend(max.map(|m| ("max", m.to_string())));
+            a.extend(start.map(|s| ("start", s.to_string())));
+        }
+        Type::Boolean { start } => a.extend(start.map(|s| ("start", s.to_string()))),
+    }
+    a
+}
+
+/// The attributes both interfaces' elements share: the identifier and (name, value) flags.
+pub(crate) fn interface_attributes(
+    md: &ModelDescription,
+    list: &[(&'static str, bool)],
+) -> Attributes {
+    let mut a: Attributes = vec![
+        ("modelIdentifier", md.model_identifier.into()),
+        ("needsExecutionTool", "false".into()),
+    ];
+    a.extend(flags(list));
+    a
+}
+
+/// Boolean attributes: (name, value).
+pub(crate) fn flags(list: &[(&'static str, bool)]) -> Attributes {
+    list.iter().map(|(k, b)| (*k, flag(*b).to_string())).collect()
+}
+
 fn write_variable(w: &mut Writer<Vec<u8>>, v: &ScalarVariable) -> io::Result<()> {
-    let vr = v.value_reference.to_string();
-    let mut el = w
-        .create_element("ScalarVariable")
-        .with_attribute(("name", v.name))
-        .with_attribute(("valueReference", vr.as_str()))
-        .with_attribute(("description", v.description))
-        .with_attribute(("causality", causality(v.causality)))
-        .with_attribute(("variability", variability(v.variability)));
-    if let Some(i) = v.initial {
-        el = el.with_attribute(("initial", initial(i)));
+    let mut el = w.create_element("ScalarVariable");
+    for (k, val) in &variable_attributes(v) {
+        el = el.with_attribute((*k, val.as_str()));
     }
     el.write_inner_content(|w| {
-        let mut t = w.create_element(v.ty.xml_name());
-        let text: Vec<(&str, String)> = match v.ty {
-            Type::Real { unit, start } => unit
-                .map(|u| ("unit", u.to_string()))
-                .into_iter()
-                .chain(start.map(|s| ("start", real(s))))
-                .chain(v.derivative.map(|d| ("derivative", d.to_string())))
-                .collect(),
-            Type::Integer { start, min, max } => min
-                .map(|m| ("min", m.to_string()))
-                .into_iter()
-                .chain(max.map(|m| ("max", m.to_string())))
-                .chain(start.map(|s| ("start", s.to_string())))
-                .collect(),
-            Type::Boolean { start } => {
-                start.map(|s| ("start", s.to_string())).into_iter().collect()
-            }
-        };
-        for (k, val) in &text {
-            t = t.with_attribute((*k, val.as_str()));
-        }
-        t.write_empty()?;
-        Ok(())
+        let derivative = v.derivative.map(|d| d.to_string());
+        empty(w, v.ty.xml_name(), &type_attributes(v, derivative))
     })?;
     Ok(())
 }
@@ -104,15 +140,24 @@ fn index_list(w: &mut Writer<Vec<u8>>, tag: &str, indices: &[usize]) -> io::Resu
 
 /// The model description as XML text.
 pub fn to_xml(md: &ModelDescription) -> String {
+    document(md, write_all)
+}
+
+/// The XML text `write` makes of `md`, with its declaration.
+pub(crate) fn document(
+    md: &ModelDescription,
+    write: fn(&mut Writer<Vec<u8>>, &ModelDescription) -> io::Result<()>,
+) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    write_all(&mut w, md).expect("writing to a Vec cannot fail");
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+        .and_then(|_| write(&mut w, md))
+        .expect("writing to a Vec cannot fail");
     let mut xml = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
     xml.push('\n');
     xml
 }
 
 fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     let caps = &md.capabilities;
     let max_order = caps.max_output_derivative_order.to_string();
     let event_indicators = md.number_of_event_indicators().to_string();
@@ -128,54 +173,48 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
         .with_attribute(("numberOfEventIndicators", event_indicators.as_str()))
         .write_inner_content(|w| {
             if let Some(me) = &md.model_exchange {
-                w.create_element("ModelExchange")
-                    .with_attribute(("modelIdentifier", md.model_identifier))
-                    .with_attribute(("needsExecutionTool", "false"))
-                    .with_attribute((
-                        "completedIntegratorStepNotNeeded",
-                        flag(me.completed_integrator_step_not_needed),
-                    ))
-                    .with_attribute((
+                let flags = [
+                    ("completedIntegratorStepNotNeeded", me.completed_integrator_step_not_needed),
+                    (
                         "canBeInstantiatedOnlyOncePerProcess",
-                        flag(me.can_be_instantiated_only_once_per_process),
-                    ))
-                    .with_attribute((
+                        me.can_be_instantiated_only_once_per_process,
+                    ),
+                    (
                         "canNotUseMemoryManagementFunctions",
-                        flag(me.can_not_use_memory_management_functions),
-                    ))
-                    .with_attribute(("canGetAndSetFMUstate", flag(me.can_get_and_set_fmu_state)))
-                    .with_attribute(("canSerializeFMUstate", flag(me.can_serialize_fmu_state)))
-                    .with_attribute((
-                        "providesDirectionalDerivative",
-                        flag(me.provides_directional_derivative),
-                    ))
-                    .write_empty()?;
+                        me.can_not_use_memory_management_functions,
+                    ),
+                    ("canGetAndSetFMUstate", me.can_get_and_set_fmu_state),
+                    ("canSerializeFMUstate", me.can_serialize_fmu_state),
+                    ("providesDirectionalDerivative", me.provides_directional_derivative),
+                ];
+                empty(w, "ModelExchange", &interface_attributes(md, &flags))?;
             }
-            w.create_element("CoSimulation")
-                .with_attribute(("modelIdentifier", md.model_identifier))
-                .with_attribute(("needsExecutionTool", "false"))
-                .with_attribute((
-                    "canHandleVariableCommunicationStepSize",
-                    flag(caps.can_handle_variable_communication_step_size),
-                ))
-                .with_attribute(("canInterpolateInputs", flag(caps.can_interpolate_inputs)))
-                .with_attribute(("maxOutputDerivativeOrder", max_order.as_str()))
-                .with_attribute(("canRunAsynchronuously", flag(caps.can_run_asynchronuously)))
-                .with_attribute((
+            let mut cs = interface_attributes(
+                md,
+                &[
+                    (
+                        "canHandleVariableCommunicationStepSize",
+                        caps.can_handle_variable_communication_step_size,
+                    ),
+                    ("canInterpolateInputs", caps.can_interpolate_inputs),
+                ],
+            );
+            cs.push(("maxOutputDerivativeOrder", max_order));
+            cs.extend(flags(&[
+                ("canRunAsynchronuously", caps.can_run_asynchronuously),
+                (
                     "canBeInstantiatedOnlyOncePerProcess",
-                    flag(caps.can_be_instantiated_only_once_per_process),
-                ))
-                .with_attribute((
+                    caps.can_be_instantiated_only_once_per_process,
+                ),
+                (
                     "canNotUseMemoryManagementFunctions",
-                    flag(caps.can_not_use_memory_management_functions),
-                ))
-                .with_attribute(("canGetAndSetFMUstate", flag(caps.can_get_and_set_fmu_state)))
-                .with_attribute(("canSerializeFMUstate", flag(caps.can_serialize_fmu_state)))
-                .with_attribute((
-                    "providesDirectionalDerivative",
-                    flag(caps.provides_directional_derivative),
-                ))
-                .write_empty()?;
+                    caps.can_not_use_memory_management_functions,
+                ),
+                ("canGetAndSetFMUstate", caps.can_get_and_set_fmu_state),
+                ("canSerializeFMUstate", caps.can_serialize_fmu_state),
+                ("providesDirectionalDerivative", caps.provides_directional_derivative),
+            ]));
+            empty(w, "CoSimulation", &cs)?;
             w.create_element("UnitDefinitions").write_inner_content(|w| {
                 for u in &md.units {
                     w.create_element("Unit")

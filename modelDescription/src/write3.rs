@@ -4,11 +4,12 @@
 //! model's variables, display units derived from the units, and a `<ModelStructure>` of
 //! value references.
 
-use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::io;
 
-use crate::write::{causality, flag, initial, real, variability};
+use crate::write::{
+    empty, flags, interface_attributes, real, type_attributes, variable_attributes,
+};
 use crate::{ModelDescription, ScalarVariable, Type, Unit};
 
 /// The value reference of the independent variable `time` (section 2.4.7.4): the first
@@ -35,42 +36,15 @@ fn write_variable(
     md: &ModelDescription,
     v: &ScalarVariable,
 ) -> io::Result<()> {
-    let vr = v.value_reference.to_string();
     let tag = match v.ty {
         Type::Real { .. } => "Float64",
         Type::Integer { .. } => "Int32",
         Type::Boolean { .. } => "Boolean",
     };
-    let mut el = w
-        .create_element(tag)
-        .with_attribute(("name", v.name))
-        .with_attribute(("valueReference", vr.as_str()))
-        .with_attribute(("description", v.description))
-        .with_attribute(("causality", causality(v.causality)))
-        .with_attribute(("variability", variability(v.variability)));
-    if let Some(i) = v.initial {
-        el = el.with_attribute(("initial", initial(i)));
-    }
-    let mut text: Vec<(&str, String)> = Vec::new();
-    match v.ty {
-        Type::Real { unit, start } => {
-            text.extend(unit.map(|u| ("unit", u.to_string())));
-            text.extend(start.map(|s| ("start", real(s))));
-            let state = v.derivative.map(|d| md.variables[d - 1].value_reference);
-            text.extend(state.map(|vr| ("derivative", vr.to_string())));
-        }
-        Type::Integer { start, min, max } => {
-            text.extend(min.map(|m| ("min", m.to_string())));
-            text.extend(max.map(|m| ("max", m.to_string())));
-            text.extend(start.map(|s| ("start", s.to_string())));
-        }
-        Type::Boolean { start } => text.extend(start.map(|s| ("start", s.to_string()))),
-    }
-    for (k, val) in &text {
-        el = el.with_attribute((*k, val.as_str()));
-    }
-    el.write_empty()?;
-    Ok(())
+    let state = v.derivative.map(|d| md.variables[d - 1].value_reference.to_string());
+    let mut attributes = variable_attributes(v);
+    attributes.extend(type_attributes(v, state));
+    empty(w, tag, &attributes)
 }
 
 fn references(w: &mut Writer<Vec<u8>>, tag: &str, refs: &[u32]) -> io::Result<()> {
@@ -84,15 +58,10 @@ fn references(w: &mut Writer<Vec<u8>>, tag: &str, refs: &[u32]) -> io::Result<()
 
 /// The FMI 3.0 model description as XML text.
 pub fn to_xml3(md: &ModelDescription) -> String {
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    write_all(&mut w, md).expect("writing to a Vec cannot fail");
-    let mut xml = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
-    xml.push('\n');
-    xml
+    crate::write::document(md, write_all)
 }
 
 fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     let caps = &md.capabilities;
     let vr_of = |indices: Vec<usize>| -> Vec<u32> {
         indices.iter().map(|i| md.variables[i - 1].value_reference).collect()
@@ -107,56 +76,53 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
         .with_attribute(("generationTool", md.generation_tool))
         .with_attribute(("variableNamingConvention", "flat"))
         .write_inner_content(|w| {
+            // flags both interfaces have (FMI 3.0 sections 3.4 and 4.4)
+            let common = |once, get_set, serialize, directional| {
+                [
+                    ("canBeInstantiatedOnlyOncePerProcess", once),
+                    ("canGetAndSetFMUState", get_set),
+                    ("canSerializeFMUState", serialize),
+                    ("providesDirectionalDerivatives", directional),
+                    ("providesAdjointDerivatives", false),
+                    ("providesPerElementDependencies", false),
+                ]
+            };
             if let Some(me) = &md.model_exchange {
-                w.create_element("ModelExchange")
-                    .with_attribute(("modelIdentifier", md.model_identifier))
-                    .with_attribute(("needsExecutionTool", "false"))
-                    .with_attribute((
-                        "canBeInstantiatedOnlyOncePerProcess",
-                        flag(me.can_be_instantiated_only_once_per_process),
-                    ))
-                    .with_attribute(("canGetAndSetFMUState", flag(me.can_get_and_set_fmu_state)))
-                    .with_attribute(("canSerializeFMUState", flag(me.can_serialize_fmu_state)))
-                    .with_attribute((
-                        "providesDirectionalDerivatives",
-                        flag(me.provides_directional_derivative),
-                    ))
-                    .with_attribute(("providesAdjointDerivatives", "false"))
-                    .with_attribute(("providesPerElementDependencies", "false"))
-                    .with_attribute((
-                        "needsCompletedIntegratorStep",
-                        flag(!me.completed_integrator_step_not_needed),
-                    ))
-                    .with_attribute(("providesEvaluateDiscreteStates", "false"))
-                    .write_empty()?;
+                let mut list = common(
+                    me.can_be_instantiated_only_once_per_process,
+                    me.can_get_and_set_fmu_state,
+                    me.can_serialize_fmu_state,
+                    me.provides_directional_derivative,
+                )
+                .to_vec();
+                list.push((
+                    "needsCompletedIntegratorStep",
+                    !me.completed_integrator_step_not_needed,
+                ));
+                list.push(("providesEvaluateDiscreteStates", false));
+                empty(w, "ModelExchange", &interface_attributes(md, &list))?;
             }
-            let max_order = caps.max_output_derivative_order.to_string();
-            w.create_element("CoSimulation")
-                .with_attribute(("modelIdentifier", md.model_identifier))
-                .with_attribute(("needsExecutionTool", "false"))
-                .with_attribute((
-                    "canBeInstantiatedOnlyOncePerProcess",
-                    flag(caps.can_be_instantiated_only_once_per_process),
-                ))
-                .with_attribute(("canGetAndSetFMUState", flag(caps.can_get_and_set_fmu_state)))
-                .with_attribute(("canSerializeFMUState", flag(caps.can_serialize_fmu_state)))
-                .with_attribute((
-                    "providesDirectionalDerivatives",
-                    flag(caps.provides_directional_derivative),
-                ))
-                .with_attribute(("providesAdjointDerivatives", "false"))
-                .with_attribute(("providesPerElementDependencies", "false"))
-                .with_attribute((
-                    "canHandleVariableCommunicationStepSize",
-                    flag(caps.can_handle_variable_communication_step_size),
-                ))
-                .with_attribute(("maxOutputDerivativeOrder", max_order.as_str()))
-                .with_attribute(("providesIntermediateUpdate", "false"))
-                .with_attribute(("mightReturnEarlyFromDoStep", "true"))
-                .with_attribute(("canReturnEarlyAfterIntermediateUpdate", "false"))
-                .with_attribute(("hasEventMode", "true"))
-                .with_attribute(("providesEvaluateDiscreteStates", "false"))
-                .write_empty()?;
+            let mut list = common(
+                caps.can_be_instantiated_only_once_per_process,
+                caps.can_get_and_set_fmu_state,
+                caps.can_serialize_fmu_state,
+                caps.provides_directional_derivative,
+            )
+            .to_vec();
+            list.push((
+                "canHandleVariableCommunicationStepSize",
+                caps.can_handle_variable_communication_step_size,
+            ));
+            let mut cs = interface_attributes(md, &list);
+            cs.push(("maxOutputDerivativeOrder", caps.max_output_derivative_order.to_string()));
+            cs.extend(flags(&[
+                ("providesIntermediateUpdate", false),
+                ("mightReturnEarlyFromDoStep", true),
+                ("canReturnEarlyAfterIntermediateUpdate", false),
+                ("hasEventMode", true),
+                ("providesEvaluateDiscreteStates", false),
+            ]));
+            empty(w, "CoSimulation", &cs)?;
             w.create_element("UnitDefinitions").write_inner_content(|w| {
                 for u in &md.units {
                     w.create_element("Unit").with_attribute(("name", u.name)).write_inner_content(

@@ -24,7 +24,7 @@ macro_rules! export_fmi3 {
         /// The exported FMI 3.0 functions (also callable from Rust, e.g. by the fuzz target).
         pub mod fmi3_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
-            use std::ffi::{c_char, c_void};
+            use std::ffi::c_char;
             use $crate::abi::{self, Component, FmuState};
             use $crate::abi3::{self, DiscreteOut, StepOut};
             use $crate::fmi3_types::*;
@@ -557,7 +557,6 @@ macro_rules! export_fmi3 {
                 };
                 abi3::do_step::<M>(c, t, h, out)
             }
-            const _: *const c_void = std::ptr::null();
         }
     };
 }

@@ -38,6 +38,18 @@ impl Input<'_> {
     }
 }
 
+/// Cuts a serialized state at a random length and sometimes flips a byte: the length to
+/// hand to the deserializer.
+fn mangle(input: &mut Input, buf: &mut [u8]) -> usize {
+    let size = buf.len();
+    let cut = if input.byte() & 1 == 0 { size } else { input.byte() as usize % (size + 1) };
+    if cut > 0 && input.byte() & 1 == 0 {
+        let at = input.byte() as usize % cut;
+        buf[at] ^= input.byte();
+    }
+    cut
+}
+
 fn check(status: c_int) {
     assert!((0..=3).contains(&status), "status {status}: fatal or out of range");
 }
@@ -144,15 +156,11 @@ fn fmi2_program(data: &[u8]) {
                     if let Some(s) = states.last() {
                         let mut size = 0usize;
                         check(fmi::fmi2SerializedFMUstateSize(c, *s, &mut size));
-                        let mut buf = vec![0 as c_char; size];
-                        check(fmi::fmi2SerializeFMUstate(c, *s, buf.as_mut_ptr(), size));
-                        let cut = if input.byte() % 2 == 0 { size } else { input.byte() as usize % (size + 1) };
-                        if cut > 0 && input.byte() % 2 == 0 {
-                            let at = input.byte() as usize % cut;
-                            buf[at] ^= input.byte() as c_char;
-                        }
+                        let mut buf = vec![0u8; size];
+                        check(fmi::fmi2SerializeFMUstate(c, *s, buf.as_mut_ptr() as *mut c_char, size));
+                        let cut = mangle(&mut input, &mut buf);
                         let mut out = null_mut();
-                        check(fmi::fmi2DeSerializeFMUstate(c, buf.as_ptr(), cut, &mut out));
+                        check(fmi::fmi2DeSerializeFMUstate(c, buf.as_ptr() as *const c_char, cut, &mut out));
                         if !out.is_null() {
                             states.push(out);
                         }

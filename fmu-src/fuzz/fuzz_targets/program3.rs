@@ -122,11 +122,7 @@ fn fmi3_program(data: &[u8]) {
                         check(fmi3::fmi3SerializedFMUStateSize(c, *s, &mut size));
                         let mut buf = vec![0u8; size];
                         check(fmi3::fmi3SerializeFMUState(c, *s, buf.as_mut_ptr(), size));
-                        let cut = if input.byte() % 2 == 0 { size } else { input.byte() as usize % (size + 1) };
-                        if cut > 0 && input.byte() % 2 == 0 {
-                            let at = input.byte() as usize % cut;
-                            buf[at] ^= input.byte();
-                        }
+                        let cut = mangle(&mut input, &mut buf);
                         let mut out = null_mut();
                         check(fmi3::fmi3DeserializeFMUState(c, buf.as_ptr(), cut, &mut out));
                         if !out.is_null() {

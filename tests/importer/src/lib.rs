@@ -3,7 +3,7 @@
 //! memcheck driver (valgrind), the benchmark, and the programs the platform tests run under
 //! wine and qemu (`fmu-run`, `fmu-bridge`). It shares no code with the FMU.
 
-use std::ffi::{c_char, c_int, c_void, CString};
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
 
 pub const OK: c_int = 0;
 pub const DISCARD: c_int = 2;
@@ -191,6 +191,59 @@ mod sys {
 
     pub unsafe fn close(handle: *mut c_void) {
         FreeLibrary(handle);
+    }
+}
+
+impl Functions3 {
+    /// fmi3InstantiateCoSimulation without event mode, early return or intermediate update,
+    /// logging on when there is a logger (NULL when refused).
+    ///
+    /// # Safety
+    /// The functions must be the library's FMI 3.0 ones.
+    pub unsafe fn co_simulation(
+        &self,
+        name: &CStr,
+        token: &CStr,
+        log: Option<Logger3>,
+    ) -> Component {
+        let (n, t) = (name.as_ptr(), token.as_ptr());
+        let null = std::ptr::null_mut();
+        (self.fmi3InstantiateCoSimulation)(
+            n,
+            t,
+            std::ptr::null(),
+            false,
+            true,
+            false,
+            false,
+            std::ptr::null(),
+            0,
+            null,
+            log,
+            null,
+        )
+    }
+
+    /// fmi3InstantiateModelExchange (NULL when refused).
+    ///
+    /// # Safety
+    /// As for [`Functions3::co_simulation`].
+    pub unsafe fn model_exchange(
+        &self,
+        name: &CStr,
+        token: &CStr,
+        log: Option<Logger3>,
+    ) -> Component {
+        let (n, t) = (name.as_ptr(), token.as_ptr());
+        (self.fmi3InstantiateModelExchange)(
+            n,
+            t,
+            std::ptr::null(),
+            false,
+            true,
+            std::ptr::null_mut(),
+            log,
+        )
     }
 }
 

@@ -127,20 +127,7 @@ impl Bench {
     /// Seconds for the whole scenario through the FMI 3.0 functions of the same library.
     unsafe fn run_fmi3(&self, h: f64) -> (f64, f64) {
         let f = self.lib.fmi3().unwrap_or_else(|e| panic!("{e}"));
-        let c = (f.fmi3InstantiateCoSimulation)(
-            c"bench".as_ptr(),
-            self.guid.as_ptr(),
-            null(),
-            false,
-            false,
-            false,
-            false,
-            null(),
-            0,
-            null_mut(),
-            None,
-            null_mut(),
-        );
+        let c = f.co_simulation(c"bench", &self.guid, None);
         assert!(!c.is_null());
         assert_eq!((f.fmi3EnterInitializationMode)(c, false, 0.0, 0.0, true, STOP), OK);
         assert_eq!((f.fmi3ExitInitializationMode)(c), OK);

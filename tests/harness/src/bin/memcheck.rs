@@ -386,20 +386,12 @@ unsafe fn fmi3(lib: &Library, xml: &str) {
     let token = CString::new(token).unwrap();
     let name = CString::new("memcheck3").unwrap();
     let cs = || {
-        let c = (f.fmi3InstantiateCoSimulation)(
-            name.as_ptr(),
-            token.as_ptr(),
-            null(),
-            false,
-            true,
-            false,
-            false,
-            null(),
-            0,
-            null_mut(),
-            Some(logger3),
-            null_mut(),
-        );
+        let c = f.co_simulation(&name, &token, Some(logger3));
+        assert!(!c.is_null());
+        c
+    };
+    let me_instance = || {
+        let c = f.model_exchange(&name, &token, Some(logger3));
         assert!(!c.is_null());
         c
     };
@@ -472,16 +464,7 @@ unsafe fn fmi3(lib: &Library, xml: &str) {
     expect!(step(c, 0.0, 1e-3), OK);
     (f.fmi3FreeInstance)(c); // frees the FMU states still kept
                              // Model Exchange
-    let me = (f.fmi3InstantiateModelExchange)(
-        name.as_ptr(),
-        token.as_ptr(),
-        null(),
-        false,
-        true,
-        null_mut(),
-        Some(logger3),
-    );
-    assert!(!me.is_null());
+    let me = me_instance();
     init(me);
     let mut flags = [false; 5];
     let mut next = 0.0;
@@ -492,15 +475,7 @@ unsafe fn fmi3(lib: &Library, xml: &str) {
     expect!((f.fmi3GetNumberOfContinuousStates)(me, &mut n), ERROR); // not in this state
     expect!((f.fmi3Reset)(me), OK);
     (f.fmi3FreeInstance)(me);
-    let me = (f.fmi3InstantiateModelExchange)(
-        name.as_ptr(),
-        token.as_ptr(),
-        null(),
-        false,
-        true,
-        null_mut(),
-        Some(logger3),
-    );
+    let me = me_instance();
     expect!((f.fmi3GetNumberOfContinuousStates)(me, &mut n), OK);
     init(me);
     let [a, b, d, e, g] = &mut flags;

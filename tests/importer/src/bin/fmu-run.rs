@@ -49,20 +49,7 @@ fn run_fmi3(lib: &Library, xml: &str, (start, stop, step): (f64, f64, f64)) -> u
     };
     // SAFETY: the FMI 3.0 calling sequence with valid arguments; the instance is freed last.
     unsafe {
-        let c = (f.fmi3InstantiateCoSimulation)(
-            name.as_ptr(),
-            token.as_ptr(),
-            null(),
-            false,
-            false,
-            false,
-            false,
-            null(),
-            0,
-            std::ptr::null_mut(),
-            Some(to_stderr3),
-            std::ptr::null_mut(),
-        );
+        let c = f.co_simulation(&name, &token, Some(to_stderr3));
         if c.is_null() {
             fail("fmi3InstantiateCoSimulation returned NULL");
         }
