@@ -41,7 +41,7 @@ fn workspace_root() -> PathBuf {
     root.canonicalize().unwrap_or(root)
 }
 
-/// One FMU: its crate in `fmu-src/fmus/` (a library that is one `export_fmi2!` line), its
+/// One FMU: its crate in `fmu-src/fmus/` (a library that is one `export_fmi2!` and one `export_fmi3!` line), its
 /// description and the model's own introduction for `documentation/index.html`.
 struct Fmu {
     package: &'static str,

@@ -3,7 +3,7 @@
 //! so that the compiler checks every signature against the standard's header.
 
 /// Exports the 44 FMI 2.0 functions (Co-Simulation and Model Exchange, unprefixed) for a
-/// [`Model`] type.
+/// [`Model`](crate::Model) type.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {

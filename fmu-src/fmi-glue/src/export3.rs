@@ -5,7 +5,7 @@
 
 /// Exports the 75 FMI 3.0 functions (Model Exchange and Co-Simulation; the Scheduled
 /// Execution, clock, configuration and derivative functions return fmi3Error with the
-/// reason) for a [`Model`] type.
+/// reason) for a [`Model`](crate::Model) type.
 #[macro_export]
 macro_rules! export_fmi3 {
     (@none $func:expr, $name:ident, $type_name:literal, $ptr:ty) => {

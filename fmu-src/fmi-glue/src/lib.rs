@@ -1,18 +1,21 @@
-//! Generic FMI 2.0 glue, Co-Simulation and Model Exchange in one library (standard,
-//! chapters 2-4). Knows nothing of robots: a model plugs in through [`Model`] and a table of
-//! [`Variable`]s.
+//! Generic FMI 2.0 and FMI 3.0 glue, Co-Simulation and Model Exchange in one library (FMI
+//! 2.0.5 chapters 2-4, FMI 3.0.2 chapters 2-4). Knows nothing of robots: a model plugs in
+//! through [`Model`] and a table of [`Variable`]s, and one library exports both standards.
 //!
 //! - [`state`]: the state machines of both interfaces and each function's mask of allowed
-//!   states.
+//!   states, per standard.
 //! - [`variables`]: the one table of variables a model declares (names, causality, units,
 //!   start values and accessors); value references are positions in that table.
 //! - [`instance`]: the safe implementation of every FMI function; [`saved`]: the FMU
 //!   states an instance owns; [`serialize`]: their byte format.
-//! - [`abi`]: what the `extern "C"` trampolines call: pointer checks, panic guards and the
-//!   importer's logger; all `unsafe` and raw pointers live there.
-//! - `export.rs`: the [`export_fmi2!`] macro that emits the trampolines.
+//! - [`abi`] (FMI 2.0) and [`abi3`] (FMI 3.0): what the `extern "C"` trampolines call:
+//!   pointer checks, panic guards and the importer's logger; all `unsafe` and raw pointers
+//!   live there.
+//! - `export.rs`, `export3.rs`: the [`export_fmi2!`] and [`export_fmi3!`] macros that emit the
+//!   trampolines, checked against [`fmi2_types`] and [`fmi3_types`].
 //!
-//! An FMU is a cdylib whose library is one line, `fmi_glue::export_fmi2!(MyModel);`.
+//! An FMU is a cdylib whose library is two lines, `fmi_glue::export_fmi2!(MyModel);` and
+//! `fmi_glue::export_fmi3!(MyModel);`.
 #![deny(unsafe_code)]
 
 #[allow(unsafe_code)]
