@@ -329,8 +329,6 @@ def case_logging_off_calls_no_logger_and_categories_filter(lib):
 
 
 def case_unsupported_functions_say_why(lib):
-    s = Instance3(lib)
-    s.initialize()
     for name, fragment in (("fmi3GetDirectionalDerivative", "providesDirectionalDerivatives"),
                            ("fmi3GetAdjointDerivative", "providesAdjointDerivatives"),
                            ("fmi3GetOutputDerivatives", "maxOutputDerivativeOrder is 0"),
@@ -341,7 +339,6 @@ def case_unsupported_functions_say_why(lib):
         args = [_zero(a) for a in SIGNATURES3[name][1][1:]]
         expect_error(lib, getattr(lib.dll, name)(t.c, *args), "not supported", fragment)
         t.free()
-    s.free()
 
 
 def parse_readme_tables():
@@ -404,16 +401,11 @@ def valid_args(lib, s, name, x0):
         return simple[name]
     if name in ("fmi3SetFMUState", "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState",
                 "fmi3DeserializeFMUState"):
-        state = C.c_void_p()
-        assert s.f("fmi3GetFMUState", C.byref(state)) == OK
-        size = C.c_size_t()
-        assert s.f("fmi3SerializedFMUStateSize", state, C.byref(size)) == OK
-        buf = C.create_string_buffer(size.value)
-        assert s.f("fmi3SerializeFMUState", state, buf, size.value) == OK
+        state, data = s.save()
         return {"fmi3SetFMUState": (state,),
                 "fmi3SerializedFMUStateSize": (state, C.byref(C.c_size_t())),
-                "fmi3SerializeFMUState": (state, C.create_string_buffer(size.value), size.value),
-                "fmi3DeserializeFMUState": (buf.raw, size.value, C.byref(C.c_void_p()))}[name]
+                "fmi3SerializeFMUState": (state, C.create_string_buffer(len(data)), len(data)),
+                "fmi3DeserializeFMUState": (data, len(data), C.byref(C.c_void_p()))}[name]
     args = SIGNATURES3[name][1][1:]
     if len(args) >= 2 and args[1] is C.c_size_t and name[4:7] in ("Get", "Set"):
         # typed Get/Set, clocks, intervals, shifts: no value references, empty buffers

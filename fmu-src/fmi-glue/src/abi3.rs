@@ -147,6 +147,7 @@ pub unsafe fn no_such_type<M: Model, T>(
 
 /// The out-arguments of fmi3DoStep.
 pub struct StepOut {
+    /// always false: this FMU has no events
     pub event_handling_needed: *mut u8,
     pub terminate_simulation: *mut u8,
     pub early_return: *mut u8,
@@ -156,7 +157,7 @@ pub struct StepOut {
 /// fmi3DoStep: the out-arguments are written whenever the status is fmi3OK, fmi3Warning
 /// or fmi3Discard (for fmi3Discard, lastSuccessfulTime is the unchanged time).
 pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, out: StepOut) -> c_int {
-    call::<M>(c, Func::DoStep, |inst| {
+    call::<M>(c, Func::DoStep3, |inst| {
         let event =
             out.event_handling_needed.as_mut().ok_or_else(|| null("eventHandlingNeeded"))?;
         let stop = out.terminate_simulation.as_mut().ok_or_else(|| null("terminateSimulation"))?;
@@ -165,7 +166,7 @@ pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, out: StepOut) -> c
         let mut end = StepEnd::default();
         let r = inst.do_step_fmi3(t, h, &mut end);
         if matches!(r, Ok(()) | Err(Fault::Warning(_) | Fault::Discard(_))) {
-            *event = end.event_handling_needed as u8;
+            *event = 0;
             *stop = end.terminate_simulation as u8;
             *early = end.early_return as u8;
             *last = end.last_successful_time;
@@ -227,7 +228,8 @@ pub unsafe fn completed_integrator_step<M: Model>(
     })
 }
 
-/// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators.
+/// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators (`f` checks the
+/// state).
 pub unsafe fn get_number<M: Model>(
     c: Component,
     func: Func,
@@ -235,7 +237,6 @@ pub unsafe fn get_number<M: Model>(
     f: fn(&Instance<M>) -> Result<usize, Fault>,
 ) -> c_int {
     call::<M>(c, func, |inst| {
-        inst.require(func)?;
         let out = out.as_mut().ok_or_else(|| null("the output"))?;
         *out = f(inst)?;
         Ok(())

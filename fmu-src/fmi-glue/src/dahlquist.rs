@@ -648,7 +648,7 @@ mod tests {
         assert_eq!(i.finish(Func::GetReal, r), crate::instance::Status::Error);
         assert_eq!(i.state(), State::Terminated);
         assert_eq!(real(&mut i, "x"), 1.0, "values readable for debugging");
-        assert!(i.require(Func::DoStep).is_err());
+        assert!(i.require(Func::DoStep3).is_err());
         i.reset().unwrap();
         assert_eq!(i.state(), State::Instantiated);
         let mut two = initialized(Interface::CoSimulation);
@@ -673,6 +673,24 @@ mod tests {
         let mut plain = initialized3(Interface::CoSimulation, (false, false));
         let r = plain.enter_event_mode();
         assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("eventModeUsed")));
+    }
+
+    /// The library exports both standards on one handle table: an instance refuses the
+    /// other standard's functions, fmi2DoStep and fmi3DoStep (whose rules differ) included.
+    #[test]
+    fn an_instance_refuses_the_other_standards_functions() {
+        let mut two = initialized(Interface::CoSimulation);
+        let mut three = initialized3(Interface::CoSimulation, (false, false));
+        let r = two.do_step_fmi3(0.0, 0.1, &mut StepEnd::default());
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("not a function of Fmi2")));
+        let r = three.do_step(0.0, 0.1);
+        assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("not a function of Fmi3")));
+        assert!(three.setup_experiment(None, 0.0, None).is_err());
+        assert!(two.enter_step_mode().is_err());
+        assert!(
+            two.do_step(0.0, 0.1).is_ok()
+                && three.do_step_fmi3(0.0, 0.1, &mut StepEnd::default()).is_ok()
+        );
     }
 
     /// A state taken through one standard is refused by an instance of the other, however

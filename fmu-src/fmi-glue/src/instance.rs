@@ -36,7 +36,8 @@ impl Log for Silent {
     fn emit(&self, _: Status, _: &str, _: &str) {}
 }
 
-/// Why a call did not return fmi2OK.
+/// Why a call did not return fmi2OK. Under FMI 3.0 a Refused or an Error call enters
+/// Terminated (section 2.3.1), from which fmi3Reset or fmi3SetFMUState recover.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Fault {
     /// The call did its work, and the importer should read why (fmi2Warning), e.g. a
@@ -51,9 +52,6 @@ pub enum Fault {
     /// fmi2Reset or fmi2SetFMUstate recover.
     Error(String),
     /// An internal bug (fmi2Fatal): only fmi2FreeInstance is left.
-    ///
-    /// Under FMI 3.0 a Refused or Error call enters Terminated (section 2.3.1), from which
-    /// fmi3Reset or fmi3SetFMUState recover.
     Fatal(String),
 }
 
@@ -164,10 +162,9 @@ fn non_finite<M: Model>(values: &[f64]) -> Result<(), String> {
 }
 
 /// How an FMI 3.0 Co-Simulation step ended (the out-arguments of fmi3DoStep, section
-/// 4.2.1); `Default` for FMI 2.0 and for a step that reached its end.
+/// 4.2.1; eventHandlingNeeded is always false: no events).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepEnd {
-    pub event_handling_needed: bool,
     pub terminate_simulation: bool,
     pub early_return: bool,
     pub last_successful_time: f64,
@@ -383,6 +380,11 @@ impl<M: Model> Instance<M> {
     /// (sections 3.2.3 and 4.2.4).
     pub fn require(&self, func: Func) -> Result<(), Fault> {
         let standard = self.core.standard;
+        if !func.exists_in(standard) {
+            return Err(refused(format!(
+                "not a function of {standard:?}, through which this instance was made"
+            )));
+        }
         if let Some(wanted) = func.interface(standard).filter(|i| *i != self.core.interface) {
             return Err(refused(format!(
                 "a {wanted:?} function, but this instance was instantiated for {:?}",
@@ -399,21 +401,10 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// The library exports both standards' functions on one handle table: an instance made
-    /// through one standard refuses the other's step, whose rules differ.
-    fn require_standard(&self, standard: Standard) -> Result<(), Fault> {
-        if self.core.standard == standard {
-            return Ok(());
-        }
-        Err(refused(format!(
-            "this instance was made through {:?}: call its own functions",
-            self.core.standard
-        )))
-    }
-
     /// Brings derived values up to date after a Set; in the error state getters show the
-    /// values as they are, for debugging, and in Instantiated (FMI 3.0) the start values. A model that cannot be evaluated at the states a
-    /// solver tries in continuous-time mode gives fmi2Discard (the solver may try others).
+    /// values as they are, for debugging, and in Instantiated (FMI 3.0) the start values.
+    /// A model that cannot be evaluated at the states a solver tries in continuous-time
+    /// mode gives fmi2Discard (the solver may try others).
     fn refresh(&mut self) -> Result<(), Fault> {
         if self.core.dirty && !matches!(self.core.state, State::Error | State::Instantiated) {
             self.core.update().map_err(|e| match self.core.state {
@@ -725,7 +716,6 @@ impl<M: Model> Instance<M> {
     /// valid at fmi2LastSuccessfulTime.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Fault> {
         self.require(Func::DoStep)?;
-        self.require_standard(Standard::Fmi2)?;
         let Some(failure) = self.advance(t, h)? else { return Ok(()) };
         self.core.state = State::StepFailed;
         self.core.wants_to_terminate = !failure.retry;
@@ -742,8 +732,7 @@ impl<M: Model> Instance<M> {
     /// moved, else an early return when allowed, else fmi3Error (the FMU is not where the
     /// importer thinks). This FMU has no events: eventHandlingNeeded stays false.
     pub fn do_step_fmi3(&mut self, t: f64, h: f64, end: &mut StepEnd) -> Result<(), Fault> {
-        self.require(Func::DoStep)?;
-        self.require_standard(Standard::Fmi3)?;
+        self.require(Func::DoStep3)?;
         let failure = self.advance(t, h)?;
         let reached = self.core.time;
         *end = StepEnd { last_successful_time: reached, ..StepEnd::default() };

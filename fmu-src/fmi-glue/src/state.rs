@@ -140,7 +140,9 @@ functions! {
     GetDirectionalDerivative: Some("fmi2GetDirectionalDerivative"), Some("fmi3GetDirectionalDerivative");
     SetRealInputDerivatives: Some("fmi2SetRealInputDerivatives"), None;
     GetRealOutputDerivatives: Some("fmi2GetRealOutputDerivatives"), Some("fmi3GetOutputDerivatives");
-    DoStep: Some("fmi2DoStep"), Some("fmi3DoStep");
+    DoStep: Some("fmi2DoStep"), None;
+    // its out-arguments and its rules for a step that ends short differ: its own operation
+    DoStep3: None, Some("fmi3DoStep");
     CancelStep: Some("fmi2CancelStep"), None;
     GetStatus: Some("fmi2GetStatus"), None;
     GetRealStatus: Some("fmi2GetRealStatus"), None;
@@ -207,12 +209,12 @@ impl Func {
         }
     }
 
-    /// The function's name in `standard` (its FMI 2.0 name, marked, if it has none there).
+    /// The function's name in `standard`, else its name in the other one (a call through
+    /// the other standard's export on this instance's handle).
     pub fn name(self, standard: Standard) -> &'static str {
         match (standard, self.names()) {
             (Standard::Fmi2, (Some(n), _)) | (Standard::Fmi3, (_, Some(n))) => n,
-            (_, (Some(_), None)) => "(an FMI 2.0-only function)",
-            _ => "(an FMI 3.0-only function)",
+            (_, (two, three)) => two.or(three).unwrap_or("?"),
         }
     }
 
@@ -226,6 +228,7 @@ impl Func {
             Func::SetRealInputDerivatives
             | Func::GetRealOutputDerivatives
             | Func::DoStep
+            | Func::DoStep3
             | Func::CancelStep
             | Func::GetStatus
             | Func::GetRealStatus
@@ -364,7 +367,7 @@ impl Func {
             Func::EnterEventMode => CONT | DONE,
             Func::SetTime | Func::SetContinuousStates | Func::CompletedIntegratorStep => CONT,
             Func::GetRealOutputDerivatives => DONE | TERM,
-            Func::DoStep => DONE,
+            Func::DoStep3 => DONE,
             Func::GetNumberOfVariableDependencies | Func::GetVariableDependencies => DONE | CONT,
             _ => 0,
         }

@@ -199,7 +199,7 @@ fn fmi3_program(data: &[u8]) {
                 }
                 28 => {
                     // the same library's FMI 2.0 functions on this FMI 3.0 instance: the
-                    // handle is valid, the calls follow FMI 2.0's rules on it
+                    // handle is valid; those FMI 3.0 lacks (fmi2DoStep) are refused
                     let mut x = 0.0;
                     check(fmi::fmi2GetReal(c, &0, 1, &mut x));
                     check(fmi::fmi2DoStep(c, t, 0.01, 1));
