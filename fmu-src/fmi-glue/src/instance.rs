@@ -377,14 +377,11 @@ impl<M: Model> Instance<M> {
     }
 
     /// Refuses a call of the other interface, or one the current state does not allow
-    /// (sections 3.2.3 and 4.2.4).
+    /// (sections 3.2.3 and 4.2.4). A function the instance's standard lacks (the other
+    /// standard's export called on this handle: one library, one handle table) has no state
+    /// in its mask, so it is refused too.
     pub fn require(&self, func: Func) -> Result<(), Fault> {
         let standard = self.core.standard;
-        if !func.exists_in(standard) {
-            return Err(refused(format!(
-                "not a function of {standard:?}, through which this instance was made"
-            )));
-        }
         if let Some(wanted) = func.interface(standard).filter(|i| *i != self.core.interface) {
             return Err(refused(format!(
                 "a {wanted:?} function, but this instance was instantiated for {:?}",
@@ -393,6 +390,10 @@ impl<M: Model> Instance<M> {
         }
         if func.allows(standard, self.core.state) {
             Ok(())
+        } else if !func.exists_in(standard) {
+            Err(refused(format!(
+                "not a function of {standard:?}, through which this instance was made"
+            )))
         } else {
             Err(refused(format!(
                 "not allowed in state {} (illegal call sequence)",

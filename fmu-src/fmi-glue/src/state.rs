@@ -738,6 +738,17 @@ mod tests {
         assert_eq!(count(Standard::Fmi2), 41);
     }
 
+    /// What lets `Instance::require` refuse the other standard's functions with no check of
+    /// its own on the hot path.
+    #[test]
+    fn a_function_a_standard_lacks_is_allowed_in_no_state_of_it() {
+        for standard in [Standard::Fmi2, Standard::Fmi3] {
+            for f in Func::ALL.into_iter().filter(|f| !f.exists_in(standard)) {
+                assert_eq!(f.allowed(standard), 0, "{f:?} in {standard:?}");
+            }
+        }
+    }
+
     #[test]
     fn an_fmi3_error_state_does_not_exist_it_is_terminated() {
         for i in [Interface::CoSimulation, Interface::ModelExchange] {
