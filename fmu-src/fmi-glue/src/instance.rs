@@ -380,16 +380,29 @@ impl<M: Model> Instance<M> {
     /// (sections 3.2.3 and 4.2.4). A function the instance's standard lacks (the other
     /// standard's export called on this handle: one library, one handle table) has no state
     /// in its mask, so it is refused too.
+    /// Inlined, so that the masks of a call site's function fold to constants; the refusal
+    /// is out of line.
+    #[inline(always)]
     pub fn require(&self, func: Func) -> Result<(), Fault> {
         let standard = self.core.standard;
+        let other_interface = func.interface(standard).is_some_and(|i| i != self.core.interface);
+        if !other_interface && func.allows(standard, self.core.state) {
+            Ok(())
+        } else {
+            self.refusal(func)
+        }
+    }
+
+    /// Why [`Instance::require`] refused `func`.
+    #[cold]
+    #[inline(never)]
+    fn refusal(&self, func: Func) -> Result<(), Fault> {
+        let standard = self.core.standard;
         if let Some(wanted) = func.interface(standard).filter(|i| *i != self.core.interface) {
-            return Err(refused(format!(
+            Err(refused(format!(
                 "a {wanted:?} function, but this instance was instantiated for {:?}",
                 self.core.interface
-            )));
-        }
-        if func.allows(standard, self.core.state) {
-            Ok(())
+            )))
         } else if !func.exists_in(standard) {
             Err(refused(format!(
                 "not a function of {standard:?}, through which this instance was made"
@@ -555,6 +568,17 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// A value reference that starts no run of Real variables: under FMI 3.0 `time`, else
+    /// refused with the reason.
+    #[cold]
+    #[inline(never)]
+    fn not_a_real_run(&self, vr: u32) -> Result<f64, Fault> {
+        if vr == Self::TIME && self.core.standard == Standard::Fmi3 {
+            return Ok(self.core.time);
+        }
+        self.variable(vr, "Real").map(|_| 0.0)
+    }
+
     /// fmi2GetReal: array reads, after the model brought derived values up to date. Each
     /// run of consecutive Real value references (as importers ask for the outputs) is one
     /// copy.
@@ -567,16 +591,10 @@ impl<M: Model> Instance<M> {
         while let Some(&first) = vrs.first() {
             let start = first as usize;
             let run = self.real_runs.get(start).copied().unwrap_or(0) as usize;
-            let len = run_length(vrs, run);
+            let mut len = run_length(vrs, run);
             match store.get(start..start + len) {
                 Some(src) if len > 0 => values[..len].copy_from_slice(src),
-                _ if first == Self::TIME && self.core.standard == Standard::Fmi3 => {
-                    values[0] = self.core.time;
-                    vrs = &vrs[1..];
-                    values = &mut values[1..];
-                    continue;
-                }
-                _ => return self.variable(first, "Real").map(|_| ()),
+                _ => (values[0], len) = (self.not_a_real_run(first)?, 1),
             }
             vrs = &vrs[len..];
             values = &mut values[len..];
@@ -760,6 +778,7 @@ impl<M: Model> Instance<M> {
 
     /// The checks and the model's step of fmi2DoStep and fmi3DoStep: `Some` failure when
     /// the step ended short, the instance's time then where the model's state is valid.
+    #[inline(always)]
     fn advance(&mut self, t: f64, h: f64) -> Result<Option<StepFailure>, Fault> {
         if !(h.is_finite() && h > 0.0) {
             return Err(refused(format!("communicationStepSize = {h} must be finite and > 0")));

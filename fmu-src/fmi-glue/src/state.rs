@@ -221,6 +221,7 @@ impl Func {
     /// The interface a function belongs to; `None` for the common ones (FMI 2.0 section
     /// 2.1; FMI 3.0 section 2.2). Scheduled Execution's fmi3ActivateModelPartition counts
     /// as common: this FMU offers no Scheduled Execution, so no state allows it.
+    #[inline(always)]
     pub fn interface(self, standard: Standard) -> Option<Interface> {
         let fmi3 = standard == Standard::Fmi3;
         match self {
@@ -256,7 +257,9 @@ impl Func {
     /// and 4.2.4 (getters also answer in the error state, for debugging; FMU-state functions
     /// in every state but fatal), FMI 3.0 the "Allowed Function Calls" of each state
     /// (sections 2.3.1-2.3.10, 3.2.1, 4.2.1). fmi2FreeInstance and fmi3FreeInstance also
-    /// release the memory after a fatal error.
+    /// release the memory after a fatal error. Inlined: at a call site the function is a
+    /// constant, so the mask folds to one of two constants (no table lookup per call).
+    #[inline(always)]
     pub fn allowed(self, standard: Standard) -> u16 {
         match standard {
             Standard::Fmi2 => self.allowed_fmi2(),
@@ -264,6 +267,7 @@ impl Func {
         }
     }
 
+    #[inline(always)]
     fn allowed_fmi2(self) -> u16 {
         const ALIVE: u16 = INST | INIT | DONE | FAIL | TERM | ERR | EVENT | CONT;
         match self {
@@ -304,6 +308,7 @@ impl Func {
         }
     }
 
+    #[inline(always)]
     fn allowed_fmi3(self) -> u16 {
         // FMU State Setable (section 2.3.1): every state after instantiation
         const SETTABLE: u16 = INST | INIT | EVENT | CONT | DONE | TERM;
@@ -373,6 +378,7 @@ impl Func {
         }
     }
 
+    #[inline(always)]
     pub fn allows(self, standard: Standard, s: State) -> bool {
         self.allowed(standard) & s as u16 != 0
     }
