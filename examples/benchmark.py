@@ -62,7 +62,12 @@ def instructions(so, xml, mode, h):
 
 
 def main():
-    tmp = pathlib.Path(tempfile.mkdtemp())
+    with tempfile.TemporaryDirectory() as folder:
+        report(pathlib.Path(folder))
+
+
+def report(tmp):
+    """Every figure of the benchmark, with the FMU unpacked in `tmp`."""
     zipfile.ZipFile(FMU).extractall(tmp)
     so = str(tmp / "binaries" / "linux64" / "DiffDriveRobot.so")
     xml = str(tmp / "modelDescription.xml")

@@ -36,21 +36,26 @@ def trajectory(platform, unzipped, name):
 
 def main():
     for name in NAMES:
-        unzipped = pathlib.Path(tempfile.mkdtemp())
-        zipfile.ZipFile(ROOT / "target" / "fmu" / f"{name}.fmu").extractall(unzipped)
-        columns = ["t"] + real_names(unzipped / "modelDescription.xml")
-        reference = trajectory("linux64", unzipped, name)
-        for platform in platforms.CROSS:
-            differing, worst = collections.Counter(), 0.0
-            for want, got in zip(reference, trajectory(platform, unzipped, name)):
-                for column, a, b in zip(columns, want, got):
-                    if a != b:
-                        differing[column] += 1
-                        worst = max(worst, abs(a - b) / max(1.0, abs(a)))
-            total = len(reference) * len(columns)
-            most = ", ".join(f"{c} {n}" for c, n in differing.most_common(4))
-            print(f"{name:24} {platform:14} {sum(differing.values()):3} of {total} differ, "
-                  f"worst {worst:.1e} relative{'; ' + most if most else ''}")
+        with tempfile.TemporaryDirectory() as folder:
+            report(name, pathlib.Path(folder))
+
+
+def report(name, unzipped):
+    """One line per cross platform: how many of the FMU's values differ from linux64's."""
+    zipfile.ZipFile(ROOT / "target" / "fmu" / f"{name}.fmu").extractall(unzipped)
+    columns = ["t"] + real_names(unzipped / "modelDescription.xml")
+    reference = trajectory("linux64", unzipped, name)
+    for platform in platforms.CROSS:
+        differing, worst = collections.Counter(), 0.0
+        for want, got in zip(reference, trajectory(platform, unzipped, name)):
+            for column, a, b in zip(columns, want, got):
+                if a != b:
+                    differing[column] += 1
+                    worst = max(worst, abs(a - b) / max(1.0, abs(a)))
+        total = len(reference) * len(columns)
+        most = ", ".join(f"{c} {n}" for c, n in differing.most_common(4))
+        print(f"{name:24} {platform:14} {sum(differing.values()):3} of {total} differ, "
+              f"worst {worst:.1e} relative{'; ' + most if most else ''}")
 
 
 if __name__ == "__main__":

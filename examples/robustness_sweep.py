@@ -12,6 +12,7 @@ cluster pass its scheduler, and the script ships the FMU to the workers itself:
     python examples/robustness_sweep.py --scheduler tcp://HOST:8786
 """
 import argparse
+import contextlib
 import csv
 import itertools
 import os
@@ -149,24 +150,34 @@ def sweep(cases, client, chunk=16, progress=True):
     return [r[0] for r in flat], {i: r[1] for i, r in enumerate(flat) if r[1] is not None}
 
 
+@contextlib.contextmanager
 def connect(scheduler, workers, fmu):
-    """A client on `scheduler` (or on a new LocalCluster of `workers` processes) whose
-    workers all carry the FMU."""
+    """A client on `scheduler` (or on a new LocalCluster of `workers` processes, its scratch
+    space removed at the end) whose workers all carry the FMU."""
     import cloudpickle
+    import dask
     from distributed import Client, LocalCluster
 
     # the plugin and the task function travel by value: workers need not see this file
     if __name__ != "__main__":
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
-    if scheduler:
-        client = Client(scheduler)
-        client.wait_for_workers(1, timeout=120)
-    else:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
-        client = Client(cluster)
-    client.register_plugin(RobotOnWorker(pathlib.Path(fmu).read_bytes()), name=PLUGIN)
-    return client
+    # the scheduler's and the workers' scratch space (dask leaves it behind otherwise)
+    with tempfile.TemporaryDirectory(prefix="dask-") as scratch, \
+            dask.config.set({"temporary-directory": scratch}):
+        if scheduler:
+            cluster, client = None, Client(scheduler)
+            client.wait_for_workers(1, timeout=120)
+        else:
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None)
+            client = Client(cluster)
+        try:
+            client.register_plugin(RobotOnWorker(pathlib.Path(fmu).read_bytes()), name=PLUGIN)
+            yield client
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
 
 
 def write_table(rows, path):
@@ -229,14 +240,11 @@ def main():
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     cases = grid(args.quick)
-    client = connect(args.scheduler, args.workers, args.fmu)
-    try:
+    with connect(args.scheduler, args.workers, args.fmu) as client:
         workers = len(client.scheduler_info()["workers"])
         start = time.perf_counter()
         rows, traces = sweep(cases, client)
         seconds = time.perf_counter() - start
-    finally:
-        client.close()
     write_table(rows, out / "robustness_sweep.csv")
     plot(rows, traces, cases, out / "robustness_sweep.png")
     table = by_c(rows)

@@ -1,10 +1,48 @@
-"""Shared fixtures: the built FMU (scripts/test builds it with build-fmu first)."""
+"""Shared fixtures: the built FMU (scripts/test builds it with build-fmu first), and one
+private temporary folder for the whole run that no test module may leave anything in."""
+import os
 import pathlib
+import shutil
+import tempfile
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMU = ROOT / "target" / "fmu" / "DiffDriveRobot.fmu"
+
+
+@pytest.fixture(scope="session", autouse=True)
+def temp_folder(tmp_path_factory):
+    """TMPDIR of the tests and of every process they start (fmpy, the case subprocesses, ecospy,
+    dask, cargo): one folder, removed at the end, so that a run cannot fill the disk."""
+    tmp_path_factory.getbasetemp()  # pytest's own tmp_path folders stay where they are
+    folder = pathlib.Path(tempfile.mkdtemp(prefix="diffdrive-tests-"))
+    saved = os.environ.get("TMPDIR"), tempfile.tempdir
+    os.environ["TMPDIR"] = tempfile.tempdir = str(folder)
+    yield folder
+    if saved[0] is None:
+        os.environ.pop("TMPDIR", None)
+    else:
+        os.environ["TMPDIR"] = saved[0]
+    tempfile.tempdir = saved[1]
+    shutil.rmtree(folder, ignore_errors=True)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def module_leaves_no_temporary_files(temp_folder, request):
+    """Each test module cleans up what it (or an importer it drives) put in the temp folder."""
+    before = set(temp_folder.iterdir())
+    yield
+    left = sorted(set(temp_folder.iterdir()) - before)
+    for path in left:
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path, ignore_errors=True)
+        else:
+            path.unlink(missing_ok=True)
+    if left:
+        names = ", ".join(p.name for p in left[:5])
+        pytest.fail(f"{request.module.__name__} left {len(left)} entries in the temporary "
+                    f"folder ({names}{', ...' if len(left) > 5 else ''})", pytrace=False)
 
 
 @pytest.fixture(scope="session")

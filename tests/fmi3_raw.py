@@ -92,7 +92,9 @@ class Library3:
     """The extracted FMI 3.0 FMU: its model description and its x86_64-linux library."""
 
     def __init__(self, fmu_path):
-        self.dir = pathlib.Path(tempfile.mkdtemp())
+        # removed when the process ends (the case subprocesses keep one Library to the end)
+        self._unpacked = tempfile.TemporaryDirectory()
+        self.dir = pathlib.Path(self._unpacked.name)
         zipfile.ZipFile(fmu_path).extractall(self.dir)
         self.md = read_model_description(fmu_path)
         self.identifier = self.md.coSimulation.modelIdentifier

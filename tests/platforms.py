@@ -43,10 +43,12 @@ def command(platform, name, *args):
 
 
 def environment(platform):
-    """The environment of a run: each wine architecture in its own prefix, wine quiet."""
+    """The environment of a run: each wine architecture in its own prefix, wine quiet, and
+    wine's server folder (it makes it in TMPDIR and keeps it) beside the prefixes."""
     env = dict(os.environ)
     arch = PLATFORMS[platform][2]
     if arch:
-        WINE.mkdir(parents=True, exist_ok=True)
-        env.update(WINEPREFIX=str(WINE / arch), WINEARCH=arch, WINEDEBUG="-all")
+        (WINE / "tmp").mkdir(parents=True, exist_ok=True)
+        env.update(WINEPREFIX=str(WINE / arch), WINEARCH=arch, WINEDEBUG="-all",
+                   TMPDIR=str(WINE / "tmp"))
     return env

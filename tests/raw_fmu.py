@@ -98,7 +98,9 @@ class Library:
     """The extracted FMU: its model description and its shared library."""
 
     def __init__(self, fmu_path):
-        self.dir = pathlib.Path(tempfile.mkdtemp())
+        # removed when the process ends (the case subprocesses keep one Library to the end)
+        self._unpacked = tempfile.TemporaryDirectory()
+        self.dir = pathlib.Path(self._unpacked.name)
         zipfile.ZipFile(fmu_path).extractall(self.dir)
         self.md = read_model_description(fmu_path)
         platform = os.environ.get("FMU_PLATFORM", "linux64")

@@ -1,6 +1,7 @@
 """The user-facing examples run and produce what they promise."""
 import csv
 import json
+import os
 import pathlib
 import subprocess
 import sys
@@ -71,14 +72,15 @@ def test_robustness_sweep_on_a_dask_cluster_gives_the_numbers_of_the_in_process_
     assert "12 runs (0 stopped early) on 1 workers" in text
     dask = pathlib.Path(sys.executable).parent / "dask"
     file = cluster / "scheduler.json"
+    env = dict(os.environ, DASK_TEMPORARY_DIRECTORY=str(cluster))  # the scratch space
     procs = [subprocess.Popen([str(dask), "scheduler", "--host", "127.0.0.1", "--port", "0",
                                "--no-dashboard", "--scheduler-file", str(file)], cwd=cluster,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+                              env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     try:
         for _ in range(2):
             procs.append(subprocess.Popen(
                 [str(dask), "worker", "--scheduler-file", str(file), "--nthreads", "1",
-                 "--no-dashboard", "--local-directory", str(cluster)], cwd=cluster,
+                 "--no-dashboard", "--local-directory", str(cluster)], cwd=cluster, env=env,
                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         from distributed import Client
         for _ in range(600):

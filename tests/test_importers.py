@@ -28,25 +28,32 @@ def test_fmutool_check_finds_the_fmu_compliant(name):
     assert "ERROR" not in text, text
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("name", NAMES)
-def test_fmu_carries_documentation_of_every_variable_and_an_icon(name):
+def test_fmu_carries_documentation_of_every_variable_in_its_standards_terms_and_an_icon(name,
+                                                                                       fmi):
+    import re
     import zipfile
 
     from fmpy import read_model_description
 
-    path = FMUS / f"{name}.fmu"
+    path = (FMUS if fmi == 2 else FMUS / "fmi3") / f"{name}.fmu"
     with zipfile.ZipFile(path) as z:
         html = z.read("documentation/index.html").decode()
         icon = z.read("model.png")
     assert icon.startswith(b"\x89PNG\r\n\x1a\n")
     md = read_model_description(str(path))
-    for v in md.modelVariables:
-        assert f"<code>{v.name}</code>" in html, v.name
-        if v.unit:
-            assert f"<td>{v.unit}</td>" in html, (v.name, v.unit)
+    rows = re.findall(r"<tr><td><code>(.*?)</code></td><td>(\d+)</td><td>.*?</td><td>(\w+)</td>"
+                      r"<td>(.*?)</td>", html)
+    # every variable of the XML (FMI 3.0: time too), in order, with its value reference, the
+    # standard's type name (Real or Float64) and its unit
+    assert rows == [(v.name, str(v.valueReference), v.type, v.unit or "")
+                    for v in md.modelVariables]
     assert "a = b/(2 r J)" in html, "the corrected eq. (25)"
     n = len(md.derivatives)
-    assert f"Co-Simulation and Model Exchange (continuous states: {n}," in html
+    assert f"FMI {md.fmiVersion} Co-Simulation and Model Exchange (continuous states: {n}," in html
+    token = md.guid if fmi == 2 else md.instantiationToken
+    assert f"{'GUID' if fmi == 2 else 'instantiation token'} <code>{token}</code>" in html
     assert "eq. (14)" in html.replace("Eq.", "eq.")
 
 

@@ -96,7 +96,10 @@ def ecos_deviation(h):
     return dev, parameters
 
 
-def test_ecos_runs_the_archive_and_converges_to_the_monolith_at_first_order():
+def test_ecos_runs_the_archive_and_converges_to_the_monolith_at_first_order(tmp_path,
+                                                                           monkeypatch):
+    # ecos unpacks the archive into TMPDIR and leaves it there: into this test's own folder
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
     devs = []
     for h in (0.004, 0.002, 0.001):
         dev, parameters = ecos_deviation(h)

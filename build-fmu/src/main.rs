@@ -30,7 +30,7 @@ use diffdrive_fmu::adaptive_controller::AdaptivePathController;
 use diffdrive_fmu::fmi;
 use diffdrive_fmu::plant::DiffDrivePlant;
 use diffdrive_fmu::robot::Robot;
-use model_description::{Causality, ModelDescription};
+use model_description::{Causality, Fmi, ModelDescription};
 use platforms::{Platform, CROSS, HOST};
 use zip::write::SimpleFileOptions;
 
@@ -182,9 +182,11 @@ fn build(root: &Path, platforms: &[&Platform], fmu: &Fmu) -> Result<PathBuf> {
     fs::write(out.join(format!("{identifier}.xml")), &xml).map_err(|e| e.to_string())?;
     let path = out.join(format!("{identifier}.fmu"));
     let intro = format!("{}\n{CORRECTIONS}", fmu.intro);
-    let extras =
-        Extras { documentation: model_description::to_html(&description, &intro), icon: ICON };
-    pack(&path, &xml, &libraries, &extras)?;
+    let extras = |fmi| Extras {
+        documentation: model_description::to_html(&description, &intro, fmi),
+        icon: ICON,
+    };
+    pack(&path, &xml, &libraries, &extras(Fmi::V2))?;
     // FMI 3.0: the same libraries under the FMI 3.0 platform folders
     let xml3 = model_description::to_xml3(&description);
     fs::write(out3.join(format!("{identifier}.xml")), &xml3).map_err(|e| e.to_string())?;
@@ -195,7 +197,7 @@ fn build(root: &Path, platforms: &[&Platform], fmu: &Fmu) -> Result<PathBuf> {
             (name.replacen(platform.folder, platform.fmi3_folder, 1), bytes)
         })
         .collect();
-    pack(&out3.join(format!("{identifier}.fmu")), &xml3, &libraries3, &extras)?;
+    pack(&out3.join(format!("{identifier}.fmu")), &xml3, &libraries3, &extras(Fmi::V3))?;
     Ok(path)
 }
 

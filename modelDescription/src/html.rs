@@ -1,31 +1,55 @@
-//! `documentation/index.html` of an FMU (FMI 2.0, section 2.4): an introduction written for
-//! the model, then every variable with causality, unit, start value and meaning, taken from
-//! the same description the XML is written from.
+//! `documentation/index.html` of an FMU (FMI 2.0, section 2.4; FMI 3.0, section 2.5): an
+//! introduction written for the model, then every variable with causality, type, unit, start
+//! value and meaning in the standard's terms, taken from the same description the XML is
+//! written from.
 
-use crate::{Causality, ModelDescription, Type, Variability};
+use crate::write3::{time_unit, time_value_reference, TIME_DESCRIPTION};
+use crate::{Causality, Fmi, ModelDescription, Type, Variability};
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-/// The page; `intro` is trusted HTML (the model's own text).
-pub fn to_html(md: &ModelDescription, intro: &str) -> String {
+fn row(
+    name: &str,
+    vr: u32,
+    causality: &str,
+    ty: &str,
+    unit: &str,
+    start: &str,
+    meaning: &str,
+) -> String {
+    format!(
+        "<tr><td><code>{}</code></td><td>{vr}</td><td>{causality}</td><td>{ty}</td>\
+         <td>{}</td><td>{}</td><td>{}</td></tr>\n",
+        escape(name),
+        escape(unit),
+        escape(start),
+        escape(meaning)
+    )
+}
+
+/// The page of the `fmi` FMU; `intro` is trusted HTML (the model's own text).
+pub fn to_html(md: &ModelDescription, intro: &str, fmi: Fmi) -> String {
     let mut rows = String::new();
+    if fmi == Fmi::V3 {
+        let vr = time_value_reference(md);
+        let unit = time_unit(md).unwrap_or("");
+        rows += &row("time", vr, "independent", "Float64", unit, "", TIME_DESCRIPTION);
+    }
     for v in &md.variables {
-        let (ty, unit, start) = match v.ty {
+        let (unit, start) = match v.ty {
             Type::Real { unit, start } => {
-                ("Real", unit.unwrap_or(""), start.map(|s| format!("{s:?}")).unwrap_or_default())
+                (unit.unwrap_or(""), start.map(|s| format!("{s:?}")).unwrap_or_default())
             }
             Type::Integer { start, min, max } => {
                 let range = match (min, max) {
                     (Some(a), Some(b)) => format!(" in [{a}, {b}]"),
                     _ => String::new(),
                 };
-                ("Integer", "", start.map(|s| format!("{s}{range}")).unwrap_or_default())
+                ("", start.map(|s| format!("{s}{range}")).unwrap_or_default())
             }
-            Type::Boolean { start } => {
-                ("Boolean", "", start.map(|s| s.to_string()).unwrap_or_default())
-            }
+            Type::Boolean { start } => ("", start.map(|s| s.to_string()).unwrap_or_default()),
         };
         let causality = match (v.causality, v.variability) {
             (Causality::Parameter, Variability::Tunable) => "tunable parameter",
@@ -35,17 +59,14 @@ pub fn to_html(md: &ModelDescription, intro: &str) -> String {
             (Causality::Output, _) => "output",
             (Causality::Local, _) => "local",
         };
-        rows += &format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{ty}</td>\
-             <td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(v.name),
-            v.value_reference,
-            escape(unit),
-            escape(&start),
-            escape(v.description)
-        );
+        let ty = v.ty.name_in(fmi);
+        rows += &row(v.name, v.value_reference, causality, ty, unit, &start, v.description);
     }
     let de = &md.default_experiment;
+    let (standard, token) = match fmi {
+        Fmi::V2 => ("FMI 2.0", "GUID"),
+        Fmi::V3 => ("FMI 3.0", "instantiation token"),
+    };
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\">\
          <title>{name}</title>\n<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;\
@@ -55,7 +76,7 @@ pub fn to_html(md: &ModelDescription, intro: &str) -> String {
          <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>value reference</th><th>causality</th>\
          <th>type</th><th>unit</th><th>default</th><th>meaning</th></tr>\n{rows}</table>\n\
          <h2>Default experiment</h2>\n<p>From {} s to {} s, communication step {} s, tolerance {}.</p>\n\
-         <p>FMI 2.0 {interfaces}, model identifier <code>{id}</code>, GUID <code>{guid}</code>, \
+         <p>{standard} {interfaces}, model identifier <code>{id}</code>, {token} <code>{guid}</code>, \
          version {version}.</p>\n</body>\n</html>\n",
         de.start_time,
         de.stop_time,

@@ -47,12 +47,26 @@ pub enum Type {
     Boolean { start: Option<bool> },
 }
 
+/// The standard a description is written for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fmi {
+    V2,
+    V3,
+}
+
 impl Type {
+    /// The FMI 2.0 element name (section 2.2.7).
     pub fn xml_name(&self) -> &'static str {
-        match self {
-            Type::Real { .. } => "Real",
-            Type::Integer { .. } => "Integer",
-            Type::Boolean { .. } => "Boolean",
+        self.name_in(Fmi::V2)
+    }
+    /// The element name in `fmi`: FMI 3.0 names the width (`Float64`, `Int32`, section 2.4.7).
+    pub fn name_in(&self, fmi: Fmi) -> &'static str {
+        match (self, fmi) {
+            (Type::Real { .. }, Fmi::V2) => "Real",
+            (Type::Real { .. }, Fmi::V3) => "Float64",
+            (Type::Integer { .. }, Fmi::V2) => "Integer",
+            (Type::Integer { .. }, Fmi::V3) => "Int32",
+            (Type::Boolean { .. }, _) => "Boolean",
         }
     }
     pub fn has_start(&self) -> bool {

@@ -10,12 +10,19 @@ use std::io;
 use crate::write::{
     empty, flags, interface_attributes, real, type_attributes, variable_attributes,
 };
-use crate::{ModelDescription, ScalarVariable, Type, Unit};
+use crate::{Fmi, ModelDescription, ScalarVariable, Unit};
 
 /// The value reference of the independent variable `time` (section 2.4.7.4): the first
 /// after the model's.
 pub fn time_value_reference(md: &ModelDescription) -> u32 {
     md.variables.len() as u32
+}
+
+pub(crate) const TIME_DESCRIPTION: &str = "Simulation time";
+
+/// The unit of `time`: seconds when the description defines them.
+pub(crate) fn time_unit(md: &ModelDescription) -> Option<&'static str> {
+    md.units.iter().any(|u| u.name == "s").then_some("s")
 }
 
 impl Unit {
@@ -36,11 +43,7 @@ fn write_variable(
     md: &ModelDescription,
     v: &ScalarVariable,
 ) -> io::Result<()> {
-    let tag = match v.ty {
-        Type::Real { .. } => "Float64",
-        Type::Integer { .. } => "Int32",
-        Type::Boolean { .. } => "Boolean",
-    };
+    let tag = v.ty.name_in(Fmi::V3);
     let state = v.derivative.map(|d| md.variables[d - 1].value_reference.to_string());
     let mut attributes = variable_attributes(v);
     attributes.extend(type_attributes(v, state));
@@ -148,11 +151,13 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
                     .create_element("Float64")
                     .with_attribute(("name", "time"))
                     .with_attribute(("valueReference", vr.as_str()))
-                    .with_attribute(("description", "Simulation time"))
+                    .with_attribute(("description", TIME_DESCRIPTION))
                     .with_attribute(("causality", "independent"))
                     .with_attribute(("variability", "continuous"));
-                let has_seconds = md.units.iter().any(|u| u.name == "s");
-                let time = if has_seconds { time.with_attribute(("unit", "s")) } else { time };
+                let time = match time_unit(md) {
+                    Some(unit) => time.with_attribute(("unit", unit)),
+                    None => time,
+                };
                 time.write_empty()?;
                 for v in &md.variables {
                     write_variable(w, md, v)?;
