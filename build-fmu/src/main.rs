@@ -41,8 +41,9 @@ fn workspace_root() -> PathBuf {
     root.canonicalize().unwrap_or(root)
 }
 
-/// One FMU: its crate in `fmu-src/fmus/` (a library that is one `export_fmi2!` and one `export_fmi3!` line), its
-/// description and the model's own introduction for `documentation/index.html`.
+/// One FMU: its crate in `fmu-src/fmus/` (a library of one `export_fmi2!` and one
+/// `export_fmi3!` line), its description and the model's own introduction for
+/// `documentation/index.html`.
 struct Fmu {
     package: &'static str,
     description: fn() -> ModelDescription,
