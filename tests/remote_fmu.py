@@ -8,6 +8,7 @@ import ctypes as C
 import queue
 import struct
 import subprocess
+import sys
 import threading
 
 from raw_fmu import Callbacks
@@ -33,15 +34,43 @@ class RemoteLibrary:
 
     def __init__(self, command, signatures, env=None):
         self.signatures = signatures
-        self.proc = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                     env=env)
+        self.command, self.env = command, env
         self.lock = threading.Lock()
-        self.replies = {}
         self.replies_lock = threading.Lock()
         self.slots = []  # (logger, componentEnvironment) per callbacks struct sent
+        self.sent = 0
+        self._start()
+
+    def _start(self):
+        self.proc = subprocess.Popen(self.command, stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, env=self.env)
+        self.replies = {}
         self.dead = None
         self.reader = threading.Thread(target=self._read, daemon=True)
         self.reader.start()
+
+    def _send(self, frame):
+        """Writes a request; a bridge gone before its first request (wine that did not come
+        up, silently: seen once in a whole run of the suite) is started again, once."""
+        if not self.sent and self.proc.poll() is not None:
+            self._restart()
+        try:
+            self.proc.stdin.write(frame)
+            self.proc.stdin.flush()
+        except BrokenPipeError:
+            if self.sent:
+                raise BridgeDied(f"fmu-bridge ended (exit code {self.proc.wait()})") from None
+            self._restart()
+            self.proc.stdin.write(frame)
+            self.proc.stdin.flush()
+        self.sent += 1
+
+    def _restart(self):
+        code = self.proc.wait(timeout=60)
+        print(f"remote_fmu: fmu-bridge ended before its first request (exit code {code}); "
+              "starting it again", file=sys.stderr)
+        self.reader.join(timeout=10)
+        self._start()
 
     def _queue(self, tag):
         with self.replies_lock:
@@ -106,7 +135,7 @@ class RemoteLibrary:
             backs.append(("buffer", (address, size)))
 
     def _call(self, name, args):
-        if self.dead:
+        if self.dead and self.sent:
             raise BridgeDied(self.dead)
         restype, argtypes = self.signatures[name]
         tag = threading.get_ident()
@@ -115,11 +144,9 @@ class RemoteLibrary:
         for argtype, arg in zip(argtypes, args):
             self._encode(argtype, arg, parts, backs)
         payload = b"".join(parts)
-        replies = self._queue(tag)
         with self.lock:
-            self.proc.stdin.write(struct.pack("<I", len(payload)) + payload)
-            self.proc.stdin.flush()
-        reply = replies.get()
+            self._send(struct.pack("<I", len(payload)) + payload)
+        reply = self._queue(tag).get()
         if reply is None:
             raise BridgeDied(f"{name}: {self.dead}")
         return self._decode(reply, backs)
