@@ -168,7 +168,7 @@ impl Model for AdaptivePathController {
             let (bx, by) = self.path.branch_at(x, y).unwrap_or(self.path.start_branch());
             self.internal = [1.0 / a_hat_0, beta_0, mu_0, bx, by];
         }
-        self.control(phase == Phase::ModelExchange)
+        self.control(phase == Phase::SolverTrial)
     }
 
     /// Integrates the estimates over the step with the measurements held (their rates are

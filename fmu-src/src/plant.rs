@@ -5,7 +5,7 @@ use nalgebra::Vector2;
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
-use crate::shared::{check_internal_step, check_substeps, integrator, Kept};
+use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
 use diffdrive_model::integrator;
@@ -27,12 +27,12 @@ pub struct DiffDrivePlant {
     values: [f64; N],
     plant: Plant,
     /// the state [`PlantState`], then the carried step size
-    kept: Kept<6>,
+    kept: StateAndStep<6>,
 }
 
 impl Default for DiffDrivePlant {
     fn default() -> Self {
-        DiffDrivePlant { values: [0.0; N], plant: Plant::default(), kept: Kept::default() }
+        DiffDrivePlant { values: [0.0; N], plant: Plant::default(), kept: StateAndStep::default() }
     }
 }
 

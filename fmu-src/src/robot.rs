@@ -4,7 +4,7 @@
 
 use crate::fmi::variables::index_of;
 use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
-use crate::shared::{check_internal_step, check_substeps, integrator, Kept};
+use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
 use diffdrive_model::controller::{Controller, Gains};
@@ -51,7 +51,7 @@ pub struct Robot {
     closed_loop: ClosedLoop,
     /// the state ([`LoopState`]) and the step size the adaptive solver carries to the next
     /// communication step (0: none yet), which an FMU state keeps too
-    kept: Kept<12>,
+    kept: StateAndStep<12>,
     /// the derivative at `state`, for the next step's first stage (dropped by any change)
     rate: Option<LoopState>,
 }
@@ -61,7 +61,7 @@ impl Default for Robot {
         Robot {
             values: [0.0; N],
             closed_loop: ClosedLoop::default(),
-            kept: Kept::default(),
+            kept: StateAndStep::default(),
             rate: None,
         }
     }

@@ -83,15 +83,15 @@ pub fn integrator(solver: f64, h_max: f64, tolerance: f64, carried: f64) -> Solv
 ///
 /// [`Model::continuous_state`]: crate::fmi::Model::continuous_state
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Kept<const M: usize>(SVector<f64, M>);
+pub struct StateAndStep<const M: usize>(SVector<f64, M>);
 
-impl<const M: usize> Default for Kept<M> {
+impl<const M: usize> Default for StateAndStep<M> {
     fn default() -> Self {
-        Kept(SVector::zeros())
+        StateAndStep(SVector::zeros())
     }
 }
 
-impl<const M: usize> Kept<M> {
+impl<const M: usize> StateAndStep<M> {
     pub fn state<const N: usize>(&self) -> SVector<f64, N> {
         const { assert!(N + 1 == M, "a state vector of M - 1 values") };
         self.0.fixed_rows::<N>(0).into_owned()

@@ -16,13 +16,14 @@ use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicU8, AtomicUsize, Ordering};
 
-use super::instance::{self, Fault, Instance, Log, Status};
-use super::saved::Handle;
+use super::instance::{self, Instance};
 use super::state::{Func, Standard};
+use super::state_store::Handle;
+use super::status::{Fault, Log, Status};
 use super::Model;
 
 pub type Component = *mut c_void;
-pub type FmuState = *mut c_void;
+pub type RawFmuState = *mut c_void;
 
 /// fmi2CallbackLogger: (env, instanceName, status, category, message, ...).
 pub type LoggerFn =
@@ -174,7 +175,7 @@ struct Shell<M> {
 }
 
 const fn kind<M: Model>() -> u64 {
-    0xA11E_F0C0_0000_0000 ^ crate::saved::salt(M::INFO.guid) as u64
+    0xA11E_F0C0_0000_0000 ^ crate::state_store::salt(M::INFO.guid) as u64
 }
 
 /// fmi2Component values are handles, like FMU states: a table slot index, a serial number
@@ -511,15 +512,15 @@ pub unsafe fn no_such_type<M: Model, T>(
 
 /// The handle an fmi2FMUstate stands for. It is never dereferenced: a foreign, freed or
 /// forged value is looked up in the instance's table and refused there.
-fn handle(state: FmuState) -> Option<Handle> {
+fn handle(state: RawFmuState) -> Option<Handle> {
     Handle::from_address(state.addr())
 }
 
-fn state_value(h: Handle) -> FmuState {
+fn state_value(h: Handle) -> RawFmuState {
     std::ptr::without_provenance_mut(h.address())
 }
 
-pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_int {
+pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut RawFmuState) -> c_int {
     call::<M>(c, Func::GetFMUstate, |inst| {
         inst.require(Func::GetFMUstate)?;
         let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
@@ -528,14 +529,14 @@ pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_i
     })
 }
 
-pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> c_int {
+pub unsafe fn set_fmu_state<M: Model>(c: Component, state: RawFmuState) -> c_int {
     call::<M>(c, Func::SetFMUstate, |inst| {
         inst.require(Func::SetFMUstate)?;
         inst.set_fmu_state(handle(state).ok_or_else(|| null("FMUstate"))?)
     })
 }
 
-pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_int {
+pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut RawFmuState) -> c_int {
     call::<M>(c, Func::FreeFMUstate, |inst| {
         inst.require(Func::FreeFMUstate)?;
         let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
@@ -547,7 +548,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> c_
     })
 }
 
-pub unsafe fn serialized_size<M: Model>(c: Component, state: FmuState, size: *mut usize) -> c_int {
+pub unsafe fn serialized_size<M: Model>(
+    c: Component,
+    state: RawFmuState,
+    size: *mut usize,
+) -> c_int {
     call::<M>(c, Func::SerializedFMUstateSize, |inst| {
         inst.require(Func::SerializedFMUstateSize)?;
         let h = handle(state).ok_or_else(|| null("FMUstate"))?;
@@ -559,7 +564,7 @@ pub unsafe fn serialized_size<M: Model>(c: Component, state: FmuState, size: *mu
 
 pub unsafe fn serialize<M: Model>(
     c: Component,
-    state: FmuState,
+    state: RawFmuState,
     bytes: *mut c_char,
     size: usize,
 ) -> c_int {
@@ -575,7 +580,7 @@ pub unsafe fn deserialize<M: Model>(
     c: Component,
     bytes: *const c_char,
     size: usize,
-    state: *mut FmuState,
+    state: *mut RawFmuState,
 ) -> c_int {
     call::<M>(c, Func::DeSerializeFMUstate, |inst| {
         inst.require(Func::DeSerializeFMUstate)?;
@@ -587,7 +592,7 @@ pub unsafe fn deserialize<M: Model>(
 }
 
 pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64) -> c_int {
-    call::<M>(c, Func::DoStep, |inst| inst.do_step(t, h))
+    call::<M>(c, Func::Fmi2DoStep, |inst| inst.do_step(t, h))
 }
 
 pub unsafe fn unsupported<M: Model>(c: Component, func: Func, why: &'static str) -> c_int {
@@ -705,7 +710,7 @@ mod tests {
         let c = co_simulation_instance();
         // SAFETY: the component is used until freed below
         unsafe {
-            let status = call::<Dahlquist>(c, Func::DoStep, |_| panic!("a bug"));
+            let status = call::<Dahlquist>(c, Func::Fmi2DoStep, |_| panic!("a bug"));
             assert_eq!(status, Status::Fatal as c_int);
             assert_eq!(do_step::<Dahlquist>(c, 0.0, 0.1), Status::Error as c_int);
             assert_eq!(simple::<Dahlquist>(c, Func::Reset, |i| i.reset()), Status::Error as c_int);

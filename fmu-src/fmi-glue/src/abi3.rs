@@ -17,8 +17,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::abi::{self, c_string, call, make_shell, null, slice, slice_mut, str_arg, Component};
 use super::abi::{LogMessageFn, LogSink};
-use super::instance::{EventInfo, Fault, Instance, Status, StepEnd};
+use super::instance::{EventInfo, Instance, StepEnd};
 use super::state::{Func, Interface, Standard};
+use super::status::{Fault, Status};
 use super::Model;
 
 /// fmi3InstantiateModelExchange and fmi3InstantiateCoSimulation. `options` is
@@ -157,7 +158,7 @@ pub struct StepOut {
 /// fmi3DoStep: the out-arguments are written whenever the status is fmi3OK, fmi3Warning
 /// or fmi3Discard (for fmi3Discard, lastSuccessfulTime is the unchanged time).
 pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, out: StepOut) -> c_int {
-    call::<M>(c, Func::DoStep3, |inst| {
+    call::<M>(c, Func::Fmi3DoStep, |inst| {
         let event =
             out.event_handling_needed.as_mut().ok_or_else(|| null("eventHandlingNeeded"))?;
         let stop = out.terminate_simulation.as_mut().ok_or_else(|| null("terminateSimulation"))?;

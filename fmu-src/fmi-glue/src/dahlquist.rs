@@ -131,10 +131,10 @@ impl Model for Dahlquist {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::instance::Silent;
     use crate::instance::{EventInfo, StepEnd, LAST_SUCCESSFUL_TIME};
-    use crate::saved::Handle;
     use crate::state::{Func, Interface, State};
+    use crate::state_store::Handle;
+    use crate::status::Silent;
     use crate::{description, Fault, Instance};
 
     fn vr(name: &str) -> u32 {
@@ -295,7 +295,7 @@ mod tests {
             i.do_step(t, 0.01).unwrap();
             t += 0.01;
         }
-        assert!(i.require(Func::DoStep).is_ok());
+        assert!(i.require(Func::Fmi2DoStep).is_ok());
     }
 
     #[test]
@@ -362,7 +362,7 @@ mod tests {
     fn past_max_live_fmu_states_get_fmu_state_is_refused() {
         let mut i = initialized(Interface::CoSimulation);
         let mut last = None;
-        for _ in 0..crate::saved::MAX_LIVE {
+        for _ in 0..crate::state_store::MAX_LIVE {
             last = Some(i.get_fmu_state(None).unwrap());
         }
         let r = i.get_fmu_state(None);
@@ -645,10 +645,10 @@ mod tests {
     fn fmi3_an_error_enters_terminated_and_reset_recovers() {
         let mut i = initialized3(Interface::CoSimulation, (false, false));
         let r = i.get_real(&[99], &mut [0.0]);
-        assert_eq!(i.finish(Func::GetReal, r), crate::instance::Status::Error);
+        assert_eq!(i.finish(Func::GetReal, r), crate::status::Status::Error);
         assert_eq!(i.state(), State::Terminated);
         assert_eq!(real(&mut i, "x"), 1.0, "values readable for debugging");
-        assert!(i.require(Func::DoStep3).is_err());
+        assert!(i.require(Func::Fmi3DoStep).is_err());
         i.reset().unwrap();
         assert_eq!(i.state(), State::Instantiated);
         let mut two = initialized(Interface::CoSimulation);

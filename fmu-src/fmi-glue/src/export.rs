@@ -11,7 +11,7 @@ macro_rules! export_fmi2 {
         pub mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use std::ffi::{c_char, c_int, c_void};
-            use $crate::abi::{self, CallbackFunctions, Component, FmuState};
+            use $crate::abi::{self, CallbackFunctions, Component, RawFmuState};
             use $crate::state::Func;
             type M = $model;
 
@@ -197,21 +197,21 @@ macro_rules! export_fmi2 {
                 abi::no_such_type::<M, *const c_char>(c, Func::SetString, "String", vr, n, v)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut FmuState) -> c_int {
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut RawFmuState) -> c_int {
                 abi::get_fmu_state::<M>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: FmuState) -> c_int {
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: RawFmuState) -> c_int {
                 abi::set_fmu_state::<M>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> c_int {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut RawFmuState) -> c_int {
                 abi::free_fmu_state::<M>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: Component,
-                s: FmuState,
+                s: RawFmuState,
                 size: *mut usize,
             ) -> c_int {
                 abi::serialized_size::<M>(c, s, size)
@@ -219,7 +219,7 @@ macro_rules! export_fmi2 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: Component,
-                s: FmuState,
+                s: RawFmuState,
                 bytes: *mut c_char,
                 size: usize,
             ) -> c_int {
@@ -230,7 +230,7 @@ macro_rules! export_fmi2 {
                 c: Component,
                 bytes: *const c_char,
                 size: usize,
-                s: *mut FmuState,
+                s: *mut RawFmuState,
             ) -> c_int {
                 abi::deserialize::<M>(c, bytes, size, s)
             }

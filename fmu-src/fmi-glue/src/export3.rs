@@ -25,7 +25,7 @@ macro_rules! export_fmi3 {
         pub mod fmi3_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
             use std::ffi::c_char;
-            use $crate::abi::{self, Component, FmuState};
+            use $crate::abi::{self, Component, RawFmuState};
             use $crate::abi3::{self, DiscreteOut, StepOut};
             use $crate::fmi3_types::*;
             use $crate::state::{Func, Interface};
@@ -410,32 +410,32 @@ macro_rules! export_fmi3 {
 
             // FMU state (section 2.2.6.4)
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFMUState(c: Component, s: *mut FmuState) -> fmi3Status {
+            pub unsafe extern "C" fn fmi3GetFMUState(c: Component, s: *mut RawFmuState) -> fmi3Status {
                 abi::get_fmu_state::<M>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFMUState(c: Component, s: FmuState) -> fmi3Status {
+            pub unsafe extern "C" fn fmi3SetFMUState(c: Component, s: RawFmuState) -> fmi3Status {
                 abi::set_fmu_state::<M>(c, s)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeFMUState(c: Component, s: *mut FmuState) -> fmi3Status {
+            pub unsafe extern "C" fn fmi3FreeFMUState(c: Component, s: *mut RawFmuState) -> fmi3Status {
                 abi::free_fmu_state::<M>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-                c: Component, s: FmuState, size: *mut usize,
+                c: Component, s: RawFmuState, size: *mut usize,
             ) -> fmi3Status {
                 abi::serialized_size::<M>(c, s, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SerializeFMUState(
-                c: Component, s: FmuState, bytes: *mut u8, size: usize,
+                c: Component, s: RawFmuState, bytes: *mut u8, size: usize,
             ) -> fmi3Status {
                 abi::serialize::<M>(c, s, bytes as *mut c_char, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DeserializeFMUState(
-                c: Component, bytes: *const u8, size: usize, s: *mut FmuState,
+                c: Component, bytes: *const u8, size: usize, s: *mut RawFmuState,
             ) -> fmi3Status {
                 abi::deserialize::<M>(c, bytes as *const c_char, size, s)
             }

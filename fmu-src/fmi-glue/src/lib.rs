@@ -29,13 +29,15 @@ mod export3;
 pub mod fmi2_types;
 pub mod fmi3_types;
 pub mod instance;
-pub mod saved;
 pub mod serialize;
 pub mod state;
+pub mod state_store;
+pub mod status;
 pub mod variables;
 
-pub use instance::{Fault, Instance, Log, Silent};
+pub use instance::Instance;
 pub use state::{Interface, Standard};
+pub use status::{Fault, Log, Silent, Status};
 pub use variables::{Variable, VariableKind};
 
 use model_description::{
@@ -68,12 +70,12 @@ pub struct ModelInfo {
 pub enum Phase {
     /// before initialization ends: the initial state comes from the parameters
     Start,
-    /// a Set or FMU-state restore between co-simulation steps
-    CoSimulation,
-    /// a state or input set by the importer's solver (Model Exchange): evaluate also
+    /// Co-Simulation: a Set or FMU-state restore between communication points
+    BetweenSteps,
+    /// Model Exchange: a state or input set by the importer's solver; evaluate also
     /// states just past an event indicator's zero, which the solver may try while it
     /// locates the event
-    ModelExchange,
+    SolverTrial,
 }
 
 /// What a model provides to the glue. Models are autonomous (time-invariant).

@@ -10,7 +10,7 @@
 //! ```
 //! Values are bit copies, so a restored instance continues bit-identically.
 
-use super::instance::Core;
+use super::instance::FmuState;
 use super::state::{Interface, Standard, State};
 use super::Model;
 
@@ -34,7 +34,7 @@ fn settable_values<M: Model>(model: &M) -> Vec<f64> {
     (0..M::VARIABLES.len()).filter(|i| M::VARIABLES[*i].is_settable()).map(|i| values[i]).collect()
 }
 
-impl<M: Model> Core<M> {
+impl<M: Model> FmuState<M> {
     pub fn to_bytes(&self) -> Vec<u8> {
         let guid = M::INFO.guid.as_bytes();
         let values = settable_values(&self.model);
@@ -71,7 +71,7 @@ impl<M: Model> Core<M> {
         b
     }
 
-    /// Reads a buffer written by [`Core::to_bytes`] (bytes past its length are ignored);
+    /// Reads a buffer written by [`FmuState::to_bytes`] (bytes past its length are ignored);
     /// anything else is refused with the reason.
     pub fn from_bytes(buffer: &[u8]) -> Result<Self, String> {
         if buffer.len() < 20 + 8 || &buffer[..8] != MAGIC {
@@ -120,7 +120,7 @@ impl<M: Model> Core<M> {
         if flags & 16 != 0 && !(tolerance.is_finite() && tolerance > 0.0) {
             return Err(format!("tolerance = {tolerance:?} in the state: a forged state"));
         }
-        let mut core = Core::<M>::fresh(interface, standard);
+        let mut restored = FmuState::<M>::fresh(interface, standard);
         let values = r.list()?;
         let settable: Vec<usize> =
             (0..M::VARIABLES.len()).filter(|i| M::VARIABLES[*i].is_settable()).collect();
@@ -129,18 +129,18 @@ impl<M: Model> Core<M> {
         }
         for (i, x) in settable.iter().zip(&values) {
             M::VARIABLES[*i].check_value(*x).map_err(|e| format!("{e} in the state"))?;
-            core.model.values_mut()[*i] = *x;
+            restored.model.values_mut()[*i] = *x;
         }
         let x = r.list()?;
         if x.iter().any(|v| !v.is_finite()) || !time.is_finite() || stop.is_nan() {
             return Err("the state holds a non-finite number".into());
         }
         // the whole state: the state vector and the memory after it (Model::continuous_state)
-        let whole = core.model.continuous_state().len();
+        let whole = restored.model.continuous_state().len();
         if x.len() != whole {
             return Err(format!("{} state values, the model's state has {whole}", x.len()));
         }
-        core.model.set_continuous_state(&x)?;
+        restored.model.set_continuous_state(&x)?;
         if r.at != body.len() {
             return Err(format!("{} bytes after the state's end", body.len() - r.at));
         }
@@ -152,22 +152,22 @@ impl<M: Model> Core<M> {
                 state.name(standard)
             ));
         }
-        core.state = state;
-        core.time = time;
-        core.stop_time = (flags & 1 != 0).then_some(stop);
-        core.tolerance = (flags & 16 != 0).then_some(tolerance);
-        core.wants_to_terminate = flags & 4 != 0;
-        core.initialized = initialized;
+        restored.state = state;
+        restored.time = time;
+        restored.stop_time = (flags & 1 != 0).then_some(stop);
+        restored.tolerance = (flags & 16 != 0).then_some(tolerance);
+        restored.wants_to_terminate = flags & 4 != 0;
+        restored.initialized = initialized;
         // The rules of initialization and fmi2SetReal hold for what is restored: an
         // initialized state is evaluated now (a state before initialization ends is
         // checked at fmi2ExitInitializationMode, like values set then).
         if initialized && state != State::Error {
-            core.update().map_err(|e| format!("the state breaks a rule of the model: {e}"))?;
-            core.dirty = false;
+            restored.update().map_err(|e| format!("the state breaks a rule of the model: {e}"))?;
+            restored.dirty = false;
         } else {
-            core.dirty = true;
+            restored.dirty = true;
         }
-        Ok(core)
+        Ok(restored)
     }
 }
 

@@ -140,9 +140,9 @@ functions! {
     GetDirectionalDerivative: Some("fmi2GetDirectionalDerivative"), Some("fmi3GetDirectionalDerivative");
     SetRealInputDerivatives: Some("fmi2SetRealInputDerivatives"), None;
     GetRealOutputDerivatives: Some("fmi2GetRealOutputDerivatives"), Some("fmi3GetOutputDerivatives");
-    DoStep: Some("fmi2DoStep"), None;
+    Fmi2DoStep: Some("fmi2DoStep"), None;
     // its out-arguments and its rules for a step that ends short differ: its own operation
-    DoStep3: None, Some("fmi3DoStep");
+    Fmi3DoStep: None, Some("fmi3DoStep");
     CancelStep: Some("fmi2CancelStep"), None;
     GetStatus: Some("fmi2GetStatus"), None;
     GetRealStatus: Some("fmi2GetRealStatus"), None;
@@ -228,8 +228,8 @@ impl Func {
             Func::EnterEventMode | Func::NewDiscreteStates if fmi3 => None,
             Func::SetRealInputDerivatives
             | Func::GetRealOutputDerivatives
-            | Func::DoStep
-            | Func::DoStep3
+            | Func::Fmi2DoStep
+            | Func::Fmi3DoStep
             | Func::CancelStep
             | Func::GetStatus
             | Func::GetRealStatus
@@ -290,7 +290,7 @@ impl Func {
             Func::GetDirectionalDerivative => INIT | DONE | FAIL | TERM | ERR | EVENT | CONT,
             Func::SetRealInputDerivatives => INST | INIT | DONE,
             Func::GetRealOutputDerivatives => DONE | FAIL | TERM | ERR,
-            Func::DoStep => DONE,
+            Func::Fmi2DoStep => DONE,
             Func::GetStatus
             | Func::GetRealStatus
             | Func::GetIntegerStatus
@@ -372,7 +372,7 @@ impl Func {
             Func::EnterEventMode => CONT | DONE,
             Func::SetTime | Func::SetContinuousStates | Func::CompletedIntegratorStep => CONT,
             Func::GetRealOutputDerivatives => DONE | TERM,
-            Func::DoStep3 => DONE,
+            Func::Fmi3DoStep => DONE,
             Func::GetNumberOfVariableDependencies | Func::GetVariableDependencies => DONE | CONT,
             _ => 0,
         }
@@ -534,7 +534,7 @@ mod tests {
     #[test]
     fn fatal_allows_nothing_but_free_instance_handled_outside_the_masks() {
         for standard in [Standard::Fmi2, Standard::Fmi3] {
-            for f in [Func::Reset, Func::GetReal, Func::SetFMUstate, Func::DoStep] {
+            for f in [Func::Reset, Func::GetReal, Func::SetFMUstate, Func::Fmi2DoStep] {
                 assert!(!f.allows(standard, State::Fatal), "{}", f.name(standard));
             }
         }
@@ -545,7 +545,7 @@ mod tests {
         assert!(Func::Reset.allows(FMI2, State::Error));
         assert!(Func::SetFMUstate.allows(FMI2, State::Error));
         assert!(Func::GetReal.allows(FMI2, State::Error));
-        assert!(!Func::DoStep.allows(FMI2, State::Error));
+        assert!(!Func::Fmi2DoStep.allows(FMI2, State::Error));
         assert!(!Func::SetReal.allows(FMI2, State::Error));
         assert!(!Func::Terminate.allows(FMI2, State::Error));
     }

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use std::num::NonZeroUsize;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::instance::Core;
+use super::instance::FmuState;
 use super::serialize::fnv1a;
 use super::Model;
 
@@ -63,21 +63,21 @@ impl Handle {
 }
 
 /// The FMU states of one instance, by handle.
-pub struct Saved<M> {
-    states: BTreeMap<Handle, Core<M>>,
+pub struct StateStore<M> {
+    states: BTreeMap<Handle, FmuState<M>>,
 }
 
-impl<M: Model> Default for Saved<M> {
+impl<M: Model> Default for StateStore<M> {
     fn default() -> Self {
-        Saved { states: BTreeMap::new() }
+        StateStore { states: BTreeMap::new() }
     }
 }
 
-impl<M: Model> Saved<M> {
-    /// Keeps `core` under a handle no other live state of this library has; refuses past
+impl<M: Model> StateStore<M> {
+    /// Keeps `state` under a handle no other live state of this library has; refuses past
     /// [`MAX_LIVE`] live states (a leaking importer gets an error, not an abort when memory
     /// runs out).
-    pub fn insert(&mut self, core: Core<M>) -> Result<Handle, String> {
+    pub fn insert(&mut self, state: FmuState<M>) -> Result<Handle, String> {
         if self.states.len() >= MAX_LIVE {
             return Err(format!(
                 "this instance holds {MAX_LIVE} FMU states: free some (FreeFMUstate)"
@@ -91,19 +91,19 @@ impl<M: Model> Saved<M> {
                 break h;
             }
         };
-        self.states.insert(handle, core);
+        self.states.insert(handle, state);
         Ok(handle)
     }
 
-    pub fn get(&self, handle: Handle) -> Result<&Core<M>, String> {
+    pub fn get(&self, handle: Handle) -> Result<&FmuState<M>, String> {
         self.states.get(&handle).ok_or_else(|| Self::unknown(handle))
     }
 
-    pub fn get_mut(&mut self, handle: Handle) -> Result<&mut Core<M>, String> {
+    pub fn get_mut(&mut self, handle: Handle) -> Result<&mut FmuState<M>, String> {
         self.states.get_mut(&handle).ok_or_else(|| Self::unknown(handle))
     }
 
-    pub fn remove(&mut self, handle: Handle) -> Result<Core<M>, String> {
+    pub fn remove(&mut self, handle: Handle) -> Result<FmuState<M>, String> {
         self.states.remove(&handle).ok_or_else(|| Self::unknown(handle))
     }
 
