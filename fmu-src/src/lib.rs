@@ -27,7 +27,7 @@ mod tests {
     /// as these tests run on each).
     #[test]
     fn the_three_fmus_fmu_state_handles_differ_in_their_guid_bits() {
-        use crate::fmi::saved::salt;
+        use crate::fmi::state_store::salt;
         let salts = [
             salt(crate::robot::Robot::INFO.guid),
             salt(crate::plant::DiffDrivePlant::INFO.guid),

@@ -11,7 +11,8 @@ macro_rules! export_fmi2 {
         pub mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use std::ffi::{c_char, c_int, c_void};
-            use $crate::abi::{self, CallbackFunctions, Component, RawFmuState};
+            use $crate::abi::fmi2::{self, CallbackFunctions};
+            use $crate::abi::{common, instances, Component, RawFmuState};
             use $crate::state::Func;
             type M = $model;
 
@@ -77,7 +78,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 cats: *const *const c_char,
             ) -> c_int {
-                abi::set_debug_logging::<M>(c, on, n, cats)
+                fmi2::set_debug_logging::<M>(c, on, n, cats)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
@@ -89,11 +90,11 @@ macro_rules! export_fmi2 {
                 _visible: c_int,
                 logging_on: c_int,
             ) -> Component {
-                abi::instantiate::<M>(name, fmu_type, guid, cb, logging_on)
+                fmi2::instantiate::<M>(name, fmu_type, guid, cb, logging_on)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
-                abi::free_instance::<M>(c)
+                instances::free_instance::<M>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetupExperiment(
@@ -104,25 +105,27 @@ macro_rules! export_fmi2 {
                 stop_defined: c_int,
                 stop: f64,
             ) -> c_int {
-                abi::setup_experiment::<M>(c, (tol_defined, tol), start, (stop_defined, stop))
+                fmi2::setup_experiment::<M>(c, (tol_defined, tol), start, (stop_defined, stop))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> c_int {
-                abi::simple::<M>(c, Func::EnterInitializationMode, |i| {
+                common::simple::<M>(c, Func::EnterInitializationMode, |i| {
                     i.enter_initialization_mode()
                 })
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> c_int {
-                abi::simple::<M>(c, Func::ExitInitializationMode, |i| i.exit_initialization_mode())
+                common::simple::<M>(c, Func::ExitInitializationMode, |i| {
+                    i.exit_initialization_mode()
+                })
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Terminate(c: Component) -> c_int {
-                abi::simple::<M>(c, Func::Terminate, |i| i.terminate())
+                common::simple::<M>(c, Func::Terminate, |i| i.terminate())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Reset(c: Component) -> c_int {
-                abi::simple::<M>(c, Func::Reset, |i| i.reset())
+                common::simple::<M>(c, Func::Reset, |i| i.reset())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(
@@ -131,7 +134,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut f64,
             ) -> c_int {
-                abi::get_real::<M>(c, vr, n, v)
+                fmi2::get_real::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(
@@ -140,7 +143,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut c_int,
             ) -> c_int {
-                abi::get_integer::<M>(c, vr, n, v)
+                fmi2::get_integer::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(
@@ -149,7 +152,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut c_int,
             ) -> c_int {
-                abi::get_boolean::<M>(c, vr, n, v)
+                fmi2::get_boolean::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(
@@ -158,7 +161,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut *const c_char,
             ) -> c_int {
-                abi::no_such_type::<M, *const c_char>(c, Func::GetString, "String", vr, n, v)
+                fmi2::no_such_type::<M, *const c_char>(c, Func::GetString, "String", vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(
@@ -167,7 +170,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const f64,
             ) -> c_int {
-                abi::set_real::<M>(c, vr, n, v)
+                fmi2::set_real::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(
@@ -176,7 +179,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const c_int,
             ) -> c_int {
-                abi::set_integer::<M>(c, vr, n, v)
+                fmi2::set_integer::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(
@@ -185,7 +188,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const c_int,
             ) -> c_int {
-                abi::set_boolean::<M>(c, vr, n, v)
+                fmi2::set_boolean::<M>(c, vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(
@@ -194,19 +197,19 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const *const c_char,
             ) -> c_int {
-                abi::no_such_type::<M, *const c_char>(c, Func::SetString, "String", vr, n, v)
+                fmi2::no_such_type::<M, *const c_char>(c, Func::SetString, "String", vr, n, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut RawFmuState) -> c_int {
-                abi::get_fmu_state::<M>(c, s)
+                common::get_fmu_state::<M>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: RawFmuState) -> c_int {
-                abi::set_fmu_state::<M>(c, s)
+                common::set_fmu_state::<M>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut RawFmuState) -> c_int {
-                abi::free_fmu_state::<M>(c, s)
+                common::free_fmu_state::<M>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
@@ -214,7 +217,7 @@ macro_rules! export_fmi2 {
                 s: RawFmuState,
                 size: *mut usize,
             ) -> c_int {
-                abi::serialized_size::<M>(c, s, size)
+                common::serialized_size::<M>(c, s, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
@@ -223,7 +226,7 @@ macro_rules! export_fmi2 {
                 bytes: *mut c_char,
                 size: usize,
             ) -> c_int {
-                abi::serialize::<M>(c, s, bytes, size)
+                common::serialize::<M>(c, s, bytes, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
@@ -232,7 +235,7 @@ macro_rules! export_fmi2 {
                 size: usize,
                 s: *mut RawFmuState,
             ) -> c_int {
-                abi::deserialize::<M>(c, bytes, size, s)
+                common::deserialize::<M>(c, bytes, size, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
@@ -244,7 +247,7 @@ macro_rules! export_fmi2 {
                 _dk: *const f64,
                 _du: *mut f64,
             ) -> c_int {
-                abi::unsupported::<M>(
+                common::unsupported::<M>(
                     c,
                     Func::GetDirectionalDerivative,
                     "providesDirectionalDerivative is false",
@@ -258,7 +261,7 @@ macro_rules! export_fmi2 {
                 _order: *const c_int,
                 _v: *const f64,
             ) -> c_int {
-                abi::unsupported::<M>(
+                common::unsupported::<M>(
                     c,
                     Func::SetRealInputDerivatives,
                     "canInterpolateInputs is false",
@@ -272,7 +275,7 @@ macro_rules! export_fmi2 {
                 _order: *const c_int,
                 _v: *mut f64,
             ) -> c_int {
-                abi::unsupported::<M>(
+                common::unsupported::<M>(
                     c,
                     Func::GetRealOutputDerivatives,
                     "maxOutputDerivativeOrder is 0",
@@ -285,11 +288,15 @@ macro_rules! export_fmi2 {
                 h: f64,
                 _no_prior: c_int,
             ) -> c_int {
-                abi::do_step::<M>(c, t, h)
+                fmi2::do_step::<M>(c, t, h)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> c_int {
-                abi::unsupported::<M>(c, Func::CancelStep, "fmi2DoStep never returns fmi2Pending")
+                common::unsupported::<M>(
+                    c,
+                    Func::CancelStep,
+                    "fmi2DoStep never returns fmi2Pending",
+                )
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStatus(
@@ -297,7 +304,7 @@ macro_rules! export_fmi2 {
                 kind: c_int,
                 v: *mut c_int,
             ) -> c_int {
-                abi::get_status::<M>(c, Func::GetStatus, kind, v as *mut c_void)
+                fmi2::get_status::<M>(c, Func::GetStatus, kind, v as *mut c_void)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(
@@ -305,7 +312,7 @@ macro_rules! export_fmi2 {
                 kind: c_int,
                 v: *mut f64,
             ) -> c_int {
-                abi::get_real_status::<M>(c, kind, v)
+                fmi2::get_real_status::<M>(c, kind, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
@@ -313,7 +320,7 @@ macro_rules! export_fmi2 {
                 kind: c_int,
                 v: *mut c_int,
             ) -> c_int {
-                abi::get_status::<M>(c, Func::GetIntegerStatus, kind, v as *mut c_void)
+                fmi2::get_status::<M>(c, Func::GetIntegerStatus, kind, v as *mut c_void)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
@@ -321,7 +328,7 @@ macro_rules! export_fmi2 {
                 kind: c_int,
                 v: *mut c_int,
             ) -> c_int {
-                abi::get_boolean_status::<M>(c, kind, v)
+                fmi2::get_boolean_status::<M>(c, kind, v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(
@@ -329,24 +336,24 @@ macro_rules! export_fmi2 {
                 kind: c_int,
                 v: *mut *const c_char,
             ) -> c_int {
-                abi::get_status::<M>(c, Func::GetStringStatus, kind, v as *mut c_void)
+                fmi2::get_status::<M>(c, Func::GetStringStatus, kind, v as *mut c_void)
             }
 
             // Model Exchange (section 3.2)
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> c_int {
-                abi::simple::<M>(c, Func::EnterEventMode, |i| i.enter_event_mode())
+                common::simple::<M>(c, Func::EnterEventMode, |i| i.enter_event_mode())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2NewDiscreteStates(
                 c: Component,
-                info: *mut abi::EventInfo,
+                info: *mut fmi2::EventInfo,
             ) -> c_int {
-                abi::new_discrete_states::<M>(c, info)
+                fmi2::new_discrete_states::<M>(c, info)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> c_int {
-                abi::simple::<M>(c, Func::EnterContinuousTimeMode, |i| {
+                common::simple::<M>(c, Func::EnterContinuousTimeMode, |i| {
                     i.enter_continuous_time_mode()
                 })
             }
@@ -357,11 +364,11 @@ macro_rules! export_fmi2 {
                 enter_event_mode: *mut c_int,
                 terminate: *mut c_int,
             ) -> c_int {
-                abi::completed_integrator_step::<M>(c, enter_event_mode, terminate)
+                fmi2::completed_integrator_step::<M>(c, enter_event_mode, terminate)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetTime(c: Component, t: f64) -> c_int {
-                abi::set_time::<M>(c, t)
+                common::set_time::<M>(c, t)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetContinuousStates(
@@ -369,7 +376,7 @@ macro_rules! export_fmi2 {
                 x: *const f64,
                 n: usize,
             ) -> c_int {
-                abi::set_continuous_states::<M>(c, x, n)
+                common::set_continuous_states::<M>(c, x, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDerivatives(
@@ -377,7 +384,7 @@ macro_rules! export_fmi2 {
                 dx: *mut f64,
                 n: usize,
             ) -> c_int {
-                abi::get_vector::<M>(c, Func::GetDerivatives, dx, n, |i, v| i.get_derivatives(v))
+                common::get_vector::<M>(c, Func::GetDerivatives, dx, n, |i, v| i.get_derivatives(v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetEventIndicators(
@@ -385,7 +392,7 @@ macro_rules! export_fmi2 {
                 z: *mut f64,
                 n: usize,
             ) -> c_int {
-                abi::get_vector::<M>(c, Func::GetEventIndicators, z, n, |i, v| {
+                common::get_vector::<M>(c, Func::GetEventIndicators, z, n, |i, v| {
                     i.get_event_indicators(v)
                 })
             }
@@ -395,7 +402,7 @@ macro_rules! export_fmi2 {
                 x: *mut f64,
                 n: usize,
             ) -> c_int {
-                abi::get_vector::<M>(c, Func::GetContinuousStates, x, n, |i, v| {
+                common::get_vector::<M>(c, Func::GetContinuousStates, x, n, |i, v| {
                     i.get_continuous_states(v)
                 })
             }
@@ -405,7 +412,7 @@ macro_rules! export_fmi2 {
                 x: *mut f64,
                 n: usize,
             ) -> c_int {
-                abi::get_vector::<M>(c, Func::GetNominalsOfContinuousStates, x, n, |i, v| {
+                common::get_vector::<M>(c, Func::GetNominalsOfContinuousStates, x, n, |i, v| {
                     i.get_nominals(v)
                 })
             }

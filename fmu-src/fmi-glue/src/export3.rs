@@ -1,6 +1,6 @@
 //! [`export_fmi3!`](crate::export_fmi3): the 75 `extern "C"` functions of `fmi3Functions.h`
 //! (FMI 3.0.2: all of them, Scheduled Execution's included, section 2.5.2), each a
-//! trampoline into [`crate::abi3`] or [`crate::abi`] and each assigned to its type of
+//! trampoline into [`crate::abi`] and each assigned to its type of
 //! [`crate::fmi3_types`], so that the compiler checks every signature against the header.
 
 /// Exports the 75 FMI 3.0 functions (Model Exchange and Co-Simulation; the Scheduled
@@ -17,7 +17,7 @@ macro_rules! export_fmi3 {
             v: $ptr,
             _nv: usize,
         ) -> fmi3Status {
-            abi3::no_such_type::<M, _>(c, $func, $type_name, (vr, nvr), v as *const _)
+            fmi3::no_such_type::<M, _>(c, $func, $type_name, (vr, nvr), v as *const _)
         }
     };
     ($model:ty) => {
@@ -25,8 +25,8 @@ macro_rules! export_fmi3 {
         pub mod fmi3_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
             use std::ffi::c_char;
-            use $crate::abi::{self, Component, RawFmuState};
-            use $crate::abi3::{self, DiscreteOut, StepOut};
+            use $crate::abi::fmi3::{self, DiscreteOut, StepOut};
+            use $crate::abi::{common, instances, Component, RawFmuState};
             use $crate::fmi3_types::*;
             use $crate::state::{Func, Interface};
             type M = $model;
@@ -120,7 +120,7 @@ macro_rules! export_fmi3 {
                 n: usize,
                 cats: *const fmi3String,
             ) -> fmi3Status {
-                abi3::set_debug_logging::<M>(c, on, n, cats)
+                fmi3::set_debug_logging::<M>(c, on, n, cats)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateModelExchange(
@@ -133,7 +133,7 @@ macro_rules! export_fmi3 {
                 log: fmi3LogMessageCallback,
             ) -> Component {
                 let me = Interface::ModelExchange;
-                abi3::instantiate::<M>(me, name, token, logging_on, (0, 0), env, log)
+                fmi3::instantiate::<M>(me, name, token, logging_on, (0, 0), env, log)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
@@ -152,7 +152,7 @@ macro_rules! export_fmi3 {
             ) -> Component {
                 let options = (event_mode_used, early_return_allowed);
                 let cs = Interface::CoSimulation;
-                abi3::instantiate::<M>(cs, name, token, logging_on, options, env, log)
+                fmi3::instantiate::<M>(cs, name, token, logging_on, options, env, log)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
@@ -167,11 +167,11 @@ macro_rules! export_fmi3 {
                 _lock: fmi3LockPreemptionCallback,
                 _unlock: fmi3UnlockPreemptionCallback,
             ) -> Component {
-                abi3::instantiate_scheduled_execution(env, log)
+                fmi3::instantiate_scheduled_execution(env, log)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3FreeInstance(c: Component) {
-                abi::free_instance::<M>(c)
+                instances::free_instance::<M>(c)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterInitializationMode(
@@ -182,23 +182,23 @@ macro_rules! export_fmi3 {
                 stop_defined: fmi3Boolean,
                 stop: f64,
             ) -> fmi3Status {
-                abi3::enter_initialization_mode::<M>(c, (tol_defined, tol), start, (stop_defined, stop))
+                fmi3::enter_initialization_mode::<M>(c, (tol_defined, tol), start, (stop_defined, stop))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Component) -> fmi3Status {
-                abi::simple::<M>(c, Func::ExitInitializationMode, |i| i.exit_initialization_mode())
+                common::simple::<M>(c, Func::ExitInitializationMode, |i| i.exit_initialization_mode())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterEventMode(c: Component) -> fmi3Status {
-                abi::simple::<M>(c, Func::EnterEventMode, |i| i.enter_event_mode())
+                common::simple::<M>(c, Func::EnterEventMode, |i| i.enter_event_mode())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Terminate(c: Component) -> fmi3Status {
-                abi::simple::<M>(c, Func::Terminate, |i| i.terminate())
+                common::simple::<M>(c, Func::Terminate, |i| i.terminate())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Reset(c: Component) -> fmi3Status {
-                abi::simple::<M>(c, Func::Reset, |i| i.reset())
+                common::simple::<M>(c, Func::Reset, |i| i.reset())
             }
 
             // the types of this FMU's variables: Float64, Int32, Boolean
@@ -206,19 +206,19 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3GetFloat64(
                 c: Component, vr: Vr, nvr: usize, v: *mut f64, nv: usize,
             ) -> fmi3Status {
-                abi3::get::<M, f64>(c, Func::GetReal, (vr, nvr), (v, nv), |i, r, v| i.get_real(r, v))
+                fmi3::get::<M, f64>(c, Func::GetReal, (vr, nvr), (v, nv), |i, r, v| i.get_real(r, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetFloat64(
                 c: Component, vr: Vr, nvr: usize, v: *const f64, nv: usize,
             ) -> fmi3Status {
-                abi3::set::<M, f64>(c, Func::SetReal, (vr, nvr), (v, nv), |i, r, v| i.set_real(r, v))
+                fmi3::set::<M, f64>(c, Func::SetReal, (vr, nvr), (v, nv), |i, r, v| i.set_real(r, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetInt32(
                 c: Component, vr: Vr, nvr: usize, v: *mut i32, nv: usize,
             ) -> fmi3Status {
-                abi3::get::<M, i32>(c, Func::GetInteger, (vr, nvr), (v, nv), |i, r, v| {
+                fmi3::get::<M, i32>(c, Func::GetInteger, (vr, nvr), (v, nv), |i, r, v| {
                     i.get_integer(r, v)
                 })
             }
@@ -226,7 +226,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3SetInt32(
                 c: Component, vr: Vr, nvr: usize, v: *const i32, nv: usize,
             ) -> fmi3Status {
-                abi3::set::<M, i32>(c, Func::SetInteger, (vr, nvr), (v, nv), |i, r, v| {
+                fmi3::set::<M, i32>(c, Func::SetInteger, (vr, nvr), (v, nv), |i, r, v| {
                     i.set_integer(r, v)
                 })
             }
@@ -234,7 +234,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3GetBoolean(
                 c: Component, vr: Vr, nvr: usize, v: *mut fmi3Boolean, nv: usize,
             ) -> fmi3Status {
-                abi3::get::<M, u8>(c, Func::GetBoolean, (vr, nvr), (v, nv), |i, r, v| {
+                fmi3::get::<M, u8>(c, Func::GetBoolean, (vr, nvr), (v, nv), |i, r, v| {
                     i.get_boolean(r, v)
                 })
             }
@@ -242,7 +242,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3SetBoolean(
                 c: Component, vr: Vr, nvr: usize, v: *const fmi3Boolean, nv: usize,
             ) -> fmi3Status {
-                abi3::set::<M, u8>(c, Func::SetBoolean, (vr, nvr), (v, nv), |i, r, v| {
+                fmi3::set::<M, u8>(c, Func::SetBoolean, (vr, nvr), (v, nv), |i, r, v| {
                     i.set_boolean(r, v)
                 })
             }
@@ -271,7 +271,7 @@ macro_rules! export_fmi3 {
                 c: Component, vr: Vr, nvr: usize, sizes: *mut usize, v: *mut fmi3Binary, _nv: usize,
             ) -> fmi3Status {
                 let _ = sizes;
-                abi3::no_such_type::<M, fmi3Binary>(c, Func::GetBinary, "Binary", (vr, nvr), v)
+                fmi3::no_such_type::<M, fmi3Binary>(c, Func::GetBinary, "Binary", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetBinary(
@@ -279,68 +279,68 @@ macro_rules! export_fmi3 {
                 _nv: usize,
             ) -> fmi3Status {
                 let _ = sizes;
-                abi3::no_such_type::<M, fmi3Binary>(c, Func::SetBinary, "Binary", (vr, nvr), v)
+                fmi3::no_such_type::<M, fmi3Binary>(c, Func::SetBinary, "Binary", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetClock(
                 c: Component, vr: Vr, nvr: usize, v: *mut fmi3Clock,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, fmi3Clock>(c, Func::GetClock, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, fmi3Clock>(c, Func::GetClock, "Clock", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetClock(
                 c: Component, vr: Vr, nvr: usize, v: *const fmi3Clock,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, fmi3Clock>(c, Func::SetClock, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, fmi3Clock>(c, Func::SetClock, "Clock", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetIntervalDecimal(
                 c: Component, vr: Vr, nvr: usize, v: *mut f64, _q: *mut fmi3IntervalQualifier,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, f64>(c, Func::GetIntervalDecimal, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, f64>(c, Func::GetIntervalDecimal, "Clock", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetIntervalFraction(
                 c: Component, vr: Vr, nvr: usize, v: *mut u64, _r: *mut u64,
                 _q: *mut fmi3IntervalQualifier,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, u64>(c, Func::GetIntervalFraction, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, u64>(c, Func::GetIntervalFraction, "Clock", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetShiftDecimal(
                 c: Component, vr: Vr, nvr: usize, v: *mut f64,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, f64>(c, Func::GetShiftDecimal, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, f64>(c, Func::GetShiftDecimal, "Clock", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetShiftFraction(
                 c: Component, vr: Vr, nvr: usize, v: *mut u64, _r: *mut u64,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, u64>(c, Func::GetShiftFraction, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, u64>(c, Func::GetShiftFraction, "Clock", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetIntervalDecimal(
                 c: Component, vr: Vr, nvr: usize, v: *const f64,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, f64>(c, Func::SetIntervalDecimal, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, f64>(c, Func::SetIntervalDecimal, "Clock", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetIntervalFraction(
                 c: Component, vr: Vr, nvr: usize, v: *const u64, _r: *const u64,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, u64>(c, Func::SetIntervalFraction, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, u64>(c, Func::SetIntervalFraction, "Clock", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetShiftDecimal(
                 c: Component, vr: Vr, nvr: usize, v: *const f64,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, f64>(c, Func::SetShiftDecimal, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, f64>(c, Func::SetShiftDecimal, "Clock", (vr, nvr), v)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetShiftFraction(
                 c: Component, vr: Vr, nvr: usize, v: *const u64, _r: *const u64,
             ) -> fmi3Status {
-                abi3::no_such_type::<M, u64>(c, Func::SetShiftFraction, "Clock", (vr, nvr), v)
+                fmi3::no_such_type::<M, u64>(c, Func::SetShiftFraction, "Clock", (vr, nvr), v)
             }
 
             // capabilities this FMU does not declare: fmi3Error with the reason
@@ -348,7 +348,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
                 c: Component, _vr: fmi3ValueReference, _n: *mut usize,
             ) -> fmi3Status {
-                abi::unsupported::<M>(c, Func::GetNumberOfVariableDependencies, NO_DEPENDENCIES)
+                common::unsupported::<M>(c, Func::GetNumberOfVariableDependencies, NO_DEPENDENCIES)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetVariableDependencies(
@@ -356,7 +356,7 @@ macro_rules! export_fmi3 {
                 _b: *mut fmi3ValueReference, _e: *mut usize, _k: *mut fmi3DependencyKind,
                 _n: usize,
             ) -> fmi3Status {
-                abi::unsupported::<M>(c, Func::GetVariableDependencies, NO_DEPENDENCIES)
+                common::unsupported::<M>(c, Func::GetVariableDependencies, NO_DEPENDENCIES)
             }
             const NO_DEPENDENCIES: &str =
                 "providesPerElementDependencies is false (this FMU has no array variables)";
@@ -366,7 +366,7 @@ macro_rules! export_fmi3 {
                 _ns: usize, _d: *mut f64, _nd: usize,
             ) -> fmi3Status {
                 let why = "providesDirectionalDerivatives is false";
-                abi::unsupported::<M>(c, Func::GetDirectionalDerivative, why)
+                common::unsupported::<M>(c, Func::GetDirectionalDerivative, why)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetAdjointDerivative(
@@ -374,29 +374,29 @@ macro_rules! export_fmi3 {
                 _ns: usize, _d: *mut f64, _nd: usize,
             ) -> fmi3Status {
                 let why = "providesAdjointDerivatives is false";
-                abi::unsupported::<M>(c, Func::GetAdjointDerivative, why)
+                common::unsupported::<M>(c, Func::GetAdjointDerivative, why)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterConfigurationMode(c: Component) -> fmi3Status {
                 let why = "this FMU has no structural parameters";
-                abi::unsupported::<M>(c, Func::EnterConfigurationMode, why)
+                common::unsupported::<M>(c, Func::EnterConfigurationMode, why)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3ExitConfigurationMode(c: Component) -> fmi3Status {
                 let why = "this FMU has no structural parameters";
-                abi::unsupported::<M>(c, Func::ExitConfigurationMode, why)
+                common::unsupported::<M>(c, Func::ExitConfigurationMode, why)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(c: Component) -> fmi3Status {
                 let why = "providesEvaluateDiscreteStates is false (no discrete states)";
-                abi::unsupported::<M>(c, Func::EvaluateDiscreteStates, why)
+                common::unsupported::<M>(c, Func::EvaluateDiscreteStates, why)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3ActivateModelPartition(
                 c: Component, _clock: fmi3ValueReference, _t: f64,
             ) -> fmi3Status {
                 let why = "this FMU offers no Scheduled Execution";
-                abi::unsupported::<M>(c, Func::ActivateModelPartition, why)
+                common::unsupported::<M>(c, Func::ActivateModelPartition, why)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetOutputDerivatives(
@@ -405,39 +405,39 @@ macro_rules! export_fmi3 {
             ) -> fmi3Status {
                 let why = "maxOutputDerivativeOrder is 0 (not every output has an exact \
                            time derivative)";
-                abi::unsupported::<M>(c, Func::GetRealOutputDerivatives, why)
+                common::unsupported::<M>(c, Func::GetRealOutputDerivatives, why)
             }
 
             // FMU state (section 2.2.6.4)
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFMUState(c: Component, s: *mut RawFmuState) -> fmi3Status {
-                abi::get_fmu_state::<M>(c, s)
+                common::get_fmu_state::<M>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetFMUState(c: Component, s: RawFmuState) -> fmi3Status {
-                abi::set_fmu_state::<M>(c, s)
+                common::set_fmu_state::<M>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3FreeFMUState(c: Component, s: *mut RawFmuState) -> fmi3Status {
-                abi::free_fmu_state::<M>(c, s)
+                common::free_fmu_state::<M>(c, s)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
                 c: Component, s: RawFmuState, size: *mut usize,
             ) -> fmi3Status {
-                abi::serialized_size::<M>(c, s, size)
+                common::serialized_size::<M>(c, s, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SerializeFMUState(
                 c: Component, s: RawFmuState, bytes: *mut u8, size: usize,
             ) -> fmi3Status {
-                abi::serialize::<M>(c, s, bytes as *mut c_char, size)
+                common::serialize::<M>(c, s, bytes as *mut c_char, size)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DeserializeFMUState(
                 c: Component, bytes: *const u8, size: usize, s: *mut RawFmuState,
             ) -> fmi3Status {
-                abi::deserialize::<M>(c, bytes as *const c_char, size, s)
+                common::deserialize::<M>(c, bytes as *const c_char, size, s)
             }
 
             // Event Mode (section 2.3.5)
@@ -459,13 +459,13 @@ macro_rules! export_fmi3 {
                     next_event_time_defined: next_defined,
                     next_event_time: next,
                 };
-                abi3::update_discrete_states::<M>(c, out)
+                fmi3::update_discrete_states::<M>(c, out)
             }
 
             // Model Exchange (section 3.2)
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Component) -> fmi3Status {
-                abi::simple::<M>(c, Func::EnterContinuousTimeMode, |i| {
+                common::simple::<M>(c, Func::EnterContinuousTimeMode, |i| {
                     i.enter_continuous_time_mode()
                 })
             }
@@ -474,29 +474,29 @@ macro_rules! export_fmi3 {
                 c: Component, _no_prior: fmi3Boolean, enter_event_mode: *mut fmi3Boolean,
                 terminate: *mut fmi3Boolean,
             ) -> fmi3Status {
-                abi3::completed_integrator_step::<M>(c, enter_event_mode, terminate)
+                fmi3::completed_integrator_step::<M>(c, enter_event_mode, terminate)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetTime(c: Component, t: f64) -> fmi3Status {
-                abi::set_time::<M>(c, t)
+                common::set_time::<M>(c, t)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetContinuousStates(
                 c: Component, x: *const f64, n: usize,
             ) -> fmi3Status {
-                abi::set_continuous_states::<M>(c, x, n)
+                common::set_continuous_states::<M>(c, x, n)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
                 c: Component, dx: *mut f64, n: usize,
             ) -> fmi3Status {
-                abi::get_vector::<M>(c, Func::GetDerivatives, dx, n, |i, v| i.get_derivatives(v))
+                common::get_vector::<M>(c, Func::GetDerivatives, dx, n, |i, v| i.get_derivatives(v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetEventIndicators(
                 c: Component, z: *mut f64, n: usize,
             ) -> fmi3Status {
-                abi::get_vector::<M>(c, Func::GetEventIndicators, z, n, |i, v| {
+                common::get_vector::<M>(c, Func::GetEventIndicators, z, n, |i, v| {
                     i.get_event_indicators(v)
                 })
             }
@@ -504,7 +504,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3GetContinuousStates(
                 c: Component, x: *mut f64, n: usize,
             ) -> fmi3Status {
-                abi::get_vector::<M>(c, Func::GetContinuousStates, x, n, |i, v| {
+                common::get_vector::<M>(c, Func::GetContinuousStates, x, n, |i, v| {
                     i.get_continuous_states(v)
                 })
             }
@@ -512,7 +512,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
                 c: Component, x: *mut f64, n: usize,
             ) -> fmi3Status {
-                abi::get_vector::<M>(c, Func::GetNominalsOfContinuousStates, x, n, |i, v| {
+                common::get_vector::<M>(c, Func::GetNominalsOfContinuousStates, x, n, |i, v| {
                     i.get_nominals(v)
                 })
             }
@@ -520,7 +520,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
                 c: Component, n: *mut usize,
             ) -> fmi3Status {
-                abi3::get_number::<M>(c, Func::GetNumberOfEventIndicators, n, |i| {
+                fmi3::get_number::<M>(c, Func::GetNumberOfEventIndicators, n, |i| {
                     i.number_of_event_indicators()
                 })
             }
@@ -528,7 +528,7 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
                 c: Component, n: *mut usize,
             ) -> fmi3Status {
-                abi3::get_number::<M>(c, Func::GetNumberOfContinuousStates, n, |i| {
+                fmi3::get_number::<M>(c, Func::GetNumberOfContinuousStates, n, |i| {
                     i.number_of_continuous_states()
                 })
             }
@@ -536,7 +536,7 @@ macro_rules! export_fmi3 {
             // Co-Simulation (section 4.2)
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterStepMode(c: Component) -> fmi3Status {
-                abi::simple::<M>(c, Func::EnterStepMode, |i| i.enter_step_mode())
+                common::simple::<M>(c, Func::EnterStepMode, |i| i.enter_step_mode())
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DoStep(
@@ -555,7 +555,7 @@ macro_rules! export_fmi3 {
                     early_return,
                     last_successful_time,
                 };
-                abi3::do_step::<M>(c, t, h, out)
+                fmi3::do_step::<M>(c, t, h, out)
             }
         }
     };

@@ -5,7 +5,7 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
-use crate::abi::{CallbackFunctions, EventInfo};
+use crate::abi::fmi2::{CallbackFunctions, EventInfo};
 
 pub type fmi2Component = *mut c_void;
 pub type fmi2FMUstate = *mut c_void;

@@ -20,8 +20,6 @@
 
 #[allow(unsafe_code)]
 pub mod abi;
-#[allow(unsafe_code)]
-pub mod abi3;
 #[cfg(test)]
 mod dahlquist;
 mod export;

@@ -194,7 +194,7 @@ fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
 /// An instance of the linked-in FMU (fmuType 0 ME, 1 CS), initialized, without a logger.
 unsafe fn linked_instance(guid: &CString, kind: c_int) -> Component {
     // the FMU copies what it keeps of the callbacks (fmi2Instantiate)
-    let cb = diffdrive_fmu::fmi::abi::CallbackFunctions {
+    let cb = diffdrive_fmu::fmi::abi::fmi2::CallbackFunctions {
         logger: None,
         allocate_memory: None,
         free_memory: None,
@@ -233,7 +233,7 @@ unsafe fn allocations(guid: &CString, outputs: &[u32]) -> (f64, f64) {
 /// SetContinuousStates, GetDerivatives, GetEventIndicators), linked in-process.
 unsafe fn model_exchange_allocations(guid: &CString) -> f64 {
     let c = linked_instance(guid, 0);
-    let mut info = diffdrive_fmu::fmi::abi::EventInfo::default();
+    let mut info = diffdrive_fmu::fmi::abi::fmi2::EventInfo::default();
     linked::fmi2NewDiscreteStates(c, &mut info);
     linked::fmi2EnterContinuousTimeMode(c);
     let nx = states_and_derivatives(Robot::VARIABLES).len();

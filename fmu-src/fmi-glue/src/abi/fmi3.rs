@@ -1,26 +1,17 @@
-//! The C ABI of FMI 3.0 (sections 2.2 and 2.3): with [`crate::abi`] the only modules with
-//! `unsafe` code and raw pointers. [`export_fmi3!`](crate::export_fmi3) emits one
-//! `extern "C"` trampoline per function of `fmi3Functions.h`; each delegates to a function
-//! here or in [`crate::abi`] (the instance table, the call guard and the pointer checks are
-//! shared) that checks its pointers, catches panics, and hands safe Rust types to
-//! [`Instance`].
-//!
-//! # Safety
-//! Every `pub unsafe fn` here has the contract of the FMI 3.0 function it implements:
-//! non-NULL arrays hold at least their stated number of elements, and non-NULL strings are
-//! NUL-terminated. NULL is always checked. An fmi3Instance and an fmi3FMUState are handles,
-//! never dereferenced: any value is safe.
-#![allow(clippy::missing_safety_doc)]
+//! The FMI 3.0 functions of its own C types (sections 2.2 and 2.3): instantiation, the
+//! typed Get/Set with nValues, fmi3DoStep's and fmi3UpdateDiscreteStates's out-arguments.
 
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::abi::{self, c_string, call, make_shell, null, slice, slice_mut, str_arg, Component};
-use super::abi::{LogMessageFn, LogSink};
-use super::instance::{EventInfo, Instance, StepEnd};
-use super::state::{Func, Interface, Standard};
-use super::status::{Fault, Status};
-use super::Model;
+use super::fmi2;
+use super::instances::{call, register, Component};
+use super::logger::{LogMessageFn, LogSink};
+use super::pointers::{c_string, null, slice, slice_mut, str_arg};
+use crate::instance::{EventInfo, StepEnd};
+use crate::state::{Func, Interface, Standard};
+use crate::status::{Fault, Status};
+use crate::{Instance, Model};
 
 /// fmi3InstantiateModelExchange and fmi3InstantiateCoSimulation. `options` is
 /// (eventModeUsed, earlyReturnAllowed), false for Model Exchange. The resource path, the
@@ -41,7 +32,7 @@ pub unsafe fn instantiate<M: Model>(
         let token = (!token.is_null()).then(|| str_arg(token).unwrap_or("<not UTF-8>"));
         let options = (options.0 != 0, options.1 != 0);
         let new = |log| Instance::<M>::new_fmi3(log, interface, token, logging_on != 0, options);
-        make_shell::<M>(log, Standard::Fmi3, str_arg(name), new)
+        register::<M>(log, Standard::Fmi3, str_arg(name), new)
     }));
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
@@ -250,5 +241,5 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const *const c_char,
 ) -> c_int {
-    abi::set_debug_logging::<M>(c, c_int::from(on != 0), n, categories)
+    fmi2::set_debug_logging::<M>(c, c_int::from(on != 0), n, categories)
 }

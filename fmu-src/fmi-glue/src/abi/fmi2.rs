@@ -1,0 +1,243 @@
+//! The FMI 2.0 functions of its own C types (section 2.1): instantiation with
+//! fmi2CallbackFunctions, the Get/Set of Real, Integer and Boolean, the step and its status,
+//! and fmi2EventInfo.
+
+use std::ffi::{c_char, c_int, c_void};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use super::instances::{call, register, Component};
+use super::logger::{LogSink, LoggerFn};
+use super::pointers::{c_string, null, slice, slice_mut, str_arg};
+use crate::instance;
+use crate::state::{Func, Standard};
+use crate::status::Fault;
+use crate::{Instance, Model};
+
+/// fmi2CallbackFunctions.
+#[repr(C)]
+pub struct CallbackFunctions {
+    pub logger: Option<LoggerFn>,
+    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
+    pub component_environment: *mut c_void,
+}
+
+/// fmi2EventInfo: five fmi2Boolean (C int), then fmi2Real (section 3.2.2).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: c_int,
+    pub terminate_simulation: c_int,
+    pub nominals_of_continuous_states_changed: c_int,
+    pub values_of_continuous_states_changed: c_int,
+    pub next_event_time_defined: c_int,
+    pub next_event_time: f64,
+}
+
+impl From<instance::EventInfo> for EventInfo {
+    fn from(e: instance::EventInfo) -> Self {
+        EventInfo {
+            new_discrete_states_needed: e.new_discrete_states_needed as c_int,
+            terminate_simulation: e.terminate_simulation as c_int,
+            nominals_of_continuous_states_changed: e.nominals_of_continuous_states_changed as c_int,
+            values_of_continuous_states_changed: e.values_of_continuous_states_changed as c_int,
+            next_event_time_defined: e.next_event_time.is_some() as c_int,
+            next_event_time: e.next_event_time.unwrap_or(0.0),
+        }
+    }
+}
+
+pub unsafe fn instantiate<M: Model>(
+    name: *const c_char,
+    fmu_type: c_int,
+    guid: *const c_char,
+    callbacks: *const CallbackFunctions,
+    logging_on: c_int,
+) -> Component {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let cb = callbacks.as_ref()?;
+        let instance_name = str_arg(name);
+        let log = LogSink::Fmi2 {
+            logger: cb.logger,
+            env: cb.component_environment,
+            name: c_string(instance_name.unwrap_or("?")),
+        };
+        let guid = (!guid.is_null()).then(|| str_arg(guid).unwrap_or("<not UTF-8>"));
+        let new = |log| Instance::<M>::new(log, fmu_type, guid, logging_on != 0);
+        register::<M>(log, Standard::Fmi2, instance_name, new)
+    }));
+    result.ok().flatten().unwrap_or(std::ptr::null_mut())
+}
+
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Component,
+    on: c_int,
+    n: usize,
+    categories: *const *const c_char,
+) -> c_int {
+    call::<M>(c, Func::SetDebugLogging, |inst| {
+        let cats = slice(categories, n).ok_or_else(|| null("categories[]"))?;
+        let names: Vec<Option<&str>> = cats.iter().map(|p| str_arg(*p)).collect();
+        inst.set_debug_logging(on != 0, &names)
+    })
+}
+
+/// `tolerance` and `stop` are (defined, value) pairs.
+pub unsafe fn setup_experiment<M: Model>(
+    c: Component,
+    tolerance: (c_int, f64),
+    start: f64,
+    stop: (c_int, f64),
+) -> c_int {
+    let defined = |(flag, value): (c_int, f64)| (flag != 0).then_some(value);
+    call::<M>(c, Func::SetupExperiment, |inst| {
+        inst.setup_experiment(defined(tolerance), start, defined(stop))
+    })
+}
+
+pub unsafe fn get_real<M: Model>(c: Component, vr: *const u32, n: usize, v: *mut f64) -> c_int {
+    call::<M>(c, Func::GetReal, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice_mut(v, n).ok_or_else(|| null("value[]"))?;
+        inst.get_real(vr, v)
+    })
+}
+
+pub unsafe fn set_real<M: Model>(c: Component, vr: *const u32, n: usize, v: *const f64) -> c_int {
+    call::<M>(c, Func::SetReal, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice(v, n).ok_or_else(|| null("value[]"))?;
+        inst.set_real(vr, v)
+    })
+}
+
+pub unsafe fn get_integer<M: Model>(
+    c: Component,
+    vr: *const u32,
+    n: usize,
+    v: *mut c_int,
+) -> c_int {
+    call::<M>(c, Func::GetInteger, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice_mut(v, n).ok_or_else(|| null("value[]"))?;
+        inst.get_integer(vr, v)
+    })
+}
+
+pub unsafe fn set_integer<M: Model>(
+    c: Component,
+    vr: *const u32,
+    n: usize,
+    v: *const c_int,
+) -> c_int {
+    call::<M>(c, Func::SetInteger, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice(v, n).ok_or_else(|| null("value[]"))?;
+        inst.set_integer(vr, v)
+    })
+}
+
+pub unsafe fn get_boolean<M: Model>(
+    c: Component,
+    vr: *const u32,
+    n: usize,
+    v: *mut c_int,
+) -> c_int {
+    call::<M>(c, Func::GetBoolean, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice_mut(v, n).ok_or_else(|| null("value[]"))?;
+        inst.get_boolean(vr, v)
+    })
+}
+
+pub unsafe fn set_boolean<M: Model>(
+    c: Component,
+    vr: *const u32,
+    n: usize,
+    v: *const c_int,
+) -> c_int {
+    call::<M>(c, Func::SetBoolean, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        let v = slice(v, n).ok_or_else(|| null("value[]"))?;
+        inst.set_boolean(vr, v)
+    })
+}
+
+/// Get/Set of String: this glue's models have no such variables.
+pub unsafe fn no_such_type<M: Model, T>(
+    c: Component,
+    func: Func,
+    type_name: &'static str,
+    vr: *const u32,
+    n: usize,
+    values: *const T,
+) -> c_int {
+    call::<M>(c, func, |inst| {
+        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
+        slice(values, n).ok_or_else(|| null("value[]"))?;
+        inst.no_variables_of_type(func, type_name, vr)
+    })
+}
+
+pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64) -> c_int {
+    call::<M>(c, Func::Fmi2DoStep, |inst| inst.do_step(t, h))
+}
+
+pub unsafe fn get_status<M: Model>(
+    c: Component,
+    func: Func,
+    kind: c_int,
+    value: *mut c_void,
+) -> c_int {
+    call::<M>(c, func, |inst| {
+        if value.is_null() {
+            return Err(null("value"));
+        }
+        inst.status_kind_unavailable(func, kind)
+    })
+}
+
+pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> c_int {
+    call::<M>(c, Func::GetRealStatus, |inst| {
+        let out = value.as_mut().ok_or_else(|| null("value"))?;
+        *out = inst.real_status(kind)?;
+        Ok(())
+    })
+}
+
+pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> c_int {
+    call::<M>(c, Func::GetBooleanStatus, |inst| {
+        let out = value.as_mut().ok_or_else(|| null("value"))?;
+        *out = inst.boolean_status(kind)? as c_int;
+        Ok(())
+    })
+}
+
+/// fmi2NewDiscreteStates: the event info is written also when the call warns (it carries
+/// terminateSimulation then).
+pub unsafe fn new_discrete_states<M: Model>(c: Component, info: *mut EventInfo) -> c_int {
+    call::<M>(c, Func::NewDiscreteStates, |inst| {
+        let out = info.as_mut().ok_or_else(|| null("fmi2EventInfo*"))?;
+        let mut e = instance::EventInfo::default();
+        let r = inst.new_discrete_states(&mut e);
+        if matches!(r, Ok(()) | Err(Fault::Warning(_))) {
+            *out = e.into();
+        }
+        r
+    })
+}
+
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: Component,
+    enter_event_mode: *mut c_int,
+    terminate: *mut c_int,
+) -> c_int {
+    call::<M>(c, Func::CompletedIntegratorStep, |inst| {
+        let event = enter_event_mode.as_mut().ok_or_else(|| null("enterEventMode"))?;
+        let stop = terminate.as_mut().ok_or_else(|| null("terminateSimulation"))?;
+        let (e, t) = inst.completed_integrator_step()?;
+        (*event, *stop) = (e as c_int, t as c_int);
+        Ok(())
+    })
+}
