@@ -4,7 +4,7 @@
 use std::ffi::{c_char, c_int};
 
 use super::instances::{call, Component};
-use super::pointers::{handle, null, slice, slice_mut, state_value, RawFmuState};
+use super::pointers::{array, array_mut, handle, null, out_arg, state_value, RawFmuState};
 use crate::state::Func;
 use crate::status::Fault;
 use crate::{Instance, Model};
@@ -14,39 +14,49 @@ pub unsafe fn simple<M: Model>(
     func: Func,
     f: fn(&mut Instance<M>) -> Result<(), Fault>,
 ) -> c_int {
-    call::<M>(c, func, f)
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, f) }
 }
 
 pub unsafe fn unsupported<M: Model>(c: Component, func: Func, why: &'static str) -> c_int {
-    call::<M>(c, func, |inst| inst.unsupported(func, why))
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, |inst| inst.unsupported(func, why)) }
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut RawFmuState) -> c_int {
-    call::<M>(c, Func::GetFMUstate, |inst| {
+    let f = |inst: &mut Instance<M>| {
         inst.require(Func::GetFMUstate)?;
-        let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
+        // SAFETY: FMUstate* is NULL or a value of ours to write (the function's contract)
+        let slot = unsafe { out_arg(state, "FMUstate*") }?;
         *slot = state_value(inst.get_fmu_state(handle(*slot))?);
         Ok(())
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::GetFMUstate, f) }
 }
 
 pub unsafe fn set_fmu_state<M: Model>(c: Component, state: RawFmuState) -> c_int {
-    call::<M>(c, Func::SetFMUstate, |inst| {
+    let f = |inst: &mut Instance<M>| {
         inst.require(Func::SetFMUstate)?;
         inst.set_fmu_state(handle(state).ok_or_else(|| null("FMUstate"))?)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SetFMUstate, f) }
 }
 
 pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut RawFmuState) -> c_int {
-    call::<M>(c, Func::FreeFMUstate, |inst| {
+    let f = |inst: &mut Instance<M>| {
         inst.require(Func::FreeFMUstate)?;
-        let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
+        // SAFETY: FMUstate* is NULL or a value of ours to write (the function's contract)
+        let slot = unsafe { out_arg(state, "FMUstate*") }?;
         if let Some(h) = handle(*slot) {
             inst.free_fmu_state(h)?;
             *slot = std::ptr::null_mut();
         }
         Ok(())
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::FreeFMUstate, f) }
 }
 
 pub unsafe fn serialized_size<M: Model>(
@@ -54,13 +64,16 @@ pub unsafe fn serialized_size<M: Model>(
     state: RawFmuState,
     size: *mut usize,
 ) -> c_int {
-    call::<M>(c, Func::SerializedFMUstateSize, |inst| {
+    let f = |inst: &mut Instance<M>| {
         inst.require(Func::SerializedFMUstateSize)?;
         let h = handle(state).ok_or_else(|| null("FMUstate"))?;
-        let out = size.as_mut().ok_or_else(|| null("size"))?;
+        // SAFETY: size is NULL or a value of ours to write (the function's contract)
+        let out = unsafe { out_arg(size, "size") }?;
         *out = inst.serialized_size(h)?;
         Ok(())
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SerializedFMUstateSize, f) }
 }
 
 pub unsafe fn serialize<M: Model>(
@@ -69,12 +82,15 @@ pub unsafe fn serialize<M: Model>(
     bytes: *mut c_char,
     size: usize,
 ) -> c_int {
-    call::<M>(c, Func::SerializeFMUstate, |inst| {
+    let f = |inst: &mut Instance<M>| {
         inst.require(Func::SerializeFMUstate)?;
         let h = handle(state).ok_or_else(|| null("FMUstate"))?;
-        let out = slice_mut(bytes as *mut u8, size).ok_or_else(|| null("serializedState"))?;
+        // SAFETY: serializedState holds size elements of ours to write, or is NULL (the function's contract)
+        let out = unsafe { array_mut(bytes as *mut u8, size, "serializedState") }?;
         inst.serialize(h, out)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SerializeFMUstate, f) }
 }
 
 pub unsafe fn deserialize<M: Model>(
@@ -83,23 +99,29 @@ pub unsafe fn deserialize<M: Model>(
     size: usize,
     state: *mut RawFmuState,
 ) -> c_int {
-    call::<M>(c, Func::DeSerializeFMUstate, |inst| {
+    let f = |inst: &mut Instance<M>| {
         inst.require(Func::DeSerializeFMUstate)?;
-        let bytes = slice(bytes as *const u8, size).ok_or_else(|| null("serializedState"))?;
-        let slot = state.as_mut().ok_or_else(|| null("FMUstate*"))?;
+        // SAFETY: serializedState holds size elements, or is NULL (the function's contract)
+        let bytes = unsafe { array(bytes as *const u8, size, "serializedState") }?;
+        // SAFETY: FMUstate* is NULL or a value of ours to write (the function's contract)
+        let slot = unsafe { out_arg(state, "FMUstate*") }?;
         *slot = state_value(inst.deserialize(bytes, handle(*slot))?);
         Ok(())
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::DeSerializeFMUstate, f) }
 }
 
 pub unsafe fn set_time<M: Model>(c: Component, t: f64) -> c_int {
-    call::<M>(c, Func::SetTime, |inst| inst.set_time(t))
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SetTime, |inst| inst.set_time(t)) }
 }
 
 pub unsafe fn set_continuous_states<M: Model>(c: Component, x: *const f64, n: usize) -> c_int {
-    call::<M>(c, Func::SetContinuousStates, |inst| {
-        inst.set_continuous_states(slice(x, n).ok_or_else(|| null("x[]"))?)
-    })
+    // SAFETY: x[] holds n elements, or is NULL (the function's contract)
+    let f = |inst: &mut Instance<M>| inst.set_continuous_states(unsafe { array(x, n, "x[]") }?);
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SetContinuousStates, f) }
 }
 
 /// The four ME getters of a vector: `f` fills `n` values at `out`.
@@ -110,8 +132,11 @@ pub unsafe fn get_vector<M: Model>(
     n: usize,
     f: fn(&mut Instance<M>, &mut [f64]) -> Result<(), Fault>,
 ) -> c_int {
-    call::<M>(c, func, |inst| {
+    let f = |inst: &mut Instance<M>| {
         inst.require(func)?;
-        f(inst, slice_mut(out, n).ok_or_else(|| null("the output array"))?)
-    })
+        // SAFETY: the output array holds n elements of ours to write, or is NULL (the function's contract)
+        f(inst, unsafe { array_mut(out, n, "the output array") }?)
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, f) }
 }

@@ -7,7 +7,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::instances::{call, register, Component};
 use super::logger::{LogSink, LoggerFn};
-use super::pointers::{c_string, null, slice, slice_mut, str_arg};
+use super::pointers::{array, array_mut, c_string, null, out_arg, str_arg};
 use crate::instance;
 use crate::state::{Func, Standard};
 use crate::status::Fault;
@@ -55,15 +55,20 @@ pub unsafe fn instantiate<M: Model>(
     callbacks: *const CallbackFunctions,
     logging_on: c_int,
 ) -> Component {
+    let guid_ptr_is_null = guid.is_null();
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let cb = callbacks.as_ref()?;
-        let instance_name = str_arg(name);
+        // SAFETY: NULL (refused) or the importer's callbacks (the function's contract)
+        let cb = unsafe { callbacks.as_ref() }?;
+        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        let instance_name = unsafe { str_arg(name) };
         let log = LogSink::Fmi2 {
             logger: cb.logger,
             env: cb.component_environment,
             name: c_string(instance_name.unwrap_or("?")),
         };
-        let guid = (!guid.is_null()).then(|| str_arg(guid).unwrap_or("<not UTF-8>"));
+        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        let guid = unsafe { str_arg(guid) };
+        let guid = (!guid_ptr_is_null).then(|| guid.unwrap_or("<not UTF-8>"));
         let new = |log| Instance::<M>::new(log, fmu_type, guid, logging_on != 0);
         register::<M>(log, Standard::Fmi2, instance_name, new)
     }));
@@ -76,11 +81,15 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const *const c_char,
 ) -> c_int {
-    call::<M>(c, Func::SetDebugLogging, |inst| {
-        let cats = slice(categories, n).ok_or_else(|| null("categories[]"))?;
-        let names: Vec<Option<&str>> = cats.iter().map(|p| str_arg(*p)).collect();
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: categories[] holds n elements, or is NULL (the function's contract)
+        let cats = unsafe { array(categories, n, "categories[]") }?;
+        // SAFETY: each name is NULL or a NUL-terminated string (the function's contract)
+        let names: Vec<Option<&str>> = cats.iter().map(|p| unsafe { str_arg(*p) }).collect();
         inst.set_debug_logging(on != 0, &names)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SetDebugLogging, f) }
 }
 
 /// `tolerance` and `stop` are (defined, value) pairs.
@@ -91,25 +100,34 @@ pub unsafe fn setup_experiment<M: Model>(
     stop: (c_int, f64),
 ) -> c_int {
     let defined = |(flag, value): (c_int, f64)| (flag != 0).then_some(value);
-    call::<M>(c, Func::SetupExperiment, |inst| {
-        inst.setup_experiment(defined(tolerance), start, defined(stop))
-    })
+    let f =
+        |inst: &mut Instance<M>| inst.setup_experiment(defined(tolerance), start, defined(stop));
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SetupExperiment, f) }
 }
 
 pub unsafe fn get_real<M: Model>(c: Component, vr: *const u32, n: usize, v: *mut f64) -> c_int {
-    call::<M>(c, Func::GetReal, |inst| {
-        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-        let v = slice_mut(v, n).ok_or_else(|| null("value[]"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, n, "vr[]") }?;
+        // SAFETY: value[] holds n elements of ours to write, or is NULL (the function's contract)
+        let v = unsafe { array_mut(v, n, "value[]") }?;
         inst.get_real(vr, v)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::GetReal, f) }
 }
 
 pub unsafe fn set_real<M: Model>(c: Component, vr: *const u32, n: usize, v: *const f64) -> c_int {
-    call::<M>(c, Func::SetReal, |inst| {
-        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-        let v = slice(v, n).ok_or_else(|| null("value[]"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, n, "vr[]") }?;
+        // SAFETY: value[] holds n elements, or is NULL (the function's contract)
+        let v = unsafe { array(v, n, "value[]") }?;
         inst.set_real(vr, v)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SetReal, f) }
 }
 
 pub unsafe fn get_integer<M: Model>(
@@ -118,11 +136,15 @@ pub unsafe fn get_integer<M: Model>(
     n: usize,
     v: *mut c_int,
 ) -> c_int {
-    call::<M>(c, Func::GetInteger, |inst| {
-        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-        let v = slice_mut(v, n).ok_or_else(|| null("value[]"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, n, "vr[]") }?;
+        // SAFETY: value[] holds n elements of ours to write, or is NULL (the function's contract)
+        let v = unsafe { array_mut(v, n, "value[]") }?;
         inst.get_integer(vr, v)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::GetInteger, f) }
 }
 
 pub unsafe fn set_integer<M: Model>(
@@ -131,11 +153,15 @@ pub unsafe fn set_integer<M: Model>(
     n: usize,
     v: *const c_int,
 ) -> c_int {
-    call::<M>(c, Func::SetInteger, |inst| {
-        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-        let v = slice(v, n).ok_or_else(|| null("value[]"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, n, "vr[]") }?;
+        // SAFETY: value[] holds n elements, or is NULL (the function's contract)
+        let v = unsafe { array(v, n, "value[]") }?;
         inst.set_integer(vr, v)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SetInteger, f) }
 }
 
 pub unsafe fn get_boolean<M: Model>(
@@ -144,11 +170,15 @@ pub unsafe fn get_boolean<M: Model>(
     n: usize,
     v: *mut c_int,
 ) -> c_int {
-    call::<M>(c, Func::GetBoolean, |inst| {
-        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-        let v = slice_mut(v, n).ok_or_else(|| null("value[]"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, n, "vr[]") }?;
+        // SAFETY: value[] holds n elements of ours to write, or is NULL (the function's contract)
+        let v = unsafe { array_mut(v, n, "value[]") }?;
         inst.get_boolean(vr, v)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::GetBoolean, f) }
 }
 
 pub unsafe fn set_boolean<M: Model>(
@@ -157,11 +187,15 @@ pub unsafe fn set_boolean<M: Model>(
     n: usize,
     v: *const c_int,
 ) -> c_int {
-    call::<M>(c, Func::SetBoolean, |inst| {
-        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-        let v = slice(v, n).ok_or_else(|| null("value[]"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, n, "vr[]") }?;
+        // SAFETY: value[] holds n elements, or is NULL (the function's contract)
+        let v = unsafe { array(v, n, "value[]") }?;
         inst.set_boolean(vr, v)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SetBoolean, f) }
 }
 
 /// Get/Set of String: this glue's models have no such variables.
@@ -173,15 +207,20 @@ pub unsafe fn no_such_type<M: Model, T>(
     n: usize,
     values: *const T,
 ) -> c_int {
-    call::<M>(c, func, |inst| {
-        let vr = slice(vr, n).ok_or_else(|| null("vr[]"))?;
-        slice(values, n).ok_or_else(|| null("value[]"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, n, "vr[]") }?;
+        // SAFETY: value[] holds n elements, or is NULL (the function's contract)
+        unsafe { array(values, n, "value[]") }?;
         inst.no_variables_of_type(func, type_name, vr)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, f) }
 }
 
 pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64) -> c_int {
-    call::<M>(c, Func::Fmi2DoStep, |inst| inst.do_step(t, h))
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::Fmi2DoStep, |inst| inst.do_step(t, h)) }
 }
 
 pub unsafe fn get_status<M: Model>(
@@ -190,42 +229,53 @@ pub unsafe fn get_status<M: Model>(
     kind: c_int,
     value: *mut c_void,
 ) -> c_int {
-    call::<M>(c, func, |inst| {
+    let f = |inst: &mut Instance<M>| {
         if value.is_null() {
             return Err(null("value"));
         }
         inst.status_kind_unavailable(func, kind)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, f) }
 }
 
 pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> c_int {
-    call::<M>(c, Func::GetRealStatus, |inst| {
-        let out = value.as_mut().ok_or_else(|| null("value"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: value is NULL or a value of ours to write (the function's contract)
+        let out = unsafe { out_arg(value, "value") }?;
         *out = inst.real_status(kind)?;
         Ok(())
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::GetRealStatus, f) }
 }
 
 pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> c_int {
-    call::<M>(c, Func::GetBooleanStatus, |inst| {
-        let out = value.as_mut().ok_or_else(|| null("value"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: value is NULL or a value of ours to write (the function's contract)
+        let out = unsafe { out_arg(value, "value") }?;
         *out = inst.boolean_status(kind)? as c_int;
         Ok(())
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::GetBooleanStatus, f) }
 }
 
 /// fmi2NewDiscreteStates: the event info is written also when the call warns (it carries
 /// terminateSimulation then).
 pub unsafe fn new_discrete_states<M: Model>(c: Component, info: *mut EventInfo) -> c_int {
-    call::<M>(c, Func::NewDiscreteStates, |inst| {
-        let out = info.as_mut().ok_or_else(|| null("fmi2EventInfo*"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: fmi2EventInfo* is NULL or a value of ours to write (the function's contract)
+        let out = unsafe { out_arg(info, "fmi2EventInfo*") }?;
         let mut e = instance::EventInfo::default();
         let r = inst.new_discrete_states(&mut e);
         if matches!(r, Ok(()) | Err(Fault::Warning(_))) {
             *out = e.into();
         }
         r
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::NewDiscreteStates, f) }
 }
 
 pub unsafe fn completed_integrator_step<M: Model>(
@@ -233,11 +283,15 @@ pub unsafe fn completed_integrator_step<M: Model>(
     enter_event_mode: *mut c_int,
     terminate: *mut c_int,
 ) -> c_int {
-    call::<M>(c, Func::CompletedIntegratorStep, |inst| {
-        let event = enter_event_mode.as_mut().ok_or_else(|| null("enterEventMode"))?;
-        let stop = terminate.as_mut().ok_or_else(|| null("terminateSimulation"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: enterEventMode is NULL or a value of ours to write (the function's contract)
+        let event = unsafe { out_arg(enter_event_mode, "enterEventMode") }?;
+        // SAFETY: terminateSimulation is NULL or a value of ours to write (the function's contract)
+        let stop = unsafe { out_arg(terminate, "terminateSimulation") }?;
         let (e, t) = inst.completed_integrator_step()?;
         (*event, *stop) = (e as c_int, t as c_int);
         Ok(())
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::CompletedIntegratorStep, f) }
 }

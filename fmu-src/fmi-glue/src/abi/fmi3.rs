@@ -7,7 +7,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use super::fmi2;
 use super::instances::{call, register, Component};
 use super::logger::{LogMessageFn, LogSink};
-use super::pointers::{c_string, null, slice, slice_mut, str_arg};
+use super::pointers::{array, array_mut, c_string, out_arg, str_arg};
 use crate::instance::{EventInfo, StepEnd};
 use crate::state::{Func, Interface, Standard};
 use crate::status::{Fault, Status};
@@ -29,10 +29,13 @@ pub unsafe fn instantiate<M: Model>(
 ) -> Component {
     let result = catch_unwind(AssertUnwindSafe(|| {
         let log = LogSink::Fmi3 { logger, env, logging_on: logging_on != 0 };
-        let token = (!token.is_null()).then(|| str_arg(token).unwrap_or("<not UTF-8>"));
+        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        let token = (!token.is_null()).then(|| unsafe { str_arg(token) }.unwrap_or("<not UTF-8>"));
         let options = (options.0 != 0, options.1 != 0);
         let new = |log| Instance::<M>::new_fmi3(log, interface, token, logging_on != 0, options);
-        register::<M>(log, Standard::Fmi3, str_arg(name), new)
+        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        let name = unsafe { str_arg(name) };
+        register::<M>(log, Standard::Fmi3, name, new)
     }));
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
@@ -51,7 +54,7 @@ pub unsafe fn instantiate_scheduled_execution(
                  Co-Simulation, not Scheduled Execution",
             );
             // SAFETY: the importer's logger; both strings outlive the call
-            logger(env, Status::Error as c_int, category.as_ptr(), message.as_ptr());
+            unsafe { logger(env, Status::Error as c_int, category.as_ptr(), message.as_ptr()) };
         }
     }));
     std::ptr::null_mut()
@@ -65,9 +68,11 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     stop: (u8, f64),
 ) -> c_int {
     let defined = |(flag, value): (u8, f64)| (flag != 0).then_some(value);
-    call::<M>(c, Func::EnterInitializationMode, |inst| {
+    let f = |inst: &mut Instance<M>| {
         inst.enter_initialization_mode_with(defined(tolerance), start, defined(stop))
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::EnterInitializationMode, f) }
 }
 
 /// nValues must be nValueReferences: every variable of this FMU is a scalar (section
@@ -96,12 +101,16 @@ pub unsafe fn get<M: Model, T>(
     (v, n_values): (*mut T, usize),
     get: SafeGet<M, T>,
 ) -> c_int {
-    call::<M>(c, func, |inst| {
+    let f = |inst: &mut Instance<M>| {
         scalars(nvr, n_values)?;
-        let vr = slice(vr, nvr).ok_or_else(|| null("valueReferences[]"))?;
-        let v = slice_mut(v, n_values).ok_or_else(|| null("values[]"))?;
+        // SAFETY: valueReferences[] holds nvr elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, nvr, "valueReferences[]") }?;
+        // SAFETY: values[] holds n_values elements of ours to write, or is NULL (the function's contract)
+        let v = unsafe { array_mut(v, n_values, "values[]") }?;
         get(inst, vr, v)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, f) }
 }
 
 /// fmi3Set{Float64, Int32, Boolean}.
@@ -112,12 +121,16 @@ pub unsafe fn set<M: Model, T>(
     (v, n_values): (*const T, usize),
     set: SafeSet<M, T>,
 ) -> c_int {
-    call::<M>(c, func, |inst| {
+    let f = |inst: &mut Instance<M>| {
         scalars(nvr, n_values)?;
-        let vr = slice(vr, nvr).ok_or_else(|| null("valueReferences[]"))?;
-        let v = slice(v, n_values).ok_or_else(|| null("values[]"))?;
+        // SAFETY: valueReferences[] holds nvr elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, nvr, "valueReferences[]") }?;
+        // SAFETY: values[] holds n_values elements, or is NULL (the function's contract)
+        let v = unsafe { array(v, n_values, "values[]") }?;
         set(inst, vr, v)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, f) }
 }
 
 /// Get/Set of a type this FMU has no variables of (Float32, the other integers, String,
@@ -130,11 +143,15 @@ pub unsafe fn no_such_type<M: Model, T>(
     (vr, nvr): (*const u32, usize),
     values: *const T,
 ) -> c_int {
-    call::<M>(c, func, |inst| {
-        let vr = slice(vr, nvr).ok_or_else(|| null("valueReferences[]"))?;
-        slice(values, nvr).ok_or_else(|| null("values[]"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: valueReferences[] holds nvr elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, nvr, "valueReferences[]") }?;
+        // SAFETY: values[] holds nvr elements, or is NULL (the function's contract)
+        unsafe { array(values, nvr, "values[]") }?;
         inst.no_variables_of_type(func, type_name, vr)
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, f) }
 }
 
 /// The out-arguments of fmi3DoStep.
@@ -149,12 +166,15 @@ pub struct StepOut {
 /// fmi3DoStep: the out-arguments are written whenever the status is fmi3OK, fmi3Warning
 /// or fmi3Discard (for fmi3Discard, lastSuccessfulTime is the unchanged time).
 pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, out: StepOut) -> c_int {
-    call::<M>(c, Func::Fmi3DoStep, |inst| {
-        let event =
-            out.event_handling_needed.as_mut().ok_or_else(|| null("eventHandlingNeeded"))?;
-        let stop = out.terminate_simulation.as_mut().ok_or_else(|| null("terminateSimulation"))?;
-        let early = out.early_return.as_mut().ok_or_else(|| null("earlyReturn"))?;
-        let last = out.last_successful_time.as_mut().ok_or_else(|| null("lastSuccessfulTime"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: eventHandlingNeeded is NULL or a value of ours to write (the function's contract)
+        let event = unsafe { out_arg(out.event_handling_needed, "eventHandlingNeeded") }?;
+        // SAFETY: terminateSimulation is NULL or a value of ours to write (the function's contract)
+        let stop = unsafe { out_arg(out.terminate_simulation, "terminateSimulation") }?;
+        // SAFETY: earlyReturn is NULL or a value of ours to write (the function's contract)
+        let early = unsafe { out_arg(out.early_return, "earlyReturn") }?;
+        // SAFETY: lastSuccessfulTime is NULL or a value of ours to write (the function's contract)
+        let last = unsafe { out_arg(out.last_successful_time, "lastSuccessfulTime") }?;
         let mut end = StepEnd::default();
         let r = inst.do_step_fmi3(t, h, &mut end);
         if matches!(r, Ok(()) | Err(Fault::Warning(_) | Fault::Discard(_))) {
@@ -164,7 +184,9 @@ pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, out: StepOut) -> c
             *last = end.last_successful_time;
         }
         r
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::Fmi3DoStep, f) }
 }
 
 /// The out-arguments of fmi3UpdateDiscreteStates.
@@ -180,18 +202,20 @@ pub struct DiscreteOut {
 /// fmi3UpdateDiscreteStates: the out-arguments are written also when it warns (it carries
 /// terminateSimulation then).
 pub unsafe fn update_discrete_states<M: Model>(c: Component, out: DiscreteOut) -> c_int {
-    call::<M>(c, Func::NewDiscreteStates, |inst| {
-        let need = out.need_update.as_mut().ok_or_else(|| null("discreteStatesNeedUpdate"))?;
-        let stop = out.terminate_simulation.as_mut().ok_or_else(|| null("terminateSimulation"))?;
-        let nominals = out
-            .nominals_changed
-            .as_mut()
-            .ok_or_else(|| null("nominalsOfContinuousStatesChanged"))?;
-        let values =
-            out.values_changed.as_mut().ok_or_else(|| null("valuesOfContinuousStatesChanged"))?;
-        let defined =
-            out.next_event_time_defined.as_mut().ok_or_else(|| null("nextEventTimeDefined"))?;
-        let next = out.next_event_time.as_mut().ok_or_else(|| null("nextEventTime"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: discreteStatesNeedUpdate is NULL or a value of ours to write (the function's contract)
+        let need = unsafe { out_arg(out.need_update, "discreteStatesNeedUpdate") }?;
+        // SAFETY: terminateSimulation is NULL or a value of ours to write (the function's contract)
+        let stop = unsafe { out_arg(out.terminate_simulation, "terminateSimulation") }?;
+        // SAFETY: nominalsOfContinuousStatesChanged is NULL or a value of ours to write (the function's contract)
+        let nominals =
+            unsafe { out_arg(out.nominals_changed, "nominalsOfContinuousStatesChanged") }?;
+        // SAFETY: valuesOfContinuousStatesChanged is NULL or a value of ours to write (the function's contract)
+        let values = unsafe { out_arg(out.values_changed, "valuesOfContinuousStatesChanged") }?;
+        // SAFETY: nextEventTimeDefined is NULL or a value of ours to write (the function's contract)
+        let defined = unsafe { out_arg(out.next_event_time_defined, "nextEventTimeDefined") }?;
+        // SAFETY: nextEventTime is NULL or a value of ours to write (the function's contract)
+        let next = unsafe { out_arg(out.next_event_time, "nextEventTime") }?;
         let mut e = EventInfo::default();
         let r = inst.new_discrete_states(&mut e);
         if matches!(r, Ok(()) | Err(Fault::Warning(_))) {
@@ -203,7 +227,9 @@ pub unsafe fn update_discrete_states<M: Model>(c: Component, out: DiscreteOut) -
             *next = e.next_event_time.unwrap_or(0.0);
         }
         r
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::NewDiscreteStates, f) }
 }
 
 pub unsafe fn completed_integrator_step<M: Model>(
@@ -211,13 +237,17 @@ pub unsafe fn completed_integrator_step<M: Model>(
     enter_event_mode: *mut u8,
     terminate: *mut u8,
 ) -> c_int {
-    call::<M>(c, Func::CompletedIntegratorStep, |inst| {
-        let event = enter_event_mode.as_mut().ok_or_else(|| null("enterEventMode"))?;
-        let stop = terminate.as_mut().ok_or_else(|| null("terminateSimulation"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: enterEventMode is NULL or a value of ours to write (the function's contract)
+        let event = unsafe { out_arg(enter_event_mode, "enterEventMode") }?;
+        // SAFETY: terminateSimulation is NULL or a value of ours to write (the function's contract)
+        let stop = unsafe { out_arg(terminate, "terminateSimulation") }?;
         let (e, t) = inst.completed_integrator_step()?;
         (*event, *stop) = (e as u8, t as u8);
         Ok(())
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::CompletedIntegratorStep, f) }
 }
 
 /// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators (`f` checks the
@@ -228,11 +258,14 @@ pub unsafe fn get_number<M: Model>(
     out: *mut usize,
     f: fn(&Instance<M>) -> Result<usize, Fault>,
 ) -> c_int {
-    call::<M>(c, func, |inst| {
-        let out = out.as_mut().ok_or_else(|| null("the output"))?;
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: the output is NULL or a value of ours to write (the function's contract)
+        let out = unsafe { out_arg(out, "the output") }?;
         *out = f(inst)?;
         Ok(())
-    })
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, f) }
 }
 
 pub unsafe fn set_debug_logging<M: Model>(
@@ -241,5 +274,6 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const *const c_char,
 ) -> c_int {
-    fmi2::set_debug_logging::<M>(c, c_int::from(on != 0), n, categories)
+    // SAFETY: the same arguments, the same contract
+    unsafe { fmi2::set_debug_logging::<M>(c, c_int::from(on != 0), n, categories) }
 }

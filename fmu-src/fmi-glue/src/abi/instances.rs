@@ -106,7 +106,7 @@ unsafe fn entry<'a, M: Model>(c: Component) -> Option<&'a Entry<M>> {
     // SAFETY: the table holds only live shells made by instantiate (of some model linked
     // in this library); handle and kind, the first fields of every Entry<_> (repr(C)), say
     // whether it is this one and of this model
-    let entry = p.as_ref()?;
+    let entry = unsafe { p.as_ref() }?;
     (entry.handle.load(Ordering::Relaxed) == c.addr() && entry.kind == const { kind::<M>() })
         .then_some(entry)
 }
@@ -120,7 +120,8 @@ pub unsafe fn call<M: Model>(
     func: Func,
     f: impl FnOnce(&mut Instance<M>) -> Result<(), Fault>,
 ) -> c_int {
-    let Some(entry) = entry::<M>(c) else {
+    // SAFETY: the instance is not freed during the call (the caller's contract)
+    let Some(entry) = (unsafe { entry::<M>(c) }) else {
         return Status::Error as c_int;
     };
     let code = func as u8 + 1;
@@ -131,7 +132,7 @@ pub unsafe fn call<M: Model>(
         return Status::Error as c_int;
     }
     // SAFETY: `running` makes this the only reference to the instance until it is reset
-    let inst = &mut *entry.instance.get();
+    let inst = unsafe { &mut *entry.instance.get() };
     let result = catch_unwind(AssertUnwindSafe(|| {
         let r = f(inst);
         inst.finish(func, r)
@@ -219,7 +220,8 @@ pub fn register<M: Model>(
 /// fmi2FreeInstance: also frees every FMU state the instance still holds. NULL, a freed or
 /// a foreign component is ignored; during another call on the instance it is refused.
 pub unsafe fn free_instance<M: Model>(c: Component) {
-    let Some(entry) = entry::<M>(c) else {
+    // SAFETY: no other call frees it meanwhile (the caller's contract)
+    let Some(entry) = (unsafe { entry::<M>(c) }) else {
         return;
     };
     let code = Func::FreeInstance as u8 + 1;
@@ -233,7 +235,7 @@ pub unsafe fn free_instance<M: Model>(c: Component) {
     if components::remove(entry.handle.load(Ordering::Relaxed), p as *mut c_void) {
         // SAFETY: p came from Box::into_raw in instantiate; removing it from the table
         // succeeded once, so this is the one free
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(p))));
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(p) })));
     }
 }
 

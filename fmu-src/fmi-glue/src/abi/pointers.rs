@@ -14,32 +14,71 @@ pub fn c_string(s: &str) -> CString {
 }
 
 /// A borrowed C string; `None` for NULL or invalid UTF-8.
+///
+/// # Safety
+/// `p` is NULL or a NUL-terminated string that outlives `'a`.
+#[inline]
 pub unsafe fn str_arg<'a>(p: *const c_char) -> Option<&'a str> {
     if p.is_null() {
         None
     } else {
-        CStr::from_ptr(p).to_str().ok()
+        // SAFETY: not NULL, so NUL-terminated and alive (the caller's contract)
+        unsafe { CStr::from_ptr(p) }.to_str().ok()
     }
 }
 
-/// `n` elements at `p`; `None` for a NULL or misaligned pointer with n > 0.
-pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+/// Whether `n` elements at `p` can be a slice at all: not NULL, aligned, and not more
+/// bytes than a slice may span; anything then may be read (the caller's contract).
+#[inline]
+fn readable<T>(p: *const T, n: usize) -> bool {
+    !p.is_null() && p.is_aligned() && n <= isize::MAX as usize / size_of::<T>().max(1)
+}
+
+/// The `n` elements at `p` (the array argument `what`); refused when NULL, misaligned or
+/// too long for n > 0.
+///
+/// # Safety
+/// `p` is NULL or holds `n` initialized elements, not written during `'a`.
+#[inline]
+pub unsafe fn array<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fault> {
     if n == 0 {
-        Some(&[])
-    } else if p.is_null() || !p.is_aligned() || n > isize::MAX as usize / size_of::<T>() {
-        None
+        Ok(&[])
+    } else if readable(p, n) {
+        // SAFETY: checked above; n elements are there (the caller's contract)
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
     } else {
-        Some(std::slice::from_raw_parts(p, n))
+        Err(null(what))
     }
 }
 
-pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+/// The `n` writable elements at `p` (the array argument `what`), as [`array`].
+///
+/// # Safety
+/// `p` is NULL or holds `n` elements that nothing else reads or writes during `'a`.
+#[inline]
+pub unsafe fn array_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Fault> {
     if n == 0 {
-        Some(&mut [])
-    } else if p.is_null() || !p.is_aligned() || n > isize::MAX as usize / size_of::<T>() {
-        None
+        Ok(&mut [])
+    } else if readable(p, n) {
+        // SAFETY: checked above; n elements are there, ours alone (the caller's contract)
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
     } else {
-        Some(std::slice::from_raw_parts_mut(p, n))
+        Err(null(what))
+    }
+}
+
+/// The out-argument `what` at `p`; refused when NULL or misaligned.
+///
+/// # Safety
+/// `p` is NULL or points to a value that nothing else reads or writes during `'a`.
+#[inline]
+pub unsafe fn out_arg<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, Fault> {
+    if p.is_aligned() {
+        // SAFETY: aligned, and NULL or a valid value (the caller's contract); as_mut
+        // checks NULL
+        unsafe { p.as_mut() }.ok_or_else(|| null(what))
+    } else {
+        Err(null(what))
     }
 }
 
