@@ -153,11 +153,21 @@ def forged(raw, patch):
     return bytes(b)
 
 
-def settable_offsets(lib, fields):
-    """Byte offset of each settable variable's value in the state, in table order."""
+SIZES = {"Real": 8, "Integer": 4, "Boolean": 1}
+
+
+def settable_offsets(lib, fields, b=None):
+    """Byte offset of each settable variable's value in the state, in table order: each
+    value by its type (Real f64, Integer i32, Boolean u8, String u32 length + bytes, which
+    needs the buffer `b`); "end" is the offset after the last."""
     settable = [v for v in lib.md.modelVariables if v.causality in ("parameter", "input")]
     assert len(settable) == fields["n"]
-    return {v.name: fields["values"] + 8 * k for k, v in enumerate(settable)}
+    offsets, at = {}, fields["values"]
+    for v in settable:
+        offsets[v.name] = at
+        at += SIZES[v.type] if v.type in SIZES else 4 + struct.unpack_from("<I", b, at)[0]
+    offsets["end"] = at
+    return offsets
 
 
 def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
@@ -170,7 +180,7 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
     state, raw = s.save()
 
     def value(name, x, fmt="<d"):
-        return lambda b, f: struct.pack_into(fmt, b, settable_offsets(lib, f)[name], x)
+        return lambda b, f: struct.pack_into(fmt, b, settable_offsets(lib, f, b)[name], x)
 
     def clear_initialized(b, f):
         b[f["flags"]] &= ~8
@@ -180,7 +190,7 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
                  (value("m", -1.0), "m = -1 must be finite and > 0"),
                  (value("r", 0.0), "r = 0 must be finite and > 0")]
     if "path_type" in names:
-        forgeries.append((value("path_type", 5.0), "path_type = 5 is outside [0, 1]"))
+        forgeries.append((value("path_type", 5, "<i"), "path_type = 5 is outside [0, 1]"))
     forgeries = [(p, why) for p, why in forgeries
                  if p is clear_initialized or why.split(" ")[0] in names]
     assert len(forgeries) >= 2
@@ -192,7 +202,7 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
         assert not out.value
     # point 7: a state vector one value short names the model's true number of state values
     def one_short(b, f):
-        at = f["values"] + 8 * f["n"]
+        at = settable_offsets(lib, f, b)["end"]
         m = struct.unpack_from("<I", b, at)[0]
         f["m"] = m
         struct.pack_into("<I", b, at, m - 1)

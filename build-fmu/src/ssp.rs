@@ -232,6 +232,8 @@ fn type_element(
         Type::Boolean { start } => {
             ("Boolean", None, value.map(|x| x != 0.0).or(start).map(|b| b.to_string()))
         }
+        // a String parameter keeps its start value (the variants set numbers only)
+        Type::String { start } => ("String", None, start.map(str::to_string)),
     };
     let tag = format!("{prefix}:{name}");
     let mut el = w.create_element(tag.as_str());

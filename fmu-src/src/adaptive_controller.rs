@@ -7,18 +7,15 @@
 //! it between two samples is refused (eq. 20 singular) rather than projected on the far side.
 //! The control law is the one of [`diffdrive_model::controller`].
 
-use crate::fmi::variables::index_of;
-use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::controller::{Control, Controller, Estimates, Gains, Measurement};
 use diffdrive_model::path::{Heading, Path, LEAST_CLEARANCE};
 use diffdrive_model::{Invalid, Quantity, Rule};
+use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 
-const N: usize = VARIABLES.len();
-
-const fn at(name: &str) -> usize {
-    index_of(&VARIABLES, name)
-}
+/// Where the values live; `real("x")` and friends are their typed keys.
+type Store = Values<{ VARIABLES.len() }>;
+fmi_glue::lookup!(VARIABLES);
 
 /// The controller's own state `[rho_hat, beta_hat, mu_hat, b_x, b_y]`: the estimates (eq. 33
 /// and the coupling extension's; the Model Exchange state vector) and the branch vector of
@@ -32,50 +29,37 @@ const ESTIMATES: usize = 3;
 const B_X: usize = ESTIMATES;
 const B_Y: usize = ESTIMATES + 1;
 
-#[derive(Clone, Debug)]
+/// The control law, the path and the controller's own state (the glue keeps the values).
+#[derive(Clone, Debug, Default)]
 pub struct AdaptivePathController {
-    values: [f64; N],
     controller: Controller,
     path: Path,
     internal: Internal,
     control: Control,
 }
 
-impl Default for AdaptivePathController {
-    fn default() -> Self {
-        AdaptivePathController {
-            values: [0.0; N],
-            controller: Controller::default(),
-            path: Path::default(),
-            internal: [0.0; 5],
-            control: Control::default(),
-        }
-    }
-}
-
 impl AdaptivePathController {
-    fn build(&mut self) -> Result<(), String> {
-        let v = &self.values;
+    fn build(&mut self, v: &Store) -> Result<(), String> {
         self.path = Path::from_parameters(
-            v[const { at("path_type") }] as i32,
-            v[const { at("path_radius") }],
+            v[const { integer("path_type") }],
+            v[const { real("path_radius") }],
         )
         .map_err(cat::named)?;
         let gains = Gains {
-            k1: v[const { at("k1") }],
-            k2: v[const { at("k2") }],
-            gamma_rho: v[const { at("gamma_rho") }],
-            k_v: v[const { at("k_v") }],
+            k1: v[const { real("k1") }],
+            k2: v[const { real("k2") }],
+            gamma_rho: v[const { real("gamma_rho") }],
+            k_v: v[const { real("k_v") }],
         };
         gains.validate().map_err(cat::named)?;
-        let (m, r) = (v[const { at("m") }], v[const { at("r") }]);
+        let (m, r) = (v[const { real("m") }], v[const { real("r") }]);
         for (q, x) in [(Quantity::Mass, m), (Quantity::WheelRadius, r)] {
             Invalid::check(q, x, Rule::FiniteAndPositive).map_err(cat::named)?;
         }
         let coupling = crate::shared::coupling(
-            v[const { at("adapt_coupling") }],
-            v[const { at("gamma_beta") }],
-            v[const { at("gamma_mu") }],
+            v[const { boolean("adapt_coupling") }],
+            v[const { real("gamma_beta") }],
+            v[const { real("gamma_mu") }],
             r,
         )?;
         self.controller = Controller { gains, mass_times_radius: m * r, coupling };
@@ -85,24 +69,26 @@ impl AdaptivePathController {
     /// The control law at the measured inputs and the internal state; stores the outputs.
     /// `continued`: also past the centre of curvature (for a Model Exchange solver, which
     /// locates that point by the event indicator).
-    fn control(&mut self, continued: bool) -> Result<(), String> {
-        let v = &self.values;
-        let heading = Heading::new(v[const { at("theta") }]);
-        let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
+    fn control(&mut self, v: &mut Store, continued: bool) -> Result<(), String> {
+        let heading = Heading::new(v[const { real("theta") }]);
+        let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
         let branch = (self.internal[B_X], self.internal[B_Y]);
         let projection = if continued {
             self.path.project_continued(x, y, &heading, branch)
         } else {
             self.path.project(x, y, &heading, branch).map_err(|e| e.to_string())?
         };
-        let meas =
-            Measurement { projection, v: v[const { at("v") }], omega: v[const { at("omega") }] };
+        let meas = Measurement {
+            projection,
+            v: v[const { real("v") }],
+            omega: v[const { real("omega") }],
+        };
         let est = Estimates {
             rho_hat: self.internal[RHO_HAT],
             beta_hat: self.internal[BETA_HAT],
             mu_hat: self.internal[MU_HAT],
         };
-        let c = self.controller.control(&meas, v[const { at("v_ref") }], &est);
+        let c = self.controller.control(&meas, v[const { real("v_ref") }], &est);
         let rates = [c.rho_hat_dot, c.beta_hat_dot, c.mu_hat_dot];
         if !(c.u1 + c.u2 + c.s_dot + rates.iter().sum::<f64>() + est.beta_hat + est.mu_hat)
             .is_finite()
@@ -110,25 +96,25 @@ impl AdaptivePathController {
             return Err("the control law is no longer finite (overflow)".into());
         }
         self.control = c;
-        let out = &mut self.values;
-        out[const { at("tau1") }] = c.tau1;
-        out[const { at("tau2") }] = c.tau2;
-        out[const { at("e_y") }] = projection.e_y;
-        out[const { at("e_theta") }] = projection.e_theta;
-        out[const { at("e_omega") }] = c.e_omega;
-        out[const { at("omega_d") }] = c.omega_d;
-        out[const { at("u1") }] = c.u1;
-        out[const { at("u2") }] = c.u2;
-        out[const { at("rho_hat") }] = est.rho_hat;
-        out[const { at("a_hat") }] = 1.0 / est.rho_hat;
-        out[const { at("beta_hat") }] = est.beta_hat;
-        out[const { at("mu_hat") }] = est.mu_hat;
+        let out = v;
+        out[const { real("tau1") }] = c.tau1;
+        out[const { real("tau2") }] = c.tau2;
+        out[const { real("e_y") }] = projection.e_y;
+        out[const { real("e_theta") }] = projection.e_theta;
+        out[const { real("e_omega") }] = c.e_omega;
+        out[const { real("omega_d") }] = c.omega_d;
+        out[const { real("u1") }] = c.u1;
+        out[const { real("u2") }] = c.u2;
+        out[const { real("rho_hat") }] = est.rho_hat;
+        out[const { real("a_hat") }] = 1.0 / est.rho_hat;
+        out[const { real("beta_hat") }] = est.beta_hat;
+        out[const { real("mu_hat") }] = est.mu_hat;
         // the continuous-time law (Model Exchange), eq. (33) and the extension's
-        out[const { at("der(rho_hat)") }] = c.rho_hat_dot;
-        out[const { at("der(beta_hat)") }] = c.beta_hat_dot;
-        out[const { at("der(mu_hat)") }] = c.mu_hat_dot;
-        out[const { at("clearance") }] = projection.clearance();
-        out[const { at("clearance_left") }] = projection.clearance() - LEAST_CLEARANCE;
+        out[const { real("der(rho_hat)") }] = c.rho_hat_dot;
+        out[const { real("der(beta_hat)") }] = c.beta_hat_dot;
+        out[const { real("der(mu_hat)") }] = c.mu_hat_dot;
+        out[const { real("clearance") }] = projection.clearance();
+        out[const { real("clearance_left") }] = projection.clearance() - LEAST_CLEARANCE;
         Ok(())
     }
 }
@@ -146,39 +132,31 @@ impl Model for AdaptivePathController {
 
     const VARIABLES: &'static [Variable] = &VARIABLES;
 
-    fn values(&self) -> &[f64] {
-        &self.values
-    }
+    type Values = Store;
 
-    fn values_mut(&mut self) -> &mut [f64] {
-        &mut self.values
-    }
-
-    fn update(&mut self, phase: Phase) -> Result<(), String> {
-        self.build()?;
+    fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
+        self.build(v)?;
         if phase == Phase::Start {
-            let v = &self.values;
-            let a_hat_0 = v[const { at("a_hat_0") }];
+            let a_hat_0 = v[const { real("a_hat_0") }];
             Invalid::check(Quantity::InitialEstimate, a_hat_0, Rule::FiniteAndPositive)
                 .map_err(cat::named)?;
             // finite, as every Real parameter (fmi2SetReal's rule)
-            let (beta_0, mu_0) = (v[const { at("beta_hat_0") }], v[const { at("mu_hat_0") }]);
+            let (beta_0, mu_0) = (v[const { real("beta_hat_0") }], v[const { real("mu_hat_0") }]);
             // before the first sample there is no history: the branch is the measurement's
-            let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
+            let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
             let (bx, by) = self.path.branch_at(x, y).unwrap_or(self.path.start_branch());
             self.internal = [1.0 / a_hat_0, beta_0, mu_0, bx, by];
         }
-        self.control(phase == Phase::SolverTrial)
+        self.control(v, phase == Phase::SolverTrial)
     }
 
     /// Integrates the estimates over the step with the measurements held (their rates are
     /// then constant) and remembers the side of the centre of curvature they were on.
     /// Exact for held measurements: no estimate's rate (eq. 33 and the extension's) depends
     /// on an estimate, so the adaptive solver has nothing to do here (no `solver` parameter).
-    fn step(&mut self, h: f64, _: f64) -> Result<(), StepFailure> {
+    fn step(&mut self, v: &mut Store, h: f64, _: f64) -> Result<(), StepFailure> {
         let before = self.internal;
-        let v = &self.values;
-        let (x, y) = (v[const { at("x") }], v[const { at("y") }]);
+        let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
         let (bx, by) = self.path.branch_at(x, y).unwrap_or((before[B_X], before[B_Y]));
         let c = &self.control;
         self.internal = [
@@ -188,7 +166,7 @@ impl Model for AdaptivePathController {
             bx,
             by,
         ];
-        self.control(false).map_err(|message| {
+        self.control(v, false).map_err(|message| {
             self.internal = before;
             StepFailure { advanced: 0.0, message, retry: false }
         })?;
@@ -213,9 +191,9 @@ impl Model for AdaptivePathController {
     /// the one of the last accepted measurement.
     const NEEDS_COMPLETED_INTEGRATOR_STEP: bool = true;
 
-    fn accept(&mut self) {
-        let (x, y) = (self.values[const { at("x") }], self.values[const { at("y") }]);
-        let projection_ok = self.values[const { at("clearance") }] > 0.0;
+    fn accept(&mut self, v: &Store) {
+        let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
+        let projection_ok = v[const { real("clearance") }] > 0.0;
         if let (true, Some((bx, by))) = (projection_ok, self.path.branch_at(x, y)) {
             (self.internal[B_X], self.internal[B_Y]) = (bx, by);
         }
@@ -266,7 +244,7 @@ mod tests {
         use crate::fmi::instance::EventInfo;
         use crate::fmi::Fault;
         let mut i = crate::shared::testing::continuous_time_instance::<AdaptivePathController>();
-        let (x, y) = (at("x") as u32, at("y") as u32);
+        let (x, y) = (real("x").vr() as u32, real("y").vr() as u32);
         let mut z = [0.0];
         for px in [0.5, 1e-3] {
             i.set_real(&[x, y], &[px, 0.0]).unwrap();

@@ -7,9 +7,10 @@ use std::sync::OnceLock;
 
 use diffdrive_model::{Invalid, Quantity};
 
-use crate::fmi::variables::with_start_values;
 use crate::fmi::{Model, Phase, Variable as V};
 use crate::robot::Robot;
+use fmi_glue::variables::start_values;
+use fmi_glue::ValueStore;
 
 // robot parameters (Pioneer 3-DX, Section 5)
 pub const M: V =
@@ -232,10 +233,10 @@ fn robot_start(name: &str) -> f64 {
     const N: usize = Robot::VARIABLES.len();
     static START: OnceLock<[f64; N]> = OnceLock::new();
     let values = START.get_or_init(|| {
-        let mut robot: Robot = with_start_values();
+        let mut values = start_values::<Robot>();
         // the start values are valid: the catalogue's tests initialize this robot
-        robot.update(Phase::Start).expect("the robot's start values are valid");
-        std::array::from_fn(|i| robot.values()[i])
+        Robot::default().update(&mut values, Phase::Start).expect("valid start values");
+        std::array::from_fn(|i| values.reals()[i])
     });
     let vr = Robot::VARIABLES.iter().position(|v| v.name == name).expect("a robot variable");
     values[vr]

@@ -3,42 +3,39 @@
 
 use nalgebra::Vector2;
 
-use crate::fmi::variables::index_of;
-use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
 use diffdrive_model::integrator;
+use fmi_glue::values::Real;
+use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 
-const N: usize = VARIABLES.len();
-
-const fn at(name: &str) -> usize {
-    index_of(&VARIABLES, name)
-}
+/// Where the values live; `real("x")` and friends are their typed keys.
+type Store = Values<{ VARIABLES.len() }>;
+fmi_glue::lookup!(VARIABLES);
 
 /// The value references of the state vector [x, y, theta, phi1', phi2'] and of its
 /// derivative.
-const STATE: [usize; 5] = [at("x"), at("y"), at("theta"), at("phi1_dot"), at("phi2_dot")];
-const RATE: [usize; 5] =
-    [at("der(x)"), at("der(y)"), at("der(theta)"), at("der(phi1_dot)"), at("der(phi2_dot)")];
+const STATE: [Real; 5] = [real("x"), real("y"), real("theta"), real("phi1_dot"), real("phi2_dot")];
+const RATE: [Real; 5] = [
+    real("der(x)"),
+    real("der(y)"),
+    real("der(theta)"),
+    real("der(phi1_dot)"),
+    real("der(phi2_dot)"),
+];
 
-#[derive(Clone, Debug)]
+/// The plant and its state (the glue keeps the values).
+#[derive(Clone, Debug, Default)]
 pub struct DiffDrivePlant {
-    values: [f64; N],
     plant: Plant,
     /// the state [`PlantState`], then the carried step size
     kept: StateAndStep<6>,
 }
 
-impl Default for DiffDrivePlant {
-    fn default() -> Self {
-        DiffDrivePlant { values: [0.0; N], plant: Plant::default(), kept: StateAndStep::default() }
-    }
-}
-
 impl DiffDrivePlant {
-    fn tau(&self) -> Vector2<f64> {
-        Vector2::new(self.values[const { at("tau1") }], self.values[const { at("tau2") }])
+    fn tau(v: &Store) -> Vector2<f64> {
+        Vector2::new(v[const { real("tau1") }], v[const { real("tau2") }])
     }
 
     /// The plant's derivative at a state; a state that is no longer finite is refused.
@@ -54,16 +51,15 @@ impl DiffDrivePlant {
     }
 
     /// Writes the state, its derivative `rate` and the body velocity into the value array.
-    fn store(&mut self, rate: &PlantState) {
+    fn store(&self, out: &mut Store, rate: &PlantState) {
         let s = self.kept.as_slice();
         let (v, omega) = self.plant.body_velocity(&Vector2::new(s[3], s[4]));
-        let out = &mut self.values;
         for k in 0..STATE.len() {
             out[STATE[k]] = s[k];
             out[RATE[k]] = rate[k];
         }
-        out[const { at("v") }] = v;
-        out[const { at("omega") }] = omega;
+        out[const { real("v") }] = v;
+        out[const { real("omega") }] = omega;
     }
 }
 
@@ -80,60 +76,52 @@ impl Model for DiffDrivePlant {
 
     const VARIABLES: &'static [Variable] = &VARIABLES;
 
-    fn values(&self) -> &[f64] {
-        &self.values
-    }
+    type Values = Store;
 
-    fn values_mut(&mut self) -> &mut [f64] {
-        &mut self.values
-    }
-
-    fn update(&mut self, phase: Phase) -> Result<(), String> {
-        let v = &self.values;
+    fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
         let params = RobotParams {
-            m: v[const { at("m") }],
-            j: v[const { at("J") }],
-            b: v[const { at("b") }],
-            r: v[const { at("r") }],
-            c: v[const { at("c") }],
+            m: v[const { real("m") }],
+            j: v[const { real("J") }],
+            b: v[const { real("b") }],
+            r: v[const { real("r") }],
+            c: v[const { real("c") }],
         };
-        check_internal_step(v[const { at("h_max") }])?;
+        check_internal_step(v[const { real("h_max") }])?;
         self.plant = Plant::new(params).map_err(cat::named)?;
         if phase == Phase::Start {
-            let phi = params.wheel_speeds(v[const { at("v_0") }], v[const { at("omega_0") }]);
+            let phi = params.wheel_speeds(v[const { real("v_0") }], v[const { real("omega_0") }]);
             let (x, y, theta) =
-                (v[const { at("x_0") }], v[const { at("y_0") }], v[const { at("theta_0") }]);
+                (v[const { real("x_0") }], v[const { real("y_0") }], v[const { real("theta_0") }]);
             self.kept.keep(&PlantState::from([x, y, theta, phi[0], phi[1]]), 0.0);
         }
-        let (rate, ()) = self.evaluate(&self.kept.state(), &self.tau())?;
-        self.store(&rate);
+        let (rate, ()) = self.evaluate(&self.kept.state(), &Self::tau(v))?;
+        self.store(v, &rate);
         Ok(())
     }
 
-    fn step(&mut self, h: f64, tolerance: f64) -> Result<(), StepFailure> {
-        let v = &self.values;
+    fn step(&mut self, v: &mut Store, h: f64, tolerance: f64) -> Result<(), StepFailure> {
         let solver = integrator(
-            v[const { at("solver") }],
-            v[const { at("h_max") }],
+            v[const { integer("solver") }],
+            v[const { real("h_max") }],
             tolerance,
             self.kept.carried_step(),
         );
         check_substeps(h, &solver)?;
-        let tau = self.tau();
+        let tau = Self::tau(v);
         // the derivative at the state under these torques, stored by the update or the last
         // step (the glue updates after every Set): the first stage of this step
-        let k0 = PlantState::from_fn(|k, _| self.values[RATE[k]]);
+        let k0 = PlantState::from_fn(|k, _| v[RATE[k]]);
         let f = |s: &PlantState| self.evaluate(s, &tau);
         match integrator::advance(f, self.kept.state(), Some(k0), h, solver) {
             Ok(end) => {
                 self.kept.keep(&end.state, end.step);
-                self.store(&end.rate);
+                self.store(v, &end.rate);
                 Ok(())
             }
             Err(stop) => {
                 self.kept.keep(&stop.state, self.kept.carried_step());
                 let rate = self.plant.derivative(&stop.state, &tau);
-                self.store(&rate);
+                self.store(v, &rate);
                 let (message, retry) = (stop.error.to_string(), stop.error.retry());
                 Err(StepFailure { advanced: stop.time, message, retry })
             }
@@ -175,6 +163,7 @@ const VARIABLES: [V; 26] = [
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fmi_glue::ValueStore;
 
     #[test]
     fn model_description_written_from_the_table_has_no_problems() {
@@ -185,13 +174,14 @@ mod tests {
     #[test]
     fn the_plant_starts_where_the_robot_starts() {
         use crate::robot::Robot;
-        let mut plant: DiffDrivePlant = crate::fmi::variables::with_start_values();
-        plant.update(Phase::Start).unwrap();
-        let mut robot: Robot = crate::fmi::variables::with_start_values();
-        robot.update(Phase::Start).unwrap();
+        use fmi_glue::variables::start_values;
+        let mut plant = start_values::<DiffDrivePlant>();
+        DiffDrivePlant::default().update(&mut plant, Phase::Start).unwrap();
+        let mut robot = start_values::<Robot>();
+        Robot::default().update(&mut robot, Phase::Start).unwrap();
         for name in ["x", "y", "theta", "v", "omega", "phi1_dot", "phi2_dot"] {
             let at_robot = Robot::VARIABLES.iter().position(|v| v.name == name).unwrap();
-            let (p, r) = (plant.values[at(name)], robot.values()[at_robot]);
+            let (p, r) = (plant[real(name)], robot.reals()[at_robot]);
             assert!((p - r).abs() <= 1e-15 * (1.0 + r.abs()), "{name}: {p} vs {r}");
         }
     }

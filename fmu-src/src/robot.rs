@@ -2,8 +2,6 @@
 //! [`VARIABLES`] is the one declaration of the FMU's variables; the model description is
 //! written from it, and the model keeps every value in one array indexed by value reference.
 
-use crate::fmi::variables::index_of;
-use crate::fmi::{Model, ModelInfo, Phase, StepFailure, Variable};
 use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
@@ -11,43 +9,41 @@ use diffdrive_model::controller::{Controller, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
 use diffdrive_model::path::{Path, LEAST_CLEARANCE};
 use diffdrive_model::{Invalid, Quantity, Rule};
-
-const N: usize = VARIABLES.len();
+use fmi_glue::values::Real;
+use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 
 /// The value references of the state vector's variables and of their derivatives, in the
 /// order of [`LoopState`].
-const STATE: [usize; 11] = [
-    at("x"),
-    at("y"),
-    at("theta"),
-    at("phi1_dot"),
-    at("phi2_dot"),
-    at("rho_hat"),
-    at("s"),
-    at("b_x"),
-    at("b_y"),
-    at("beta_hat"),
-    at("mu_hat"),
+const STATE: [Real; 11] = [
+    real("x"),
+    real("y"),
+    real("theta"),
+    real("phi1_dot"),
+    real("phi2_dot"),
+    real("rho_hat"),
+    real("s"),
+    real("b_x"),
+    real("b_y"),
+    real("beta_hat"),
+    real("mu_hat"),
 ];
-const RATE: [usize; 11] = [
-    at("der(x)"),
-    at("der(y)"),
-    at("der(theta)"),
-    at("der(phi1_dot)"),
-    at("der(phi2_dot)"),
-    at("der(rho_hat)"),
-    at("der(s)"),
-    at("der(b_x)"),
-    at("der(b_y)"),
-    at("der(beta_hat)"),
-    at("der(mu_hat)"),
+const RATE: [Real; 11] = [
+    real("der(x)"),
+    real("der(y)"),
+    real("der(theta)"),
+    real("der(phi1_dot)"),
+    real("der(phi2_dot)"),
+    real("der(rho_hat)"),
+    real("der(s)"),
+    real("der(b_x)"),
+    real("der(b_y)"),
+    real("der(beta_hat)"),
+    real("der(mu_hat)"),
 ];
 
-/// Value array, closed loop and simulated state of one robot.
-#[derive(Clone, Debug)]
+/// Closed loop and simulated state of one robot (the glue keeps the values).
+#[derive(Clone, Debug, Default)]
 pub struct Robot {
-    /// every variable's value, indexed by value reference
-    values: [f64; N],
     closed_loop: ClosedLoop,
     /// the state ([`LoopState`]) and the step size the adaptive solver carries to the next
     /// communication step (0: none yet), which an FMU state keeps too
@@ -56,53 +52,40 @@ pub struct Robot {
     rate: Option<LoopState>,
 }
 
-impl Default for Robot {
-    fn default() -> Self {
-        Robot {
-            values: [0.0; N],
-            closed_loop: ClosedLoop::default(),
-            kept: StateAndStep::default(),
-            rate: None,
-        }
-    }
-}
-
-/// The value reference of a variable, checked at compile time.
-const fn at(name: &str) -> usize {
-    index_of(&VARIABLES, name)
-}
+/// Where the values live; `real("x")` and friends are their typed keys.
+type Store = Values<{ VARIABLES.len() }>;
+fmi_glue::lookup!(VARIABLES);
 
 impl Robot {
-    fn build(&self) -> Result<ClosedLoop, String> {
-        let v = &self.values;
+    fn build(v: &Store) -> Result<ClosedLoop, String> {
         let path = Path::from_parameters(
-            v[const { at("path_type") }] as i32,
-            v[const { at("path_radius") }],
+            v[const { integer("path_type") }],
+            v[const { real("path_radius") }],
         )
         .map_err(cat::named)?;
         let gains = Gains {
-            k1: v[const { at("k1") }],
-            k2: v[const { at("k2") }],
-            gamma_rho: v[const { at("gamma_rho") }],
-            k_v: v[const { at("k_v") }],
+            k1: v[const { real("k1") }],
+            k2: v[const { real("k2") }],
+            gamma_rho: v[const { real("gamma_rho") }],
+            k_v: v[const { real("k_v") }],
         };
         gains.validate().map_err(cat::named)?;
-        check_internal_step(v[const { at("h_max") }])?;
+        check_internal_step(v[const { real("h_max") }])?;
         let robot = RobotParams {
-            m: v[const { at("m") }],
-            j: v[const { at("J") }],
-            b: v[const { at("b") }],
-            r: v[const { at("r") }],
-            c: v[const { at("c") }],
+            m: v[const { real("m") }],
+            j: v[const { real("J") }],
+            b: v[const { real("b") }],
+            r: v[const { real("r") }],
+            c: v[const { real("c") }],
         };
         let plant = Plant::new(robot).map_err(cat::named)?;
         let coupling = crate::shared::coupling(
-            v[const { at("adapt_coupling") }],
-            v[const { at("gamma_beta") }],
-            v[const { at("gamma_mu") }],
+            v[const { boolean("adapt_coupling") }],
+            v[const { real("gamma_beta") }],
+            v[const { real("gamma_mu") }],
             robot.r,
         )?;
-        let m_nom = v[const { at("m_nom") }];
+        let m_nom = v[const { real("m_nom") }];
         Invalid::check(Quantity::NominalMass, m_nom, Rule::FiniteAndNonNegative)
             .map_err(cat::named)?;
         let m_nom = if m_nom == 0.0 { robot.m } else { m_nom };
@@ -119,43 +102,41 @@ impl Robot {
         Ok(ClosedLoop { plant, path, controller })
     }
 
-    fn initial_errors(&self) -> InitialErrors {
-        let v = &self.values;
+    fn initial_errors(v: &Store) -> InitialErrors {
         InitialErrors {
-            e_y: v[const { at("e_y_0") }],
-            e_theta: v[const { at("e_theta_0") }],
-            e_omega: v[const { at("e_omega_0") }],
-            v: v[const { at("v_ref") }],
-            a_hat: v[const { at("a_hat_0") }],
-            beta_hat: v[const { at("beta_hat_0") }],
-            mu_hat: v[const { at("mu_hat_0") }],
+            e_y: v[const { real("e_y_0") }],
+            e_theta: v[const { real("e_theta_0") }],
+            e_omega: v[const { real("e_omega_0") }],
+            v: v[const { real("v_ref") }],
+            a_hat: v[const { real("a_hat_0") }],
+            beta_hat: v[const { real("beta_hat_0") }],
+            mu_hat: v[const { real("mu_hat_0") }],
         }
     }
 
     /// Writes the outputs, the state (x, y, theta, rho_hat and s among them), its derivative
     /// and the event indicator into their slots of the value array.
-    fn store(&mut self, o: &Outputs, rate: &LoopState) {
+    fn store(&self, v: &mut Store, o: &Outputs, rate: &LoopState) {
         let c = &o.control;
-        let v = &mut self.values;
         let state = self.kept.as_slice();
         for k in 0..STATE.len() {
             v[STATE[k]] = state[k];
             v[RATE[k]] = rate[k];
         }
-        v[const { at("clearance") }] = o.clearance;
-        v[const { at("clearance_left") }] = o.clearance - LEAST_CLEARANCE;
-        v[const { at("v") }] = o.v;
-        v[const { at("omega") }] = o.omega;
-        v[const { at("e_y") }] = o.e_y;
-        v[const { at("e_theta") }] = o.e_theta;
-        v[const { at("e_omega") }] = c.e_omega;
-        v[const { at("omega_d") }] = c.omega_d;
-        v[const { at("u1") }] = c.u1;
-        v[const { at("u2") }] = c.u2;
-        v[const { at("tau1") }] = c.tau1;
-        v[const { at("tau2") }] = c.tau2;
-        v[const { at("a_hat") }] = 1.0 / o.rho_hat;
-        v[const { at("omega_r") }] = c.omega_r;
+        v[const { real("clearance") }] = o.clearance;
+        v[const { real("clearance_left") }] = o.clearance - LEAST_CLEARANCE;
+        v[const { real("v") }] = o.v;
+        v[const { real("omega") }] = o.omega;
+        v[const { real("e_y") }] = o.e_y;
+        v[const { real("e_theta") }] = o.e_theta;
+        v[const { real("e_omega") }] = c.e_omega;
+        v[const { real("omega_d") }] = c.omega_d;
+        v[const { real("u1") }] = c.u1;
+        v[const { real("u2") }] = c.u2;
+        v[const { real("tau1") }] = c.tau1;
+        v[const { real("tau2") }] = c.tau2;
+        v[const { real("a_hat") }] = 1.0 / o.rho_hat;
+        v[const { real("omega_r") }] = c.omega_r;
     }
 }
 
@@ -172,41 +153,34 @@ impl Model for Robot {
 
     const VARIABLES: &'static [Variable] = &VARIABLES;
 
-    fn values(&self) -> &[f64] {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut [f64] {
-        &mut self.values
-    }
+    type Values = Store;
 
     /// The outputs at the state; also past the centre of curvature (the event indicator
     /// `clearance` <= 0), which a Model Exchange solver may try, and which the next
     /// co-simulation step refuses.
-    fn update(&mut self, phase: Phase) -> Result<(), String> {
-        self.closed_loop = self.build()?;
+    fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
+        self.closed_loop = Self::build(v)?;
         if phase == Phase::Start {
             let start =
-                self.closed_loop.initial_state(&self.initial_errors()).map_err(cat::named)?;
+                self.closed_loop.initial_state(&Self::initial_errors(v)).map_err(cat::named)?;
             self.kept.keep(&start, 0.0);
         }
-        let v_ref = self.values[const { at("v_ref") }];
+        let v_ref = v[const { real("v_ref") }];
         let (rate, out) = self
             .closed_loop
             .evaluate_continued(&self.kept.state(), v_ref)
             .map_err(|e| e.to_string())?;
         // the first stage of the next step, only where the step itself may start
         self.rate = (out.clearance > 0.0).then_some(rate);
-        self.store(&out, &rate);
+        self.store(v, &out, &rate);
         Ok(())
     }
 
-    fn step(&mut self, h: f64, tolerance: f64) -> Result<(), StepFailure> {
-        let v = &self.values;
-        let v_ref = v[const { at("v_ref") }];
+    fn step(&mut self, v: &mut Store, h: f64, tolerance: f64) -> Result<(), StepFailure> {
+        let v_ref = v[const { real("v_ref") }];
         let solver = integrator(
-            v[const { at("solver") }],
-            v[const { at("h_max") }],
+            v[const { integer("solver") }],
+            v[const { real("h_max") }],
             tolerance,
             self.kept.carried_step(),
         );
@@ -216,7 +190,7 @@ impl Model for Robot {
             Ok(end) => {
                 self.kept.keep(&end.state, end.step);
                 self.rate = Some(end.rate);
-                self.store(&end.read, &end.rate);
+                self.store(v, &end.read, &end.rate);
                 Ok(())
             }
             Err(stop) => {
@@ -225,7 +199,7 @@ impl Model for Robot {
                 if let Ok((rate, out)) = cl.evaluate(&stop.state, v_ref) {
                     self.kept.keep(&stop.state, self.kept.carried_step());
                     self.rate = Some(rate);
-                    self.store(&out, &rate);
+                    self.store(v, &out, &rate);
                     advanced = stop.time;
                 }
                 let (message, retry) = (stop.error.to_string(), stop.error.retry());
@@ -282,6 +256,8 @@ mod tests {
     use crate::fmi::Silent;
     use crate::fmi::{Fault, Instance};
     use diffdrive_model::closed_loop::{LoopState, FULL};
+    use fmi_glue::variables::start_values;
+    use fmi_glue::ValueStore;
 
     fn vr(name: &str) -> u32 {
         VARIABLES.iter().position(|v| v.name == name).unwrap() as u32
@@ -307,19 +283,19 @@ mod tests {
     /// after a step: none keeps the NaN it was filled with.
     #[test]
     fn the_model_writes_every_output_of_the_table() {
-        let mut robot: Robot = crate::fmi::variables::with_start_values();
-        for (slot, v) in robot.values.iter_mut().zip(&VARIABLES) {
+        let (mut robot, mut values) = (Robot::default(), start_values::<Robot>());
+        for (slot, v) in values.reals_mut().iter_mut().zip(&VARIABLES) {
             if v.causality == model_description::Causality::Output {
                 *slot = f64::NAN;
             }
         }
-        robot.update(Phase::Start).unwrap();
-        assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
-        let computed = robot.values.iter_mut().zip(&VARIABLES).skip(vr("x") as usize);
+        robot.update(&mut values, Phase::Start).unwrap();
+        assert!(values.reals().iter().all(|x| x.is_finite()), "{:?}", values.reals());
+        let computed = values.reals_mut().iter_mut().zip(&VARIABLES).skip(vr("x") as usize);
         let computed = computed.filter(|(_, v)| v.is_real() && !v.is_settable());
         computed.for_each(|(x, _)| *x = f64::NAN);
-        robot.step(0.01, 1e-9).unwrap();
-        assert!(robot.values.iter().all(|x| x.is_finite()), "{:?}", robot.values);
+        robot.step(&mut values, 0.01, 1e-9).unwrap();
+        assert!(values.reals().iter().all(|x| x.is_finite()), "{:?}", values.reals());
         assert_eq!(
             robot.continuous_state().len(),
             LoopState::<FULL>::zeros().len() + 1,
@@ -386,12 +362,12 @@ mod tests {
     /// and must be finite and >= 0; Model Exchange sets the state vector alone and keeps it.
     #[test]
     fn the_carried_step_size_is_part_of_the_state_and_checked() {
-        let mut robot: Robot = crate::fmi::variables::with_start_values();
-        robot.update(Phase::Start).unwrap();
-        robot.step(0.01, 1e-8).unwrap();
+        let (mut robot, mut values) = (Robot::default(), start_values::<Robot>());
+        robot.update(&mut values, Phase::Start).unwrap();
+        robot.step(&mut values, 0.01, 1e-8).unwrap();
         let kept: Vec<f64> = robot.continuous_state().to_vec();
         assert!(kept[11] > 0.0, "the adaptive solver carried a step: {kept:?}");
-        let mut other: Robot = crate::fmi::variables::with_start_values();
+        let mut other = Robot::default();
         other.set_continuous_state(&kept).unwrap();
         assert_eq!(other.continuous_state(), &kept[..]);
         other.set_continuous_state(&kept[..11]).unwrap();

@@ -51,22 +51,22 @@ pub const MIN_TOLERANCE: f64 = 100.0 * f64::EPSILON;
 /// The coupling extension the parameters choose (README, "Beyond the paper"): `None`, the
 /// paper's law, unless `adapt_coupling` is set; the gains are checked either way.
 pub fn coupling(
-    adapt_coupling: f64,
+    adapt_coupling: bool,
     gamma_beta: f64,
     gamma_mu: f64,
     radius: f64,
 ) -> Result<Option<Coupling>, String> {
     let coupling = Coupling { gamma_beta, gamma_mu, radius };
     coupling.validate().map_err(crate::catalogue::named)?;
-    Ok((adapt_coupling != 0.0).then_some(coupling))
+    Ok(adapt_coupling.then_some(coupling))
 }
 
 /// The integrator the parameters `solver` (0 RK4, 1 Dormand-Prince 5(4)) and `h_max` (0:
 /// automatic) choose, with the experiment's `tolerance` and the step size `carried` from
 /// the previous communication step (0: none).
-pub fn integrator(solver: f64, h_max: f64, tolerance: f64, carried: f64) -> Solver {
+pub fn integrator(solver: i32, h_max: f64, tolerance: f64, carried: f64) -> Solver {
     let cap = |automatic| if h_max == 0.0 { automatic } else { h_max };
-    if solver == 0.0 {
+    if solver == 0 {
         Solver::Rk4 { max_step: cap(RK4_STEP) }
     } else {
         Solver::Dp5 {

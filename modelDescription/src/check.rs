@@ -200,6 +200,14 @@ pub fn check(xml: &str, md: &ModelDescription) -> Vec<String> {
                     problems.push(format!("{n}: only Real variables may be continuous"));
                 }
             }
+            Type::String { start: s } => {
+                if start.map(String::as_str) != s {
+                    problems.push(format!("{n}: start {start:?} differs from {s:?}"));
+                }
+                if dv.variability == Variability::Continuous {
+                    problems.push(format!("{n}: only Real variables may be continuous"));
+                }
+            }
             Type::Boolean { start: s } => {
                 // xs:boolean (section 2.2.7): true, false, 1 or 0; written as true/false
                 if start.map(|s| s.parse::<bool>().ok()) != s.map(Some) {

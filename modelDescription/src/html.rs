@@ -50,6 +50,7 @@ pub fn to_html(md: &ModelDescription, intro: &str, fmi: Fmi) -> String {
                 ("", start.map(|s| format!("{s}{range}")).unwrap_or_default())
             }
             Type::Boolean { start } => ("", start.map(|s| s.to_string()).unwrap_or_default()),
+            Type::String { start } => ("", start.map(|s| format!("{s:?}")).unwrap_or_default()),
         };
         let causality = match (v.causality, v.variability) {
             (Causality::Parameter, Variability::Tunable) => "tunable parameter",

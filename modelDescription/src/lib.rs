@@ -42,9 +42,22 @@ pub enum Initial {
 /// The type element of a ScalarVariable with its start value (section 2.2.7).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Type {
-    Real { unit: Option<&'static str>, start: Option<f64> },
-    Integer { start: Option<i32>, min: Option<i32>, max: Option<i32> },
-    Boolean { start: Option<bool> },
+    Real {
+        unit: Option<&'static str>,
+        start: Option<f64>,
+    },
+    Integer {
+        start: Option<i32>,
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+    Boolean {
+        start: Option<bool>,
+    },
+    /// UTF-8 text (FMI 2.0 section 2.2.7, FMI 3.0 section 2.4.7.5)
+    String {
+        start: Option<&'static str>,
+    },
 }
 
 /// The standard a description is written for.
@@ -67,6 +80,7 @@ impl Type {
             (Type::Integer { .. }, Fmi::V2) => "Integer",
             (Type::Integer { .. }, Fmi::V3) => "Int32",
             (Type::Boolean { .. }, _) => "Boolean",
+            (Type::String { .. }, _) => "String",
         }
     }
     pub fn has_start(&self) -> bool {
@@ -74,6 +88,7 @@ impl Type {
             Type::Real { start, .. } => start.is_some(),
             Type::Integer { start, .. } => start.is_some(),
             Type::Boolean { start } => start.is_some(),
+            Type::String { start } => start.is_some(),
         }
     }
 }

@@ -89,6 +89,7 @@ pub(crate) fn type_attributes(v: &ScalarVariable, derivative: Option<String>) ->
             a.extend(start.map(|s| ("start", s.to_string())));
         }
         Type::Boolean { start } => a.extend(start.map(|s| ("start", s.to_string()))),
+        Type::String { start } => a.extend(start.map(|s| ("start", s.to_string()))),
     }
     a
 }

@@ -10,7 +10,7 @@ use std::io;
 use crate::write::{
     empty, flags, interface_attributes, real, type_attributes, variable_attributes,
 };
-use crate::{Fmi, ModelDescription, ScalarVariable, Unit};
+use crate::{Fmi, ModelDescription, ScalarVariable, Type, Unit};
 
 /// The value reference of the independent variable `time` (section 2.4.7.4): the first
 /// after the model's.
@@ -47,7 +47,20 @@ fn write_variable(
     let state = v.derivative.map(|d| md.variables[d - 1].value_reference.to_string());
     let mut attributes = variable_attributes(v);
     attributes.extend(type_attributes(v, state));
-    empty(w, tag, &attributes)
+    // a String's start is a child element (section 2.4.7.5: <Start value=".."/>)
+    let Some(at) = attributes.iter().position(|(k, _)| *k == "start") else {
+        return empty(w, tag, &attributes);
+    };
+    if !matches!(v.ty, Type::String { .. }) {
+        return empty(w, tag, &attributes);
+    }
+    let (_, start) = attributes.remove(at);
+    let mut el = w.create_element(tag);
+    for (k, val) in &attributes {
+        el = el.with_attribute((*k, val.as_str()));
+    }
+    el.write_inner_content(|w| empty(w, "Start", &vec![("value", start)]))?;
+    Ok(())
 }
 
 fn references(w: &mut Writer<Vec<u8>>, tag: &str, refs: &[u32]) -> io::Result<()> {

@@ -22,8 +22,6 @@
 
 #[allow(unsafe_code)]
 pub mod abi;
-#[cfg(test)]
-mod dahlquist;
 mod export;
 mod export3;
 pub mod fmi2_types;
@@ -33,11 +31,15 @@ pub mod serialize;
 pub mod state;
 pub mod state_store;
 pub mod status;
+#[cfg(test)]
+mod tests;
+pub mod values;
 pub mod variables;
 
 pub use instance::Instance;
 pub use state::{Interface, Standard};
 pub use status::{Fault, Log, Silent, Status};
+pub use values::{ValueStore, Values};
 pub use variables::{Variable, VariableKind};
 
 use model_description::{
@@ -78,28 +80,32 @@ pub enum Phase {
     SolverTrial,
 }
 
-/// What a model provides to the glue. Models are autonomous (time-invariant).
+/// What a model provides to the glue: its variable table and its equations. The glue owns
+/// the values ([`values::Values`]) and hands them to the equations. Models are autonomous
+/// (time-invariant).
 pub trait Model: Default + Clone + 'static {
     const INFO: ModelInfo;
     /// Every variable; the value reference of a variable is its index here.
     const VARIABLES: &'static [Variable];
-
-    /// The value of every variable, indexed by value reference (Integers stored exactly).
-    fn values(&self) -> &[f64];
-
-    /// The same, for the glue to store values it has checked; it then calls
-    /// [`Model::update`] before anything is read that depends on them.
-    fn values_mut(&mut self) -> &mut [f64];
+    /// Where the values live: `Values<{ VARIABLES.len() }>`, with the number of String
+    /// variables as a second parameter when there are any
+    /// ([`values::strings_in`]).
+    type Values: values::ValueStore;
 
     /// Recomputes every value that depends on the variables and the state (outputs, state
     /// variables, derivatives, event indicators) after a Set; in [`Phase::Start`] also the
     /// initial state. An error names the variable and the rule it breaks.
-    fn update(&mut self, phase: Phase) -> Result<(), String>;
+    fn update(&mut self, values: &mut Self::Values, phase: Phase) -> Result<(), String>;
 
     /// Advances the model by `h` seconds, inputs held (Co-Simulation), leaving every value
     /// up to date as [`Model::update`] does. `tolerance` is the relative tolerance of
     /// fmi2SetupExperiment if defined there, else the default experiment's (section 2.1.6).
-    fn step(&mut self, h: f64, tolerance: f64) -> Result<(), StepFailure>;
+    fn step(
+        &mut self,
+        values: &mut Self::Values,
+        h: f64,
+        tolerance: f64,
+    ) -> Result<(), StepFailure>;
 
     /// The model's state; with the settable values it is all an FMU state holds. Its first
     /// nx values (nx = the derivative variables in the table, in their order) are the Model
@@ -118,7 +124,9 @@ pub trait Model: Default + Clone + 'static {
     /// Model Exchange: the importer accepted the current state (a completed integrator
     /// step, or an event that does not end the run); a model with memory beyond its state
     /// vector updates it here. The glue then calls [`Model::update`] before the next read.
-    fn accept(&mut self) {}
+    fn accept(&mut self, values: &Self::Values) {
+        let _ = values;
+    }
 }
 
 /// Log categories (`<LogCategories>`); errors and fatal errors always reach the logger.

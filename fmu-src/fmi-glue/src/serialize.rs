@@ -5,17 +5,23 @@
 //! ```text
 //! magic "RSFMU2ST" | version u32 | total length u64 | GUID (u32 length + bytes)
 //! | interface u8 (0 ME, 1 CS) | standard u8 (2 FMI 2.0, 3 FMI 3.0) | FMI state u8 (index in State::ALL) | flags u8 (stop time defined, dirty, wants to terminate, initialized, tolerance defined)
-//! | time f64 | stop time f64 | tolerance f64 | n u32 + n settable values f64 | m u32 + m state values f64
+//! | time f64 | stop time f64 | tolerance f64
+//! | n u32 + the n settable values (parameters and inputs, table order), each by its type:
+//!   Real f64, Integer i32, Boolean u8 (0 or 1), String u32 length + UTF-8 bytes
+//! | m u32 + m state values f64
 //! | FNV-1a 64 checksum of everything before it
 //! ```
 //! Values are bit copies, so a restored instance continues bit-identically.
 
 use super::instance::FmuState;
 use super::state::{Interface, Standard, State};
+use super::values::{string_position, ValueStore};
+use super::variables::VariableKind;
 use super::Model;
 
 const MAGIC: &[u8; 8] = b"RSFMU2ST";
-const VERSION: u32 = 4;
+/// 5: values by type (4 and before: every value an f64)
+const VERSION: u32 = 5;
 
 /// FNV-1a, 64 bits: the state's checksum, and (at compile time) the GUID bits of handles.
 pub(crate) const fn fnv1a(bytes: &[u8]) -> u64 {
@@ -28,18 +34,62 @@ pub(crate) const fn fnv1a(bytes: &[u8]) -> u64 {
     h
 }
 
-/// The settable variables' values (parameters and inputs), in table order.
-fn settable_values<M: Model>(model: &M) -> Vec<f64> {
-    let values = model.values();
-    (0..M::VARIABLES.len()).filter(|i| M::VARIABLES[*i].is_settable()).map(|i| values[i]).collect()
+/// The settable variables' value references (parameters and inputs), in table order.
+fn settable<M: Model>() -> impl Iterator<Item = usize> {
+    (0..M::VARIABLES.len()).filter(|i| M::VARIABLES[*i].is_settable())
+}
+
+/// Appends the value of variable `vr` by its type.
+fn write_value<M: Model>(b: &mut Vec<u8>, values: &M::Values, vr: usize) {
+    match M::VARIABLES[vr].kind {
+        VariableKind::Real { .. } => b.extend_from_slice(&values.reals()[vr].to_le_bytes()),
+        VariableKind::Integer { .. } => b.extend_from_slice(&values.integers()[vr].to_le_bytes()),
+        VariableKind::Boolean { .. } => b.push(values.booleans()[vr] as u8),
+        VariableKind::String { .. } => {
+            let text = values.strings()[string_position(M::VARIABLES, vr)].as_bytes();
+            b.extend_from_slice(&(text.len() as u32).to_le_bytes());
+            b.extend_from_slice(text);
+        }
+    }
+}
+
+/// Reads the value of variable `vr` into `values`, refusing one its rule forbids.
+fn read_value<M: Model>(r: &mut Reader, values: &mut M::Values, vr: usize) -> Result<(), String> {
+    let v = &M::VARIABLES[vr];
+    let in_state = |e: String| format!("{e} in the state");
+    match v.kind {
+        VariableKind::Real { .. } => {
+            let x = r.f64()?;
+            v.check_real(x).map_err(in_state)?;
+            values.reals_mut()[vr] = x;
+        }
+        VariableKind::Integer { .. } => {
+            let x = r.u32()? as i32;
+            v.check_integer(x).map_err(in_state)?;
+            values.integers_mut()[vr] = x;
+        }
+        VariableKind::Boolean { .. } => match r.take(1)?[0] {
+            b @ (0 | 1) => values.booleans_mut()[vr] = b == 1,
+            b => {
+                return Err(in_state(format!("{} = {b} is neither false (0) nor true (1)", v.name)))
+            }
+        },
+        VariableKind::String { .. } => {
+            let n = r.u32()? as usize;
+            let text = std::str::from_utf8(r.take(n)?)
+                .map_err(|_| in_state(format!("{} is not UTF-8", v.name)))?;
+            values.strings_mut()[string_position(M::VARIABLES, vr)] = text.to_string();
+        }
+    }
+    Ok(())
 }
 
 impl<M: Model> FmuState<M> {
     pub fn to_bytes(&self) -> Vec<u8> {
         let guid = M::INFO.guid.as_bytes();
-        let values = settable_values(&self.model);
         let x = self.model.continuous_state();
-        let mut b = Vec::with_capacity(64 + guid.len() + 8 * (values.len() + x.len()));
+        let n = settable::<M>().count();
+        let mut b = Vec::with_capacity(64 + guid.len() + 8 * (n + x.len()));
         b.extend_from_slice(MAGIC);
         b.extend_from_slice(&VERSION.to_le_bytes());
         b.extend_from_slice(&0u64.to_le_bytes()); // length, patched below
@@ -58,11 +108,13 @@ impl<M: Model> FmuState<M> {
         b.extend_from_slice(&self.time.to_le_bytes());
         b.extend_from_slice(&self.stop_time.unwrap_or(0.0).to_le_bytes());
         b.extend_from_slice(&self.tolerance.unwrap_or(0.0).to_le_bytes());
-        for list in [&values[..], x] {
-            b.extend_from_slice(&(list.len() as u32).to_le_bytes());
-            for v in list {
-                b.extend_from_slice(&v.to_le_bytes());
-            }
+        b.extend_from_slice(&(n as u32).to_le_bytes());
+        for vr in settable::<M>() {
+            write_value::<M>(&mut b, &self.values, vr);
+        }
+        b.extend_from_slice(&(x.len() as u32).to_le_bytes());
+        for v in x {
+            b.extend_from_slice(&v.to_le_bytes());
         }
         let total = (b.len() + 8) as u64;
         b[12..20].copy_from_slice(&total.to_le_bytes());
@@ -79,7 +131,10 @@ impl<M: Model> FmuState<M> {
         }
         let version = u32::from_le_bytes(buffer[8..12].try_into().expect("4 bytes"));
         if version != VERSION {
-            return Err(format!("serialization version {version}, this FMU reads {VERSION}"));
+            return Err(format!(
+                "serialization version {version}, this FMU reads {VERSION} (a state serialized \
+                 by another release of this FMU: restore it with that release)"
+            ));
         }
         let total = u64::from_le_bytes(buffer[12..20].try_into().expect("8 bytes"));
         if total > buffer.len() as u64 || total < 28 {
@@ -121,15 +176,12 @@ impl<M: Model> FmuState<M> {
             return Err(format!("tolerance = {tolerance:?} in the state: a forged state"));
         }
         let mut restored = FmuState::<M>::fresh(interface, standard);
-        let values = r.list()?;
-        let settable: Vec<usize> =
-            (0..M::VARIABLES.len()).filter(|i| M::VARIABLES[*i].is_settable()).collect();
-        if values.len() != settable.len() {
-            return Err(format!("{} values, this FMU has {}", values.len(), settable.len()));
+        let (n, want) = (r.u32()? as usize, settable::<M>().count());
+        if n != want {
+            return Err(format!("{n} values, this FMU has {want}"));
         }
-        for (i, x) in settable.iter().zip(&values) {
-            M::VARIABLES[*i].check_value(*x).map_err(|e| format!("{e} in the state"))?;
-            restored.model.values_mut()[*i] = *x;
+        for vr in settable::<M>() {
+            read_value::<M>(&mut r, &mut restored.values, vr)?;
         }
         let x = r.list()?;
         if x.iter().any(|v| !v.is_finite()) || !time.is_finite() || stop.is_nan() {

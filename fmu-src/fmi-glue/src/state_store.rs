@@ -63,7 +63,7 @@ impl Handle {
 }
 
 /// The FMU states of one instance, by handle.
-pub struct StateStore<M> {
+pub struct StateStore<M: Model> {
     states: BTreeMap<Handle, FmuState<M>>,
 }
 

@@ -1,11 +1,13 @@
 //! The one declaration of a model's variables: name, causality, variability, unit, start value
 //! and description. The model description is written from it; a variable's value reference
-//! is its index in the table, and the model keeps every value in one array indexed the same
-//! way ([`super::Model::values`]), so a Get is an array read.
+//! is its index in the table, and the values are stored by type indexed the same way
+//! ([`crate::values`]), so a Get is an array read.
 
 use model_description::{Causality, ScalarVariable, Type, Variability};
 
 use super::state::State;
+use super::values::{string_position, ValueStore};
+use super::Model;
 
 /// The start value of a Real variable: typed, or derived from the model (e.g. another
 /// model's initial state), so that no derived number is typed by hand.
@@ -33,15 +35,17 @@ pub enum VariableKind {
         unit: Option<&'static str>,
         start: Option<Start>,
     },
-    /// stored exactly in the model's f64 value array
     Integer {
         start: Option<i32>,
         min: i32,
         max: i32,
     },
-    /// stored as 1.0 (fmi2True) or 0.0 (fmi2False) in the value array
     Boolean {
         start: Option<bool>,
+    },
+    /// UTF-8 text; the FMU keeps its own copy of what it is given
+    String {
+        start: Option<&'static str>,
     },
 }
 
@@ -144,6 +148,15 @@ impl Variable {
         Self::fixed_parameter(name, kind, description)
     }
 
+    /// A fixed String parameter.
+    pub const fn string_parameter(
+        name: &'static str,
+        start: &'static str,
+        description: &'static str,
+    ) -> Self {
+        Self::fixed_parameter(name, VariableKind::String { start: Some(start) }, description)
+    }
+
     /// A fixed Boolean parameter.
     pub const fn boolean_parameter(
         name: &'static str,
@@ -230,21 +243,21 @@ impl Variable {
         }
     }
 
-    /// The rule of fmi2SetReal and fmi2SetInteger for a value of this variable: a finite
-    /// Real, an Integer within [min, max], a Boolean 0 or 1 (fmi2SetBoolean stores any
-    /// nonzero fmi2Boolean as 1). The same rule holds for a restored FMU state.
-    pub fn check_value(&self, x: f64) -> Result<(), String> {
+    /// The rule of fmi2SetReal for a value of this Real variable: finite. The same rule
+    /// holds for a restored FMU state.
+    pub fn check_real(&self, x: f64) -> Result<(), String> {
+        if x.is_finite() {
+            Ok(())
+        } else {
+            Err(format!("{} = {x} is not a finite number", self.name))
+        }
+    }
+
+    /// The rule of fmi2SetInteger for a value of this Integer variable: within [min, max].
+    pub fn check_integer(&self, x: i32) -> Result<(), String> {
         match self.kind {
-            VariableKind::Real { .. } if !x.is_finite() => {
-                Err(format!("{} = {x} is not a finite number", self.name))
-            }
-            VariableKind::Integer { min, max, .. }
-                if !(x >= min as f64 && x <= max as f64 && x.fract() == 0.0) =>
-            {
+            VariableKind::Integer { min, max, .. } if !(min..=max).contains(&x) => {
                 Err(format!("{} = {x} is outside [{min}, {max}]", self.name))
-            }
-            VariableKind::Boolean { .. } if x != 0.0 && x != 1.0 => {
-                Err(format!("{} = {x} is neither false (0) nor true (1)", self.name))
             }
             _ => Ok(()),
         }
@@ -255,14 +268,21 @@ impl Variable {
             VariableKind::Real { .. } => "Real",
             VariableKind::Integer { .. } => "Integer",
             VariableKind::Boolean { .. } => "Boolean",
+            VariableKind::String { .. } => "String",
         }
     }
 
-    pub fn start(&self) -> Option<f64> {
+    /// Writes this variable's start value, if it has one, into its slot of `values`; `vr`
+    /// is its value reference in `table`.
+    pub fn apply_start(&self, vr: usize, table: &[Variable], values: &mut impl ValueStore) {
         match self.kind {
-            VariableKind::Real { start, .. } => start.map(Start::value),
-            VariableKind::Integer { start, .. } => start.map(f64::from),
-            VariableKind::Boolean { start } => start.map(|b| if b { 1.0 } else { 0.0 }),
+            VariableKind::Real { start: Some(s), .. } => values.reals_mut()[vr] = s.value(),
+            VariableKind::Integer { start: Some(s), .. } => values.integers_mut()[vr] = s,
+            VariableKind::Boolean { start: Some(s) } => values.booleans_mut()[vr] = s,
+            VariableKind::String { start: Some(s) } => {
+                values.strings_mut()[string_position(table, vr)] = s.to_string()
+            }
+            _ => {}
         }
     }
 
@@ -276,6 +296,7 @@ impl Variable {
                 Type::Integer { start, min: Some(min), max: Some(max) }
             }
             VariableKind::Boolean { start } => Type::Boolean { start },
+            VariableKind::String { start } => Type::String { start },
         };
         ScalarVariable {
             name: self.name,
@@ -329,13 +350,11 @@ pub const fn index_of(table: &[Variable], name: &str) -> usize {
     panic!("no variable of that name in the table")
 }
 
-/// A default model with every start value applied (instantiation and fmi2Reset).
-pub fn with_start_values<M: super::Model>() -> M {
-    let mut m = M::default();
-    for (slot, v) in m.values_mut().iter_mut().zip(M::VARIABLES) {
-        if let Some(s) = v.start() {
-            *slot = s;
-        }
+/// A model's values with every start value applied (instantiation and fmi2Reset).
+pub fn start_values<M: Model>() -> M::Values {
+    let mut values = M::Values::default();
+    for (vr, v) in M::VARIABLES.iter().enumerate() {
+        v.apply_start(vr, M::VARIABLES, &mut values);
     }
-    m
+    values
 }

@@ -9,9 +9,7 @@ use model_description::DefaultExperiment;
 const VARIABLES: [Variable; 1] = [Variable::output("x", None, "Never computed")];
 
 #[derive(Clone, Debug, Default)]
-pub struct PanicProbe {
-    values: [f64; 1],
-}
+pub struct PanicProbe;
 
 impl Model for PanicProbe {
     const INFO: ModelInfo = ModelInfo {
@@ -29,19 +27,13 @@ impl Model for PanicProbe {
     };
     const VARIABLES: &'static [Variable] = &VARIABLES;
 
-    fn values(&self) -> &[f64] {
-        &self.values
-    }
+    type Values = fmi_glue::Values<1>;
 
-    fn values_mut(&mut self) -> &mut [f64] {
-        &mut self.values
-    }
-
-    fn update(&mut self, _phase: fmi_glue::Phase) -> Result<(), String> {
+    fn update(&mut self, _: &mut Self::Values, _phase: fmi_glue::Phase) -> Result<(), String> {
         Ok(())
     }
 
-    fn step(&mut self, _h: f64, _tolerance: f64) -> Result<(), StepFailure> {
+    fn step(&mut self, _: &mut Self::Values, _h: f64, _tol: f64) -> Result<(), StepFailure> {
         panic!("deliberate panic inside fmi2DoStep")
     }
 

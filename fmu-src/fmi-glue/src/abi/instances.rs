@@ -26,7 +26,7 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
 
 /// An instance, behind its fmi2Component.
 #[repr(C)]
-struct Entry<M> {
+struct Entry<M: Model> {
     /// the fmi2Component value this instance was handed out as (see [`components`]); set
     /// once, right after the slot is taken
     handle: AtomicUsize,
@@ -150,7 +150,7 @@ pub unsafe fn call<M: Model>(
 }
 
 #[cold]
-fn overlapping<M>(entry: &Entry<M>, func: Func, running: u8) {
+fn overlapping<M: Model>(entry: &Entry<M>, func: Func, running: u8) {
     let standard = entry.standard;
     let other = Func::ALL.iter().find(|g| **g as u8 + 1 == running);
     let other = other.map_or("another function", |g| g.name(standard));
@@ -246,7 +246,7 @@ mod tests {
     use super::*;
     use crate::abi::common::simple;
     use crate::abi::fmi2::{do_step, instantiate, setup_experiment, CallbackFunctions};
-    use crate::dahlquist::Dahlquist;
+    use crate::tests::Dahlquist;
 
     /// A Co-Simulation instance of the test model, without a logger.
     fn co_simulation_instance() -> Component {

@@ -91,8 +91,8 @@ impl<M: Model> Instance<M> {
         }
         self.refresh()?;
         let tolerance = self.fmu.tolerance.unwrap_or(M::INFO.default_experiment.tolerance);
-        let result = self.fmu.model.step(h, tolerance);
-        if let Err(e) = all_finite(&self.fmu.model) {
+        let result = self.fmu.model.step(&mut self.fmu.values, h, tolerance);
+        if let Err(e) = all_finite::<M>(&self.fmu.values) {
             // a model bug: its claim of a valid state is false, nothing can be trusted
             return Err(Fault::Error(format!("{e} after a step from t = {t}")));
         }

@@ -9,17 +9,17 @@
 //!   state-machine gate ([`Instance::require`]);
 //! - `report.rs`: results to statuses, and the logger;
 //! - `lifecycle.rs`: logging, experiment, initialization, termination, reset;
-//! - `values.rs`: Get and Set of every type;
+//! - `get_set.rs`: Get and Set of every type;
 //! - `co_simulation.rs`: the step and its status;
 //! - `model_exchange.rs`: events, time, continuous states, derivatives, indicators;
 //! - `fmu_states.rs`: get, set, free and (de)serialize FMU states.
 
 mod co_simulation;
 mod fmu_states;
+mod get_set;
 mod lifecycle;
 mod model_exchange;
 mod report;
-mod values;
 
 pub use co_simulation::{
     StepEnd, DO_STEP_STATUS, LAST_SUCCESSFUL_TIME, PENDING_STATUS, TERMINATED,
@@ -29,19 +29,23 @@ pub use model_exchange::EventInfo;
 use crate::state::{Func, Interface, Standard, State};
 use crate::state_store::StateStore;
 use crate::status::{Fault, Log};
-use crate::variables::{event_indicators, states_and_derivatives, with_start_values};
+use crate::values::ValueStore;
+use crate::variables::{event_indicators, start_values, states_and_derivatives};
 use crate::{Model, Phase, LOG_CATEGORIES};
-use values::real_runs;
+use get_set::real_runs;
 
 /// The log category of [`Status::Ok`] messages (initialization, reset, FMU states).
 const EVENTS: usize = 4;
 
 /// Everything an FMU state (fmi2GetFMUstate) holds: all but the logger.
 #[derive(Clone)]
-pub struct FmuState<M> {
+pub struct FmuState<M: Model> {
     pub(crate) interface: Interface,
     pub(crate) standard: Standard,
+    /// the model's equations and their memory
     pub(crate) model: M,
+    /// every variable's value
+    pub(crate) values: M::Values,
     pub(crate) state: State,
     pub(crate) time: f64,
     pub(crate) stop_time: Option<f64>,
@@ -60,7 +64,8 @@ impl<M: Model> FmuState<M> {
         FmuState {
             interface,
             standard,
-            model: with_start_values(),
+            model: M::default(),
+            values: start_values::<M>(),
             state: State::Instantiated,
             time: 0.0,
             stop_time: None,
@@ -83,19 +88,19 @@ impl<M: Model> FmuState<M> {
     /// [`Model::update`], then the one check of every model's values: all finite.
     pub(crate) fn update(&mut self) -> Result<(), String> {
         let phase = self.phase();
-        self.model.update(phase)?;
-        all_finite(&self.model)
+        self.model.update(&mut self.values, phase)?;
+        all_finite::<M>(&self.values)
     }
 }
 
-/// Every value of the model is finite (whatever the model computed: the importer reads
+/// Every Real value of the model is finite (whatever the model computed: the importer reads
 /// these, and a step starts from them). Branch-free over the table: in the high word of an
 /// f64, (exponent bits + 1 << 20) reaches bit 31 exactly when the exponent is all ones
 /// (inf or NaN); 32-bit lanes vectorize on baseline x86-64.
 #[inline]
-pub(crate) fn all_finite<M: Model>(model: &M) -> Result<(), String> {
+pub(crate) fn all_finite<M: Model>(values: &M::Values) -> Result<(), String> {
     const EXPONENT: u32 = 0x7FF0_0000;
-    let values = model.values();
+    let values = values.reals();
     let any = values
         .iter()
         .fold(0u32, |acc, x| acc | (((x.to_bits() >> 32) as u32 & EXPONENT) + 0x0010_0000));
@@ -113,7 +118,7 @@ fn non_finite<M: Model>(values: &[f64]) -> Result<(), String> {
     Err(format!("{name} = {} is not finite (the model overflowed)", values[k]))
 }
 
-pub struct Instance<M> {
+pub struct Instance<M: Model> {
     fmu: FmuState<M>,
     /// FMI 3.0 Co-Simulation: the importer handles events (fmi3InstantiateCoSimulation)
     event_mode_used: bool,

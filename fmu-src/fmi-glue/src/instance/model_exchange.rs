@@ -5,6 +5,7 @@
 use super::{refused, Instance};
 use crate::state::{Func, Interface, State};
 use crate::status::Fault;
+use crate::values::ValueStore;
 use crate::Model;
 
 /// fmi2EventInfo (section 3.2.2), as returned by fmi2NewDiscreteStates.
@@ -48,7 +49,7 @@ impl<M: Model> Instance<M> {
         self.require(Func::NewDiscreteStates)?;
         self.refresh()?;
         *info = EventInfo::default();
-        let values = self.fmu.model.values();
+        let values = self.fmu.values.reals();
         let ended = self.indicators.iter().find(|vr| values[**vr as usize] <= 0.0);
         if let Some(vr) = ended {
             let v = &M::VARIABLES[*vr as usize];
@@ -60,7 +61,7 @@ impl<M: Model> Instance<M> {
                 self.fmu.time, v.name, v.description
             )));
         }
-        self.fmu.model.accept();
+        self.fmu.model.accept(&self.fmu.values);
         self.fmu.dirty = true;
         Ok(())
     }
@@ -78,7 +79,7 @@ impl<M: Model> Instance<M> {
         self.require(Func::CompletedIntegratorStep)?;
         if M::NEEDS_COMPLETED_INTEGRATOR_STEP {
             self.refresh()?;
-            self.fmu.model.accept();
+            self.fmu.model.accept(&self.fmu.values);
             self.fmu.dirty = true;
         }
         Ok((false, false))
@@ -135,7 +136,7 @@ impl<M: Model> Instance<M> {
         self.require(Func::GetDerivatives)?;
         self.check_nx(dx.len())?;
         self.refresh()?;
-        let values = self.fmu.model.values();
+        let values = self.fmu.values.reals();
         for (out, vr) in dx.iter_mut().zip(&self.derivatives) {
             *out = values[*vr as usize];
         }
@@ -150,7 +151,7 @@ impl<M: Model> Instance<M> {
             return Err(refused(format!("ni = {}, this FMU has {nz} event indicators", z.len())));
         }
         self.refresh()?;
-        let values = self.fmu.model.values();
+        let values = self.fmu.values.reals();
         for (out, vr) in z.iter_mut().zip(&self.indicators) {
             *out = values[*vr as usize];
         }

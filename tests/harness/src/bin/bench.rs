@@ -32,7 +32,8 @@ use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use diffdrive_fmu::fmi::variables::{states_and_derivatives, with_start_values};
+use diffdrive_fmu::fmi::variables::{start_values, states_and_derivatives};
+use diffdrive_fmu::fmi::ValueStore;
 use diffdrive_fmu::fmi::{Model, Phase};
 use diffdrive_fmu::robot::Robot;
 use diffdrive_robot::fmi2_exports as linked;
@@ -176,15 +177,15 @@ fn fmi3_against_fmi2(bench: &Bench) {
 
 /// The same closed loop through the model's step function, outputs copied from the model.
 fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
-    let mut robot: Robot = with_start_values();
-    robot.update(Phase::Start).unwrap();
+    let (mut robot, mut values) = (Robot::default(), start_values::<Robot>());
+    robot.update(&mut values, Phase::Start).unwrap();
     let n = (STOP / h).round() as usize;
     let mut out = vec![0.0; outputs.len()];
     let start = Instant::now();
     for _ in 0..n {
-        let _ = robot.step(h, Robot::INFO.default_experiment.tolerance);
-        let values = robot.values();
-        out.iter_mut().zip(outputs).for_each(|(o, vr)| *o = values[*vr as usize]);
+        let _ = robot.step(&mut values, h, Robot::INFO.default_experiment.tolerance);
+        let reals = values.reals();
+        out.iter_mut().zip(outputs).for_each(|(o, vr)| *o = reals[*vr as usize]);
     }
     let secs = start.elapsed().as_secs_f64();
     black_box(&out);
@@ -486,25 +487,25 @@ impl Bench {
                 secs
             }
             Config::Direct { solver, setting } => {
-                let mut robot: Robot = with_start_values();
+                let (mut robot, mut values) = (Robot::default(), start_values::<Robot>());
                 let vr = names.solver.expect("this release's model has a solver");
-                robot.values_mut()[vr as usize] = solver as f64;
+                values.integers_mut()[vr as usize] = solver;
                 if solver == 0 {
-                    robot.values_mut()[names.h_max as usize] = setting;
+                    values.reals_mut()[names.h_max as usize] = setting;
                 }
-                robot.update(Phase::Start).unwrap();
+                robot.update(&mut values, Phase::Start).unwrap();
                 let first = self.outputs[0] as usize;
-                let copy = |robot: &Robot, at: &mut [f64]| {
-                    let o = &robot.values()[first..first + self.outputs.len()];
+                let copy = |values: &<Robot as Model>::Values, at: &mut [f64]| {
+                    let o = &values.reals()[first..first + self.outputs.len()];
                     for (k, &j) in names.read.iter().enumerate() {
                         at[k] = o[j];
                     }
                 };
-                copy(&robot, &mut out[..4]);
+                copy(&values, &mut out[..4]);
                 let start = Instant::now();
                 for i in 0..n {
-                    let _ = robot.step(COMM, setting);
-                    copy(&robot, &mut out[4 * (i + 1)..4 * (i + 2)]);
+                    let _ = robot.step(&mut values, COMM, setting);
+                    copy(&values, &mut out[4 * (i + 1)..4 * (i + 2)]);
                 }
                 start.elapsed().as_secs_f64()
             }

@@ -6,6 +6,7 @@ use model_description::Causality;
 use super::{refused, Instance};
 use crate::state::{Func, Standard};
 use crate::status::Fault;
+use crate::values::{string_position, ValueStore};
 use crate::variables::Variable;
 use crate::Model;
 
@@ -78,7 +79,7 @@ impl<M: Model> Instance<M> {
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Fault> {
         self.require(Func::GetReal)?;
         self.refresh()?;
-        let store = self.fmu.model.values();
+        let store = self.fmu.values.reals();
         let n = vrs.len().min(values.len());
         let (mut vrs, mut values) = (&vrs[..n], &mut values[..n]);
         while let Some(&first) = vrs.first() {
@@ -96,7 +97,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), Fault> {
-        self.get_stored(Func::GetInteger, "Integer", vrs, values, |x| x as i32)
+        self.get_typed(Func::GetInteger, "Integer", vrs, values, |s, vr| s.integers()[vr])
     }
 
     /// fmi2GetBoolean and fmi3GetBoolean: true (1) or false (0), as C's int (FMI 2.0) or
@@ -106,23 +107,31 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         values: &mut [B],
     ) -> Result<(), Fault> {
-        self.get_stored(Func::GetBoolean, "Boolean", vrs, values, |x| B::from(x != 0.0))
+        self.get_typed(Func::GetBoolean, "Boolean", vrs, values, |s, vr| B::from(s.booleans()[vr]))
     }
 
-    /// An Integer or Boolean Get: each value of `type_name`, as `read` turns it into C's type.
-    fn get_stored<T>(
+    /// fmi2GetString and fmi3GetString: copies of the values.
+    pub fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<(), Fault> {
+        self.get_typed(Func::GetString, "String", vrs, values, |s, vr| {
+            s.strings()[string_position(M::VARIABLES, vr)].clone()
+        })
+    }
+
+    /// A Get of a type other than Real: each value of `type_name`, as `read` takes it from
+    /// the store by value reference.
+    fn get_typed<T>(
         &mut self,
         func: Func,
         type_name: &str,
         vrs: &[u32],
         values: &mut [T],
-        read: fn(f64) -> T,
+        read: impl Fn(&M::Values, usize) -> T,
     ) -> Result<(), Fault> {
         self.require(func)?;
         self.refresh()?;
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             self.variable(*vr, type_name)?;
-            *out = read(self.fmu.model.values()[*vr as usize]);
+            *out = read(&self.fmu.values, *vr as usize);
         }
         Ok(())
     }
@@ -141,8 +150,8 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Checks that `vr` names a variable of `type_name` settable now and `x` obeys its rule.
-    fn check_set(&self, vr: u32, type_name: &str, x: f64) -> Result<&'static Variable, Fault> {
+    /// Checks that `vr` names a variable of `type_name` settable now.
+    fn settable(&self, vr: u32, type_name: &str) -> Result<&'static Variable, Fault> {
         let v = self.variable(vr, type_name)?;
         if !v.settable_in(self.fmu.state) {
             return Err(refused(format!(
@@ -153,22 +162,37 @@ impl<M: Model> Instance<M> {
                 self.fmu.state.name(self.fmu.standard)
             )));
         }
-        v.check_value(x).map_err(refused)?;
         Ok(v)
     }
 
-    /// Stores checked values. While stepping, a tunable parameter the model refuses is
-    /// rolled back with the others of the call, and the call refused.
-    fn store(&mut self, pairs: impl Iterator<Item = (u32, f64)>, tunes: bool) -> Result<(), Fault> {
-        let before = (tunes && self.fmu.initialized).then(|| self.fmu.model.clone());
-        let store = self.fmu.model.values_mut();
-        for (vr, x) in pairs {
-            store[vr as usize] = x;
+    /// A Set of any type: every value reference settable now and every value within its
+    /// variable's rule (`check`) before `write` stores any. While stepping, a tunable
+    /// parameter the model refuses is rolled back with the others of the call, and the
+    /// call refused.
+    fn set_typed<T: Copy>(
+        &mut self,
+        (func, type_name): (Func, &str),
+        vrs: &[u32],
+        values: &[T],
+        check: fn(&Variable, T) -> Result<(), String>,
+        write: fn(&mut M::Values, usize, T),
+    ) -> Result<(), Fault> {
+        self.require(func)?;
+        let mut tunes = false;
+        for (vr, x) in vrs.iter().zip(values) {
+            let v = self.settable(*vr, type_name)?;
+            check(v, *x).map_err(refused)?;
+            tunes |= v.causality == Causality::Parameter;
+        }
+        let before = (tunes && self.fmu.initialized)
+            .then(|| (self.fmu.model.clone(), self.fmu.values.clone()));
+        for (vr, x) in vrs.iter().zip(values) {
+            write(&mut self.fmu.values, *vr as usize, *x);
             self.fmu.dirty = true;
         }
-        if let Some(before) = before {
+        if let Some((model, values)) = before {
             if let Err(rule) = self.fmu.update() {
-                self.fmu.model = before;
+                (self.fmu.model, self.fmu.values) = (model, values);
                 return Err(refused(format!("{rule}; the values were not applied")));
             }
             self.fmu.dirty = false;
@@ -178,16 +202,13 @@ impl<M: Model> Instance<M> {
 
     /// fmi2SetReal: all values are checked before any is stored.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fault> {
-        self.require(Func::SetReal)?;
-        let mut tunes = false;
-        for (vr, x) in vrs.iter().zip(values) {
-            tunes |= self.check_set(*vr, "Real", *x)?.causality == Causality::Parameter;
-        }
-        self.store(vrs.iter().copied().zip(values.iter().copied()), tunes)
+        let write = |s: &mut M::Values, vr: usize, x: f64| s.reals_mut()[vr] = x;
+        self.set_typed((Func::SetReal, "Real"), vrs, values, Variable::check_real, write)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Fault> {
-        self.set_stored(Func::SetInteger, "Integer", vrs, values, f64::from)
+        let write = |s: &mut M::Values, vr: usize, x: i32| s.integers_mut()[vr] = x;
+        self.set_typed((Func::SetInteger, "Integer"), vrs, values, Variable::check_integer, write)
     }
 
     /// fmi2SetBoolean and fmi3SetBoolean: any nonzero value is true, as in C (an FMI 3.0
@@ -197,31 +218,16 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         values: &[B],
     ) -> Result<(), Fault> {
-        self.set_stored(Func::SetBoolean, "Boolean", vrs, values, |b| {
-            if b.into() != 0 {
-                1.0
-            } else {
-                0.0
-            }
-        })
+        let write = |s: &mut M::Values, vr: usize, b: B| s.booleans_mut()[vr] = b.into() != 0;
+        self.set_typed((Func::SetBoolean, "Boolean"), vrs, values, |_, _| Ok(()), write)
     }
 
-    /// An Integer or Boolean Set: all values checked, as `stored` turns them into the value
-    /// array's f64, before any is stored.
-    fn set_stored<T: Copy>(
-        &mut self,
-        func: Func,
-        type_name: &str,
-        vrs: &[u32],
-        values: &[T],
-        stored: fn(T) -> f64,
-    ) -> Result<(), Fault> {
-        self.require(func)?;
-        let mut tunes = false;
-        for (vr, x) in vrs.iter().zip(values) {
-            tunes |= self.check_set(*vr, type_name, stored(*x))?.causality == Causality::Parameter;
-        }
-        self.store(vrs.iter().copied().zip(values.iter().map(|x| stored(*x))), tunes)
+    /// fmi2SetString and fmi3SetString: the FMU keeps copies of the values.
+    pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), Fault> {
+        let write = |s: &mut M::Values, vr: usize, x: &str| {
+            s.strings_mut()[string_position(M::VARIABLES, vr)] = x.to_string()
+        };
+        self.set_typed((Func::SetString, "String"), vrs, values, |_, _| Ok(()), write)
     }
 }
 

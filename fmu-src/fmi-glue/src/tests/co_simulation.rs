@@ -1,0 +1,150 @@
+//! Co-Simulation steps, Get and Set, and what a refused call leaves (FMI 2.0 sections 2.1.7, 4.2).
+
+use super::*;
+
+#[test]
+fn co_simulation_steps_follow_the_exact_solution() {
+    let mut i = initialized(Interface::CoSimulation);
+    i.do_step(0.0, 0.5).unwrap();
+    assert!((real(&mut i, "x") - (-0.5f64).exp()).abs() < 1e-15);
+    assert!((real(&mut i, "der(x)") + (-0.5f64).exp()).abs() < 1e-15);
+}
+
+/// fmi2SetBoolean stores any nonzero fmi2Boolean as fmi2True, fmi2GetBoolean reads 1
+/// or 0, the tunable Boolean takes effect in the next step, and a Boolean is neither a
+/// Real nor an Integer.
+#[test]
+fn a_tunable_boolean_is_read_as_zero_or_one_and_takes_effect() {
+    let mut i = initialized(Interface::CoSimulation);
+    let mut b = [7];
+    i.get_boolean(&[vr("held")], &mut b).unwrap();
+    assert_eq!(b, [0], "the start value false");
+    i.set_boolean(&[vr("held")], &[-5]).unwrap();
+    i.get_boolean(&[vr("held")], &mut b).unwrap();
+    assert_eq!(b, [1], "nonzero is fmi2True");
+    i.do_step(0.0, 0.5).unwrap();
+    assert_eq!(real(&mut i, "x"), 1.0, "held");
+    assert_eq!(real(&mut i, "der(x)"), 0.0);
+    i.set_boolean(&[vr("held")], &[0]).unwrap();
+    i.do_step(0.5, 0.5).unwrap();
+    assert!((real(&mut i, "x") - (-0.5f64).exp()).abs() < 1e-15);
+    let r = i.get_boolean(&[vr("k")], &mut b);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("is Real k, not Boolean")));
+    let r = i.set_integer(&[vr("held")], &[1]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("is Boolean held, not Integer")));
+    let r = i.get_real(&[vr("held")], &mut [0.0]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("not Real")));
+}
+
+#[test]
+fn refused_calls_change_nothing() {
+    let mut i = initialized(Interface::CoSimulation);
+    i.do_step(0.0, 0.1).unwrap();
+    let before = real(&mut i, "x");
+    assert!(matches!(i.enter_initialization_mode(), Err(Fault::Refused(_))));
+    assert!(matches!(i.do_step(0.2, 0.1), Err(Fault::Refused(_))), "t off the FMU time");
+    assert!(matches!(i.do_step(0.1, -0.1), Err(Fault::Refused(_))));
+    assert!(matches!(i.do_step(0.1, f64::NAN), Err(Fault::Refused(_))));
+    assert!(matches!(i.do_step(0.1, 2.0), Err(Fault::Refused(_))), "past the stop time");
+    let r = i.set_real(&[vr("k"), vr("k")], &[0.5, f64::NAN]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("k = NaN")));
+    assert!(matches!(i.set_real(&[vr("x0")], &[1.0]), Err(Fault::Refused(_))), "fixed");
+    assert!(matches!(i.set_real(&[vr("x")], &[1.0]), Err(Fault::Refused(_))), "output");
+    assert!(matches!(i.set_time(0.3), Err(Fault::Refused(m)) if m.contains("ModelExchange")));
+    assert_eq!(i.state(), State::StepComplete);
+    assert_eq!(real(&mut i, "x"), before);
+    assert_eq!(real(&mut i, "k"), 1.0, "the refused SetReal applied nothing");
+    i.do_step(0.1, 0.1).unwrap();
+}
+
+#[test]
+fn a_tunable_parameter_the_model_refuses_is_rolled_back() {
+    let mut i = initialized(Interface::CoSimulation);
+    i.set_real(&[vr("k")], &[2.0]).unwrap();
+    let r = i.set_real(&[vr("k")], &[-1.0]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("not applied")));
+    assert_eq!(real(&mut i, "k"), 2.0);
+    assert_eq!(i.state(), State::StepComplete);
+}
+
+#[test]
+fn importer_time_accumulation_is_accepted() {
+    let mut i = initialized(Interface::CoSimulation);
+    let mut t = 0.0;
+    for _ in 0..100 {
+        i.do_step(t, 0.01).unwrap();
+        t += 0.01;
+    }
+    assert!(i.require(Func::Fmi2DoStep).is_ok());
+}
+
+/// Whatever a model computes, no value the importer reads after fmi2OK is infinite or
+/// NaN: der(x) = -k x0 overflows and initialization is refused, naming it.
+#[test]
+fn a_model_value_that_overflows_is_refused_naming_the_variable() {
+    let mut i = instance(Interface::CoSimulation);
+    i.set_real(&[vr("k"), vr("x0")], &[1e300, 1e10]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    let r = i.exit_initialization_mode();
+    assert!(matches!(r, Err(Fault::Error(m)) if m.contains("der(x) = -inf is not finite")));
+    i.reset().unwrap();
+    i.set_real(&[vr("x0")], &[10.0]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    let r = i.set_real(&[vr("k")], &[1e308]);
+    let rolled_back = "der(x) = -inf is not finite (the model overflowed); the values were not";
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains(rolled_back)));
+    assert_eq!(real(&mut i, "k"), 1.0);
+}
+
+/// The one-copy-per-run path of fmi2GetReal answers exactly like reading one by one,
+/// and a run into a Boolean or past the table is refused.
+#[test]
+fn get_real_of_a_run_equals_reading_one_by_one() {
+    let mut i = initialized(Interface::CoSimulation);
+    i.do_step(0.0, 0.5).unwrap();
+    let run: Vec<u32> = (0..vr("held")).collect();
+    let mut bulk = vec![0.0; run.len()];
+    i.get_real(&run, &mut bulk).unwrap();
+    let single: Vec<f64> = run.iter().map(|v| real(&mut i, VARIABLES[*v as usize].name)).collect();
+    assert_eq!(bulk, single);
+    let (gapped, mut two_runs) = ([0, 1, 3, 4, 2], [0.0; 5]);
+    i.get_real(&gapped, &mut two_runs).unwrap();
+    assert_eq!(two_runs, gapped.map(|v| single[v as usize]), "runs with gaps");
+    let into_boolean = [vr("held") - 1, vr("held")];
+    assert!(i.get_real(&into_boolean, &mut [0.0; 2]).is_err());
+    let beyond = [VARIABLES.len() as u32 - 1, VARIABLES.len() as u32];
+    assert!(i.get_real(&beyond, &mut [0.0; 2]).is_err());
+}
+
+/// A String variable is stored as text: set (a copy is kept), read back, carried by an FMU
+/// state and its serialization, and a String is no other type.
+#[test]
+fn a_string_is_kept_as_text_and_travels_with_fmu_states() {
+    let text = |i: &mut Instance<Dahlquist>| {
+        let mut out = [String::new()];
+        i.get_string(&[vr("label")], &mut out).unwrap();
+        out[0].clone()
+    };
+    let mut i = initialized(Interface::CoSimulation);
+    assert_eq!(text(&mut i), "decay", "the start value");
+    {
+        let given = String::from("first run \u{e9}\u{2603} \"quoted\" <&>");
+        i.set_string(&[vr("label")], &[given.as_str()]).unwrap();
+    } // the importer's string is gone: the FMU kept its own copy
+    assert_eq!(text(&mut i), "first run \u{e9}\u{2603} \"quoted\" <&>");
+    let h = i.get_fmu_state(None).unwrap();
+    let bytes = serialized(&i, h);
+    i.set_string(&[vr("label")], &["second"]).unwrap();
+    assert_eq!(text(&mut i), "second");
+    i.set_fmu_state(h).unwrap();
+    assert_eq!(text(&mut i), "first run \u{e9}\u{2603} \"quoted\" <&>", "restored");
+    let mut fresh = initialized(Interface::CoSimulation);
+    let copy = fresh.deserialize(&bytes, None).unwrap();
+    fresh.set_fmu_state(copy).unwrap();
+    assert_eq!(text(&mut fresh), "first run \u{e9}\u{2603} \"quoted\" <&>", "deserialized");
+    let r = i.get_real(&[vr("label")], &mut [0.0]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("is String label, not Real")));
+    let r = i.set_string(&[vr("k")], &["1"]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("is Real k, not String")));
+}

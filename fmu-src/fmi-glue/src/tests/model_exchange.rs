@@ -1,0 +1,98 @@
+//! Model Exchange: the modes, the vectors and the event indicator (FMI 2.0 chapter 3, FMI 3.0 section 3.2).
+
+use super::*;
+
+/// Section 3.2.3: initialization ends in event mode; the importer leaves it with
+/// fmi2NewDiscreteStates and fmi2EnterContinuousTimeMode, then integrates. Explicit
+/// Euler here, against exp(-k t).
+#[test]
+fn model_exchange_runs_through_event_and_continuous_time_modes() {
+    let mut i = initialized(Interface::ModelExchange);
+    assert_eq!(i.state(), State::EventMode);
+    let mut info = EventInfo { new_discrete_states_needed: true, ..Default::default() };
+    i.new_discrete_states(&mut info).unwrap();
+    assert_eq!(info, EventInfo::default());
+    assert!(
+        matches!(i.do_step(0.0, 0.1), Err(Fault::Refused(m)) if m.contains("CoSimulation function"))
+    );
+    i.enter_continuous_time_mode().unwrap();
+    let (mut x, mut dx, h) = ([0.0], [0.0], 1e-4);
+    i.get_continuous_states(&mut x).unwrap();
+    assert_eq!(x, [1.0]);
+    for n in 1..=10_000 {
+        i.get_derivatives(&mut dx).unwrap();
+        x[0] += h * dx[0];
+        i.set_time(n as f64 * h).unwrap();
+        i.set_continuous_states(&x).unwrap();
+        assert_eq!(i.completed_integrator_step(), Ok((false, false)));
+    }
+    let exact = (-1.0f64).exp();
+    assert!((real(&mut i, "x") - exact).abs() < 1e-4, "first order in h");
+    let mut nominal = [0.0];
+    i.get_nominals(&mut nominal).unwrap();
+    assert_eq!(nominal, [1.0]);
+    i.enter_event_mode().unwrap();
+    i.terminate().unwrap();
+    assert_eq!(i.state(), State::Terminated);
+}
+
+#[test]
+fn model_exchange_refuses_wrong_sizes_non_finite_states_and_wrong_modes() {
+    let mut i = initialized(Interface::ModelExchange);
+    assert!(i.set_continuous_states(&[0.5]).is_err(), "not in event mode");
+    i.enter_continuous_time_mode().unwrap();
+    let r = i.set_continuous_states(&[0.5, 0.5]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("nx = 2")));
+    let r = i.set_continuous_states(&[f64::NAN]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("x[0] = NaN")));
+    assert!(i.get_derivatives(&mut []).is_err());
+    assert!(i.get_event_indicators(&mut [0.0; 2]).is_err());
+    assert!(i.set_time(f64::INFINITY).is_err());
+    assert!(i.new_discrete_states(&mut EventInfo::default()).is_err(), "not in event mode");
+    assert!(i.set_integer(&[], &[]).is_err(), "no discrete Set in continuous-time mode");
+    assert!(i.set_real(&[vr("k")], &[2.0]).is_err(), "tunable parameters: event mode only");
+    assert_eq!(i.state(), State::ContinuousTimeMode);
+    let mut x = [0.0];
+    i.get_continuous_states(&mut x).unwrap();
+    assert_eq!(x, [1.0], "nothing was applied");
+    i.enter_event_mode().unwrap();
+    i.set_real(&[vr("k")], &[2.0]).unwrap();
+    let mut dx = [0.0];
+    i.get_derivatives(&mut dx).unwrap();
+    assert_eq!(dx, [-2.0]);
+}
+
+/// An event indicator at 0 is the edge of the model's domain: the event there ends the
+/// run with terminateSimulation and a warning that names the indicator.
+#[test]
+fn an_event_indicator_reaching_zero_terminates_the_simulation_with_a_warning() {
+    let mut i = instance(Interface::ModelExchange);
+    i.set_real(&[vr("x_end")], &[0.5]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    let mut z = [0.0];
+    i.get_event_indicators(&mut z).unwrap();
+    assert_eq!(z, [0.5]);
+    i.exit_initialization_mode().unwrap();
+    i.new_discrete_states(&mut EventInfo::default()).unwrap();
+    i.enter_continuous_time_mode().unwrap();
+    i.set_time(0.7).unwrap();
+    i.set_continuous_states(&[0.49]).unwrap();
+    i.get_event_indicators(&mut z).unwrap();
+    assert!(z[0] < 0.0);
+    i.enter_event_mode().unwrap();
+    let mut info = EventInfo::default();
+    let r = i.new_discrete_states(&mut info);
+    assert!(
+        matches!(r, Err(Fault::Warning(m)) if m.contains("above_end") && m.contains("t = 0.7"))
+    );
+    assert!(info.terminate_simulation);
+    i.terminate().unwrap();
+}
+
+/// fmi3GetNumberOf*: the same counts as the model description's.
+#[test]
+fn fmi3_model_exchange_counts_states_and_event_indicators() {
+    let i = instance3(Interface::ModelExchange, (true, true));
+    assert_eq!(i.number_of_continuous_states(), Ok(1));
+    assert_eq!(i.number_of_event_indicators(), Ok(1));
+}
