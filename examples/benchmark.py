@@ -1,6 +1,6 @@
 """Benchmark of DiffDriveRobot.fmu: stepping cost through the C ABI against the model's own
 step function, instruction counts, accuracy per communication step, the share of an fmpy
-run spent inside the FMU, and the work-precision table and plot (issue 11): error against
+run spent inside the FMU, and the work-precision table and plot: error against
 time per 20 s run for the FMU's RK4 and adaptive solvers, the C limit
 (tests/harness/c/limit.c, built by scripts/bench) and fmpy's CVode on the Model Exchange
 interface. Run it with `scripts/bench` (which builds everything first).

@@ -140,7 +140,7 @@ RULES = [
     ({"c": 1.0}, "must be at least m c^2"),
     ({"e_y_0": 2.0}, "1 - c_r e_y = 0 <= 0"),
     ({"e_y_0": 3.0}, "e_y_0 = 3"),
-    # issue 8, points 1 and 2: overflow is named as overflow, numbers in exponent notation
+    # overflow is named as overflow, numbers in exponent notation
     ({"b": 5e-324}, "b = 5e-324 makes r / b of eq. (5) overflow"),
     ({"r": 1e308}, "r = 1e308 makes r / b of eq. (5) overflow"),
     ({"path_radius": 1e308}, "path_radius = 1e308 must be at most 1e150 (x^2 + y^2 of the "
@@ -169,7 +169,7 @@ def case_nonphysical_parameters_are_refused_with_the_rule(lib):
 
 
 def case_a_huge_circle_starts_and_follows_like_the_line(lib):
-    """Issue 8, point 2: radii of 1e8 and 1e10 m are legal (the start's e_y = R - |P| rounds
+    """Radii of 1e8 and 1e10 m are legal (the start's e_y = R - |P| rounds
     at the size of R); over 10 s such a circle is the straight line to within the path's
     deviation s^2 / (2 R) and that rounding."""
     def errors(**values):

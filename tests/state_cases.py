@@ -1,4 +1,4 @@
-"""Issue 8's hostile cases that apply to every FMU: extreme parameters, FMU-state ownership
+"""The hostile cases that apply to every FMU: extreme parameters, FMU-state ownership
 (foreign, freed, other-FMU and other-instance states), forged serialized states, unfreed
 states at fmi2FreeInstance. `python state_cases.py FMU CASE`; test_state_cases.py runs each
 in its own process, per FMU and platform. Value references come from the model description."""
@@ -29,7 +29,7 @@ def assert_all_finite(s, lib, context):
 
 
 def case_extreme_parameters_never_give_non_finite_values(lib):
-    """Point 1: every settable Real at each extreme finite value: initialization is refused
+    """Every settable Real at each extreme finite value: initialization is refused
     with a message, or every value is finite, after it and after each OK or Discard step."""
     settable = [v for v in reals_of(lib) if v.causality in ("parameter", "input")
                 and v.variability != "constant"]
@@ -60,7 +60,7 @@ def case_extreme_parameters_never_give_non_finite_values(lib):
 
 
 def case_unfreed_fmu_states_are_freed_with_the_instance(lib):
-    """Point 3: section 2.1.5, fmi2FreeInstance frees all memory of the instance; 20 000
+    """Section 2.1.5, fmi2FreeInstance frees all memory of the instance; 20 000
     instances that each leave 5 FMU states unfreed do not grow the process."""
     if os.environ.get("FMU_PLATFORM", "linux64") != "linux64":
         return  # the resident size is this process's only on linux64 (valgrind: memcheck)
@@ -91,7 +91,7 @@ def other_fmu(lib):
 
 
 def case_foreign_freed_and_other_instance_states_are_refused(lib):
-    """Point 4: an fmi2FMUstate of another FMU, of another instance, a freed one or any
+    """An fmi2FMUstate of another FMU, of another instance, a freed one or any
     made-up pointer gets fmi2Error with the reason; the instance goes on."""
     s = Instance(lib)
     s.initialize()
@@ -171,7 +171,7 @@ def settable_offsets(lib, fields, b=None):
 
 
 def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
-    """Point 5: out-of-range content with a valid checksum is refused by
+    """Out-of-range content with a valid checksum is refused by
     fmi2DeSerializeFMUstate with the rule of fmi2SetReal / initialization it breaks, and
     nothing is re-initialized."""
     s = Instance(lib)
@@ -200,7 +200,7 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
         assert s.f("fmi2DeSerializeFMUstate", bad, len(bad), C.byref(out)) == ERROR, why
         assert why in lib.messages[-1][4], (why, lib.messages[-1])
         assert not out.value
-    # point 7: a state vector one value short names the model's true number of state values
+    # a state vector one value short names the model's true number of state values
     def one_short(b, f):
         at = settable_offsets(lib, f, b)["end"]
         m = struct.unpack_from("<I", b, at)[0]

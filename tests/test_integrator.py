@@ -1,4 +1,4 @@
-"""The integrators of a co-simulation step, on the built FMUs (issue 11): the adaptive
+"""The integrators of a co-simulation step, on the built FMUs: the adaptive
 Dormand-Prince 5(4) (`solver` = 1, the default) against step-ending scipy references, the
 tolerance it takes from fmi2SetupExperiment or the DefaultExperiment, steps that end on every
 communication point, bit-identical rollback with the carried step size, and variable

@@ -1,4 +1,4 @@
-"""Each case of state_cases.py (issue 8: extreme parameters, FMU-state ownership, forged
+"""Each case of state_cases.py (extreme parameters, FMU-state ownership, forged
 states) in its own process, for every FMU on every platform: a crash is a failed test."""
 import os
 import pathlib

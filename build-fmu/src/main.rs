@@ -27,7 +27,6 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use diffdrive_fmu::adaptive_controller::AdaptivePathController;
-use diffdrive_fmu::fmi;
 use diffdrive_fmu::plant::DiffDrivePlant;
 use diffdrive_fmu::robot::Robot;
 use model_description::{Causality, Fmi, ModelDescription};
@@ -54,7 +53,7 @@ struct Fmu {
 const FMUS: [Fmu; 3] = [
     Fmu {
         package: "diffdrive-robot",
-        description: fmi::description::<Robot>,
+        description: fmi_glue::description::<Robot>,
         intro: concat!(
             include_str!("../../modelDescription/docs/DiffDriveRobot.html"),
             include_str!("../../modelDescription/docs/coupling-adaptive.html")
@@ -62,12 +61,12 @@ const FMUS: [Fmu; 3] = [
     },
     Fmu {
         package: "diffdrive-plant",
-        description: fmi::description::<DiffDrivePlant>,
+        description: fmi_glue::description::<DiffDrivePlant>,
         intro: include_str!("../../modelDescription/docs/DiffDrivePlant.html"),
     },
     Fmu {
         package: "adaptive-path-controller",
-        description: fmi::description::<AdaptivePathController>,
+        description: fmi_glue::description::<AdaptivePathController>,
         intro: concat!(
             include_str!("../../modelDescription/docs/AdaptivePathController.html"),
             include_str!("../../modelDescription/docs/coupling-adaptive.html")

@@ -624,8 +624,8 @@ fn check_archive(bytes: &[u8]) -> Result<Vec<String>> {
 mod tests {
     use super::*;
     use diffdrive_fmu::adaptive_controller::AdaptivePathController;
-    use diffdrive_fmu::fmi::description;
     use diffdrive_fmu::plant::DiffDrivePlant;
+    use fmi_glue::description;
 
     const VARIANTS: [Variant; 2] = [
         Variant { file: "SystemStructure.ssd", set: "paper", description: "a", overrides: &[] },

@@ -44,17 +44,17 @@ impl AdaptivePathController {
             v[const { integer("path_type") }],
             v[const { real("path_radius") }],
         )
-        .map_err(cat::named)?;
+        .map_err(catalogue::named)?;
         let gains = Gains {
             k1: v[const { real("k1") }],
             k2: v[const { real("k2") }],
             gamma_rho: v[const { real("gamma_rho") }],
             k_v: v[const { real("k_v") }],
         };
-        gains.validate().map_err(cat::named)?;
+        gains.validate().map_err(catalogue::named)?;
         let (m, r) = (v[const { real("m") }], v[const { real("r") }]);
         for (q, x) in [(Quantity::Mass, m), (Quantity::WheelRadius, r)] {
-            Invalid::check(q, x, Rule::FiniteAndPositive).map_err(cat::named)?;
+            Invalid::check(q, x, Rule::FiniteAndPositive).map_err(catalogue::named)?;
         }
         let coupling = crate::shared::coupling(
             v[const { boolean("adapt_coupling") }],
@@ -139,7 +139,7 @@ impl Model for AdaptivePathController {
         if phase == Phase::Start {
             let a_hat_0 = v[const { real("a_hat_0") }];
             Invalid::check(Quantity::InitialEstimate, a_hat_0, Rule::FiniteAndPositive)
-                .map_err(cat::named)?;
+                .map_err(catalogue::named)?;
             // finite, as every Real parameter (fmi2SetReal's rule)
             let (beta_0, mu_0) = (v[const { real("beta_hat_0") }], v[const { real("mu_hat_0") }]);
             // before the first sample there is no history: the branch is the measurement's
@@ -200,31 +200,29 @@ impl Model for AdaptivePathController {
     }
 }
 
-use crate::catalogue::{self as cat, paper_start};
-use crate::fmi::variables::Start::Computed;
-
-type V = Variable;
+use crate::catalogue::{self, paper_start};
+use fmi_glue::variables::Start::Computed;
 
 /// The controller's variables; a value reference is the index here (append only). The
 /// measurement inputs start at the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
-const VARIABLES: [V; 37] = [
-    cat::K1, cat::K2, cat::GAMMA_RHO, cat::K_V, cat::A_HAT_0, cat::PATH_RADIUS, cat::PATH_TYPE,
-    cat::M.described("Nominal mass of the robot for the speed loop"),
-    cat::R.described("Wheel radius for the speed loop"),
-    cat::X.as_input(Computed(paper_start::x)),
-    cat::Y.as_input(Computed(paper_start::y)),
-    cat::THETA.as_input(Computed(paper_start::theta)),
-    cat::VEL.as_input(Computed(paper_start::v)),
-    cat::OMEGA.as_input(Computed(paper_start::omega)),
-    cat::V_REF,
-    cat::TAU1, cat::TAU2, cat::E_Y, cat::E_THETA, cat::E_OMEGA, cat::OMEGA_D, cat::U1, cat::U2,
-    cat::RHO_HAT, cat::A_HAT,
-    cat::DER_RHO_HAT,
-    V::local("clearance", None, "1 - c_r e_y, eq. (20), on the side of the centre of curvature of the last accepted measurement: 0 at the centre, where eq. (20) is singular"),
-    cat::CLEARANCE_LEFT,
-    cat::ADAPT_COUPLING, cat::GAMMA_BETA, cat::GAMMA_MU, cat::BETA_HAT_0, cat::MU_HAT_0,
-    cat::BETA_HAT, cat::MU_HAT, cat::DER_BETA_HAT, cat::DER_MU_HAT,
+const VARIABLES: [Variable; 37] = [
+    catalogue::K1, catalogue::K2, catalogue::GAMMA_RHO, catalogue::K_V, catalogue::A_HAT_0, catalogue::PATH_RADIUS, catalogue::PATH_TYPE,
+    catalogue::M.described("Nominal mass of the robot for the speed loop"),
+    catalogue::R.described("Wheel radius for the speed loop"),
+    catalogue::X.as_input(Computed(paper_start::x)),
+    catalogue::Y.as_input(Computed(paper_start::y)),
+    catalogue::THETA.as_input(Computed(paper_start::theta)),
+    catalogue::VEL.as_input(Computed(paper_start::v)),
+    catalogue::OMEGA.as_input(Computed(paper_start::omega)),
+    catalogue::V_REF,
+    catalogue::TAU1, catalogue::TAU2, catalogue::E_Y, catalogue::E_THETA, catalogue::E_OMEGA, catalogue::OMEGA_D, catalogue::U1, catalogue::U2,
+    catalogue::RHO_HAT, catalogue::A_HAT,
+    catalogue::DER_RHO_HAT,
+    Variable::local("clearance", None, "1 - c_r e_y, eq. (20), on the side of the centre of curvature of the last accepted measurement: 0 at the centre, where eq. (20) is singular"),
+    catalogue::CLEARANCE_LEFT,
+    catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0,
+    catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
 ];
 
 #[cfg(test)]
@@ -241,8 +239,8 @@ mod tests {
     /// integrator steps makes the event indicator negative, and the event ends the run.
     #[test]
     fn a_measurement_past_the_centre_since_the_last_accepted_step_terminates_the_run() {
-        use crate::fmi::instance::EventInfo;
-        use crate::fmi::Fault;
+        use fmi_glue::instance::EventInfo;
+        use fmi_glue::Fault;
         let mut i = crate::shared::testing::continuous_time_instance::<AdaptivePathController>();
         let (x, y) = (real("x").vr() as u32, real("y").vr() as u32);
         let mut z = [0.0];

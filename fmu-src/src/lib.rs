@@ -2,7 +2,6 @@
 //! `fmi-glue`, no robot); each FMU is a tiny crate in `fmus/` whose library is an
 //! `export_fmi2!` and an `export_fmi3!` line over its binding here.
 //!
-//! - [`fmi`]: the generic glue, re-exported; its `abi` and `abi3` hold every `unsafe`.
 //! - [`robot`], [`plant`], [`adaptive_controller`]: the three FMUs, each a variable table
 //!   binding the model to the glue (the closed loop, the plant alone, the controller alone);
 //!   [`catalogue`]: the variable rows they share, and start values computed from the
@@ -15,19 +14,16 @@ pub mod plant;
 pub mod robot;
 pub mod shared;
 
-/// The generic FMI 2.0 and 3.0 glue, re-exported: `crate::fmi::Model` and friends.
-pub use fmi_glue as fmi;
-
 #[cfg(test)]
 mod tests {
-    use crate::fmi::Model;
+    use fmi_glue::Model;
 
     /// A multi-FMU master that hands one FMU's FMU state to another gets "another FMU":
     /// the GUID bits in the three FMUs' handles differ (on every platform's pointer width,
     /// as these tests run on each).
     #[test]
     fn the_three_fmus_fmu_state_handles_differ_in_their_guid_bits() {
-        use crate::fmi::state_store::salt;
+        use fmi_glue::state_store::salt;
         let salts = [
             salt(crate::robot::Robot::INFO.guid),
             salt(crate::plant::DiffDrivePlant::INFO.guid),

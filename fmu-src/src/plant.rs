@@ -87,7 +87,7 @@ impl Model for DiffDrivePlant {
             c: v[const { real("c") }],
         };
         check_internal_step(v[const { real("h_max") }])?;
-        self.plant = Plant::new(params).map_err(cat::named)?;
+        self.plant = Plant::new(params).map_err(catalogue::named)?;
         if phase == Phase::Start {
             let phi = params.wheel_speeds(v[const { real("v_0") }], v[const { real("omega_0") }]);
             let (x, y, theta) =
@@ -138,26 +138,24 @@ impl Model for DiffDrivePlant {
     }
 }
 
-use crate::catalogue::{self as cat, paper_start};
-use crate::fmi::variables::Start::Value;
-type V = Variable;
-
+use crate::catalogue::{self, paper_start};
+use fmi_glue::variables::Start::Value;
 /// The plant's variables; a value reference is the index here (append only). The initial
 /// state defaults to the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
-const VARIABLES: [V; 26] = [
-    cat::M, cat::J, cat::B, cat::R, cat::C,
-    V::computed_parameter("x_0", Some("m"), paper_start::x, "Initial x position of P"),
-    V::computed_parameter("y_0", Some("m"), paper_start::y, "Initial y position of P"),
-    V::computed_parameter("theta_0", Some("rad"), paper_start::theta, "Initial heading"),
-    V::computed_parameter("v_0", Some("m/s"), paper_start::v, "Initial forward speed"),
-    V::computed_parameter("omega_0", Some("rad/s"), paper_start::omega, "Initial angular velocity (the paper's start: omega_d(0) + 0.1)"),
-    cat::H_MAX,
-    cat::TAU1.as_input(Value(0.0)).described("Torque of the right wheel"),
-    cat::TAU2.as_input(Value(0.0)).described("Torque of the left wheel"),
-    cat::X, cat::Y, cat::THETA, cat::VEL, cat::OMEGA, cat::PHI1_DOT, cat::PHI2_DOT,
-    cat::DER_X, cat::DER_Y, cat::DER_THETA, cat::DER_PHI1_DOT, cat::DER_PHI2_DOT,
-    cat::SOLVER,
+const VARIABLES: [Variable; 26] = [
+    catalogue::M, catalogue::J, catalogue::B, catalogue::R, catalogue::C,
+    Variable::computed_parameter("x_0", Some("m"), paper_start::x, "Initial x position of P"),
+    Variable::computed_parameter("y_0", Some("m"), paper_start::y, "Initial y position of P"),
+    Variable::computed_parameter("theta_0", Some("rad"), paper_start::theta, "Initial heading"),
+    Variable::computed_parameter("v_0", Some("m/s"), paper_start::v, "Initial forward speed"),
+    Variable::computed_parameter("omega_0", Some("rad/s"), paper_start::omega, "Initial angular velocity (the paper's start: omega_d(0) + 0.1)"),
+    catalogue::H_MAX,
+    catalogue::TAU1.as_input(Value(0.0)).described("Torque of the right wheel"),
+    catalogue::TAU2.as_input(Value(0.0)).described("Torque of the left wheel"),
+    catalogue::X, catalogue::Y, catalogue::THETA, catalogue::VEL, catalogue::OMEGA, catalogue::PHI1_DOT, catalogue::PHI2_DOT,
+    catalogue::DER_X, catalogue::DER_Y, catalogue::DER_THETA, catalogue::DER_PHI1_DOT, catalogue::DER_PHI2_DOT,
+    catalogue::SOLVER,
 ];
 
 #[cfg(test)]

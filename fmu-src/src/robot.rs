@@ -62,14 +62,14 @@ impl Robot {
             v[const { integer("path_type") }],
             v[const { real("path_radius") }],
         )
-        .map_err(cat::named)?;
+        .map_err(catalogue::named)?;
         let gains = Gains {
             k1: v[const { real("k1") }],
             k2: v[const { real("k2") }],
             gamma_rho: v[const { real("gamma_rho") }],
             k_v: v[const { real("k_v") }],
         };
-        gains.validate().map_err(cat::named)?;
+        gains.validate().map_err(catalogue::named)?;
         check_internal_step(v[const { real("h_max") }])?;
         let robot = RobotParams {
             m: v[const { real("m") }],
@@ -78,7 +78,7 @@ impl Robot {
             r: v[const { real("r") }],
             c: v[const { real("c") }],
         };
-        let plant = Plant::new(robot).map_err(cat::named)?;
+        let plant = Plant::new(robot).map_err(catalogue::named)?;
         let coupling = crate::shared::coupling(
             v[const { boolean("adapt_coupling") }],
             v[const { real("gamma_beta") }],
@@ -87,12 +87,12 @@ impl Robot {
         )?;
         let m_nom = v[const { real("m_nom") }];
         Invalid::check(Quantity::NominalMass, m_nom, Rule::FiniteAndNonNegative)
-            .map_err(cat::named)?;
+            .map_err(catalogue::named)?;
         let m_nom = if m_nom == 0.0 { robot.m } else { m_nom };
         let mass_times_radius = m_nom * robot.r;
         if !mass_times_radius.is_finite() {
             let what = "m_nom r, the speed loop's gain";
-            return Err(cat::named(Invalid::new(
+            return Err(catalogue::named(Invalid::new(
                 Quantity::NominalMass,
                 m_nom,
                 Rule::Overflows(what),
@@ -161,8 +161,10 @@ impl Model for Robot {
     fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
         self.closed_loop = Self::build(v)?;
         if phase == Phase::Start {
-            let start =
-                self.closed_loop.initial_state(&Self::initial_errors(v)).map_err(cat::named)?;
+            let start = self
+                .closed_loop
+                .initial_state(&Self::initial_errors(v))
+                .map_err(catalogue::named)?;
             self.kept.keep(&start, 0.0);
         }
         let v_ref = v[const { real("v_ref") }];
@@ -220,44 +222,42 @@ impl Model for Robot {
     }
 }
 
-use crate::catalogue as cat;
-type V = Variable;
-
+use crate::catalogue;
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-const VARIABLES: [V; 60] = [
-    cat::M, cat::J, cat::B, cat::R, cat::C,
-    cat::K1, cat::K2, cat::GAMMA_RHO, cat::K_V, cat::A_HAT_0, cat::PATH_RADIUS,
-    cat::E_Y_0, cat::E_THETA_0, cat::E_OMEGA_0,
-    cat::H_MAX, cat::PATH_TYPE,
-    cat::V_REF.described("Reference forward speed held by the speed loop; v(0) = v_ref"),
-    cat::X, cat::Y, cat::THETA, cat::VEL, cat::OMEGA,
-    cat::E_Y, cat::E_THETA, cat::E_OMEGA, cat::OMEGA_D, cat::U1, cat::U2, cat::TAU1, cat::TAU2,
-    cat::RHO_HAT, cat::A_HAT,
-    V::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)"),
-    V::output("s", Some("m"), "Arc length of the projection point R travelled since the start"),
-    cat::PHI1_DOT, cat::PHI2_DOT,
-    V::local("b_x", None, "x of the unit vector from the centre of curvature to R, followed along eq. (20) (a continuous state)"),
-    V::local("b_y", None, "y of the unit vector from the centre of curvature to R (a continuous state)"),
-    cat::DER_X, cat::DER_Y, cat::DER_THETA, cat::DER_PHI1_DOT, cat::DER_PHI2_DOT, cat::DER_RHO_HAT,
-    V::derivative("der(s)", "s", Some("m/s"), "s' = v cos e_theta / (1 - c_r e_y), eq. (20)"),
-    V::derivative("der(b_x)", "b_x", Some("1/s"), "b_x' = -omega_r b_y, eq. (20)"),
-    V::derivative("der(b_y)", "b_y", Some("1/s"), "b_y' = omega_r b_x, eq. (20)"),
-    cat::CLEARANCE, cat::CLEARANCE_LEFT,
-    cat::SOLVER,
-    cat::ADAPT_COUPLING, cat::GAMMA_BETA, cat::GAMMA_MU, cat::BETA_HAT_0, cat::MU_HAT_0, cat::M_NOM,
-    cat::BETA_HAT, cat::MU_HAT, cat::DER_BETA_HAT, cat::DER_MU_HAT,
+const VARIABLES: [Variable; 60] = [
+    catalogue::M, catalogue::J, catalogue::B, catalogue::R, catalogue::C,
+    catalogue::K1, catalogue::K2, catalogue::GAMMA_RHO, catalogue::K_V, catalogue::A_HAT_0, catalogue::PATH_RADIUS,
+    catalogue::E_Y_0, catalogue::E_THETA_0, catalogue::E_OMEGA_0,
+    catalogue::H_MAX, catalogue::PATH_TYPE,
+    catalogue::V_REF.described("Reference forward speed held by the speed loop; v(0) = v_ref"),
+    catalogue::X, catalogue::Y, catalogue::THETA, catalogue::VEL, catalogue::OMEGA,
+    catalogue::E_Y, catalogue::E_THETA, catalogue::E_OMEGA, catalogue::OMEGA_D, catalogue::U1, catalogue::U2, catalogue::TAU1, catalogue::TAU2,
+    catalogue::RHO_HAT, catalogue::A_HAT,
+    Variable::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)"),
+    Variable::output("s", Some("m"), "Arc length of the projection point R travelled since the start"),
+    catalogue::PHI1_DOT, catalogue::PHI2_DOT,
+    Variable::local("b_x", None, "x of the unit vector from the centre of curvature to R, followed along eq. (20) (a continuous state)"),
+    Variable::local("b_y", None, "y of the unit vector from the centre of curvature to R (a continuous state)"),
+    catalogue::DER_X, catalogue::DER_Y, catalogue::DER_THETA, catalogue::DER_PHI1_DOT, catalogue::DER_PHI2_DOT, catalogue::DER_RHO_HAT,
+    Variable::derivative("der(s)", "s", Some("m/s"), "s' = v cos e_theta / (1 - c_r e_y), eq. (20)"),
+    Variable::derivative("der(b_x)", "b_x", Some("1/s"), "b_x' = -omega_r b_y, eq. (20)"),
+    Variable::derivative("der(b_y)", "b_y", Some("1/s"), "b_y' = omega_r b_x, eq. (20)"),
+    catalogue::CLEARANCE, catalogue::CLEARANCE_LEFT,
+    catalogue::SOLVER,
+    catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0, catalogue::M_NOM,
+    catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
 ];
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::state::State;
-    use crate::fmi::Silent;
-    use crate::fmi::{Fault, Instance};
     use diffdrive_model::closed_loop::{LoopState, FULL};
+    use fmi_glue::state::State;
     use fmi_glue::variables::start_values;
+    use fmi_glue::Silent;
     use fmi_glue::ValueStore;
+    use fmi_glue::{Fault, Instance};
 
     fn vr(name: &str) -> u32 {
         VARIABLES.iter().position(|v| v.name == name).unwrap() as u32
@@ -384,7 +384,7 @@ mod tests {
     /// (fmi2Terminated false); the centre of curvature ends the run (fmi2Terminated true).
     #[test]
     fn only_a_step_the_model_cannot_take_sets_terminated() {
-        use crate::fmi::instance::TERMINATED;
+        use fmi_glue::instance::TERMINATED;
         let mut i = Instance::<Robot>::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false)
             .ok()
             .unwrap();
@@ -431,7 +431,7 @@ mod tests {
     /// at the centre ends the run with terminateSimulation.
     #[test]
     fn the_centre_of_curvature_is_a_state_event_that_terminates_the_run() {
-        use crate::fmi::instance::EventInfo;
+        use fmi_glue::instance::EventInfo;
         let mut i = crate::shared::testing::continuous_time_instance::<Robot>();
         let mut x = [0.0; 11];
         i.get_continuous_states(&mut x).unwrap();

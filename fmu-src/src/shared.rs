@@ -3,10 +3,10 @@
 
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
-use crate::fmi::StepFailure;
 use diffdrive_model::controller::Coupling;
 use diffdrive_model::integrator::Solver;
 use diffdrive_model::Num;
+use fmi_glue::StepFailure;
 use nalgebra::SVector;
 
 const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
@@ -81,7 +81,7 @@ pub fn integrator(solver: i32, h_max: f64, tolerance: f64, carried: f64) -> Solv
 /// next communication step (0: none yet), in one array: what [`Model::continuous_state`]
 /// hands to an FMU state. `M` is the state vector's length plus one.
 ///
-/// [`Model::continuous_state`]: crate::fmi::Model::continuous_state
+/// [`Model::continuous_state`]: fmi_glue::Model::continuous_state
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StateAndStep<const M: usize>(SVector<f64, M>);
 
@@ -115,7 +115,7 @@ impl<const M: usize> StateAndStep<M> {
     /// alone (Model Exchange), which keeps the carried step. A carried step that is negative
     /// or not finite is refused (a forged FMU state may hold anything).
     ///
-    /// [`Model::set_continuous_state`]: crate::fmi::Model::set_continuous_state
+    /// [`Model::set_continuous_state`]: fmi_glue::Model::set_continuous_state
     pub fn restore(&mut self, x: &[f64], model: &str) -> Result<(), String> {
         if x.len() != M && x.len() != M - 1 {
             return Err(format!("{} state values, the {model} has {}", x.len(), M - 1));
@@ -166,15 +166,15 @@ pub fn check_substeps(h: f64, solver: &Solver) -> Result<(), StepFailure> {
 /// Checks every binding's Model Exchange view the same way.
 #[cfg(test)]
 pub mod testing {
-    use crate::fmi::instance::EventInfo;
-    use crate::fmi::variables::states_and_derivatives;
-    use crate::fmi::Silent;
-    use crate::fmi::{Instance, Interface, Model};
+    use fmi_glue::instance::EventInfo;
+    use fmi_glue::variables::states_and_derivatives;
+    use fmi_glue::Silent;
+    use fmi_glue::{Instance, Interface, Model};
 
     /// The model description written from `M`'s table reads back without a problem, and
     /// offers Model Exchange.
     pub fn check_description<M: Model>() -> model_description::ModelDescription {
-        let md = crate::fmi::description::<M>();
+        let md = fmi_glue::description::<M>();
         let xml = model_description::to_xml(&md);
         assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
         assert!(md.model_exchange.is_some(), "{}", M::INFO.model_name);

@@ -10,9 +10,9 @@
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::ptr::{null, null_mut};
 
-use diffdrive_fmu::fmi::abi::fmi2::{CallbackFunctions, EventInfo};
-use diffdrive_fmu::fmi::variables::states_and_derivatives;
-use diffdrive_fmu::fmi::Model;
+use fmi_glue::abi::fmi2::{CallbackFunctions, EventInfo};
+use fmi_glue::variables::states_and_derivatives;
+use fmi_glue::Model;
 use libfuzzer_sys::fuzz_target;
 
 struct Input<'a>(&'a [u8]);

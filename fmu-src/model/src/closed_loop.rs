@@ -452,7 +452,7 @@ mod tests {
         assert!(cl.initial_state(&InitialErrors { e_y: -3.0, ..START }).is_ok());
     }
 
-    /// Issue 8, point 2: a large circle is a legal path. The start's e_y = R - |P| rounds at
+    /// A large circle is a legal path. The start's e_y = R - |P| rounds at
     /// the size of R, which the consistency check allows for; past MAX_RADIUS, or for a
     /// pose whose distance overflows, the refusal names the overflow.
     #[test]

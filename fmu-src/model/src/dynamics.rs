@@ -293,7 +293,7 @@ mod tests {
         assert!(Plant::new(robot(0.0)).is_ok());
     }
 
-    /// Issue 8, point 1: each parameter in range, yet a constant of eq. (5), (13) or (14)
+    /// Each parameter in range, yet a constant of eq. (5), (13) or (14)
     /// overflows; the message names the parameter that does it, in exponent notation.
     #[test]
     fn parameters_that_overflow_a_constant_are_refused_naming_the_cause() {

@@ -12,9 +12,9 @@
 //! - the cost of fmi2Instantiate..fmi2ExitInitializationMode and of FMU-state operations.
 //!
 //! - `bench <so> <xml> precision <liblimit.so> <reference.csv>`: the work-precision table
-//!   (issue 11): error against ns per 20 s run at a 10 ms communication step of the FMU
+//!   (error against ns per 20 s run at a 10 ms communication step of the FMU
 //!   with RK4 at several h_max and adaptive at several tolerances, of the model's own step
-//!   function, and of the C limit (`tests/harness/c/limit.c`) with RK4 and DP5, all
+//!   function, and of the C limit (`tests/harness/c/limit.c`) with RK4 and DP5), all
 //!   interleaved. The error is the largest deviation of e_y, e_theta, e_omega, rho_hat over
 //!   the 2001 points from the C limit's long-double RK4 at 10 us, which is written to
 //!   `reference.csv` (its distance to the one at 20 us is printed: the reference's error).
@@ -32,11 +32,11 @@ use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use diffdrive_fmu::fmi::variables::{start_values, states_and_derivatives};
-use diffdrive_fmu::fmi::ValueStore;
-use diffdrive_fmu::fmi::{Model, Phase};
 use diffdrive_fmu::robot::Robot;
 use diffdrive_robot::fmi2_exports as linked;
+use fmi_glue::variables::{start_values, states_and_derivatives};
+use fmi_glue::ValueStore;
+use fmi_glue::{Model, Phase};
 use fmu_importer::{scan_model_description, Callbacks, Component, Library, Plain, OK};
 
 struct Counting;
@@ -195,7 +195,7 @@ fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
 /// An instance of the linked-in FMU (fmuType 0 ME, 1 CS), initialized, without a logger.
 unsafe fn linked_instance(guid: &CString, kind: c_int) -> Component {
     // the FMU copies what it keeps of the callbacks (fmi2Instantiate)
-    let cb = diffdrive_fmu::fmi::abi::fmi2::CallbackFunctions {
+    let cb = fmi_glue::abi::fmi2::CallbackFunctions {
         logger: None,
         allocate_memory: None,
         free_memory: None,
@@ -234,7 +234,7 @@ unsafe fn allocations(guid: &CString, outputs: &[u32]) -> (f64, f64) {
 /// SetContinuousStates, GetDerivatives, GetEventIndicators), linked in-process.
 unsafe fn model_exchange_allocations(guid: &CString) -> f64 {
     let c = linked_instance(guid, 0);
-    let mut info = diffdrive_fmu::fmi::abi::fmi2::EventInfo::default();
+    let mut info = fmi_glue::abi::fmi2::EventInfo::default();
     linked::fmi2NewDiscreteStates(c, &mut info);
     linked::fmi2EnterContinuousTimeMode(c);
     let nx = states_and_derivatives(Robot::VARIABLES).len();
