@@ -2,10 +2,10 @@
 step function, instruction counts, accuracy per communication step, the share of an fmpy
 run spent inside the FMU, and the work-precision table and plot: error against
 time per 20 s run for the FMU's RK4 and adaptive solvers, the C limit
-(tests/harness/c/limit.c, built by scripts/bench) and fmpy's CVode on the Model Exchange
+(tests/fmu-harness/c/limit.c, built by scripts/bench) and fmpy's CVode on the Model Exchange
 interface. Run it with `scripts/bench` (which builds everything first).
 
-Timings come from tests/harness/src/bin/bench.rs (native, dlopen, interleaved runs, medians);
+Timings come from tests/fmu-harness/src/bin/bench.rs (native, dlopen, interleaved runs, medians);
 instruction counts from valgrind's callgrind (repeatable on a noisy machine); accuracy from
 the independent scipy solution of tests/reference.py.
 """

@@ -1,5 +1,5 @@
 """An FMU library of another platform, called as if loaded with ctypes: the calls go to
-`fmu-bridge` (tests/importer/src/bin/fmu-bridge.rs, cross-built) running under wine or
+`fmu-bridge` (tests/fmu-importer/src/bin/fmu-bridge.rs, cross-built) running under wine or
 qemu, which loads the library as an importer does. Arguments are the ctypes objects the
 hostile suite passes to a local library: arrays, byref(), string buffers, bytes, None; buffers
 are copied there and back, and the FMU's log messages reach the caller's logger callback with

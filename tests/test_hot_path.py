@@ -1,7 +1,7 @@
 """No heap allocation on the hot paths of DiffDriveRobot: fmi2DoStep, fmi2GetReal of every
 output, and a Model Exchange evaluation (fmi2SetTime, fmi2SetContinuousStates,
 fmi2GetDerivatives, fmi2GetEventIndicators), counted by the benchmark's counting allocator
-around the same FMI functions linked into one process (tests/harness/src/bin/bench.rs)."""
+around the same FMI functions linked into one process (tests/fmu-harness/src/bin/bench.rs)."""
 import pathlib
 import re
 import subprocess

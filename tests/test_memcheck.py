@@ -1,4 +1,4 @@
-"""valgrind memcheck over the native driver (tests/harness/src/bin/memcheck.rs): a full
+"""valgrind memcheck over the native driver (tests/fmu-harness/src/bin/memcheck.rs): a full
 co-simulation, a Model Exchange run and the hostile calls, with the library taken from each
 built FMU, through the FMI 2.0 functions and (`--fmi3`, from the FMI 3.0 FMU) through the
 FMI 3.0 ones. No leak, no invalid access."""

@@ -14,7 +14,7 @@
 //! - `bench <so> <xml> precision <liblimit.so> <reference.csv>`: the work-precision table
 //!   (error against ns per 20 s run at a 10 ms communication step of the FMU
 //!   with RK4 at several h_max and adaptive at several tolerances, of the model's own step
-//!   function, and of the C limit (`tests/harness/c/limit.c`) with RK4 and DP5), all
+//!   function, and of the C limit (`tests/fmu-harness/c/limit.c`) with RK4 and DP5), all
 //!   interleaved. The error is the largest deviation of e_y, e_theta, e_omega, rho_hat over
 //!   the 2001 points from the C limit's long-double RK4 at 10 us, which is written to
 //!   `reference.csv` (its distance to the one at 20 us is printed: the reference's error).
