@@ -1,8 +1,9 @@
-"""The fuzz target of each FMU (fmu-src/fuzz, libFuzzer with AddressSanitizer) for a bounded
-time from its checked-in seed corpus (fmu-src/fuzz/seeds/<FMU>.tar.gz), through the FMI 2.0
-and the FMI 3.0 functions: no crash, no fmi2Fatal or fmi3Fatal, no non-finite value after
-an OK status, no leak, no call over 10 s. Prints libFuzzer's
-executions and coverage, which the README reports. FUZZ_SECONDS sets the time per FMU."""
+"""The fuzz target (fmu-src/fuzz, libFuzzer with AddressSanitizer) on each FMU of the
+registry (FUZZ_FMU names it) for a bounded time from the FMU's checked-in seed corpus
+(fmu-src/fuzz/seeds/<FMU>.tar.gz), through the FMI 2.0 and the FMI 3.0 functions: no crash,
+no fmi2Fatal or fmi3Fatal, no non-finite value after an OK status, no leak, no call over
+10 s. Prints libFuzzer's executions and coverage, which the README reports. FUZZ_SECONDS sets
+the time per FMU."""
 import os
 import pathlib
 import re
@@ -26,10 +27,19 @@ def fuzz_build():
     assert proc.returncode == 0, proc.stderr[-3000:]
 
 
-def test_every_fmu_has_a_fuzz_target_and_a_seed_corpus():
+def test_every_fmu_has_a_fuzz_target_and_a_seed_corpus(fuzz_build, tmp_path):
     targets = subprocess.run(["cargo", "fuzz", "list"], cwd=SRC, env=ENV, capture_output=True,
                              text=True, check=True).stdout.split()
-    assert sorted(targets) == sorted(NAMES)
+    assert targets == ["fmus"]
+    # the target names the FMUs it fuzzes when FUZZ_FMU names none of them
+    (tmp_path / "corpus").mkdir()
+    proc = subprocess.run(["cargo", "fuzz", "run", "fmus", str(tmp_path / "corpus"), "--",
+                           "-runs=1", f"-artifact_prefix={tmp_path}/"], cwd=SRC,
+                          env=dict(ENV, FUZZ_FMU="NoSuchFMU"), capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode != 0
+    listed = re.search(r"names no FMU; these are: ([\w, ]+)", proc.stderr).group(1).split(", ")
+    assert sorted(listed) == sorted(NAMES)
     for name in NAMES:
         with tarfile.open(SEEDS / f"{name}.tar.gz") as seeds:
             assert len(seeds.getnames()) > 100, name
@@ -42,9 +52,10 @@ def test_fuzzing_finds_no_crash_fatal_or_non_finite_value_in(name, fuzz_build, t
         seeds.extractall(corpus, filter="data")
     seeded = len(list(corpus.iterdir()))
     proc = subprocess.run(
-        ["cargo", "fuzz", "run", name, str(corpus), "--", f"-max_total_time={SECONDS}",
+        ["cargo", "fuzz", "run", "fmus", str(corpus), "--", f"-max_total_time={SECONDS}",
          "-timeout=10", "-print_final_stats=1", f"-artifact_prefix={tmp_path}/"],
-        cwd=SRC, env=ENV, capture_output=True, text=True, timeout=SECONDS + 600)
+        cwd=SRC, env=dict(ENV, FUZZ_FMU=name), capture_output=True, text=True,
+        timeout=SECONDS + 600)
     log = proc.stderr
     assert proc.returncode == 0, log[-4000:]
     runs = int(re.search(r"stat::number_of_executed_units: (\d+)", log).group(1))

@@ -1,4 +1,4 @@
-//! `cargo run --release -p build-fmu`: for each FMU of [`FMUS`] (DiffDriveRobot,
+//! `cargo run --release -p build-fmu`: for each FMU of the registry ([`FMUS`]: DiffDriveRobot,
 //! DiffDrivePlant, AdaptivePathController) builds the release library, writes and checks
 //! `modelDescription.xml`, and packs `target/fmu/<modelIdentifier>.fmu` (FMI 2.0, section
 //! 2.4: a deflated zip with the XML at the root and `binaries/linux64/<modelIdentifier>.so`)
@@ -26,9 +26,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use diffdrive_fmu::adaptive_controller::AdaptivePathController;
-use diffdrive_fmu::plant::DiffDrivePlant;
-use diffdrive_fmu::robot::Robot;
+use diffdrive_fmu::registry::{Fmu, FMUS};
 use model_description::{Causality, Fmi, ModelDescription};
 use platforms::{Platform, CROSS, HOST};
 use zip::write::SimpleFileOptions;
@@ -39,40 +37,6 @@ fn workspace_root() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     root.canonicalize().unwrap_or(root)
 }
-
-/// One FMU: its crate in `fmu-src/fmus/` (a library of one `export_fmi2!` and one
-/// `export_fmi3!` line), its description and the model's own introduction for
-/// `documentation/index.html`.
-struct Fmu {
-    package: &'static str,
-    description: fn() -> ModelDescription,
-    intro: &'static str,
-}
-
-/// The FMUs build-fmu builds. A new FMU is a binding, a crate in `fmu-src/fmus/` and a line here.
-const FMUS: [Fmu; 3] = [
-    Fmu {
-        package: "diffdrive-robot",
-        description: fmi_glue::description::<Robot>,
-        intro: concat!(
-            include_str!("../../modelDescription/docs/DiffDriveRobot.html"),
-            include_str!("../../modelDescription/docs/coupling-adaptive.html")
-        ),
-    },
-    Fmu {
-        package: "diffdrive-plant",
-        description: fmi_glue::description::<DiffDrivePlant>,
-        intro: include_str!("../../modelDescription/docs/DiffDrivePlant.html"),
-    },
-    Fmu {
-        package: "adaptive-path-controller",
-        description: fmi_glue::description::<AdaptivePathController>,
-        intro: concat!(
-            include_str!("../../modelDescription/docs/AdaptivePathController.html"),
-            include_str!("../../modelDescription/docs/coupling-adaptive.html")
-        ),
-    },
-];
 
 /// The plant + controller system of the co-simulation examples, `target/fmu/DiffDriveSystem.ssp`:
 /// its components (names and model identifiers of [`FMUS`]), the master's step, and the
@@ -181,7 +145,7 @@ fn build(root: &Path, platforms: &[&Platform], fmu: &Fmu) -> Result<PathBuf> {
     fs::create_dir_all(&out3).map_err(|e| e.to_string())?;
     fs::write(out.join(format!("{identifier}.xml")), &xml).map_err(|e| e.to_string())?;
     let path = out.join(format!("{identifier}.fmu"));
-    let intro = format!("{}\n{CORRECTIONS}", fmu.intro);
+    let intro = format!("{}\n{CORRECTIONS}", pages(root, fmu)?);
     let extras = |fmi| Extras {
         documentation: model_description::to_html(&description, &intro, fmi),
         icon: ICON,
@@ -333,6 +297,16 @@ fn parse(args: &[String]) -> Option<Options> {
     Some(o)
 }
 
+/// The FMU's own documentation pages (the registry names them), in order.
+fn pages(root: &Path, fmu: &Fmu) -> Result<String> {
+    let docs = root.join("modelDescription").join("docs");
+    let read = |page: &&str| {
+        let path = docs.join(page);
+        fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    Ok(fmu.pages.iter().map(read).collect::<Result<Vec<_>>>()?.concat())
+}
+
 fn run(options: &Options) -> Result<Vec<PathBuf>> {
     let root = workspace_root();
     let mut platforms = vec![&HOST];
@@ -340,7 +314,7 @@ fn run(options: &Options) -> Result<Vec<PathBuf>> {
         platforms.extend(CROSS.iter());
     }
     let mut built = Vec::new();
-    for fmu in &FMUS {
+    for fmu in FMUS {
         let path = build(&root, &platforms, fmu)?;
         if let Some(dir) = &options.cross_check {
             cross_check(&root, dir, &path, &(fmu.description)())?;

@@ -1,10 +1,9 @@
 //! Reads a written `modelDescription.xml` back and checks it against the standard's rules
 //! (section 2.2) and against the declaration it was written from.
 
-use quick_xml::events::{BytesStart, Event};
-use quick_xml::Reader;
 use std::collections::{HashMap, HashSet};
 
+use crate::xml::{self, Element};
 use crate::{Causality, ModelDescription, Type, Variability};
 
 #[derive(Default, Debug)]
@@ -28,77 +27,43 @@ struct Parsed {
     default_experiment: HashMap<String, String>,
 }
 
-fn attributes(e: &BytesStart) -> Result<HashMap<String, String>, String> {
-    e.attributes()
-        .map(|a| {
-            let a = a.map_err(|e| e.to_string())?;
-            let k = a.key.as_ref().to_string();
-            let v = a
-                .normalized_value(quick_xml::XmlVersion::Explicit1_0)
-                .map_err(|e| e.to_string())?
-                .into_owned();
-            Ok((k, v))
-        })
-        .collect()
-}
-
-fn parse(xml: &str) -> Result<Parsed, String> {
-    let mut reader = Reader::from_str(xml);
-    let mut p = Parsed::default();
-    let mut stack: Vec<String> = Vec::new();
-    loop {
-        let event = reader.read_event().map_err(|e| format!("XML: {e}"))?;
-        let (e, empty) = match &event {
-            Event::Start(e) => (e, false),
-            Event::Empty(e) => (e, true),
-            Event::End(_) => {
-                stack.pop();
-                continue;
-            }
-            Event::Eof => break,
-            _ => continue,
-        };
-        let name = e.name().as_ref().to_string();
-        let attrs = attributes(e)?;
-        let parent = stack.last().map(String::as_str).unwrap_or("");
-        match (parent, name.as_str()) {
-            ("", "fmiModelDescription") => p.root = attrs,
-            ("fmiModelDescription", "CoSimulation") => p.cs = attrs,
-            ("fmiModelDescription", "ModelExchange") => p.me = Some(attrs),
-            ("fmiModelDescription", "DefaultExperiment") => p.default_experiment = attrs,
-            ("UnitDefinitions", "Unit") => {
-                p.units.insert(attrs.get("name").cloned().unwrap_or_default());
-            }
-            ("LogCategories", "Category") => {
-                p.categories.push(attrs.get("name").cloned().unwrap_or_default())
-            }
-            ("ModelVariables", "ScalarVariable") => {
-                p.variables.push(ParsedVariable { attrs, ..Default::default() })
-            }
-            ("ScalarVariable", _) => {
-                if let Some(v) = p.variables.last_mut() {
-                    v.type_name = name.clone();
-                    v.type_attrs = attrs;
-                }
-            }
-            ("Outputs" | "Derivatives" | "InitialUnknowns", "Unknown") => {
-                let i = attrs
-                    .get("index")
-                    .and_then(|s| s.parse().ok())
-                    .ok_or("Unknown without a valid index")?;
-                match parent {
-                    "Outputs" => p.outputs.push(i),
-                    "Derivatives" => p.derivatives.push(i),
-                    _ => p.initial_unknowns.push(i),
-                }
-            }
-            _ => {}
-        }
-        if !empty {
-            stack.push(name);
-        }
+fn parse(text: &str) -> Result<Parsed, String> {
+    let root = xml::parse(text)?;
+    if root.name != "fmiModelDescription" {
+        return Err(format!("the root element is {}, not fmiModelDescription", root.name));
     }
-    Ok(p)
+    let attrs = |e: Option<&Element>| e.map(|e| e.attrs.clone()).unwrap_or_default();
+    let indices = |list: &str| -> Result<Vec<usize>, String> {
+        root.all(&["ModelStructure", list, "Unknown"])
+            .map(|u| u.attr("index").parse().map_err(|_| "Unknown without a valid index".into()))
+            .collect()
+    };
+    let variables = root
+        .all(&["ModelVariables", "ScalarVariable"])
+        .map(|v| {
+            let ty = v.children.first();
+            ParsedVariable {
+                attrs: v.attrs.clone(),
+                type_name: ty.map(|t| t.name.clone()).unwrap_or_default(),
+                type_attrs: attrs(ty),
+            }
+        })
+        .collect();
+    Ok(Parsed {
+        root: root.attrs.clone(),
+        cs: attrs(root.child("CoSimulation")),
+        me: root.child("ModelExchange").map(|e| e.attrs.clone()),
+        units: root.all(&["UnitDefinitions", "Unit"]).map(|u| u.attr("name").into()).collect(),
+        variables,
+        outputs: indices("Outputs")?,
+        derivatives: indices("Derivatives")?,
+        initial_unknowns: indices("InitialUnknowns")?,
+        categories: root
+            .all(&["LogCategories", "Category"])
+            .map(|c| c.attr("name").into())
+            .collect(),
+        default_experiment: attrs(root.child("DefaultExperiment")),
+    })
 }
 
 /// Every problem found in `xml`, empty when it is a faithful, valid description of `md`.

@@ -8,6 +8,7 @@ mod check;
 mod html;
 mod write;
 mod write3;
+pub mod xml;
 
 pub use check::check;
 pub use html::to_html;

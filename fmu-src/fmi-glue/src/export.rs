@@ -6,7 +6,7 @@
 /// [`Model`](crate::Model) type.
 #[macro_export]
 macro_rules! export_fmi2 {
-    ($model:ty) => {
+    (@exports $model:ty, [$($export:ident)?]) => {
         /// The exported FMI functions (also callable from Rust, e.g. by the fuzz target).
         pub mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
@@ -63,15 +63,15 @@ macro_rules! export_fmi2 {
             const _: T::fmi2GetContinuousStatesTYPE = fmi2GetContinuousStates;
             const _: T::fmi2GetNominalsOfContinuousStatesTYPE = fmi2GetNominalsOfContinuousStates;
 
-            #[no_mangle]
+            $(#[$export])?
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
                 c"default".as_ptr()
             }
-            #[no_mangle]
+            $(#[$export])?
             pub extern "C" fn fmi2GetVersion() -> *const c_char {
                 c"2.0".as_ptr()
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetDebugLogging(
                 c: Component,
                 on: c_int,
@@ -80,7 +80,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::set_debug_logging::<M>(c, on, n, cats)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2Instantiate(
                 name: *const c_char,
                 fmu_type: c_int,
@@ -92,11 +92,11 @@ macro_rules! export_fmi2 {
             ) -> Component {
                 fmi2::instantiate::<M>(name, fmu_type, guid, cb, logging_on)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
                 instances::free_instance::<M>(c)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetupExperiment(
                 c: Component,
                 tol_defined: c_int,
@@ -107,27 +107,27 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::setup_experiment::<M>(c, (tol_defined, tol), start, (stop_defined, stop))
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> c_int {
                 common::simple::<M>(c, Func::EnterInitializationMode, |i| {
                     i.enter_initialization_mode()
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> c_int {
                 common::simple::<M>(c, Func::ExitInitializationMode, |i| {
                     i.exit_initialization_mode()
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2Terminate(c: Component) -> c_int {
                 common::simple::<M>(c, Func::Terminate, |i| i.terminate())
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2Reset(c: Component) -> c_int {
                 common::simple::<M>(c, Func::Reset, |i| i.reset())
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetReal(
                 c: Component,
                 vr: *const u32,
@@ -136,7 +136,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::get_real::<M>(c, vr, n, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetInteger(
                 c: Component,
                 vr: *const u32,
@@ -145,7 +145,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::get_integer::<M>(c, vr, n, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetBoolean(
                 c: Component,
                 vr: *const u32,
@@ -154,7 +154,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::get_boolean::<M>(c, vr, n, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetString(
                 c: Component,
                 vr: *const u32,
@@ -163,7 +163,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::no_such_type::<M, *const c_char>(c, Func::GetString, "String", vr, n, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetReal(
                 c: Component,
                 vr: *const u32,
@@ -172,7 +172,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::set_real::<M>(c, vr, n, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetInteger(
                 c: Component,
                 vr: *const u32,
@@ -181,7 +181,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::set_integer::<M>(c, vr, n, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetBoolean(
                 c: Component,
                 vr: *const u32,
@@ -190,7 +190,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::set_boolean::<M>(c, vr, n, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetString(
                 c: Component,
                 vr: *const u32,
@@ -199,19 +199,19 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::no_such_type::<M, *const c_char>(c, Func::SetString, "String", vr, n, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut RawFmuState) -> c_int {
                 common::get_fmu_state::<M>(c, s)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: RawFmuState) -> c_int {
                 common::set_fmu_state::<M>(c, s)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut RawFmuState) -> c_int {
                 common::free_fmu_state::<M>(c, s)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: Component,
                 s: RawFmuState,
@@ -219,7 +219,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 common::serialized_size::<M>(c, s, size)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: Component,
                 s: RawFmuState,
@@ -228,7 +228,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 common::serialize::<M>(c, s, bytes, size)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: Component,
                 bytes: *const c_char,
@@ -237,7 +237,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 common::deserialize::<M>(c, bytes, size, s)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: Component,
                 _u: *const u32,
@@ -253,7 +253,7 @@ macro_rules! export_fmi2 {
                     "providesDirectionalDerivative is false",
                 )
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
                 c: Component,
                 _vr: *const u32,
@@ -267,7 +267,7 @@ macro_rules! export_fmi2 {
                     "canInterpolateInputs is false",
                 )
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
                 c: Component,
                 _vr: *const u32,
@@ -281,7 +281,7 @@ macro_rules! export_fmi2 {
                     "maxOutputDerivativeOrder is 0",
                 )
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2DoStep(
                 c: Component,
                 t: f64,
@@ -290,7 +290,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::do_step::<M>(c, t, h)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> c_int {
                 common::unsupported::<M>(
                     c,
@@ -298,7 +298,7 @@ macro_rules! export_fmi2 {
                     "fmi2DoStep never returns fmi2Pending",
                 )
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetStatus(
                 c: Component,
                 kind: c_int,
@@ -306,7 +306,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::get_status::<M>(c, Func::GetStatus, kind, v as *mut c_void)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetRealStatus(
                 c: Component,
                 kind: c_int,
@@ -314,7 +314,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::get_real_status::<M>(c, kind, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
                 c: Component,
                 kind: c_int,
@@ -322,7 +322,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::get_status::<M>(c, Func::GetIntegerStatus, kind, v as *mut c_void)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
                 c: Component,
                 kind: c_int,
@@ -330,7 +330,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::get_boolean_status::<M>(c, kind, v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetStringStatus(
                 c: Component,
                 kind: c_int,
@@ -340,24 +340,24 @@ macro_rules! export_fmi2 {
             }
 
             // Model Exchange (section 3.2)
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> c_int {
                 common::simple::<M>(c, Func::EnterEventMode, |i| i.enter_event_mode())
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2NewDiscreteStates(
                 c: Component,
                 info: *mut fmi2::EventInfo,
             ) -> c_int {
                 fmi2::new_discrete_states::<M>(c, info)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> c_int {
                 common::simple::<M>(c, Func::EnterContinuousTimeMode, |i| {
                     i.enter_continuous_time_mode()
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
                 c: Component,
                 _no_prior: c_int,
@@ -366,11 +366,11 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 fmi2::completed_integrator_step::<M>(c, enter_event_mode, terminate)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetTime(c: Component, t: f64) -> c_int {
                 common::set_time::<M>(c, t)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2SetContinuousStates(
                 c: Component,
                 x: *const f64,
@@ -378,7 +378,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 common::set_continuous_states::<M>(c, x, n)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetDerivatives(
                 c: Component,
                 dx: *mut f64,
@@ -386,7 +386,7 @@ macro_rules! export_fmi2 {
             ) -> c_int {
                 common::get_vector::<M>(c, Func::GetDerivatives, dx, n, |i, v| i.get_derivatives(v))
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetEventIndicators(
                 c: Component,
                 z: *mut f64,
@@ -396,7 +396,7 @@ macro_rules! export_fmi2 {
                     i.get_event_indicators(v)
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetContinuousStates(
                 c: Component,
                 x: *mut f64,
@@ -406,7 +406,7 @@ macro_rules! export_fmi2 {
                     i.get_continuous_states(v)
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
                 c: Component,
                 x: *mut f64,
@@ -417,5 +417,14 @@ macro_rules! export_fmi2 {
                 })
             }
         }
+    };
+    // the FMU's library: the functions under their C names
+    ($model:ty) => {
+        $crate::export_fmi2!(@exports $model, [no_mangle]);
+    };
+    // the same functions as plain Rust items, so that one program (the fuzz target) can link
+    // several FMUs' functions
+    ($model:ty, unmangled) => {
+        $crate::export_fmi2!(@exports $model, []);
     };
 }

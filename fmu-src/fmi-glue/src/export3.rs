@@ -8,8 +8,8 @@
 /// reason) for a [`Model`](crate::Model) type.
 #[macro_export]
 macro_rules! export_fmi3 {
-    (@none $func:expr, $name:ident, $type_name:literal, $ptr:ty) => {
-        #[no_mangle]
+    (@none [$($export:ident)?] $func:expr, $name:ident, $type_name:literal, $ptr:ty) => {
+        $(#[$export])?
         pub unsafe extern "C" fn $name(
             c: Component,
             vr: Vr,
@@ -20,7 +20,7 @@ macro_rules! export_fmi3 {
             fmi3::no_such_type::<M, _>(c, $func, $type_name, (vr, nvr), v as *const _)
         }
     };
-    ($model:ty) => {
+    (@exports $model:ty, [$($export:ident)?]) => {
         /// The exported FMI 3.0 functions (also callable from Rust, e.g. by the fuzz target).
         pub mod fmi3_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
@@ -109,11 +109,11 @@ macro_rules! export_fmi3 {
             const _: fmi3DoStepTYPE = fmi3DoStep;
             const _: fmi3ActivateModelPartitionTYPE = fmi3ActivateModelPartition;
 
-            #[no_mangle]
+            $(#[$export])?
             pub extern "C" fn fmi3GetVersion() -> *const c_char {
                 c"3.0".as_ptr()
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetDebugLogging(
                 c: Component,
                 on: fmi3Boolean,
@@ -122,7 +122,7 @@ macro_rules! export_fmi3 {
             ) -> fmi3Status {
                 fmi3::set_debug_logging::<M>(c, on, n, cats)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3InstantiateModelExchange(
                 name: fmi3String,
                 token: fmi3String,
@@ -135,7 +135,7 @@ macro_rules! export_fmi3 {
                 let me = Interface::ModelExchange;
                 fmi3::instantiate::<M>(me, name, token, logging_on, (0, 0), env, log)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 name: fmi3String,
                 token: fmi3String,
@@ -154,7 +154,7 @@ macro_rules! export_fmi3 {
                 let cs = Interface::CoSimulation;
                 fmi3::instantiate::<M>(cs, name, token, logging_on, options, env, log)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
                 _name: fmi3String,
                 _token: fmi3String,
@@ -169,11 +169,11 @@ macro_rules! export_fmi3 {
             ) -> Component {
                 fmi3::instantiate_scheduled_execution(env, log)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3FreeInstance(c: Component) {
                 instances::free_instance::<M>(c)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3EnterInitializationMode(
                 c: Component,
                 tol_defined: fmi3Boolean,
@@ -184,37 +184,37 @@ macro_rules! export_fmi3 {
             ) -> fmi3Status {
                 fmi3::enter_initialization_mode::<M>(c, (tol_defined, tol), start, (stop_defined, stop))
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3ExitInitializationMode(c: Component) -> fmi3Status {
                 common::simple::<M>(c, Func::ExitInitializationMode, |i| i.exit_initialization_mode())
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3EnterEventMode(c: Component) -> fmi3Status {
                 common::simple::<M>(c, Func::EnterEventMode, |i| i.enter_event_mode())
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3Terminate(c: Component) -> fmi3Status {
                 common::simple::<M>(c, Func::Terminate, |i| i.terminate())
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3Reset(c: Component) -> fmi3Status {
                 common::simple::<M>(c, Func::Reset, |i| i.reset())
             }
 
             // the types of this FMU's variables: Float64, Int32, Boolean
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetFloat64(
                 c: Component, vr: Vr, nvr: usize, v: *mut f64, nv: usize,
             ) -> fmi3Status {
                 fmi3::get::<M, f64>(c, Func::GetReal, (vr, nvr), (v, nv), |i, r, v| i.get_real(r, v))
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetFloat64(
                 c: Component, vr: Vr, nvr: usize, v: *const f64, nv: usize,
             ) -> fmi3Status {
                 fmi3::set::<M, f64>(c, Func::SetReal, (vr, nvr), (v, nv), |i, r, v| i.set_real(r, v))
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetInt32(
                 c: Component, vr: Vr, nvr: usize, v: *mut i32, nv: usize,
             ) -> fmi3Status {
@@ -222,7 +222,7 @@ macro_rules! export_fmi3 {
                     i.get_integer(r, v)
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetInt32(
                 c: Component, vr: Vr, nvr: usize, v: *const i32, nv: usize,
             ) -> fmi3Status {
@@ -230,7 +230,7 @@ macro_rules! export_fmi3 {
                     i.set_integer(r, v)
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetBoolean(
                 c: Component, vr: Vr, nvr: usize, v: *mut fmi3Boolean, nv: usize,
             ) -> fmi3Status {
@@ -238,7 +238,7 @@ macro_rules! export_fmi3 {
                     i.get_boolean(r, v)
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetBoolean(
                 c: Component, vr: Vr, nvr: usize, v: *const fmi3Boolean, nv: usize,
             ) -> fmi3Status {
@@ -248,32 +248,32 @@ macro_rules! export_fmi3 {
             }
 
             // types this FMU has no variables of: any value reference is refused
-            $crate::export_fmi3!(@none Func::GetFloat32, fmi3GetFloat32, "Float32", *mut f32);
-            $crate::export_fmi3!(@none Func::GetInt8, fmi3GetInt8, "Int8", *mut i8);
-            $crate::export_fmi3!(@none Func::GetUInt8, fmi3GetUInt8, "UInt8", *mut u8);
-            $crate::export_fmi3!(@none Func::GetInt16, fmi3GetInt16, "Int16", *mut i16);
-            $crate::export_fmi3!(@none Func::GetUInt16, fmi3GetUInt16, "UInt16", *mut u16);
-            $crate::export_fmi3!(@none Func::GetUInt32, fmi3GetUInt32, "UInt32", *mut u32);
-            $crate::export_fmi3!(@none Func::GetInt64, fmi3GetInt64, "Int64", *mut i64);
-            $crate::export_fmi3!(@none Func::GetUInt64, fmi3GetUInt64, "UInt64", *mut u64);
-            $crate::export_fmi3!(@none Func::GetString, fmi3GetString, "String", *mut fmi3String);
-            $crate::export_fmi3!(@none Func::SetFloat32, fmi3SetFloat32, "Float32", *const f32);
-            $crate::export_fmi3!(@none Func::SetInt8, fmi3SetInt8, "Int8", *const i8);
-            $crate::export_fmi3!(@none Func::SetUInt8, fmi3SetUInt8, "UInt8", *const u8);
-            $crate::export_fmi3!(@none Func::SetInt16, fmi3SetInt16, "Int16", *const i16);
-            $crate::export_fmi3!(@none Func::SetUInt16, fmi3SetUInt16, "UInt16", *const u16);
-            $crate::export_fmi3!(@none Func::SetUInt32, fmi3SetUInt32, "UInt32", *const u32);
-            $crate::export_fmi3!(@none Func::SetInt64, fmi3SetInt64, "Int64", *const i64);
-            $crate::export_fmi3!(@none Func::SetUInt64, fmi3SetUInt64, "UInt64", *const u64);
-            $crate::export_fmi3!(@none Func::SetString, fmi3SetString, "String", *const fmi3String);
-            #[no_mangle]
+            $crate::export_fmi3!(@none [$($export)?] Func::GetFloat32, fmi3GetFloat32, "Float32", *mut f32);
+            $crate::export_fmi3!(@none [$($export)?] Func::GetInt8, fmi3GetInt8, "Int8", *mut i8);
+            $crate::export_fmi3!(@none [$($export)?] Func::GetUInt8, fmi3GetUInt8, "UInt8", *mut u8);
+            $crate::export_fmi3!(@none [$($export)?] Func::GetInt16, fmi3GetInt16, "Int16", *mut i16);
+            $crate::export_fmi3!(@none [$($export)?] Func::GetUInt16, fmi3GetUInt16, "UInt16", *mut u16);
+            $crate::export_fmi3!(@none [$($export)?] Func::GetUInt32, fmi3GetUInt32, "UInt32", *mut u32);
+            $crate::export_fmi3!(@none [$($export)?] Func::GetInt64, fmi3GetInt64, "Int64", *mut i64);
+            $crate::export_fmi3!(@none [$($export)?] Func::GetUInt64, fmi3GetUInt64, "UInt64", *mut u64);
+            $crate::export_fmi3!(@none [$($export)?] Func::GetString, fmi3GetString, "String", *mut fmi3String);
+            $crate::export_fmi3!(@none [$($export)?] Func::SetFloat32, fmi3SetFloat32, "Float32", *const f32);
+            $crate::export_fmi3!(@none [$($export)?] Func::SetInt8, fmi3SetInt8, "Int8", *const i8);
+            $crate::export_fmi3!(@none [$($export)?] Func::SetUInt8, fmi3SetUInt8, "UInt8", *const u8);
+            $crate::export_fmi3!(@none [$($export)?] Func::SetInt16, fmi3SetInt16, "Int16", *const i16);
+            $crate::export_fmi3!(@none [$($export)?] Func::SetUInt16, fmi3SetUInt16, "UInt16", *const u16);
+            $crate::export_fmi3!(@none [$($export)?] Func::SetUInt32, fmi3SetUInt32, "UInt32", *const u32);
+            $crate::export_fmi3!(@none [$($export)?] Func::SetInt64, fmi3SetInt64, "Int64", *const i64);
+            $crate::export_fmi3!(@none [$($export)?] Func::SetUInt64, fmi3SetUInt64, "UInt64", *const u64);
+            $crate::export_fmi3!(@none [$($export)?] Func::SetString, fmi3SetString, "String", *const fmi3String);
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetBinary(
                 c: Component, vr: Vr, nvr: usize, sizes: *mut usize, v: *mut fmi3Binary, _nv: usize,
             ) -> fmi3Status {
                 let _ = sizes;
                 fmi3::no_such_type::<M, fmi3Binary>(c, Func::GetBinary, "Binary", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetBinary(
                 c: Component, vr: Vr, nvr: usize, sizes: *const usize, v: *const fmi3Binary,
                 _nv: usize,
@@ -281,62 +281,62 @@ macro_rules! export_fmi3 {
                 let _ = sizes;
                 fmi3::no_such_type::<M, fmi3Binary>(c, Func::SetBinary, "Binary", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetClock(
                 c: Component, vr: Vr, nvr: usize, v: *mut fmi3Clock,
             ) -> fmi3Status {
                 fmi3::no_such_type::<M, fmi3Clock>(c, Func::GetClock, "Clock", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetClock(
                 c: Component, vr: Vr, nvr: usize, v: *const fmi3Clock,
             ) -> fmi3Status {
                 fmi3::no_such_type::<M, fmi3Clock>(c, Func::SetClock, "Clock", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetIntervalDecimal(
                 c: Component, vr: Vr, nvr: usize, v: *mut f64, _q: *mut fmi3IntervalQualifier,
             ) -> fmi3Status {
                 fmi3::no_such_type::<M, f64>(c, Func::GetIntervalDecimal, "Clock", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetIntervalFraction(
                 c: Component, vr: Vr, nvr: usize, v: *mut u64, _r: *mut u64,
                 _q: *mut fmi3IntervalQualifier,
             ) -> fmi3Status {
                 fmi3::no_such_type::<M, u64>(c, Func::GetIntervalFraction, "Clock", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetShiftDecimal(
                 c: Component, vr: Vr, nvr: usize, v: *mut f64,
             ) -> fmi3Status {
                 fmi3::no_such_type::<M, f64>(c, Func::GetShiftDecimal, "Clock", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetShiftFraction(
                 c: Component, vr: Vr, nvr: usize, v: *mut u64, _r: *mut u64,
             ) -> fmi3Status {
                 fmi3::no_such_type::<M, u64>(c, Func::GetShiftFraction, "Clock", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetIntervalDecimal(
                 c: Component, vr: Vr, nvr: usize, v: *const f64,
             ) -> fmi3Status {
                 fmi3::no_such_type::<M, f64>(c, Func::SetIntervalDecimal, "Clock", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetIntervalFraction(
                 c: Component, vr: Vr, nvr: usize, v: *const u64, _r: *const u64,
             ) -> fmi3Status {
                 fmi3::no_such_type::<M, u64>(c, Func::SetIntervalFraction, "Clock", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetShiftDecimal(
                 c: Component, vr: Vr, nvr: usize, v: *const f64,
             ) -> fmi3Status {
                 fmi3::no_such_type::<M, f64>(c, Func::SetShiftDecimal, "Clock", (vr, nvr), v)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetShiftFraction(
                 c: Component, vr: Vr, nvr: usize, v: *const u64, _r: *const u64,
             ) -> fmi3Status {
@@ -344,13 +344,13 @@ macro_rules! export_fmi3 {
             }
 
             // capabilities this FMU does not declare: fmi3Error with the reason
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
                 c: Component, _vr: fmi3ValueReference, _n: *mut usize,
             ) -> fmi3Status {
                 common::unsupported::<M>(c, Func::GetNumberOfVariableDependencies, NO_DEPENDENCIES)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetVariableDependencies(
                 c: Component, _vr: fmi3ValueReference, _a: *mut usize,
                 _b: *mut fmi3ValueReference, _e: *mut usize, _k: *mut fmi3DependencyKind,
@@ -360,7 +360,7 @@ macro_rules! export_fmi3 {
             }
             const NO_DEPENDENCIES: &str =
                 "providesPerElementDependencies is false (this FMU has no array variables)";
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
                 c: Component, _u: Vr, _nu: usize, _k: Vr, _nk: usize, _s: *const f64,
                 _ns: usize, _d: *mut f64, _nd: usize,
@@ -368,7 +368,7 @@ macro_rules! export_fmi3 {
                 let why = "providesDirectionalDerivatives is false";
                 common::unsupported::<M>(c, Func::GetDirectionalDerivative, why)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetAdjointDerivative(
                 c: Component, _u: Vr, _nu: usize, _k: Vr, _nk: usize, _s: *const f64,
                 _ns: usize, _d: *mut f64, _nd: usize,
@@ -376,29 +376,29 @@ macro_rules! export_fmi3 {
                 let why = "providesAdjointDerivatives is false";
                 common::unsupported::<M>(c, Func::GetAdjointDerivative, why)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3EnterConfigurationMode(c: Component) -> fmi3Status {
                 let why = "this FMU has no structural parameters";
                 common::unsupported::<M>(c, Func::EnterConfigurationMode, why)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3ExitConfigurationMode(c: Component) -> fmi3Status {
                 let why = "this FMU has no structural parameters";
                 common::unsupported::<M>(c, Func::ExitConfigurationMode, why)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(c: Component) -> fmi3Status {
                 let why = "providesEvaluateDiscreteStates is false (no discrete states)";
                 common::unsupported::<M>(c, Func::EvaluateDiscreteStates, why)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3ActivateModelPartition(
                 c: Component, _clock: fmi3ValueReference, _t: f64,
             ) -> fmi3Status {
                 let why = "this FMU offers no Scheduled Execution";
                 common::unsupported::<M>(c, Func::ActivateModelPartition, why)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetOutputDerivatives(
                 c: Component, _vr: Vr, _nvr: usize, _orders: *const i32, _v: *mut f64,
                 _nv: usize,
@@ -409,31 +409,31 @@ macro_rules! export_fmi3 {
             }
 
             // FMU state (section 2.2.6.4)
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetFMUState(c: Component, s: *mut RawFmuState) -> fmi3Status {
                 common::get_fmu_state::<M>(c, s)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetFMUState(c: Component, s: RawFmuState) -> fmi3Status {
                 common::set_fmu_state::<M>(c, s)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3FreeFMUState(c: Component, s: *mut RawFmuState) -> fmi3Status {
                 common::free_fmu_state::<M>(c, s)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
                 c: Component, s: RawFmuState, size: *mut usize,
             ) -> fmi3Status {
                 common::serialized_size::<M>(c, s, size)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SerializeFMUState(
                 c: Component, s: RawFmuState, bytes: *mut u8, size: usize,
             ) -> fmi3Status {
                 common::serialize::<M>(c, s, bytes as *mut c_char, size)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3DeserializeFMUState(
                 c: Component, bytes: *const u8, size: usize, s: *mut RawFmuState,
             ) -> fmi3Status {
@@ -441,7 +441,7 @@ macro_rules! export_fmi3 {
             }
 
             // Event Mode (section 2.3.5)
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
                 c: Component,
                 need_update: *mut fmi3Boolean,
@@ -463,36 +463,36 @@ macro_rules! export_fmi3 {
             }
 
             // Model Exchange (section 3.2)
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Component) -> fmi3Status {
                 common::simple::<M>(c, Func::EnterContinuousTimeMode, |i| {
                     i.enter_continuous_time_mode()
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
                 c: Component, _no_prior: fmi3Boolean, enter_event_mode: *mut fmi3Boolean,
                 terminate: *mut fmi3Boolean,
             ) -> fmi3Status {
                 fmi3::completed_integrator_step::<M>(c, enter_event_mode, terminate)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetTime(c: Component, t: f64) -> fmi3Status {
                 common::set_time::<M>(c, t)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3SetContinuousStates(
                 c: Component, x: *const f64, n: usize,
             ) -> fmi3Status {
                 common::set_continuous_states::<M>(c, x, n)
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
                 c: Component, dx: *mut f64, n: usize,
             ) -> fmi3Status {
                 common::get_vector::<M>(c, Func::GetDerivatives, dx, n, |i, v| i.get_derivatives(v))
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetEventIndicators(
                 c: Component, z: *mut f64, n: usize,
             ) -> fmi3Status {
@@ -500,7 +500,7 @@ macro_rules! export_fmi3 {
                     i.get_event_indicators(v)
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetContinuousStates(
                 c: Component, x: *mut f64, n: usize,
             ) -> fmi3Status {
@@ -508,7 +508,7 @@ macro_rules! export_fmi3 {
                     i.get_continuous_states(v)
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
                 c: Component, x: *mut f64, n: usize,
             ) -> fmi3Status {
@@ -516,7 +516,7 @@ macro_rules! export_fmi3 {
                     i.get_nominals(v)
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
                 c: Component, n: *mut usize,
             ) -> fmi3Status {
@@ -524,7 +524,7 @@ macro_rules! export_fmi3 {
                     i.number_of_event_indicators()
                 })
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
                 c: Component, n: *mut usize,
             ) -> fmi3Status {
@@ -534,11 +534,11 @@ macro_rules! export_fmi3 {
             }
 
             // Co-Simulation (section 4.2)
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3EnterStepMode(c: Component) -> fmi3Status {
                 common::simple::<M>(c, Func::EnterStepMode, |i| i.enter_step_mode())
             }
-            #[no_mangle]
+            $(#[$export])?
             pub unsafe extern "C" fn fmi3DoStep(
                 c: Component,
                 t: f64,
@@ -558,5 +558,13 @@ macro_rules! export_fmi3 {
                 fmi3::do_step::<M>(c, t, h, out)
             }
         }
+    };
+    // the FMU's library: the functions under their C names
+    ($model:ty) => {
+        $crate::export_fmi3!(@exports $model, [no_mangle]);
+    };
+    // the same functions as plain Rust items (see export_fmi2!)
+    ($model:ty, unmangled) => {
+        $crate::export_fmi3!(@exports $model, []);
     };
 }

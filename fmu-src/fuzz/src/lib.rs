@@ -1,0 +1,69 @@
+//! The fuzz program of every FMU of the registry: each input byte string is read as a
+//! program of FMI calls on the FMU's exported functions, of either standard and interface
+//! (its first byte picks FMI 2.0 or FMI 3.0 and Co-Simulation or Model Exchange), in any
+//! order with any values: NULL pointers, wrong sizes, corrupted FMU-state buffers, forged
+//! Boolean bytes, made-up instance and FMU-state handles. It fails if a call crashes, if a
+//! call returns fmi2Fatal/fmi3Fatal (a caught panic: a bug), or if a successful step or
+//! derivative evaluation leaves a value that is not finite.
+//!
+//! - [`input`]: the input as a source of bytes and numbers;
+//! - [`op`]: the operations a program is made of, shared by both standards;
+//! - [`fmi2`], [`fmi3`]: each standard's functions and how it performs each operation;
+//! - [`session`]: the instance, its FMU states and its time, and the FMU-state operations
+//!   both standards perform alike.
+//!
+//! `FUZZ_FMU` names the FMU (its model identifier); the FMUs come from
+//! [`diffdrive_fmu::for_each_fmu!`], each with its functions exported unmangled into this
+//! program.
+
+pub mod fmi2;
+pub mod fmi3;
+pub mod input;
+pub mod op;
+pub mod session;
+
+use std::sync::OnceLock;
+
+macro_rules! fmus {
+    ($($id:ident: $binding:ty, $package:literal, [$($page:literal),*];)*) => {
+        $(
+            #[allow(non_snake_case)]
+            mod $id {
+                fmi_glue::export_fmi2!($binding, unmangled);
+                fmi_glue::export_fmi3!($binding, unmangled);
+            }
+        )*
+
+        /// The model identifiers of the FMUs this program can fuzz.
+        pub const NAMES: &[&str] = &[$(stringify!($id)),*];
+
+        /// Runs the program `data` on the FMU `name`.
+        fn run_on(name: &str, data: &[u8]) {
+            match name {
+                $(stringify!($id) => {
+                    let f2 = crate::fmi2_table!($id::fmi2_exports);
+                    let f3 = crate::fmi3_table!($id::fmi3_exports);
+                    if data.first().is_some_and(|b| b & 2 != 0) {
+                        fmi3::run::<$binding>(&f2, &f3, data)
+                    } else {
+                        fmi2::run::<$binding>(&f2, &f3, data)
+                    }
+                })*
+                _ => panic!("FUZZ_FMU={name:?} names no FMU; these are: {}", NAMES.join(", ")),
+            }
+        }
+    };
+}
+
+diffdrive_fmu::for_each_fmu!(fmus);
+
+/// Runs one input on the FMU named by `FUZZ_FMU`.
+pub fn run(data: &[u8]) {
+    static NAME: OnceLock<String> = OnceLock::new();
+    let name = NAME.get_or_init(|| {
+        std::env::var("FUZZ_FMU").unwrap_or_else(|_| {
+            panic!("set FUZZ_FMU to the FMU to fuzz, one of: {}", NAMES.join(", "))
+        })
+    });
+    run_on(name, data)
+}
