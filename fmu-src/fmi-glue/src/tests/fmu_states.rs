@@ -90,6 +90,11 @@ fn truncated_corrupted_or_foreign_buffers_are_refused() {
     let mut version = bytes.clone();
     version[8] = 9;
     assert!(refused(&version).contains("version 9"));
+    // a state of the previous release (format 4, every value an f64) says so
+    version[8] = 4;
+    let old = refused(&version);
+    assert!(old.contains("serialization version 4, this FMU reads 5"), "{old}");
+    assert!(old.contains("another release of this FMU"), "{old}");
     assert!(refused(b"PK\x03\x04 not a state at all, just some bytes").contains("header"));
     // every single-byte truncation and corruption is refused, never accepted or panicking
     for n in 0..bytes.len() {

@@ -1,6 +1,7 @@
 //! The glue's own tests, on the [`Dahlquist`] fixture: one file per behaviour they prove;
 //! here the helpers they share.
 
+mod calling_sequence;
 mod co_simulation;
 mod dahlquist;
 mod description;
