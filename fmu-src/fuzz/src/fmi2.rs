@@ -125,7 +125,7 @@ impl FmuStates for Fmi2 {
     ) -> i32 {
         unsafe { (self.fmi2DeSerializeFMUstate)(c, buf as *const c_char, n, s) }
     }
-    unsafe fn time(&self, c: *mut c_void) -> Option<f64> {
+    unsafe fn time(&self, c: *mut c_void, _time_vr: u32) -> Option<f64> {
         let mut last = 0.0;
         (unsafe { (self.fmi2GetRealStatus)(c, LAST_SUCCESSFUL_TIME, &mut last) } == 0)
             .then_some(last)
@@ -157,7 +157,7 @@ pub fn run<M: Model>(f: &Fmi2, f3: &Fmi3, data: &[u8]) {
     unsafe {
         let instantiate =
             || (f.fmi2Instantiate)(name.as_ptr(), kind, guid.as_ptr(), null(), &cb, 0, 0);
-        let mut s = Session { c: instantiate(), states: Vec::new(), t: 0.0 };
+        let mut s = Session { c: instantiate(), states: Vec::new(), t: 0.0, time_vr: n_vars };
         assert!(!s.c.is_null());
         for _ in 0..64 {
             if input.is_empty() {

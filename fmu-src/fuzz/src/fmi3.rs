@@ -128,8 +128,9 @@ impl FmuStates for Fmi3 {
     ) -> i32 {
         unsafe { (self.fmi3DeserializeFMUState)(c, buf, n, s) }
     }
-    unsafe fn time(&self, _c: *mut c_void) -> Option<f64> {
-        None // read through `time`'s value reference by the caller
+    unsafe fn time(&self, c: *mut c_void, time_vr: u32) -> Option<f64> {
+        let mut now = 0.0;
+        (unsafe { (self.fmi3GetFloat64)(c, &time_vr, 1, &mut now, 1) } == 0).then_some(now)
     }
 }
 
@@ -140,7 +141,6 @@ pub fn run<M: Model>(f2: &Fmi2, f: &Fmi3, data: &[u8]) {
     let token = CString::new(M::INFO.guid).unwrap();
     let name = CString::new("fuzz3").unwrap();
     let n_vars = M::VARIABLES.len() as u32;
-    let time = n_vars; // `time`'s value reference, after the model's variables
     let outputs: Vec<u32> = (0..n_vars)
         .filter(|vr| M::VARIABLES[*vr as usize].causality == Causality::Output)
         .collect();
@@ -173,7 +173,8 @@ pub fn run<M: Model>(f2: &Fmi2, f: &Fmi3, data: &[u8]) {
                 (f.fmi3InstantiateModelExchange)(n, t, null(), 0, logging, null_mut(), None)
             }
         };
-        let mut s = Session { c: instantiate(first >> 4 & 1), states: Vec::new(), t: 0.0 };
+        let mut s =
+            Session { c: instantiate(first >> 4 & 1), states: Vec::new(), t: 0.0, time_vr: n_vars };
         assert!(!s.c.is_null());
         for _ in 0..64 {
             if input.is_empty() {
@@ -181,12 +182,6 @@ pub fn run<M: Model>(f2: &Fmi2, f: &Fmi3, data: &[u8]) {
             }
             let op = Op::from_byte(input.byte());
             if s.fmu_state_op(f, op, &mut input) {
-                if op == Op::SetState {
-                    let mut now = 0.0;
-                    if (f.fmi3GetFloat64)(s.c, &time, 1, &mut now, 1) == 0 {
-                        s.t = now;
-                    }
-                }
                 continue;
             }
             let c = s.c;

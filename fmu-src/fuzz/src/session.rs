@@ -15,6 +15,8 @@ pub struct Session {
     pub c: *mut c_void,
     pub states: Vec<*mut c_void>,
     pub t: f64,
+    /// the value reference of `time` (FMI 3.0), after the model's variables
+    pub time_vr: u32,
 }
 
 /// The FMU-state functions of one standard, and how it reads the FMU's time back.
@@ -35,8 +37,9 @@ pub trait FmuStates {
         n: usize,
         s: *mut *mut c_void,
     ) -> i32;
-    /// The FMU's time after a restore, if it tells.
-    unsafe fn time(&self, c: *mut c_void) -> Option<f64>;
+    /// The FMU's time after a restore, if it tells (FMI 3.0 through `time`'s value
+    /// reference `time_vr`).
+    unsafe fn time(&self, c: *mut c_void, time_vr: u32) -> Option<f64>;
 }
 
 impl Session {
@@ -60,7 +63,7 @@ impl Session {
                         self.states.get(input.byte() as usize % (self.states.len() + 1))
                     {
                         check(api.set(c, *s));
-                        if let Some(t) = api.time(c) {
+                        if let Some(t) = api.time(c, self.time_vr) {
                             self.t = t;
                         }
                     } else {
