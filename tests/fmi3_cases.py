@@ -341,6 +341,47 @@ def case_unsupported_functions_say_why(lib):
         t.free()
 
 
+def case_evaluate_discrete_states_is_ignored_in_event_mode(lib):
+    """providesEvaluateDiscreteStates is false, so fmi3EvaluateDiscreteStates is ignored
+    (FMI 3.0.2 section 2.3.5): fmi3OK in Event Mode, of Model Exchange and of Co-Simulation
+    with eventModeUsed, and the instance goes on; outside Event Mode it is an illegal call."""
+    for kind, options in (("me", {}), ("cs", {"event_mode": True})):
+        s = Instance3(lib, kind, **options)
+        s.initialize()
+        assert s.f("fmi3EvaluateDiscreteStates") == OK, lib.text()
+        status, needed, terminate, *_ = s.update_discrete_states()
+        assert status == OK and not needed and not terminate, lib.text()
+        if kind == "me":
+            assert s.f("fmi3EnterContinuousTimeMode") == OK
+        else:
+            assert s.f("fmi3EnterStepMode") == OK
+        expect_error(lib, s.f("fmi3EvaluateDiscreteStates"), "not allowed in state")
+        s.free()
+
+
+def case_an_event_mode_state_is_refused_by_an_instance_without_event_mode(lib):
+    """A Co-Simulation state taken in Event Mode (eventModeUsed) restored into an instance
+    made with eventModeUsed = false, which never enters Event Mode: fmi3Error with the
+    reason, by handle (deserialized) alike; an instance with eventModeUsed takes it."""
+    events = Instance3(lib, "cs", event_mode=True)
+    events.initialize()
+    state, raw = events.save()
+    for event_mode, ok in ((False, False), (True, True)):
+        s = Instance3(lib, "cs", event_mode=event_mode)
+        s.initialize()
+        copy = C.c_void_p()
+        assert s.f("fmi3DeserializeFMUState", raw, len(raw), C.byref(copy)) == OK, lib.text()
+        if ok:
+            assert s.f("fmi3SetFMUState", copy) == OK, lib.text()
+            assert s.f("fmi3EnterStepMode") == OK, "it is in Event Mode"
+        else:
+            expect_error(lib, s.f("fmi3SetFMUState", copy), "never enters", "eventModeUsed")
+        assert s.f("fmi3Reset") == OK
+        s.free()
+    assert events.f("fmi3FreeFMUState", C.byref(state)) == OK
+    events.free()
+
+
 def parse_readme_tables():
     """{interface: {function: set of states}} from the README's FMI 3.0 tables."""
     text = README.read_text()

@@ -388,8 +388,9 @@ macro_rules! export_fmi3 {
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(c: Component) -> fmi3Status {
-                let why = "providesEvaluateDiscreteStates is false (no discrete states)";
-                common::unsupported::<M>(c, Func::EvaluateDiscreteStates, why)
+                common::simple::<M>(c, Func::EvaluateDiscreteStates, |i| {
+                    i.evaluate_discrete_states()
+                })
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi3ActivateModelPartition(

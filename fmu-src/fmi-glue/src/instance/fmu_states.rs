@@ -2,7 +2,7 @@
 //! section 2.2.6.4). The states live in the instance's [`StateStore`](crate::state_store).
 
 use super::{refused, FmuState, Instance};
-use crate::state::Func;
+use crate::state::{Func, Interface, State};
 use crate::state_store::Handle;
 use crate::status::Fault;
 use crate::Model;
@@ -48,6 +48,15 @@ impl<M: Model> Instance<M> {
                 "the FMU state was taken through {:?}, this instance is {:?}",
                 saved.standard, self.fmu.standard
             )));
+        }
+        // FMI 3.0 section 4.2.1: Co-Simulation has an Event Mode only with eventModeUsed
+        let co_simulation = self.fmu.interface == Interface::CoSimulation;
+        if saved.state == State::EventMode && co_simulation && !self.event_mode_used {
+            return Err(refused(
+                "the FMU state was taken in Event Mode, which this instance never enters \
+                 (eventModeUsed was false at instantiation)"
+                    .into(),
+            ));
         }
         self.fmu = saved.clone();
         self.event(|| format!("FMU state restored to t = {}", self.fmu.time));

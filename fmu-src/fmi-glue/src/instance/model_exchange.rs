@@ -66,6 +66,13 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// fmi3EvaluateDiscreteStates (FMI 3.0.2 section 2.3.5): with
+    /// `providesEvaluateDiscreteStates` false, the function is ignored: fmi3OK, nothing
+    /// changes (this glue's models have no discrete states to evaluate).
+    pub fn evaluate_discrete_states(&mut self) -> Result<(), Fault> {
+        self.require(Func::EvaluateDiscreteStates)
+    }
+
     /// fmi2EnterContinuousTimeMode.
     pub fn enter_continuous_time_mode(&mut self) -> Result<(), Fault> {
         self.require(Func::EnterContinuousTimeMode)?;

@@ -93,6 +93,39 @@ fn fmi3_co_simulation_event_mode_only_with_event_mode_used() {
     assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("eventModeUsed")));
 }
 
+/// A state taken in Co-Simulation's Event Mode cannot be restored into an instance made
+/// without eventModeUsed (it never enters Event Mode), by handle or by bytes; an instance
+/// with eventModeUsed takes it.
+#[test]
+fn fmi3_an_event_mode_state_is_refused_by_an_instance_without_event_mode() {
+    let mut events = initialized3(Interface::CoSimulation, (true, false));
+    let h = events.get_fmu_state(None).unwrap();
+    let bytes = serialized(&events, h);
+    let mut plain = initialized3(Interface::CoSimulation, (false, false));
+    let copy = plain.deserialize(&bytes, None).unwrap();
+    let r = plain.set_fmu_state(copy);
+    assert!(matches!(&r, Err(Fault::Refused(m)) if m.contains("never enters")), "{r:?}");
+    plain.enter_step_mode().unwrap_err();
+    let mut other = initialized3(Interface::CoSimulation, (true, false));
+    let copy = other.deserialize(&bytes, None).unwrap();
+    other.set_fmu_state(copy).unwrap();
+    assert_eq!(other.state(), State::EventMode);
+}
+
+/// fmi3EvaluateDiscreteStates with providesEvaluateDiscreteStates false is ignored in
+/// Event Mode (FMI 3.0.2 section 2.3.5): fmi3OK, and the instance goes on.
+#[test]
+fn fmi3_evaluate_discrete_states_is_ignored_in_event_mode() {
+    let mut i = initialized3(Interface::ModelExchange, (false, false));
+    assert_eq!(i.state(), State::EventMode);
+    i.evaluate_discrete_states().unwrap();
+    let mut e = EventInfo::default();
+    i.new_discrete_states(&mut e).unwrap();
+    i.enter_continuous_time_mode().unwrap();
+    let r = i.evaluate_discrete_states();
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("not allowed in state")));
+}
+
 /// The library exports both standards on one handle table: an instance refuses the
 /// other standard's functions, fmi2DoStep and fmi3DoStep (whose rules differ) included.
 #[test]
