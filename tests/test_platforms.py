@@ -172,9 +172,12 @@ def test_each_library_exports_exactly_the_fmi2_and_fmi3_functions_and_needs_only
     assert exports == wanted and len(exports) == 44 + 75, exports ^ wanted
 
 
-def probe_guid():
-    source = (ROOT / "tests" / "panic-probe" / "src" / "lib.rs").read_text()
-    return re.search(r'guid: "([^"]+)"', source).group(1).encode()
+def probe_guid(lib, cb, messages):
+    """The probe's GUID (its instantiation token, computed from its table), as the library
+    names it when it refuses another one."""
+    import ctypes as C
+    assert not lib.fmi2Instantiate(b"probe", CO_SIMULATION, b"?", None, C.byref(cb), 0, 0)
+    return re.search(rb"does not match this FMU's (\{[0-9a-f-]{36}\})", messages[-1][2]).group(1)
 
 
 @pytest.mark.parametrize("platform", list(PLATFORMS))
@@ -190,7 +193,8 @@ def test_a_panic_inside_the_library_is_fatal_and_the_process_lives_on(platform):
     logger = LOGGER(lambda env, name, status, cat, msg: messages.append((status, cat, msg)))
     cb = Callbacks()
     cb.logger = logger
-    c = lib.fmi2Instantiate(b"probe", CO_SIMULATION, probe_guid(), None, C.byref(cb), 0, 0)
+    guid = probe_guid(lib, cb, messages)
+    c = lib.fmi2Instantiate(b"probe", CO_SIMULATION, guid, None, C.byref(cb), 0, 0)
     assert c
     assert lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == OK
     assert lib.fmi2EnterInitializationMode(c) == OK
@@ -200,7 +204,7 @@ def test_a_panic_inside_the_library_is_fatal_and_the_process_lives_on(platform):
                             b"deliberate panic inside fmi2DoStep); the instance is unusable")
     assert lib.fmi2DoStep(c, 0.0, 0.1, 1) == ERROR, "fatal: only fmi2FreeInstance is left"
     lib.fmi2FreeInstance(c)
-    again = lib.fmi2Instantiate(b"again", CO_SIMULATION, probe_guid(), None, C.byref(cb), 0, 0)
+    again = lib.fmi2Instantiate(b"again", CO_SIMULATION, guid, None, C.byref(cb), 0, 0)
     assert again, "the library still serves new instances"
     lib.fmi2FreeInstance(again)
     assert lib.fmi2GetVersion() == b"2.0"

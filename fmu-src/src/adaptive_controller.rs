@@ -123,7 +123,6 @@ impl Model for AdaptivePathController {
     const INFO: ModelInfo = ModelInfo {
         model_name: "AdaptivePathController",
         model_identifier: "AdaptivePathController",
-        guid: "{c7d92a41-5e0b-4a8f-9c36-2b8e1f40d6a7}",
         description: "Two-layer adaptive path-following controller of a differential-drive \
                       robot (kinematic loop eq. 22, adaptive velocity loop eq. 32-33), digital",
         units: UNITS,

@@ -67,7 +67,6 @@ impl Model for DiffDrivePlant {
     const INFO: ModelInfo = ModelInfo {
         model_name: "DiffDrivePlant",
         model_identifier: "DiffDrivePlant",
-        guid: "{3b1f6c2e-8d4a-4f17-b5e9-07c2a9d4e851}",
         description: "Differential-drive mobile robot dynamics (Boltzmann-Hamel, eq. 12-16 \
                       with the corrected H), driven by the two wheel torques",
         units: UNITS,

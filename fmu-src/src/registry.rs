@@ -31,8 +31,10 @@ pub struct Fmu {
     pub package: &'static str,
     /// the model description written from the binding's table
     pub description: fn() -> ModelDescription,
-    /// the binding's GUID (FMI 3.0: instantiation token)
-    pub guid: &'static str,
+    /// the binding's instantiation token (FMI 2.0: GUID)
+    pub token: fn() -> &'static str,
+    /// the token's bits in the FMU's FMU-state handles
+    pub salt: usize,
     /// the binding's model identifier
     pub model_identifier: &'static str,
     /// its documentation pages in `modelDescription/docs/`, in order
@@ -46,7 +48,8 @@ macro_rules! table {
             identifier: stringify!($id),
             package: $package,
             description: fmi_glue::description::<$binding>,
-            guid: <$binding as Model>::INFO.guid,
+            token: fmi_glue::token::token::<$binding>,
+            salt: fmi_glue::state_store::salt::<$binding>(),
             model_identifier: <$binding as Model>::INFO.model_identifier,
             pages: &[$($page),*],
         },)*];
@@ -73,10 +76,10 @@ mod tests {
     /// tests run on each).
     #[test]
     fn the_fmus_fmu_state_handles_differ_in_their_guid_bits() {
-        use fmi_glue::state_store::salt;
         for (i, a) in FMUS.iter().enumerate() {
             for b in &FMUS[i + 1..] {
-                assert_ne!(salt(a.guid), salt(b.guid), "{} and {}", a.identifier, b.identifier);
+                assert_ne!(a.salt, b.salt, "{} and {}", a.identifier, b.identifier);
+                assert_ne!((a.token)(), (b.token)());
             }
         }
     }

@@ -144,7 +144,6 @@ impl Model for Robot {
     const INFO: ModelInfo = ModelInfo {
         model_name: "DiffDriveRobot",
         model_identifier: "DiffDriveRobot",
-        guid: "{8c4e1b7a-3f2d-4c59-9a61-d1f0b2e7c4a3}",
         description: "Differential-drive mobile robot (Boltzmann-Hamel dynamics) following a \
                       path under a two-layer adaptive controller that estimates its inertia",
         units: UNITS,
@@ -264,7 +263,10 @@ mod tests {
     }
 
     fn initialized() -> Instance<Robot> {
-        let mut i = Instance::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false).ok().unwrap();
+        let mut i =
+            Instance::new(Box::new(Silent), 1, Some(fmi_glue::token::token::<Robot>()), false)
+                .ok()
+                .unwrap();
         i.setup_experiment(None, 0.0, Some(20.0)).unwrap();
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
@@ -311,7 +313,7 @@ mod tests {
 
     #[test]
     fn foreign_guid_and_unknown_interface_types_are_refused() {
-        let guid = Some(Robot::INFO.guid);
+        let guid = Some(fmi_glue::token::token::<Robot>());
         assert!(Instance::<Robot>::new(Box::new(Silent), 2, guid, false).is_err());
         let err = Instance::<Robot>::new(Box::new(Silent), 1, Some("{x}"), false).err().unwrap();
         assert!(err.1.contains("does not match"));
@@ -350,7 +352,10 @@ mod tests {
         a.do_step(0.3, 0.7).unwrap();
         let expected = outputs(&mut a);
 
-        let mut b = Instance::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false).ok().unwrap();
+        let mut b =
+            Instance::new(Box::new(Silent), 1, Some(fmi_glue::token::token::<Robot>()), false)
+                .ok()
+                .unwrap();
         let restored = b.deserialize(&bytes, None).unwrap();
         b.set_fmu_state(restored).unwrap();
         assert_eq!(b.state(), State::StepComplete);
@@ -385,18 +390,28 @@ mod tests {
     #[test]
     fn only_a_step_the_model_cannot_take_sets_terminated() {
         use fmi_glue::instance::TERMINATED;
-        let mut i = Instance::<Robot>::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false)
-            .ok()
-            .unwrap();
+        let mut i = Instance::<Robot>::new(
+            Box::new(Silent),
+            1,
+            Some(fmi_glue::token::token::<Robot>()),
+            false,
+        )
+        .ok()
+        .unwrap();
         i.set_real(&[vr("h_max")], &[1e-9]).unwrap();
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
         assert!(matches!(i.do_step(0.0, 1e3), Err(Fault::Discard(m)) if m.contains("shorter")));
         assert_eq!(i.boolean_status(TERMINATED), Ok(false));
 
-        let mut i = Instance::<Robot>::new(Box::new(Silent), 1, Some(Robot::INFO.guid), false)
-            .ok()
-            .unwrap();
+        let mut i = Instance::<Robot>::new(
+            Box::new(Silent),
+            1,
+            Some(fmi_glue::token::token::<Robot>()),
+            false,
+        )
+        .ok()
+        .unwrap();
         let aim = [
             ("J", 1e6),
             ("k1", 1e-9),

@@ -183,7 +183,7 @@ pub mod testing {
 
     /// An instance of `M` at its start values, initialized, in continuous-time mode.
     pub fn continuous_time_instance<M: Model>() -> Instance<M> {
-        let guid = Some(M::INFO.guid);
+        let guid = Some(fmi_glue::token::token::<M>());
         let me = Interface::ModelExchange as i32;
         let mut i = Instance::new(Box::new(Silent), me, guid, false).ok().unwrap();
         i.enter_initialization_mode().unwrap();
@@ -194,7 +194,7 @@ pub mod testing {
     }
 
     fn co_simulation_instance<M: Model>() -> Instance<M> {
-        let guid = Some(M::INFO.guid);
+        let guid = Some(fmi_glue::token::token::<M>());
         let cs = Interface::CoSimulation as i32;
         let mut i = Instance::new(Box::new(Silent), cs, guid, false).ok().unwrap();
         i.enter_initialization_mode().unwrap();

@@ -33,6 +33,7 @@ pub mod state_store;
 pub mod status;
 #[cfg(test)]
 mod tests;
+pub mod token;
 pub mod values;
 pub mod variables;
 
@@ -57,11 +58,12 @@ pub struct StepFailure {
     pub retry: bool,
 }
 
-/// The static facts of a model that go into its description.
+/// The static facts of a model that go into its description (its instantiation token is
+/// computed from them and the table, [`token`]).
+#[derive(Clone, Copy)]
 pub struct ModelInfo {
     pub model_name: &'static str,
     pub model_identifier: &'static str,
-    pub guid: &'static str,
     pub description: &'static str,
     pub units: &'static [Unit],
     pub default_experiment: DefaultExperiment,
@@ -169,7 +171,7 @@ pub fn description<M: Model>() -> ModelDescription {
     ModelDescription {
         model_name: info.model_name,
         model_identifier: info.model_identifier,
-        guid: info.guid,
+        guid: token::token::<M>(),
         description: info.description,
         author: "DiffDriveRobot developers",
         version: env!("CARGO_PKG_VERSION"),

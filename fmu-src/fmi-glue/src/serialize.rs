@@ -86,7 +86,7 @@ fn read_value<M: Model>(r: &mut Reader, values: &mut M::Values, vr: usize) -> Re
 
 impl<M: Model> FmuState<M> {
     pub fn to_bytes(&self) -> Vec<u8> {
-        let guid = M::INFO.guid.as_bytes();
+        let guid = crate::token::token::<M>().as_bytes();
         let x = self.model.continuous_state();
         let n = settable::<M>().count();
         let mut b = Vec::with_capacity(64 + guid.len() + 8 * (n + x.len()));
@@ -151,7 +151,7 @@ impl<M: Model> FmuState<M> {
         }
         let guid_len = r.u32()? as usize;
         let guid = r.take(guid_len)?;
-        if guid != M::INFO.guid.as_bytes() {
+        if guid != crate::token::token::<M>().as_bytes() {
             return Err("the state belongs to another FMU (GUID differs)".into());
         }
         let interface = match r.take(1)?[0] {

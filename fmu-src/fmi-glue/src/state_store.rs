@@ -45,10 +45,10 @@ pub const MAX_LIVE: usize = 1 << 20;
 /// Counts the handles of this library (one per loaded FMU binary), across its instances.
 static COUNTER: AtomicUsize = AtomicUsize::new(0);
 
-/// The GUID's bits in a handle: tells this FMU's states from another's of this glue. A
-/// const fn: computed at compile time where it is used on the hot path.
-pub const fn salt(guid: &str) -> usize {
-    ((fnv1a(guid.as_bytes()) as usize) << SALT_SHIFT) & SALT_MASK
+/// The instantiation token's bits in a handle: tells this FMU's states from another's of
+/// this glue. A const fn: computed at compile time where it is used on the hot path.
+pub const fn salt<M: Model>() -> usize {
+    ((fnv1a(&crate::token::bytes::<M>()) as usize) << SALT_SHIFT) & SALT_MASK
 }
 
 impl Handle {
@@ -83,7 +83,7 @@ impl<M: Model> StateStore<M> {
                 "this instance holds {MAX_LIVE} FMU states: free some (FreeFMUstate)"
             ));
         }
-        let base = MARK | const { salt(M::INFO.guid) };
+        let base = MARK | const { salt::<M>() };
         let handle = loop {
             let n = COUNTER.fetch_add(1, Ordering::Relaxed).wrapping_add(1) & COUNTER_MASK;
             let h = Handle(NonZeroUsize::new(base | n).expect("MARK is not zero"));
@@ -124,7 +124,7 @@ impl<M: Model> StateStore<M> {
         let wide = usize::BITS == 64;
         let why = if a & MARK_MASK != MARK {
             "it is not an FMU state this FMU handed out (a foreign or corrupted pointer)"
-        } else if a & SALT_MASK != salt(M::INFO.guid) {
+        } else if a & SALT_MASK != salt::<M>() {
             if wide {
                 "it is an FMU state of another FMU"
             } else {

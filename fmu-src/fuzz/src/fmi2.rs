@@ -137,7 +137,7 @@ impl FmuStates for Fmi2 {
 pub fn run<M: Model>(f: &Fmi2, f3: &Fmi3, data: &[u8]) {
     let mut input = Input(data);
     input.byte(); // the standard's byte
-    let guid = CString::new(M::INFO.guid).unwrap();
+    let guid = CString::new(fmi_glue::token::token::<M>()).unwrap();
     let name = CString::new("fuzz").unwrap();
     let cb = CallbackFunctions {
         logger: None,

@@ -138,7 +138,7 @@ impl FmuStates for Fmi3 {
 /// (for [`Op::OtherStandard`]) `f2` hold.
 pub fn run<M: Model>(f2: &Fmi2, f: &Fmi3, data: &[u8]) {
     let mut input = Input(data);
-    let token = CString::new(M::INFO.guid).unwrap();
+    let token = CString::new(fmi_glue::token::token::<M>()).unwrap();
     let name = CString::new("fuzz3").unwrap();
     let n_vars = M::VARIABLES.len() as u32;
     let outputs: Vec<u32> = (0..n_vars)

@@ -15,7 +15,6 @@ impl Model for PanicProbe {
     const INFO: ModelInfo = ModelInfo {
         model_name: "PanicProbe",
         model_identifier: "PanicProbe",
-        guid: "{panic-probe-0000-4000-8000-000000000000}",
         description: "fmi2DoStep panics",
         units: &[],
         default_experiment: DefaultExperiment {

@@ -42,7 +42,7 @@ struct Entry<M: Model> {
 }
 
 const fn kind<M: Model>() -> u64 {
-    0xA11E_F0C0_0000_0000 ^ crate::state_store::salt(M::INFO.guid) as u64
+    0xA11E_F0C0_0000_0000 ^ crate::state_store::salt::<M>() as u64
 }
 
 /// fmi2Component values are handles, like FMU states: a table slot index, a serial number
@@ -250,7 +250,7 @@ mod tests {
 
     /// A Co-Simulation instance of the test model, without a logger.
     fn co_simulation_instance() -> Component {
-        let guid = CString::new(Dahlquist::INFO.guid).unwrap();
+        let guid = CString::new(crate::token::token::<Dahlquist>()).unwrap();
         let name = CString::new("test").unwrap();
         let cb = CallbackFunctions {
             logger: None,

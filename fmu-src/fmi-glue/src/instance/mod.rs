@@ -191,7 +191,7 @@ impl<M: Model> Instance<M> {
         token: Result<&str, &str>,
         logging_on: bool,
     ) -> Result<Self, (Box<dyn Log>, String)> {
-        let want = M::INFO.guid;
+        let want = crate::token::token::<M>();
         let what = match standard {
             Standard::Fmi2 => "GUID",
             Standard::Fmi3 => "instantiationToken",

@@ -59,7 +59,6 @@ impl Model for Dahlquist {
     const INFO: ModelInfo = ModelInfo {
         model_name: "Dahlquist",
         model_identifier: "Dahlquist",
-        guid: "{00000000-0000-4000-8000-00000000da11}",
         description: "x' = -k x",
         units: &[Unit { name: "1/s", base: BaseUnit { kg: 0, m: 0, s: -1, rad: 0 } }],
         default_experiment: DefaultExperiment {

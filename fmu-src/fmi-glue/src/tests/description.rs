@@ -37,7 +37,7 @@ fn a_model_without_states_offers_co_simulation_only() {
         }
     }
     assert!(description::<Constant>().model_exchange.is_none());
-    let guid = Some(Constant::INFO.guid);
+    let guid = Some(crate::token::token::<Constant>());
     let me = Instance::<Constant>::new(Box::new(Silent), 0, guid, false);
     assert!(me.err().unwrap().1.contains("offers Co-Simulation only"));
     assert!(Instance::<Constant>::new(Box::new(Silent), 1, guid, false).is_ok());

@@ -134,7 +134,7 @@ fn forged_states_with_a_valid_checksum_are_refused_at_deserialize() {
     let bytes = serialized(&i, h);
     // layout of serialize.rs: header, GUID, interface, standard, state, flags, time,
     // stop, tolerance, values
-    let flags = 8 + 4 + 8 + 4 + Dahlquist::INFO.guid.len() + 3;
+    let flags = 8 + 4 + 8 + 4 + crate::token::token::<Dahlquist>().len() + 3;
     let tolerance = flags + 1 + 8 + 8;
     let first_value = tolerance + 8 + 4;
     let forge = |at: usize, patch: &[u8]| {

@@ -23,7 +23,7 @@ pub fn vr(name: &str) -> u32 {
 }
 
 pub fn instance(interface: Interface) -> Instance<Dahlquist> {
-    let guid = Some(Dahlquist::INFO.guid);
+    let guid = Some(crate::token::token::<Dahlquist>());
     Instance::new(Box::new(Silent), interface as i32, guid, false).ok().unwrap()
 }
 
@@ -49,7 +49,7 @@ pub fn serialized(i: &Instance<Dahlquist>, h: Handle) -> Vec<u8> {
 }
 
 pub fn instance3(interface: Interface, options: (bool, bool)) -> Instance<Dahlquist> {
-    let token = Some(Dahlquist::INFO.guid);
+    let token = Some(crate::token::token::<Dahlquist>());
     Instance::new_fmi3(Box::new(Silent), interface, token, false, options).ok().unwrap()
 }
 
