@@ -382,6 +382,33 @@ def case_an_event_mode_state_is_refused_by_an_instance_without_event_mode(lib):
     events.free()
 
 
+def case_continuous_states_are_set_by_value_reference(lib):
+    """FMI 3.0.2 section 3.2.1 (Continuous-Time Mode: "Set continuous-time states x_c(t) |
+    fmi3SetFloat64, fmi3SetContinuousStates") and section 2.3.5 (Event Mode: states with
+    reinit false): fmi3SetFloat64 of a state changes the state vector; Co-Simulation
+    refuses it (an output there)."""
+    states = [d.variable.derivative for d in lib.md.derivatives]
+    s = Instance3(lib, "me")
+    s.initialize()
+    for mode in ("Event Mode", "Continuous-Time Mode"):
+        if mode == "Continuous-Time Mode":
+            s.to_continuous_time_mode()
+        x0 = s.vector("fmi3GetContinuousStates", lib.nx)
+        x = list(x0)
+        x[-1] += 1e-3
+        vr = vrs(states[-1].valueReference)
+        assert s.f("fmi3SetFloat64", vr, 1, doubles(x[-1]), 1) == OK, (mode, lib.text())
+        assert s.vector("fmi3GetContinuousStates", lib.nx) == x, mode
+        assert s.f("fmi3SetFloat64", vr, 1, doubles(x0[-1]), 1) == OK
+        assert s.vector("fmi3GetContinuousStates", lib.nx) == x0, mode
+    s.free()
+    cs = Instance3(lib)
+    cs.initialize()
+    expect_error(lib, cs.f("fmi3SetFloat64", vrs(states[0].valueReference), 1, doubles(0.5), 1),
+                 "cannot be set in state Step Mode")
+    cs.free()
+
+
 def parse_readme_tables():
     """{interface: {function: set of states}} from the README's FMI 3.0 tables."""
     text = README.read_text()

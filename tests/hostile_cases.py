@@ -675,6 +675,37 @@ def case_model_exchange_refuses_null_arrays_wrong_sizes_and_non_finite_states(li
     s.free()
 
 
+def case_continuous_states_are_set_by_value_reference_in_continuous_time_mode(lib):
+    """FMI 2.0.5 section 3.2.3, fmi2SetReal condition 5: in continuousTimeMode a
+    continuous-time state is set by its value reference, and the state vector and the
+    derivatives follow as after fmi2SetContinuousStates of the same vector; in eventMode
+    (not an input) and in Co-Simulation (an output there) it is refused."""
+    states = [d.variable.derivative for d in lib.md.derivatives]
+    s = Instance(lib, kind=MODEL_EXCHANGE)
+    s.initialize()
+    assert s.f("fmi2SetReal", vrs(states[0].valueReference), 1, reals(0.5)) == ERROR
+    assert "cannot be set in state eventMode" in lib.messages[-1][4], lib.messages[-1]
+    s.to_continuous_time_mode()
+    x0 = s.vector("fmi2GetContinuousStates", lib.nx)
+    for k, var in enumerate(states):
+        x = list(x0)
+        x[k] += 1e-3 * (k + 1)
+        assert s.f("fmi2SetReal", vrs(var.valueReference), 1, reals(x[k])) == OK, lib.text()
+        assert s.vector("fmi2GetContinuousStates", lib.nx) == x, var.name
+        by_reference = s.vector("fmi2GetDerivatives", lib.nx)
+        assert s.f("fmi2SetContinuousStates", (C.c_double * lib.nx)(*x), lib.nx) == OK
+        assert s.vector("fmi2GetDerivatives", lib.nx) == by_reference, var.name
+        assert s.f("fmi2SetContinuousStates", (C.c_double * lib.nx)(*x0), lib.nx) == OK
+    assert s.f("fmi2SetReal", vrs(states[0].valueReference), 1, reals(math.nan)) == ERROR
+    assert s.vector("fmi2GetContinuousStates", lib.nx) == x0, "a refused value changed nothing"
+    s.free()
+    cs = Instance(lib)
+    cs.initialize()
+    assert cs.f("fmi2SetReal", vrs(states[0].valueReference), 1, reals(0.5)) == ERROR
+    assert "cannot be set in state stepComplete" in lib.messages[-1][4], lib.messages[-1]
+    cs.free()
+
+
 def case_many_instances_stepped_from_threads_never_affect_each_other(lib):
     ref = Instance(lib, name=b"reference")
     ref.initialize()

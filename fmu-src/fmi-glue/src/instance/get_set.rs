@@ -4,7 +4,7 @@
 use model_description::Causality;
 
 use super::{refused, Instance};
-use crate::state::{Func, Standard};
+use crate::state::{Func, Interface, Standard, State};
 use crate::status::Fault;
 use crate::values::{string_position, ValueStore};
 use crate::variables::Variable;
@@ -153,7 +153,7 @@ impl<M: Model> Instance<M> {
     /// Checks that `vr` names a variable of `type_name` settable now.
     fn settable(&self, vr: u32, type_name: &str) -> Result<&'static Variable, Fault> {
         let v = self.variable(vr, type_name)?;
-        if !v.settable_in(self.fmu.state) {
+        if !v.settable_in(self.fmu.state) && !self.sets_a_state(vr) {
             return Err(refused(format!(
                 "{} ({:?}, {:?}) cannot be set in state {}",
                 v.name,
@@ -163,6 +163,43 @@ impl<M: Model> Instance<M> {
             )));
         }
         Ok(v)
+    }
+
+    /// Model Exchange: a continuous-time state may be set by its value reference in
+    /// continuous-time mode (FMI 2.0.5 section 3.2.3, fmi2SetReal condition 5; FMI 3.0.2
+    /// section 3.2.1) and, under FMI 3.0, in Event Mode (section 2.3.5: states with reinit
+    /// false).
+    fn sets_a_state(&self, vr: u32) -> bool {
+        let when = match self.fmu.state {
+            State::ContinuousTimeMode => true,
+            State::EventMode => self.fmu.standard == Standard::Fmi3,
+            _ => false,
+        };
+        when && self.fmu.interface == Interface::ModelExchange && self.state_vrs.contains(&vr)
+    }
+
+    /// The continuous states among `vrs` take their `values` into the model's state
+    /// vector, as fmi2SetContinuousStates would (the values were checked and stored).
+    fn set_states_by_reference(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fault> {
+        if self.fmu.interface == Interface::CoSimulation {
+            return Ok(()); // no state is settable there
+        }
+        let nx = self.state_vrs.len();
+        let mut x: Option<Vec<f64>> = None;
+        for (vr, value) in vrs.iter().zip(values) {
+            if let Some(k) = self.state_vrs.iter().position(|s| s == vr) {
+                let state = self.fmu.model.continuous_state();
+                let x = x.get_or_insert_with(|| state[..nx.min(state.len())].to_vec());
+                if let Some(slot) = x.get_mut(k) {
+                    *slot = *value;
+                }
+            }
+        }
+        if let Some(x) = x {
+            self.fmu.model.set_continuous_state(&x).map_err(refused)?;
+            self.fmu.dirty = true;
+        }
+        Ok(())
     }
 
     /// A Set of any type: every value reference settable now and every value within its
@@ -203,7 +240,8 @@ impl<M: Model> Instance<M> {
     /// fmi2SetReal: all values are checked before any is stored.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Fault> {
         let write = |s: &mut M::Values, vr: usize, x: f64| s.reals_mut()[vr] = x;
-        self.set_typed((Func::SetReal, "Real"), vrs, values, Variable::check_real, write)
+        self.set_typed((Func::SetReal, "Real"), vrs, values, Variable::check_real, write)?;
+        self.set_states_by_reference(vrs, values)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Fault> {

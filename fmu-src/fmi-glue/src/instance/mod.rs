@@ -132,6 +132,8 @@ pub struct Instance<M: Model> {
     real_runs: Box<[u32]>,
     /// value references of the continuous states' derivatives, in state order
     derivatives: Box<[u32]>,
+    /// value references of the continuous states, in state order
+    state_vrs: Box<[u32]>,
     /// value references of the event indicators
     indicators: Box<[u32]>,
     /// the FMU states handed out and not yet freed: dropped with the instance
@@ -215,6 +217,7 @@ impl<M: Model> Instance<M> {
             categories: if logging_on { ALL_CATEGORIES } else { 0 },
             real_runs: real_runs(M::VARIABLES),
             derivatives: states.iter().map(|(_, d)| *d).collect(),
+            state_vrs: states.iter().map(|(x, _)| *x).collect(),
             indicators: event_indicators(M::VARIABLES).into_boxed_slice(),
             states: StateStore::default(),
         })

@@ -96,3 +96,37 @@ fn fmi3_model_exchange_counts_states_and_event_indicators() {
     assert_eq!(i.number_of_continuous_states(), Ok(1));
     assert_eq!(i.number_of_event_indicators(), Ok(1));
 }
+
+/// A continuous-time state is set by its value reference in continuous-time mode (FMI 2.0.5
+/// section 3.2.3, fmi2SetReal condition 5) and, under FMI 3.0, in Event Mode (section
+/// 2.3.5): the state vector and the derivative follow; FMI 2.0's event mode and
+/// Co-Simulation (where x is an output) refuse it, a non-finite value is refused.
+#[test]
+fn a_continuous_state_is_set_by_its_value_reference_where_the_standard_allows() {
+    let state_of = |i: &mut Instance<Dahlquist>| {
+        let mut x = [0.0];
+        i.get_continuous_states(&mut x).unwrap();
+        x[0]
+    };
+    let mut i = initialized(Interface::ModelExchange);
+    let r = i.set_real(&[vr("x")], &[0.5]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("cannot be set in state eventMode")));
+    i.new_discrete_states(&mut EventInfo::default()).unwrap();
+    i.enter_continuous_time_mode().unwrap();
+    i.set_real(&[vr("x")], &[0.5]).unwrap();
+    assert_eq!(state_of(&mut i), 0.5);
+    assert_eq!(real(&mut i, "x"), 0.5);
+    assert_eq!(real(&mut i, "der(x)"), -0.5, "the derivative at the new state");
+    let r = i.set_real(&[vr("x")], &[f64::NAN]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("not a finite number")));
+    assert_eq!(state_of(&mut i), 0.5, "nothing changed");
+    let mut cs = initialized(Interface::CoSimulation);
+    let r = cs.set_real(&[vr("x")], &[0.5]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("cannot be set in state")));
+    let mut three = initialized3(Interface::ModelExchange, (false, false));
+    assert_eq!(three.state(), State::EventMode);
+    three.set_real(&[vr("x")], &[0.25]).unwrap();
+    let mut x = [0.0];
+    three.get_continuous_states(&mut x).unwrap();
+    assert_eq!(x, [0.25]);
+}
