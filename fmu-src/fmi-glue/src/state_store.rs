@@ -46,7 +46,7 @@ pub const MAX_LIVE: usize = 1 << 20;
 static COUNTER: AtomicUsize = AtomicUsize::new(0);
 
 /// The instantiation token's bits in a handle: tells this FMU's states from another's of
-/// this glue. A const fn: computed at compile time where it is used on the hot path.
+/// this glue. A const fn: evaluate it in a `const { }` block (it hashes the whole table).
 pub const fn salt<M: Model>() -> usize {
     ((fnv1a(&crate::token::bytes::<M>()) as usize) << SALT_SHIFT) & SALT_MASK
 }
@@ -124,7 +124,7 @@ impl<M: Model> StateStore<M> {
         let wide = usize::BITS == 64;
         let why = if a & MARK_MASK != MARK {
             "it is not an FMU state this FMU handed out (a foreign or corrupted pointer)"
-        } else if a & SALT_MASK != salt::<M>() {
+        } else if a & SALT_MASK != const { salt::<M>() } {
             if wide {
                 "it is an FMU state of another FMU"
             } else {

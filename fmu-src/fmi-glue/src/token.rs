@@ -129,7 +129,8 @@ pub const fn fingerprint(info: &ModelInfo, table: &[Variable], needs_step: bool)
     out
 }
 
-/// The fingerprint of `M`'s description, at compile time.
+/// The fingerprint of `M`'s description; evaluate it in a `const { }` block (it hashes the
+/// whole table).
 pub const fn bytes<M: Model>() -> [u8; 38] {
     fingerprint(&M::INFO, M::VARIABLES, M::NEEDS_COMPLETED_INTEGRATOR_STEP)
 }

@@ -186,7 +186,7 @@ pub fn register<M: Model>(
         Ok(inst) => {
             let entry = Box::into_raw(Box::new(Entry {
                 handle: AtomicUsize::new(0),
-                kind: kind::<M>(),
+                kind: const { kind::<M>() },
                 running: AtomicU8::new(0),
                 log,
                 standard,
