@@ -1,16 +1,19 @@
 //! Generic FMI 2.0 and FMI 3.0 glue, Co-Simulation and Model Exchange in one library (FMI
 //! 2.0.5 chapters 2-4, FMI 3.0.2 chapters 2-4). Knows nothing of robots: a model plugs in
-//! through [`Model`] and a table of [`Variable`]s, and one library exports both standards.
+//! through [`Model`] (its table of [`Variable`]s and its equations), and one library exports
+//! both standards.
 //!
+//! - [`variables`]: the table's rows (names, causality, units, start values, roles); value
+//!   references are positions in the table. [`values`]: the values by type, owned by the glue,
+//!   and the typed keys a model reads them by ([`lookup!`]). [`token`]: the GUID /
+//!   instantiation token, a fingerprint of the description.
 //! - [`state`]: the state machines of both interfaces and each function's mask of allowed
-//!   states, per standard.
-//! - [`variables`]: the one table of variables a model declares (names, causality, units,
-//!   start values and accessors); value references are positions in that table.
-//! - [`instance`]: the safe implementation of every FMI function; [`saved`]: the FMU
-//!   states an instance owns; [`serialize`]: their byte format.
-//! - [`abi`] (FMI 2.0) and [`abi3`] (FMI 3.0): what the `extern "C"` trampolines call:
-//!   pointer checks, panic guards and the importer's logger; all `unsafe` and raw pointers
-//!   live there.
+//!   states, per standard. [`status`]: the one error enum and its status.
+//! - [`instance`]: the safe implementation of every FMI function, one file per concern;
+//!   [`state_store`]: the FMU states an instance owns; [`serialize`]: their byte format.
+//! - [`abi`]: what the `extern "C"` trampolines call (pointer checks, panic guards, the
+//!   importer's logger, the handle table), a shared core and one module per standard; all
+//!   `unsafe` and raw pointers live there.
 //! - `export.rs`, `export3.rs`: the [`export_fmi2!`] and [`export_fmi3!`] macros that emit the
 //!   trampolines, checked against [`fmi2_types`] and [`fmi3_types`].
 //!
