@@ -1,7 +1,7 @@
 //! The one list of this project's FMUs. build-fmu builds, packs and documents each one,
 //! the fuzz target fuzzes each one, and the tests below tell their FMU-state handles apart;
 //! the tests of the built FMUs read the list build-fmu writes from it (`target/fmu/fmus.txt`).
-//! A new FMU is a binding module here, a crate in `fmus/` and one line in [`for_each_fmu!`].
+//! A new FMU is a binding module here, a crate in `fmus/` and one line in [`crate::for_each_fmu!`].
 
 use fmi_glue::Model;
 use model_description::ModelDescription;
@@ -43,7 +43,7 @@ pub struct Fmu {
 
 macro_rules! table {
     ($($id:ident: $binding:ty, $package:literal, [$($page:literal),*];)*) => {
-        /// Every FMU of [`for_each_fmu!`].
+        /// Every FMU of [`crate::for_each_fmu!`].
         pub const FMUS: &[Fmu] = &[$(Fmu {
             identifier: stringify!($id),
             package: $package,

@@ -51,7 +51,7 @@ pub unsafe fn array<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
     }
 }
 
-/// The `n` writable elements at `p` (the array argument `what`), as [`array`].
+/// The `n` writable elements at `p` (the array argument `what`), as [`array()`].
 ///
 /// # Safety
 /// `p` is NULL or holds `n` elements that nothing else reads or writes during `'a`.
