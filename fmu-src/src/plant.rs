@@ -1,5 +1,5 @@
 //! DiffDrivePlant: the robot's dynamics alone (eq. 5, 12-16) as an FMU, driven by the wheel
-//! torques as inputs; [`VARIABLES`] is the one declaration of its variables.
+//! torques as inputs; `VARIABLES` is the one declaration of its variables.
 
 use nalgebra::Vector2;
 

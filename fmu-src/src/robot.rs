@@ -1,6 +1,6 @@
-//! DiffDriveRobot: the closed loop of [`crate::model`] bound to the FMI glue. The table
-//! [`VARIABLES`] is the one declaration of the FMU's variables; the model description is
-//! written from it, and the model keeps every value in one array indexed by value reference.
+//! DiffDriveRobot: the closed loop of `diffdrive_model` bound to the FMI glue. The table
+//! `VARIABLES` is the one declaration of the FMU's variables; the model description is
+//! written from it, and the glue keeps the values, which the model reads by typed keys.
 
 use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
 use crate::shared::{PAPER_EXPERIMENT, UNITS};
