@@ -184,3 +184,88 @@ def test_our_checker_passes_the_archive_and_refuses_broken_copies_with_the_reaso
     (tmp_path / "junk.ssp").write_bytes(b"not a zip")
     code, text = check(tmp_path / "junk.ssp")
     assert code == 1 and "not an SSP archive" in text, text
+
+
+def test_an_archive_without_a_system_is_refused_as_the_schema_refuses_it(tmp_path):
+    """SSP 1.0 requires one ssd:System in a SystemStructureDescription."""
+    import re
+    no_system = rewrite(tmp_path, "no-system.ssp", lambda f: f.update({
+        "SystemStructure.ssd": re.sub(rb"<ssd:System .*</ssd:System>", b"",
+                                      f["SystemStructure.ssd"], flags=re.S)}))
+    code, text = check(no_system)
+    assert code == 1, text
+    assert "ssd:SystemStructureDescription needs 1 ssd:System, it has 0" in text, text
+
+
+def test_an_entry_that_inflates_past_the_bound_is_refused_unread(tmp_path):
+    """A zip bomb: 300 MB of SystemStructure.ssd in a 0.3 MB archive is refused at once by
+    its size, with the reason, and nothing is inflated."""
+    import time
+    bomb = tmp_path / "bomb.ssp"
+    with zipfile.ZipFile(bomb, "w", zipfile.ZIP_DEFLATED) as z:
+        with z.open("SystemStructure.ssd", "w", force_zip64=True) as out:
+            chunk = b" " * (1 << 20)
+            for _ in range(300):
+                out.write(chunk)
+    assert bomb.stat().st_size < 1 << 20
+    start = time.perf_counter()
+    code, text = check(bomb)
+    assert code == 1 and "SystemStructure.ssd says it inflates to 300 MB" in text, text
+    assert "refused unread" in text and time.perf_counter() - start < 10
+
+
+# the elements the checker reads, and so checks against the schemas' rules
+CHECKED = {"ssd:SystemStructureDescription", "ssd:System", "ssd:Elements", "ssd:Component",
+           "ssd:Connectors", "ssd:Connector", "ssd:Connections", "ssd:Connection",
+           "ssd:ParameterBindings", "ssd:ParameterBinding", "ssd:Units", "ssc:Unit",
+           "ssc:BaseUnit", "ssd:DefaultExperiment", "ssd:Annotations", "ssc:Annotation",
+           "ssv:ParameterSet", "ssv:Parameters", "ssv:Parameter", "ssv:Real", "ssc:Real"}
+
+
+def mutations(text):
+    """Each element the checker reads dropped, then duplicated, and each of its attributes
+    dropped: (what, the mutated text)."""
+    import xml.dom.minidom as dom
+    for path in range(len(list(dom.parseString(text).getElementsByTagName("*")))):
+        for kind in ("drop", "duplicate", "attributes"):
+            doc = dom.parseString(text)
+            node = list(doc.getElementsByTagName("*"))[path]
+            if node.tagName not in CHECKED:
+                break
+            if kind == "drop" and node.parentNode is not doc:
+                node.parentNode.removeChild(node)
+                yield f"{node.tagName} #{path} dropped", doc.toxml()
+            elif kind == "duplicate" and node.parentNode is not doc:
+                node.parentNode.insertBefore(node.cloneNode(True), node)
+                yield f"{node.tagName} #{path} duplicated", doc.toxml()
+            elif kind == "attributes":
+                for name in list(node.attributes.keys()):
+                    if name.startswith("xmlns"):
+                        continue
+                    doc = dom.parseString(text)
+                    node = list(doc.getElementsByTagName("*"))[path]
+                    node.removeAttribute(name)
+                    yield f"{node.tagName} #{path} without {name}", doc.toxml()
+
+
+def test_every_mutation_the_schema_refuses_the_checker_refuses_too(tmp_path):
+    """Mutated copies of the shipped system description and of a parameter set: wherever
+    xmlschema against the SSP 1.0 XSDs refuses the file, our checker reports a problem."""
+    import pyssp_standard
+    import xmlschema
+
+    schemas = pathlib.Path(pyssp_standard.__file__).parent / "resources"
+    for file, xsd in (("SystemStructure.ssd", "SystemStructureDescription.xsd"),
+                      ("resources/plant-c005.ssv", "SystemStructureParameterValues.xsd")):
+        schema = xmlschema.XMLSchema(str(schemas / xsd))
+        text = archive().read(file).decode()
+        refused = 0
+        for what, mutated in mutations(text):
+            if schema.is_valid(io.StringIO(mutated)):
+                continue
+            refused += 1
+            path = rewrite(tmp_path, "mutated.ssp", lambda f: f.update({file: mutated.encode()}))
+            code, out = check(path)
+            assert code == 1, (file, what, out)
+        print(file, "mutations refused by the schema:", refused)
+        assert refused > 20, (file, refused)
