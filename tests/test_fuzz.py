@@ -2,8 +2,9 @@
 registry (FUZZ_FMU names it) for a bounded time from the FMU's checked-in seed corpus
 (fmu-src/fuzz/seeds/<FMU>.tar.gz), through the FMI 2.0 and the FMI 3.0 functions: no crash,
 no fmi2Fatal or fmi3Fatal, no non-finite value after an OK status, no leak, no call over
-10 s. Prints libFuzzer's executions and coverage, which the README reports. FUZZ_SECONDS sets
-the time per FMU."""
+10 s; and the SSP checker's target (`build-fmu --check-ssp`) from its seeds
+(fmu-src/fuzz/seeds/ssp.tar.gz): every archive answered, no crash or panic. Prints libFuzzer's
+executions and coverage, which the README reports. FUZZ_SECONDS sets the time per target."""
 import os
 import pathlib
 import re
@@ -30,7 +31,7 @@ def fuzz_build():
 def test_every_fmu_has_a_fuzz_target_and_a_seed_corpus(fuzz_build, tmp_path):
     targets = subprocess.run(["cargo", "fuzz", "list"], cwd=SRC, env=ENV, capture_output=True,
                              text=True, check=True).stdout.split()
-    assert targets == ["fmus"]
+    assert targets == ["fmus", "ssp"]
     # the target names the FMUs it fuzzes when FUZZ_FMU names none of them
     (tmp_path / "corpus").mkdir()
     proc = subprocess.run(["cargo", "fuzz", "run", "fmus", str(tmp_path / "corpus"), "--",
@@ -47,19 +48,32 @@ def test_every_fmu_has_a_fuzz_target_and_a_seed_corpus(fuzz_build, tmp_path):
 
 @pytest.mark.parametrize("name", NAMES)
 def test_fuzzing_finds_no_crash_fatal_or_non_finite_value_in(name, fuzz_build, tmp_path):
+    runs, seeded, cov = run_target("fmus", SEEDS / f"{name}.tar.gz", tmp_path,
+                                   dict(ENV, FUZZ_FMU=name))
+    print(f"{name}: {runs} executions in {SECONDS} s from {seeded} seeds, "
+          f"{cov[0]} coverage edges, {cov[1]} features")
+    assert runs > 50 * SECONDS, f"only {runs} executions"
+
+def run_target(target, seeds, tmp_path, env):
+    """libFuzzer's (executions, seeds, edges, features) of `target` run from `seeds`."""
     corpus = tmp_path / "corpus"
-    with tarfile.open(SEEDS / f"{name}.tar.gz") as seeds:
-        seeds.extractall(corpus, filter="data")
+    with tarfile.open(seeds) as archive:
+        archive.extractall(corpus, filter="data")
     seeded = len(list(corpus.iterdir()))
     proc = subprocess.run(
-        ["cargo", "fuzz", "run", "fmus", str(corpus), "--", f"-max_total_time={SECONDS}",
-         "-timeout=10", "-print_final_stats=1", f"-artifact_prefix={tmp_path}/"],
-        cwd=SRC, env=dict(ENV, FUZZ_FMU=name), capture_output=True, text=True,
-        timeout=SECONDS + 600)
+        ["cargo", "fuzz", "run", target, str(corpus), "--", f"-max_total_time={SECONDS}",
+         "-timeout=10", "-rss_limit_mb=4096", "-print_final_stats=1",
+         f"-artifact_prefix={tmp_path}/"],
+        cwd=SRC, env=env, capture_output=True, text=True, timeout=SECONDS + 600)
     log = proc.stderr
     assert proc.returncode == 0, log[-4000:]
     runs = int(re.search(r"stat::number_of_executed_units: (\d+)", log).group(1))
     cov = re.findall(r"cov: (\d+) ft: (\d+)", log)[-1]
-    print(f"{name}: {runs} executions in {SECONDS} s from {seeded} seeds, "
-          f"{cov[0]} coverage edges, {cov[1]} features")
-    assert runs > 50 * SECONDS, f"only {runs} executions"
+    return runs, seeded, cov
+
+
+def test_fuzzing_the_ssp_checker_finds_no_crash_or_panic(fuzz_build, tmp_path):
+    runs, seeded, cov = run_target("ssp", SEEDS / "ssp.tar.gz", tmp_path, ENV)
+    print(f"ssp: {runs} executions in {SECONDS} s from {seeded} seeds, {cov[0]} coverage "
+          f"edges, {cov[1]} features")
+    assert runs > 5 * SECONDS, f"only {runs} executions"

@@ -19,13 +19,13 @@
 //! project's `.venv`), `_in.csv` for the FMUs with inputs, and a README.
 
 mod platforms;
-mod ssp;
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+use build_fmu::ssp;
 use diffdrive_fmu::registry::{Fmu, FMUS};
 use model_description::{Causality, Fmi, ModelDescription};
 use platforms::{Platform, CROSS, HOST};
@@ -38,48 +38,16 @@ fn workspace_root() -> PathBuf {
     root.canonicalize().unwrap_or(root)
 }
 
-/// The plant + controller system of the co-simulation examples, `target/fmu/DiffDriveSystem.ssp`:
-/// its components (names and model identifiers of [`FMUS`]), the master's step, and the
-/// variants: the paper's Section 5 start and one robustness case.
-const SYSTEM: (&str, &str, [(&str, &str); 2], f64) = (
-    "DiffDriveSystem",
-    "DiffDrivePlant and AdaptivePathController coupled at a fixed step",
-    [("plant", "DiffDrivePlant"), ("controller", "AdaptivePathController")],
-    1e-3,
-);
-const VARIANTS: [ssp::Variant; 2] = [
-    ssp::Variant {
-        file: "SystemStructure.ssd",
-        set: "paper",
-        description: "the paper's Section 5 start",
-        overrides: &[],
-    },
-    ssp::Variant {
-        file: "OffsetCentreOfMass.ssd",
-        set: "c005",
-        description: "the centre of mass 0.05 m ahead of the axle",
-        overrides: &[("plant", "c", 0.05)],
-    },
-];
-
-/// Writes and checks `target/fmu/<SYSTEM>.ssp` from the FMUs just built.
+/// Writes and checks `target/fmu/<system>.ssp` from the FMUs just built.
 fn build_system(root: &Path) -> Result<PathBuf> {
-    let (name, description, components, step_size) = SYSTEM;
     let out = root.join("target").join("fmu");
-    let mut mds = Vec::new();
-    let mut fmus = Vec::new();
-    for (_, identifier) in components {
-        let fmu = FMUS.iter().find(|f| (f.description)().model_identifier == identifier);
-        let fmu = fmu.ok_or(format!("{name}: no FMU {identifier} in the registry"))?;
-        mds.push((fmu.description)());
+    let read = |identifier: &str| {
         let path = out.join(format!("{identifier}.fmu"));
-        fmus.push(fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?);
-    }
-    let components =
-        components.iter().zip(&mds).map(|((name, _), md)| ssp::Component { name, md }).collect();
-    let system = ssp::System { name, description, components, step_size, variants: &VARIANTS };
-    let archive = ssp::pack(&ssp::files(&system, &fmus)?)?;
+        fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    let archive = ssp::system::archive(&read)?;
     let problems = ssp::check(&archive);
+    let name = ssp::system::NAME;
     if !problems.is_empty() {
         return Err(format!("{name}.ssp has problems:\n  {}", problems.join("\n  ")));
     }

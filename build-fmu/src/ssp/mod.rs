@@ -13,6 +13,7 @@
 //! [`model_description::xml`], the checkers' one XML reader).
 
 mod check;
+pub mod system;
 mod write;
 
 pub use check::check;
@@ -20,7 +21,7 @@ pub use write::{files, pack};
 
 use model_description::ModelDescription;
 
-type Result<T> = std::result::Result<T, String>;
+pub type Result<T> = std::result::Result<T, String>;
 
 /// A component: its name in the system and the model description of its FMU.
 pub struct Component<'a> {

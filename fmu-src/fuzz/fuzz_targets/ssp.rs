@@ -1,0 +1,5 @@
+//! The fuzz target of the SSP checker: `cargo fuzz run ssp`; the program is the crate's
+//! (`src/ssp.rs`).
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| diffdrive_fmu_fuzz::ssp::run(data));
