@@ -5,6 +5,7 @@ message the importer's logger receives, and how the instance goes on: under FMI 
 fmi3Error enters Terminated (section 2.3.1), from which fmi3Reset and fmi3SetFMUState
 recover."""
 import ctypes as C
+import json
 import math
 import pathlib
 import re
@@ -15,7 +16,7 @@ from fmi3_raw import (DISCARD, ERROR, OK, SIGNATURES3, WARNING, Instance3, Libra
                       doubles, vrs)
 
 NULL = None
-README = pathlib.Path(__file__).resolve().parent.parent / "README.md"
+TABLES = pathlib.Path(__file__).resolve().parent.parent / "target/fmu/calling-sequence.json"
 
 
 def expect_error(lib, status, *fragments):
@@ -409,21 +410,12 @@ def case_continuous_states_are_set_by_value_reference(lib):
     cs.free()
 
 
-def parse_readme_tables():
-    """{interface: {function: set of states}} from the README's FMI 3.0 tables."""
-    text = README.read_text()
-    tables = {}
-    for block in re.findall(r"(\| function \|[^\n]*\n\|---[^\n]*\n(?:\| fmi3[^\n]*\n)+)", text):
-        lines = block.strip().splitlines()
-        states = [c.strip() for c in lines[0].strip("|").split("|")][1:]
-        rows = {}
-        for line in lines[2:]:
-            cells = [c.strip() for c in line.strip("|").split("|")]
-            rows[cells[0]] = {st for st, c in zip(states, cells[1:]) if c == "x"}
-        kind = "me" if "Continuous-Time Mode" in states else "cs"
-        tables[kind] = (states, rows)
-    assert set(tables) == {"cs", "me"}, tables.keys()
-    return tables
+def calling_sequence_tables():
+    """{"cs"|"me": (states, {function: set of states})}: the glue's FMI 3.0 calling-sequence
+    tables, as build-fmu writes them from its masks (target/fmu/calling-sequence.json)."""
+    tables = json.loads(TABLES.read_text())["fmi3"]
+    return {kind: (t["states"], {f: set(s) for f, s in t["functions"].items()})
+            for kind, t in (("cs", tables["CoSimulation"]), ("me", tables["ModelExchange"]))}
 
 
 def drive(lib, kind, state, x0):
@@ -490,7 +482,7 @@ def _buffer(ctype):
 
 
 def check_table(lib, kind):
-    states, rows = parse_readme_tables()[kind]
+    states, rows = calling_sequence_tables()[kind]
     x0 = []
     if kind == "me":
         s = drive(lib, "me", "Event Mode", None)

@@ -475,20 +475,16 @@ def case_messages_name_the_instance_and_escape_percent_signs(lib):
     lib.dll.fmi2FreeInstance(c)
 
 
-def parse_readme_tables():
-    """The README's calling-sequence tables: {first state column set: {function: states}},
-    in the order they appear (Co-Simulation, then Model Exchange)."""
+def calling_sequence_tables():
+    """The glue's FMI 2.0 calling-sequence tables, as build-fmu writes them from its masks
+    (target/fmu/calling-sequence.json): [Co-Simulation, Model Exchange], each
+    {function: set of states}."""
+    import json
     import pathlib
-    text = (pathlib.Path(__file__).resolve().parent.parent / "README.md").read_text()
-    tables, states = [], None
-    for line in text.splitlines():
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        if line.startswith("| function |"):
-            states = cells[1:]
-            tables.append({})
-        elif line.startswith("| fmi2") and states and len(cells) == len(states) + 1:
-            tables[-1][cells[0]] = {st for st, x in zip(states, cells[1:]) if x == "x"}
-    return tables
+    path = pathlib.Path(__file__).resolve().parent.parent / "target/fmu/calling-sequence.json"
+    tables = json.loads(path.read_text())["fmi2"]
+    return [{f: set(states) for f, states in tables[i]["functions"].items()}
+            for i in ("CoSimulation", "ModelExchange")]
 
 
 def drive_to(lib, state, kind=CO_SIMULATION):
@@ -584,7 +580,7 @@ def valid_call(s, name):
 
 
 def case_every_function_in_every_state_follows_the_table(lib):
-    table = parse_readme_tables()[0]
+    table = calling_sequence_tables()[0]
     assert len(table) == 31
     for state in ("instantiated", "initializationMode", "stepComplete", "stepFailed",
                   "terminated", "error"):
@@ -607,11 +603,11 @@ def case_every_function_in_every_state_follows_the_table(lib):
 
 
 def case_every_model_exchange_function_in_every_state_follows_the_table(lib):
-    """Section 3.2.3's table, from the README; Co-Simulation functions are refused on a Model
+    """Section 3.2.3's table, as the glue's masks give it; Co-Simulation functions are refused on a Model
     Exchange instance in every state."""
-    table = parse_readme_tables()[1]
+    table = calling_sequence_tables()[1]
     assert len(table) == 32
-    co_simulation_only = set(parse_readme_tables()[0]) - set(table)
+    co_simulation_only = set(calling_sequence_tables()[0]) - set(table)
     assert "fmi2DoStep" in co_simulation_only and len(co_simulation_only) == 9
     for state in ("instantiated", "initializationMode", "eventMode", "continuousTimeMode",
                   "terminated", "error"):
@@ -634,7 +630,7 @@ def case_every_model_exchange_function_in_every_state_follows_the_table(lib):
             s.free()
     # and the Model Exchange functions on a Co-Simulation instance
     s = drive_to(lib, "stepComplete")
-    for name in set(table) - set(parse_readme_tables()[0]):
+    for name in set(table) - set(calling_sequence_tables()[0]):
         assert valid_call(s, name) == ERROR, name
         assert "a ModelExchange function" in lib.messages[-1][4], (name, lib.messages[-1])
     assert s.step(0.0, 0.01) == OK

@@ -275,6 +275,26 @@ fn pages(root: &Path, fmu: &Fmu) -> Result<String> {
     Ok(fmu.pages.iter().map(read).collect::<Result<Vec<_>>>()?.concat())
 }
 
+/// The calling-sequence tables of the glue's masks: `calling-sequence.json` for the tests of
+/// the built FMUs, `calling-sequence.md` for the book (`scripts/docs` includes it).
+fn write_calling_sequence(out: &Path) -> Result<()> {
+    use fmi_glue::state::{table_markdown, tables_json, Interface, Standard};
+    let mut md = String::new();
+    for (standard, title) in [(Standard::Fmi2, "FMI 2.0"), (Standard::Fmi3, "FMI 3.0")] {
+        for (interface, name) in [
+            (Interface::CoSimulation, "Co-Simulation"),
+            (Interface::ModelExchange, "Model Exchange"),
+        ] {
+            md += &format!("### {title} {name}\n\n{}\n", table_markdown(interface, standard));
+        }
+    }
+    for (file, text) in [("calling-sequence.json", tables_json()), ("calling-sequence.md", md)] {
+        let path = out.join(file);
+        fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
+}
+
 fn run(options: &Options) -> Result<Vec<PathBuf>> {
     let root = workspace_root();
     let mut platforms = vec![&HOST];
@@ -295,6 +315,7 @@ fn run(options: &Options) -> Result<Vec<PathBuf>> {
     let list = root.join("target").join("fmu").join("fmus.txt");
     fs::write(&list, names.join("\n") + "\n").map_err(|e| format!("{}: {e}", list.display()))?;
     built.push(build_system(&root)?);
+    write_calling_sequence(&root.join("target").join("fmu"))?;
     if options.platform_tests {
         for platform in &platforms {
             platform_tests(&root, platform)?;

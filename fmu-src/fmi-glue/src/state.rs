@@ -405,6 +405,38 @@ pub fn table_markdown(interface: Interface, standard: Standard) -> String {
     t
 }
 
+/// Every calling-sequence table as JSON, for the tests of the built FMUs:
+/// `{"fmi2": {"CoSimulation": {"states": [...], "functions": {"fmi2X": [states]}}, ...}}`,
+/// the states and functions in table order.
+pub fn tables_json() -> String {
+    let quoted = |names: &mut dyn Iterator<Item = &str>| {
+        names.map(|n| format!("\"{n}\"")).collect::<Vec<_>>().join(", ")
+    };
+    let mut standards = Vec::new();
+    for (standard, key) in [(Standard::Fmi2, "fmi2"), (Standard::Fmi3, "fmi3")] {
+        let mut interfaces = Vec::new();
+        for (interface, name) in
+            [(Interface::CoSimulation, "CoSimulation"), (Interface::ModelExchange, "ModelExchange")]
+        {
+            let states = quoted(&mut State::of(interface, standard).map(|s| s.name(standard)));
+            let functions: Vec<String> = functions_of(interface, standard)
+                .map(|f| {
+                    let allowed = State::of(interface, standard)
+                        .filter(|s| f.allows(standard, *s))
+                        .map(|s| s.name(standard));
+                    format!("      \"{}\": [{}]", f.name(standard), quoted(&mut { allowed }))
+                })
+                .collect();
+            interfaces.push(format!(
+                "    \"{name}\": {{\n     \"states\": [{states}],\n     \"functions\": {{\n{}\n     }}\n    }}",
+                functions.join(",\n")
+            ));
+        }
+        standards.push(format!("  \"{key}\": {{\n{}\n  }}", interfaces.join(",\n")));
+    }
+    format!("{{\n{}\n}}\n", standards.join(",\n"))
+}
+
 /// The functions of `standard` an instance of `interface` has, in [`Func::ALL`] order.
 pub fn functions_of(interface: Interface, standard: Standard) -> impl Iterator<Item = Func> {
     Func::ALL.into_iter().filter(move |f| {

@@ -109,17 +109,6 @@ fn masks_match_the_model_exchange_calling_sequence_table() {
 }
 
 #[test]
-fn readme_shows_the_generated_tables() {
-    let readme = include_str!("../../../../README.md");
-    for standard in [Standard::Fmi2, Standard::Fmi3] {
-        for interface in [Interface::CoSimulation, Interface::ModelExchange] {
-            let table = table_markdown(interface, standard);
-            assert!(readme.contains(&table), "README.md lacks:\n{table}");
-        }
-    }
-}
-
-#[test]
 fn fatal_allows_nothing_but_free_instance_handled_outside_the_masks() {
     for standard in [Standard::Fmi2, Standard::Fmi3] {
         for f in [Func::Reset, Func::GetReal, Func::SetFMUstate, Func::Fmi2DoStep] {
