@@ -2,12 +2,12 @@
 step function, instruction counts, accuracy per communication step, the share of an fmpy
 run spent inside the FMU, and the work-precision table and plot: error against
 time per 20 s run for the FMU's RK4 and adaptive solvers, the C limit
-(tests/fmu-harness/c/limit.c, built by scripts/bench) and fmpy's CVode on the Model Exchange
+(examples/bench/c/limit.c, built by scripts/bench) and fmpy's CVode on the Model Exchange
 interface. Run it with `scripts/bench` (which builds everything first).
 
-Timings come from tests/fmu-harness/src/bin/bench.rs (native, dlopen, interleaved runs, medians);
+Timings come from examples/bench/src/main.rs (native, dlopen, interleaved runs, medians);
 instruction counts from valgrind's callgrind (repeatable on a noisy machine); accuracy from
-the independent scipy solution of tests/reference.py.
+the independent scipy solution of tests/support/reference.py.
 """
 import os
 import pathlib
@@ -24,7 +24,7 @@ import numpy as np
 from fmpy import simulate_fmu
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "tests" / "support"))
 import reference  # noqa: E402
 
 FMU = ROOT / "target" / "fmu" / "DiffDriveRobot.fmu"

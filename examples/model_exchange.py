@@ -1,7 +1,7 @@
 """The paper's Section 5 scenario through DiffDriveRobot's Model Exchange interface, integrated
 by fmpy's CVode at three tolerances and by its explicit Euler at three steps: the largest
 deviation of e_y, e_theta, e_omega and rho_hat from the independent scipy solution
-(tests/reference.py), and the best of three wall times. Run:
+(tests/support/reference.py), and the best of three wall times. Run:
 `.venv/bin/python examples/model_exchange.py` (after `cargo run --release -p build-fmu`)."""
 import pathlib
 import sys
@@ -11,7 +11,7 @@ import numpy as np
 from fmpy import simulate_fmu
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "tests" / "support"))
 import reference  # noqa: E402
 
 FMU = str(ROOT / "target" / "fmu" / "DiffDriveRobot.fmu")

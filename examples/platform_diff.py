@@ -13,8 +13,8 @@ import xml.etree.ElementTree as ET
 import zipfile
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests"))
-import platforms  # noqa: E402
+sys.path.insert(0, str(ROOT / "tests" / "support"))
+import platform_table as platforms  # noqa: E402
 from fmus import NAMES  # noqa: E402
 
 

@@ -1,14 +1,29 @@
-"""Shared fixtures: the built FMU (scripts/test builds it with build-fmu first), and one
-private temporary folder for the whole run that no test module may leave anything in."""
+"""Shared fixtures and setup of every test of the built FMUs: the helpers of support/ and the
+examples importable by name, the marker of the full tier, and one private temporary folder
+for the whole run that no test module may leave anything in.
+
+Layout: fmi2/ and fmi3/ test the FMUs through each standard (fmpy and ctypes); platforms/
+the other platforms' binaries and valgrind; importers/ the other importers, checkers and the
+SSP archive; project/ the examples, the fuzz targets and the docs; support/ the helpers."""
 import os
 import pathlib
 import shutil
+import sys
 import tempfile
 
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
-FMU = ROOT / "target" / "fmu" / "DiffDriveRobot.fmu"
+sys.path[:0] = [str(pathlib.Path(__file__).resolve().parent / "support")]
+from paths import EXAMPLES, FMUS  # noqa: E402
+
+sys.path.insert(1, str(EXAMPLES))
+FMU = FMUS / "DiffDriveRobot.fmu"
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers", "full: needs what only `scripts/test --all` installs or builds (the cross "
+        "platforms' runners, valgrind, cargo-fuzz, fmi-sim); the fast tier deselects it")
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -9,13 +9,13 @@
 //!
 //! `-- --all-platforms` also cross-builds each library for every platform of
 //! [`platforms::CROSS`] (linux32, win64, win32, aarch64-linux) into the same FMU;
-//! `-- --platform-tests` (implies `--all-platforms`) also builds, for every platform, the
+//! `-- --platform-tests` also builds, for every platform built (with `--all-platforms`: all), the
 //! programs the platform tests run under wine and qemu into `target/platform-tests/<folder>/`:
 //! `fmu-run`, `fmu-bridge`, the `PanicProbe` library and the Rust unit tests of the FMU crates.
 //!
 //! `cargo run --release -p build-fmu -- --cross-check DIR` also writes the fmi-cross-check
 //! layout `DIR/fmus/2.0/cs/linux64/build-fmu/<version>/<Model>/`: the FMU, `_ref.opt`,
-//! `_ref.csv` from the independent scipy solution of `tests/reference.py` (run with the
+//! `_ref.csv` from the independent scipy solution of `tests/support/reference.py` (run with the
 //! project's `.venv`), `_in.csv` for the FMUs with inputs, and a README.
 
 mod platforms;
@@ -152,7 +152,10 @@ fn cross_check(root: &Path, dir: &Path, fmu: &Path, md: &ModelDescription) -> Re
     }
     let has_inputs = md.variables.iter().any(|v| v.causality == Causality::Input);
     let mut cmd = Command::new(python);
-    cmd.current_dir(root).arg("tests/reference.py").arg(id).arg(out.join(format!("{id}_ref.csv")));
+    cmd.current_dir(root)
+        .arg("tests/support/reference.py")
+        .arg(id)
+        .arg(out.join(format!("{id}_ref.csv")));
     if has_inputs {
         cmd.arg(out.join(format!("{id}_in.csv")));
     }
@@ -256,7 +259,7 @@ fn parse(args: &[String]) -> Option<Options> {
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--all-platforms" => o.all_platforms = true,
-            "--platform-tests" => (o.all_platforms, o.platform_tests) = (true, true),
+            "--platform-tests" => o.platform_tests = true,
             "--cross-check" => o.cross_check = Some(PathBuf::from(args.next()?)),
             "--check-ssp" => o.check_ssp = Some(PathBuf::from(args.next()?)),
             _ => return None,

@@ -1,9 +1,0 @@
-"""The FMUs build-fmu built, from the list it writes (target/fmu/fmus.txt): the tests of the
-built FMUs that apply to any FMU are parametrized over it, so a new FMU is tested without a
-line of test code."""
-import pathlib
-
-DIR = pathlib.Path(__file__).resolve().parent.parent / "target" / "fmu"
-LIST = DIR / "fmus.txt"
-NAMES = LIST.read_text().split() if LIST.exists() else []
-assert NAMES, f"{LIST} is missing or empty: run `cargo run --release -p build-fmu` first"

@@ -1,0 +1,130 @@
+"""The user-facing examples run and produce what they promise."""
+import csv
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from paths import ROOT
+EXAMPLES = ROOT / "examples"
+
+
+def run(script, *args):
+    proc = subprocess.run([sys.executable, str(EXAMPLES / script), *args], capture_output=True,
+                          text=True, timeout=600, cwd=ROOT)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return proc.stdout
+
+
+def test_paper_scenario_writes_csv_and_the_papers_figures(tmp_path):
+    text = run("paper_scenario.py", "--out", str(tmp_path))
+    for name in ("paper_scenario.csv", "fig3_errors.png", "fig4_u2.png", "trajectory.png"):
+        assert (tmp_path / name).stat().st_size > 1000, name
+    assert "final e_y" in text
+    with open(tmp_path / "paper_scenario.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert abs(float(rows[-1]["e_y"])) < 1e-3 and float(rows[-1]["time"]) == 20.0
+
+
+def test_paper_scenario_shows_both_laws_side_by_side_for_an_offset_centre_of_mass(tmp_path):
+    text = run("paper_scenario.py", "--c", "0.1", "--adapt-coupling", "--out", str(tmp_path))
+    steady = [float(line.split("= ")[1].split()[0]) for line in text.splitlines()
+              if "max |e_y| over [15, 20] s" in line]
+    assert len(steady) == 2 and steady[0] > 5e-2 and steady[1] < 1e-3, text
+    with open(tmp_path / "paper_scenario_coupling.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert abs(float(rows[-1]["e_y"])) < 1e-4 and float(rows[-1]["time"]) == 20.0
+    assert abs(float(rows[-1]["mu_hat"]) - 0.9) < 0.01, "mu_hat -> m c"
+    for name in ("fig3_errors.png", "trajectory.png", "a_hat.png"):
+        assert (tmp_path / name).stat().st_size > 1000, name
+
+
+def test_speed_profile_is_followed_through_the_v_ref_input():
+    from speed_profile import PROFILE, simulate
+
+    res = simulate()
+    v_ref = np.interp(res["time"], PROFILE["time"], PROFILE["v_ref"])
+    # a first-order speed loop lags a ramp of slope s by s / k_v (0.5 m/s^2 / 5 1/s), and
+    # the input held over each 0.01 s step adds s h / 2
+    assert np.max(np.abs(res["v"] - v_ref)) < 0.5 / 5 + 0.5 * 0.01 / 2 + 1e-4
+    assert abs(res["v"][-1] - 1.0) < 1e-3 and abs(res["e_y"][-1]) < 0.05
+    assert np.ptp(res["v"]) > 0.9, "the profile reached the FMU"
+    run("speed_profile.py")
+
+
+def sweep_table(out):
+    with open(out / "robustness_sweep.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def test_robustness_sweep_on_a_dask_cluster_gives_the_numbers_of_the_in_process_run(tmp_path):
+    """A real `dask scheduler` and two `dask worker` processes on 127.0.0.1, started in a
+    directory without the FMU or the script: the sweep through --scheduler ships the FMU
+    itself and gives the in-process LocalCluster's table, byte for byte."""
+    local, remote, cluster = tmp_path / "local", tmp_path / "remote", tmp_path / "cluster"
+    cluster.mkdir()
+    text = run("robustness_sweep.py", "--quick", "--workers", "1", "--out", str(local))
+    assert "12 runs (0 stopped early) on 1 workers" in text
+    dask = pathlib.Path(sys.executable).parent / "dask"
+    file = cluster / "scheduler.json"
+    env = dict(os.environ, DASK_TEMPORARY_DIRECTORY=str(cluster))  # the scratch space
+    procs = [subprocess.Popen([str(dask), "scheduler", "--host", "127.0.0.1", "--port", "0",
+                               "--no-dashboard", "--scheduler-file", str(file)], cwd=cluster,
+                              env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        for _ in range(2):
+            procs.append(subprocess.Popen(
+                [str(dask), "worker", "--scheduler-file", str(file), "--nthreads", "1",
+                 "--no-dashboard", "--local-directory", str(cluster)], cwd=cluster, env=env,
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        from distributed import Client
+        for _ in range(600):
+            if file.exists():
+                break
+            time.sleep(0.1)
+        address = json.loads(file.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        with Client(address) as client:
+            client.wait_for_workers(2, timeout=120)
+        text = run("robustness_sweep.py", "--quick", "--scheduler", address, "--out",
+                   str(remote))
+        assert "12 runs (0 stopped early) on 2 workers" in text
+    finally:
+        for p in procs:
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=60)
+    assert (remote / "robustness_sweep.csv").read_bytes() == \
+        (local / "robustness_sweep.csv").read_bytes()
+    assert (remote / "robustness_sweep.png").stat().st_size > 10000
+    rows = sweep_table(remote)
+    assert len(rows) == 12
+    coupling = [r for r in rows if r["law"] == "coupling"]
+    assert all(float(r["steady_e_y"]) < 1e-3 for r in coupling)
+    paper_off_axle = [r for r in rows if r["law"] == "paper" and float(r["c"]) == 0.1]
+    assert all(float(r["steady_e_y"]) > 5e-2 for r in paper_off_axle), "the paper's law keeps c"
+    estimates = [(float(r["beta_hat"]), float(r["mu_hat"])) for r in coupling
+                 if float(r["c"]) == 0.1]
+    for beta_hat, mu_hat in estimates:
+        assert abs(beta_hat - 2 * 0.1 * 9 * 0.1 / 0.5) < 0.05 and abs(mu_hat - 0.9) < 0.1
+
+
+def test_cosim_examples_write_csv_and_plot_against_the_monolithic_fmu(tmp_path):
+    for script, stem in (("cosim_master.py", "cosim"), ("cosim_libcosim.py", "libcosim"),
+                         ("cosim_ssp.py", "ssp")):
+        text = run(script, "--step", "0.01", "--out", str(tmp_path))
+        assert "max deviation" in text
+        assert (tmp_path / f"{stem}_0.01.csv").stat().st_size > 10000
+        assert (tmp_path / f"{stem}.png").stat().st_size > 10000
+
+
+def test_model_exchange_example_reports_cvode_and_euler_against_the_reference():
+    lines = run("model_exchange.py").splitlines()
+    assert len(lines) == 6
+    deviations = [float(line.split("max deviation ")[1].split(",")[0]) for line in lines]
+    assert deviations[0] > deviations[1] > deviations[2] and deviations[2] < 1e-7, lines
+    assert 1.8 < deviations[3] / deviations[4] < 2.2 and 1.8 < deviations[4] / deviations[5] < 2.2
