@@ -9,6 +9,7 @@ Timings come from examples/bench/src/main.rs (native, dlopen, interleaved runs, 
 instruction counts from valgrind's callgrind (repeatable on a noisy machine); accuracy from
 the independent scipy solution of tests/support/reference.py.
 """
+import argparse
 import os
 import pathlib
 import platform
@@ -172,4 +173,6 @@ def work_precision(so, xml):
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     main()

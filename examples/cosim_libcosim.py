@@ -55,4 +55,4 @@ def simulate_libcosim(step, stop=20.0, start=None):
 
 
 if __name__ == "__main__":
-    run_example(simulate_libcosim, "libcosim", "libcosim", __doc__.splitlines()[0])
+    run_example(simulate_libcosim, "libcosim", "libcosim", __doc__)

@@ -134,44 +134,72 @@ def deviation(coupled, mono, names=("x", "y", "e_y", "e_theta")):
 
 
 def plot_against_monolithic(coupled, mono, label, path):
-    """Trajectory and error coordinates of a coupled run over DiffDriveRobot's."""
+    """Trajectory and error coordinates of a coupled run over DiffDriveRobot's, and their
+    difference, which the first two panels cannot show at small steps."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    fig, axes = plt.subplots(1, 3, figsize=(16, 4.5))
     axes[0].plot(mono["x"], mono["y"], label="DiffDriveRobot")
     axes[0].plot(coupled["x"], coupled["y"], "--", label=label)
     axes[0].set(xlabel="x [m]", ylabel="y [m]", aspect="equal", title="Trajectory")
-    axes[0].legend(fontsize=8)
-    for name in ("e_y", "e_theta", "e_omega"):
-        axes[1].plot(mono["time"], mono[name], label=f"{name} monolithic")
-        axes[1].plot(coupled["time"], coupled[name], "--", label=f"{name} coupled")
-    axes[1].set(xlabel="t [s]", title="Error coordinates")
-    axes[1].legend(fontsize=7)
+    axes[0].legend(loc="center", fontsize=7)  # the path's empty centre
+    for name, unit in (("e_y", "m"), ("e_theta", "rad"), ("e_omega", "rad/s")):
+        axes[1].plot(mono["time"], mono[name], label=f"{name} [{unit}], monolithic")
+        axes[1].plot(coupled["time"], coupled[name], "--", label=f"{name} [{unit}], coupled")
+    axes[1].set(xlabel="t [s]", ylabel="error coordinate [m, rad, rad/s]",
+                title="Error coordinates")
+    axes[1].legend(loc="upper right", fontsize=7)
+    idx = np.searchsorted(mono["time"], coupled["time"] - 1e-9)
+    for name, unit in (("x", "m"), ("y", "m"), ("e_y", "m"), ("e_theta", "rad")):
+        axes[2].plot(coupled["time"], coupled[name] - mono[name][idx], label=f"{name} [{unit}]")
+    axes[2].set(xlabel="t [s]", ylabel="coupled - monolithic [m, rad]",
+                title=f"Deviation (max {deviation(coupled, mono):.2e})")
+    axes[2].ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+    axes[2].legend(loc="upper right", fontsize=7)
+    for ax in axes:
+        ax.grid(True)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def run_example(simulate, stem, tool, description):
-    """The command line of both masters: run the coupling, write the CSV and the plot against
-    DiffDriveRobot, print the deviation."""
-    parser = argparse.ArgumentParser(description=description)
-    parser.add_argument("--step", type=float, default=1e-3)
-    parser.add_argument("--out", default=str(ROOT / "out"))
+def run_example(simulate, stem, tool, doc, variants=None):
+    """The command line of the masters: run the coupling, write the CSV and the plot against
+    DiffDriveRobot with the same parameters, print the deviation. `variants` ({name: start
+    values of DiffDriveRobot}) adds `--variant`: the coupled system of that name, compared
+    with DiffDriveRobot at its parameters (like with like); `simulate(step, variant)`."""
+    parser = argparse.ArgumentParser(description=doc,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--step", type=float, default=1e-3,
+                        help="communication step [s] (default 0.001)")
+    parser.add_argument("--out", default=str(ROOT / "out"), help="output folder (default out/)")
     if simulate is simulate_coupled:
-        parser.add_argument("--fmi", type=int, choices=(2, 3), default=2)
+        parser.add_argument("--fmi", type=int, choices=(2, 3), default=2,
+                            help="the FMUs' standard (default 2)")
+    if variants:
+        parser.add_argument("--variant", choices=sorted(variants),
+                            help="another system of the archive, compared with DiffDriveRobot "
+                                 "at the same parameters")
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     fmi = getattr(args, "fmi", 2)
-    coupled = simulate(args.step, fmi=fmi) if fmi == 3 else simulate(args.step)
-    mono = simulate_monolithic(args.step)
+    variant = getattr(args, "variant", None)
+    if variants:
+        coupled = simulate(args.step, variant)
+        start = variants[variant] if variant else {}
+        stem = f"{stem}_{variant.removesuffix('.ssd')}" if variant else stem
+    else:
+        coupled = simulate(args.step, fmi=fmi) if fmi == 3 else simulate(args.step)
+        start = {}
+    mono = simulate_monolithic(args.step, start=start)
     names = list(coupled)
     csv = out / f"{stem}_{args.step:g}.csv"
     np.savetxt(csv, np.column_stack([coupled[n] for n in names]), delimiter=",",
                header=",".join(names), comments="")
-    print(f"{tool} plant + controller at {args.step:g} s against DiffDriveRobot: "
+    against = f"DiffDriveRobot{' at ' + str(start) if start else ''}"
+    print(f"{tool} plant + controller at {args.step:g} s against {against}: "
           f"max deviation of x, y, e_y, e_theta {deviation(coupled, mono):.3e}")
     plot_against_monolithic(coupled, mono, f"plant + controller ({tool}), h = {args.step:g} s",
                             out / f"{stem}.png")
@@ -179,4 +207,4 @@ def run_example(simulate, stem, tool, description):
 
 
 if __name__ == "__main__":
-    run_example(simulate_coupled, "cosim", "fmpy", __doc__.splitlines()[0])
+    run_example(simulate_coupled, "cosim", "fmpy", __doc__)

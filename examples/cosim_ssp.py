@@ -1,13 +1,14 @@
 """The plant + controller system from its SSP archive, target/fmu/DiffDriveSystem.ssp (built
 with the FMUs): libcosim loads the components, connections and parameter set from
 SystemStructure.ssd, so the run is a few lines. `--variant OffsetCentreOfMass.ssd` runs the
-archive's other system description (the centre of mass 0.05 m ahead of the axle). Writes
-out/ssp_<step>.csv and out/ssp.png against DiffDriveRobot.
+archive's other system description (the centre of mass 0.05 m ahead of the axle) against
+DiffDriveRobot at the variant's plant parameters (c = 0.05 m). Writes out/ssp_<step>.csv and
+out/ssp.png against DiffDriveRobot (out/ssp_OffsetCentreOfMass_<step>.csv and
+out/ssp_OffsetCentreOfMass.png for the variant).
 
     python examples/cosim_ssp.py [--step 0.001] [--variant OffsetCentreOfMass.ssd]
 """
 import pathlib
-import sys
 import tempfile
 import zipfile
 
@@ -48,11 +49,32 @@ def simulate_ssp(step, stop=20.0, variant=None, ssp=SSP):
     return {name: table[:, i] for i, name in enumerate(names)}
 
 
+def variant_parameters(ssp=SSP):
+    """{system description: the plant's parameters it sets apart from the default system's}
+    for every other .ssd of the archive: DiffDriveRobot runs with these, so that a variant
+    is compared with the monolith at the same parameters."""
+    import xml.etree.ElementTree as ET
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues"}
+    archive = zipfile.ZipFile(ssp)
+
+    def plant_values(ssd):
+        root = ET.fromstring(archive.read(ssd))
+        for component in root.iter(f"{{{ns['ssd']}}}Component"):
+            if component.get("name") != "plant":
+                continue
+            binding = component.find("ssd:ParameterBindings/ssd:ParameterBinding", ns)
+            values = ET.fromstring(archive.read(binding.get("source")))
+            typed = {"Real": float, "Integer": int, "Boolean": lambda v: v == "true"}
+            return {p.get("name"): typed[p[0].tag.split("}")[1]](p[0].get("value"))
+                    for p in values.iter(f"{{{ns['ssv']}}}Parameter")}
+
+    default = plant_values("SystemStructure.ssd")
+    return {name: {k: v for k, v in plant_values(name).items() if default.get(k) != v}
+            for name in archive.namelist()
+            if name.endswith(".ssd") and name != "SystemStructure.ssd"}
+
+
 if __name__ == "__main__":
-    variant = None
-    if "--variant" in sys.argv:
-        i = sys.argv.index("--variant")
-        variant = sys.argv[i + 1]
-        del sys.argv[i:i + 2]
-    run_example(lambda h: simulate_ssp(h, variant=variant), "ssp", "libcosim from SSP",
-                __doc__.splitlines()[0])
+    run_example(lambda h, variant: simulate_ssp(h, variant=variant), "ssp", "libcosim from SSP",
+                __doc__, variants=variant_parameters())

@@ -3,6 +3,7 @@ by fmpy's CVode at three tolerances and by its explicit Euler at three steps: th
 deviation of e_y, e_theta, e_omega and rho_hat from the independent scipy solution
 (tests/support/reference.py), and the best of three wall times. Run:
 `.venv/bin/python examples/model_exchange.py` (after `cargo run --release -p build-fmu`)."""
+import argparse
 import pathlib
 import sys
 import time
@@ -43,4 +44,6 @@ def main():
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     main()

@@ -2,10 +2,14 @@
 2 m at 1 m/s from e_y(0) = 0.5 m, e_theta(0) = 0.2 rad, e_omega(0) = 0.1 rad/s with
 a_hat(0) = 1 against the true a = 5.
 
-Writes out/paper_scenario.csv and PNG plots like the paper's Fig. 3 (error coordinates) and
-Fig. 4 (control u2), plus the x-y trajectory over the path and the estimate a_hat. With
---c the centre of mass sits c ahead of the axle; --adapt-coupling runs the coupling-adaptive
-law (README, "Beyond the paper") beside the paper's, in every plot, and its estimates.
+Writes out/paper_scenario.csv and PNG plots like the paper's Fig. 3 (error coordinates,
+fig3_errors.png) and Fig. 4 (control u2, fig4_u2.png), plus the x-y trajectory over the path
+(trajectory.png) and the estimate a_hat (a_hat.png). With --c the centre of mass sits c ahead
+of the axle; --adapt-coupling runs the coupling-adaptive law (the book's "Beyond the paper")
+beside the paper's, in every plot, and its estimates. Each variant's files carry its name:
+--c 0.1 --adapt-coupling writes paper_scenario_c0.1.csv (the paper's law),
+paper_scenario_c0.1_coupling.csv (the coupling-adaptive law) and fig3_errors_c0.1_coupling.png
+etc. (both laws).
 
     python examples/paper_scenario.py [--c 0.1] [--adapt-coupling] [--out out]
 """
@@ -25,18 +29,19 @@ PAPER, COUPLING = "paper's law", "coupling-adaptive"
 M, B, R = 9.0, 0.5, 0.1
 
 
-def plot(runs, c, out):
+def plot(runs, c, out, suffix=""):
     fig, axes = plt.subplots(1, len(runs), figsize=(7 * len(runs), 4), sharey=True,
                              squeeze=False)
     for ax, (law, res) in zip(axes[0], runs.items()):
         for name, label in (("e_y", "$e_y$ [m]"), ("e_theta", r"$e_\theta$ [rad]"),
                             ("e_omega", r"$e_\omega$ [rad/s]")):
             ax.plot(res["time"], res[name], label=label)
-        ax.set(xlabel="t [s]", title=f"Fig. 3: state coordinates, {law}, c = {c:g} m")
+        ax.set(xlabel="t [s]", ylabel="error coordinate [m, rad, rad/s]",
+               title=f"Fig. 3: state coordinates, {law}, c = {c:g} m")
         ax.grid(True)
         ax.legend()
     fig.tight_layout()
-    fig.savefig(out / "fig3_errors.png", dpi=120)
+    fig.savefig(out / f"fig3_errors{suffix}.png", dpi=120)
 
     fig, ax = plt.subplots(figsize=(7, 3.5))
     for k, (law, res) in enumerate(runs.items()):
@@ -45,7 +50,7 @@ def plot(runs, c, out):
     ax.grid(True)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(out / "fig4_u2.png", dpi=120)
+    fig.savefig(out / f"fig4_u2{suffix}.png", dpi=120)
 
     # the robot's lines are wide and translucent under the dashed path, so that the path
     # stays visible where the robot follows it; the legend sits in the empty centre
@@ -60,7 +65,7 @@ def plot(runs, c, out):
     ax.grid(True)
     ax.legend(loc="center", fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "trajectory.png", dpi=120)
+    fig.savefig(out / f"trajectory{suffix}.png", dpi=120)
 
     fig, axes = plt.subplots(1, 2 if COUPLING in runs else 1, figsize=(12, 3.5), squeeze=False)
     ax = axes[0][0]
@@ -81,7 +86,7 @@ def plot(runs, c, out):
         ax.grid(True)
         ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "a_hat.png", dpi=120)
+    fig.savefig(out / f"a_hat{suffix}.png", dpi=120)
     plt.close("all")
 
 
@@ -103,9 +108,11 @@ def summary(law, res):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--fmu", default=str(ROOT / "target" / "fmu" / "DiffDriveRobot.fmu"))
-    parser.add_argument("--out", default=str(ROOT / "out"))
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--fmu", default=str(ROOT / "target" / "fmu" / "DiffDriveRobot.fmu"),
+                        help="the FMU (default target/fmu/DiffDriveRobot.fmu)")
+    parser.add_argument("--out", default=str(ROOT / "out"), help="output folder (default out/)")
     parser.add_argument("--c", type=float, default=0.0,
                         help="centre-of-mass offset ahead of the axle [m] (0: the paper's)")
     parser.add_argument("--adapt-coupling", action="store_true",
@@ -119,11 +126,14 @@ def main():
     if args.adapt_coupling:
         runs[COUPLING] = simulate_fmu(args.fmu, start_values={"c": args.c,
                                                               "adapt_coupling": True})
-    write_csv(str(out / "paper_scenario.csv"), runs[PAPER])
+    # every variant its own file names: the paper's run keeps the plain ones
+    data = f"_c{args.c:g}" if args.c else ""
+    suffix = data + ("_coupling" if args.adapt_coupling else "")
+    write_csv(str(out / f"paper_scenario{data}.csv"), runs[PAPER])
     if COUPLING in runs:
-        write_csv(str(out / "paper_scenario_coupling.csv"), runs[COUPLING])
+        write_csv(str(out / f"paper_scenario{data}_coupling.csv"), runs[COUPLING])
         est = runs[COUPLING]
-    plot(runs, args.c, out)
+    plot(runs, args.c, out, suffix)
 
     print(f"DiffDriveRobot, paper Section 5 scenario (0..20 s, communication step 0.01 s), "
           f"c = {args.c:g} m")
@@ -133,8 +143,8 @@ def main():
         print(f"    beta_hat -> {est['beta_hat'][-1]:.4f} (true 2 r m c / b = "
               f"{2 * R * M * args.c / B:.4f}), mu_hat -> {est['mu_hat'][-1]:.4f} "
               f"(true m c = {M * args.c:.4f})")
-    print(f"wrote {out / 'paper_scenario.csv'} and fig3_errors.png, fig4_u2.png, "
-          f"trajectory.png, a_hat.png in {out}")
+    print(f"wrote {out / f'paper_scenario{data}.csv'} and fig3_errors{suffix}.png, "
+          f"fig4_u2{suffix}.png, trajectory{suffix}.png, a_hat{suffix}.png in {out}")
 
 
 if __name__ == "__main__":

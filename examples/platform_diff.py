@@ -3,6 +3,7 @@ platform, the number of values (t and every Real at each of the 2001 points) tha
 the worst relative difference and the variables that differ most. Needs the FMUs and test
 programs of `cargo run --release -p build-fmu -- --platform-tests` (scripts/test builds
 them). Run: `.venv/bin/python examples/platform_diff.py`."""
+import argparse
 import collections
 import pathlib
 import struct
@@ -59,4 +60,6 @@ def report(name, unzipped):
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     main()

@@ -1,6 +1,6 @@
 """Robustness sweep on Dask: the paper's 20 s scenario in DiffDriveRobot over the centre-of-mass
 offset c, the true a = b/(2 r J), the initial errors and both laws (the paper's, and the
-coupling-adaptive one of the README's "Beyond the paper"). Each run is summarized by its
+coupling-adaptive one of the book's "Beyond the paper"). Each run is summarized by its
 steady lateral error max |e_y| over [15, 20] s; the table goes to out/robustness_sweep.csv,
 the plots (steady |e_y| against c for both laws, the estimates over time) to
 out/robustness_sweep.png.
@@ -228,14 +228,16 @@ def plot(rows, traces, cases, path):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--scheduler", help="address of a running dask scheduler "
                         "(tcp://HOST:PORT); default: an in-process LocalCluster")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="worker processes of the LocalCluster")
     parser.add_argument("--quick", action="store_true", help="a 12-run sweep (for the tests)")
-    parser.add_argument("--fmu", default=str(FMU))
-    parser.add_argument("--out", default=str(ROOT / "out"))
+    parser.add_argument("--fmu", default=str(FMU),
+                        help="the FMU (default target/fmu/DiffDriveRobot.fmu)")
+    parser.add_argument("--out", default=str(ROOT / "out"), help="output folder (default out/)")
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

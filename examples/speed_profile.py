@@ -4,6 +4,7 @@ Writes out/speed_profile.csv and out/speed_profile.png.
 
     python examples/speed_profile.py
 """
+import argparse
 import pathlib
 
 import numpy as np
@@ -52,4 +53,6 @@ def main():
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     main()

@@ -8,6 +8,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from paths import ROOT
 EXAMPLES = ROOT / "examples"
@@ -35,12 +36,13 @@ def test_paper_scenario_shows_both_laws_side_by_side_for_an_offset_centre_of_mas
     steady = [float(line.split("= ")[1].split()[0]) for line in text.splitlines()
               if "max |e_y| over [15, 20] s" in line]
     assert len(steady) == 2 and steady[0] > 5e-2 and steady[1] < 1e-3, text
-    with open(tmp_path / "paper_scenario_coupling.csv") as f:
+    with open(tmp_path / "paper_scenario_c0.1_coupling.csv") as f:
         rows = list(csv.DictReader(f))
     assert abs(float(rows[-1]["e_y"])) < 1e-4 and float(rows[-1]["time"]) == 20.0
     assert abs(float(rows[-1]["mu_hat"]) - 0.9) < 0.01, "mu_hat -> m c"
-    for name in ("fig3_errors.png", "trajectory.png", "a_hat.png"):
-        assert (tmp_path / name).stat().st_size > 1000, name
+    for name in ("fig3_errors", "fig4_u2", "trajectory", "a_hat"):
+        assert (tmp_path / f"{name}_c0.1_coupling.png").stat().st_size > 1000, name
+    assert not (tmp_path / "fig3_errors.png").exists(), "the c = 0 plots keep their names"
 
 
 def test_speed_profile_is_followed_through_the_v_ref_input():
@@ -128,3 +130,17 @@ def test_model_exchange_example_reports_cvode_and_euler_against_the_reference():
     deviations = [float(line.split("max deviation ")[1].split(",")[0]) for line in lines]
     assert deviations[0] > deviations[1] > deviations[2] and deviations[2] < 1e-7, lines
     assert 1.8 < deviations[3] / deviations[4] < 2.2 and 1.8 < deviations[4] / deviations[5] < 2.2
+
+
+@pytest.mark.parametrize("example", sorted(p.name for p in EXAMPLES.glob("*.py")))
+def test_every_example_explains_itself_whole_in_its_help(example):
+    """`--help` prints the example's whole description (its module docstring), not a line cut
+    mid-sentence, and runs nothing."""
+    import ast
+    doc = ast.get_docstring(ast.parse((EXAMPLES / example).read_text()))
+    proc = subprocess.run([sys.executable, str(EXAMPLES / example), "--help"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    first_paragraph = " ".join(doc.split("\n\n")[0].split())
+    assert first_paragraph.endswith("."), first_paragraph
+    assert first_paragraph in " ".join(proc.stdout.split()), proc.stdout
