@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use build_fmu::ssp;
-use diffdrive_fmu::registry::{Fmu, FMUS};
+use diffdrive_fmu::registry::{Fmu, EXAMPLES, FMUS};
 use model_description::{Causality, Fmi, ModelDescription};
 use platforms::{Platform, CROSS, HOST};
 use zip::write::SimpleFileOptions;
@@ -66,11 +66,8 @@ fn build_library(root: &Path, platform: &Platform, package: &str) -> Result<Vec<
 /// What an FMU carries besides its description and library (FMI 2.0, section 2.4).
 struct Extras {
     documentation: String,
-    icon: &'static [u8],
+    icon: Option<Vec<u8>>,
 }
-
-const ICON: &[u8] = include_bytes!("../../modelDescription/assets/model.png");
-const CORRECTIONS: &str = include_str!("../../modelDescription/docs/paper-corrections.html");
 
 /// One `binaries/<folder>/<modelIdentifier>.<ext>` entry per platform.
 type Libraries = Vec<(String, Vec<u8>)>;
@@ -84,7 +81,9 @@ fn pack(fmu: &Path, xml: &str, libraries: &Libraries, extras: &Extras) -> Result
     let mut entries: Vec<(&str, &[u8])> = vec![("modelDescription.xml", xml.as_bytes())];
     entries.extend(libraries.iter().map(|(name, bytes)| (name.as_str(), bytes.as_slice())));
     entries.push(("documentation/index.html", extras.documentation.as_bytes()));
-    entries.push(("model.png", extras.icon));
+    if let Some(icon) = &extras.icon {
+        entries.push(("model.png", icon));
+    }
     for (name, bytes) in entries {
         zip.start_file(name, options).map_err(|e| e.to_string())?;
         zip.write_all(bytes).map_err(|e| e.to_string())?;
@@ -93,8 +92,9 @@ fn pack(fmu: &Path, xml: &str, libraries: &Libraries, extras: &Extras) -> Result
     Ok(())
 }
 
-/// Builds, checks and packs one FMU with the libraries of `platforms`.
-fn build(root: &Path, platforms: &[&Platform], fmu: &Fmu) -> Result<PathBuf> {
+/// Builds, checks and packs one FMU with the libraries of `platforms` into `out` (FMI 2.0)
+/// and `out/fmi3` (FMI 3.0).
+fn build(root: &Path, out: &Path, platforms: &[&Platform], fmu: &Fmu) -> Result<PathBuf> {
     let description = (fmu.description)();
     let xml = model_description::to_xml(&description);
     let problems = model_description::check(&xml, &description);
@@ -108,15 +108,21 @@ fn build(root: &Path, platforms: &[&Platform], fmu: &Fmu) -> Result<PathBuf> {
         let name = format!("binaries/{}/{identifier}.{}", platform.folder, platform.extension());
         libraries.push((name, build_library(root, platform, fmu.package)?));
     }
-    let out = root.join("target").join("fmu");
     let out3 = out.join("fmi3");
     fs::create_dir_all(&out3).map_err(|e| e.to_string())?;
     fs::write(out.join(format!("{identifier}.xml")), &xml).map_err(|e| e.to_string())?;
     let path = out.join(format!("{identifier}.fmu"));
-    let intro = format!("{}\n{CORRECTIONS}", pages(root, fmu)?);
+    let intro = pages(root, fmu)?;
+    let icon = match fmu.icon {
+        Some(file) => {
+            let path = root.join("modelDescription").join("assets").join(file);
+            Some(fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?)
+        }
+        None => None,
+    };
     let extras = |fmi| Extras {
-        documentation: model_description::to_html(&description, &intro, fmi),
-        icon: ICON,
+        documentation: model_description::to_html(&description, &intro, fmi, icon.is_some()),
+        icon: icon.clone(),
     };
     pack(&path, &xml, &libraries, &extras(Fmi::V2))?;
     // FMI 3.0: the same libraries under the FMI 3.0 platform folders
@@ -275,7 +281,7 @@ fn pages(root: &Path, fmu: &Fmu) -> Result<String> {
         let path = docs.join(page);
         fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
     };
-    Ok(fmu.pages.iter().map(read).collect::<Result<Vec<_>>>()?.concat())
+    Ok(fmu.documentation.iter().map(read).collect::<Result<Vec<_>>>()?.concat())
 }
 
 /// The calling-sequence tables of the glue's masks: `calling-sequence.json` for the tests of
@@ -305,18 +311,24 @@ fn run(options: &Options) -> Result<Vec<PathBuf>> {
         platforms.extend(CROSS.iter());
     }
     let mut built = Vec::new();
-    for fmu in FMUS {
-        let path = build(&root, &platforms, fmu)?;
-        if let Some(dir) = &options.cross_check {
-            cross_check(&root, dir, &path, &(fmu.description)())?;
+    let out = root.join("target").join("fmu");
+    // the example FMUs are tested like the others, never shipped: not cross-checked, not in
+    // the SSP archive
+    for (fmus, out, shipped) in [(FMUS, out.clone(), true), (EXAMPLES, out.join("examples"), false)]
+    {
+        for fmu in fmus {
+            let path = build(&root, &out, &platforms, fmu)?;
+            if let Some(dir) = options.cross_check.as_ref().filter(|_| shipped) {
+                cross_check(&root, dir, &path, &(fmu.description)())?;
+            }
+            built.push(path);
         }
-        built.push(path);
+        // the list the tests of the built FMUs read, so that each one is tested
+        let names: Vec<&str> = fmus.iter().map(|f| f.identifier).collect();
+        let list = out.join("fmus.txt");
+        fs::write(&list, names.join("\n") + "\n")
+            .map_err(|e| format!("{}: {e}", list.display()))?;
     }
-    // the list the tests of the built FMUs read, so that each one is tested
-    let names: Vec<String> =
-        FMUS.iter().map(|f| (f.description)().model_identifier.to_string()).collect();
-    let list = root.join("target").join("fmu").join("fmus.txt");
-    fs::write(&list, names.join("\n") + "\n").map_err(|e| format!("{}: {e}", list.display()))?;
     built.push(build_system(&root)?);
     write_calling_sequence(&root.join("target").join("fmu"))?;
     if options.platform_tests {

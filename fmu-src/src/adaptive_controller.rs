@@ -7,7 +7,7 @@
 //! it between two samples is refused (eq. 20 singular) rather than projected on the far side.
 //! The control law is the one of [`diffdrive_model::controller`].
 
-use crate::shared::{PAPER_EXPERIMENT, UNITS};
+use crate::shared::ROBOT_INFO;
 use diffdrive_model::controller::{Control, Controller, Estimates, Gains, Measurement};
 use diffdrive_model::path::{Heading, Path, LEAST_CLEARANCE};
 use diffdrive_model::{Invalid, Quantity, Rule};
@@ -125,8 +125,8 @@ impl Model for AdaptivePathController {
         model_identifier: "AdaptivePathController",
         description: "Two-layer adaptive path-following controller of a differential-drive \
                       robot (kinematic loop eq. 22, adaptive velocity loop eq. 32-33), digital",
-        units: UNITS,
-        default_experiment: PAPER_EXPERIMENT,
+        documentation: &["AdaptivePathController.html", "coupling-adaptive.html", "paper-corrections.html"],
+        ..ROBOT_INFO
     };
 
     const VARIABLES: &'static [Variable] = &VARIABLES;

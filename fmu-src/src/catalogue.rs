@@ -69,11 +69,11 @@ pub const A_HAT_0: Variable = Variable::parameter(
     "Initial estimate a_hat(0) = 1/rho_hat(0) of a = b/(2 r J)",
 );
 
-// the coupling extension (README, "Beyond the paper")
+// the coupling extension (the book's "Beyond the paper", docs/src/model/beyond-the-paper.md)
 pub const ADAPT_COUPLING: Variable = Variable::boolean_parameter(
     "adapt_coupling",
     false,
-    "Use the coupling-adaptive law that also estimates beta = 2 r m c / b and mu = m c (README, Beyond the paper); false: the paper's law, the coupling estimates neither used nor adapted",
+    "Use the coupling-adaptive law that also estimates beta = 2 r m c / b and mu = m c (see the documentation, Beyond the paper); false: the paper's law, the coupling estimates neither used nor adapted",
 );
 pub const GAMMA_BETA: Variable = Variable::parameter(
     "gamma_beta",

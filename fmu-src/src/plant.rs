@@ -4,7 +4,7 @@
 use nalgebra::Vector2;
 
 use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
-use crate::shared::{PAPER_EXPERIMENT, UNITS};
+use crate::shared::ROBOT_INFO;
 use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
 use diffdrive_model::integrator;
 use fmi_glue::values::Real;
@@ -69,8 +69,8 @@ impl Model for DiffDrivePlant {
         model_identifier: "DiffDrivePlant",
         description: "Differential-drive mobile robot dynamics (Boltzmann-Hamel, eq. 12-16 \
                       with the corrected H), driven by the two wheel torques",
-        units: UNITS,
-        default_experiment: PAPER_EXPERIMENT,
+        documentation: &["DiffDrivePlant.html", "paper-corrections.html"],
+        ..ROBOT_INFO
     };
 
     const VARIABLES: &'static [Variable] = &VARIABLES;

@@ -1,24 +1,35 @@
 //! The one list of this project's FMUs. build-fmu builds, packs and documents each one,
 //! the fuzz target fuzzes each one, and the tests below tell their FMU-state handles apart;
 //! the tests of the built FMUs read the list build-fmu writes from it (`target/fmu/fmus.txt`).
-//! A new FMU is a binding module here, a crate in `fmus/` and one line in [`crate::for_each_fmu!`].
+//! A new FMU is a binding module here, a crate in `fmus/` and one line in
+//! [`crate::for_each_fmu!`] (which also declares the module).
 
 use fmi_glue::Model;
 use model_description::ModelDescription;
 
-/// Calls `$then!` with every FMU, one `identifier: binding, "crate in fmus/", [pages];` each:
-/// the model identifier (checked against the binding's), the binding type, the FMU's crate,
-/// and its documentation pages in `modelDescription/docs/`, in order.
+/// Calls `$then!` with every FMU, one `identifier: module::Binding, "crate";` each: the model
+/// identifier (checked against the binding's), the binding's module in `src/` and type, and
+/// the FMU's crate in `fmus/`.
 #[macro_export]
 macro_rules! for_each_fmu {
     ($then:path) => {
         $then! {
-            DiffDriveRobot: $crate::robot::Robot, "diffdrive-robot",
-                ["DiffDriveRobot.html", "coupling-adaptive.html"];
-            DiffDrivePlant: $crate::plant::DiffDrivePlant, "diffdrive-plant",
-                ["DiffDrivePlant.html"];
-            AdaptivePathController: $crate::adaptive_controller::AdaptivePathController,
-                "adaptive-path-controller", ["AdaptivePathController.html", "coupling-adaptive.html"];
+            DiffDriveRobot: robot::Robot, "diffdrive-robot";
+            DiffDrivePlant: plant::DiffDrivePlant, "diffdrive-plant";
+            AdaptivePathController: adaptive_controller::AdaptivePathController,
+                "adaptive-path-controller";
+        }
+    };
+}
+
+/// Calls `$then!` with the example FMUs, in the registry's form: built by build-fmu into
+/// `target/fmu/examples/` and tested like the others, never shipped (not in the SSP archive,
+/// not fuzzed). The book's "Adding an FMU" walks through the first.
+#[macro_export]
+macro_rules! for_each_example_fmu {
+    ($then:path) => {
+        $then! {
+            FirstOrderLag: first_order_lag::FirstOrderLag, "first-order-lag";
         }
     };
 }
@@ -37,35 +48,49 @@ pub struct Fmu {
     pub salt: usize,
     /// the binding's model identifier
     pub model_identifier: &'static str,
-    /// its documentation pages in `modelDescription/docs/`, in order
-    pub pages: &'static [&'static str],
+    /// its documentation pages in `modelDescription/docs/`, in order (the binding's)
+    pub documentation: &'static [&'static str],
+    /// its icon in `modelDescription/assets/` (the binding's)
+    pub icon: Option<&'static str>,
 }
 
 macro_rules! table {
-    ($($id:ident: $binding:ty, $package:literal, [$($page:literal),*];)*) => {
-        /// Every FMU of [`crate::for_each_fmu!`].
-        pub const FMUS: &[Fmu] = &[$(Fmu {
+    ($name:ident, $doc:literal: $($id:ident: $module:ident::$binding:ident, $package:literal;)*) => {
+        #[doc = $doc]
+        pub const $name: &[Fmu] = &[$(Fmu {
             identifier: stringify!($id),
             package: $package,
-            description: fmi_glue::description::<$binding>,
-            token: fmi_glue::token::token::<$binding>,
-            salt: fmi_glue::state_store::salt::<$binding>(),
-            model_identifier: <$binding as Model>::INFO.model_identifier,
-            pages: &[$($page),*],
+            description: fmi_glue::description::<crate::$module::$binding>,
+            token: fmi_glue::token::token::<crate::$module::$binding>,
+            salt: fmi_glue::state_store::salt::<crate::$module::$binding>(),
+            model_identifier: <crate::$module::$binding as Model>::INFO.model_identifier,
+            documentation: <crate::$module::$binding as Model>::INFO.documentation,
+            icon: <crate::$module::$binding as Model>::INFO.icon,
         },)*];
     };
 }
 
-for_each_fmu!(table);
+macro_rules! fmus {
+    ($($rows:tt)*) => { table!(FMUS, "Every FMU of [`crate::for_each_fmu!`]." : $($rows)*); };
+}
+
+macro_rules! examples {
+    ($($rows:tt)*) => {
+        table!(EXAMPLES, "Every FMU of [`crate::for_each_example_fmu!`]." : $($rows)*);
+    };
+}
+
+for_each_fmu!(fmus);
+for_each_example_fmu!(examples);
 
 #[cfg(test)]
 mod tests {
-    use super::FMUS;
+    use super::{EXAMPLES, FMUS};
 
     /// The registry names each FMU by its binding's model identifier.
     #[test]
     fn each_registered_fmu_is_named_by_its_model_identifier() {
-        for fmu in FMUS {
+        for fmu in FMUS.iter().chain(EXAMPLES) {
             assert_eq!(fmu.identifier, fmu.model_identifier);
             assert_eq!((fmu.description)().model_identifier, fmu.identifier);
         }
@@ -76,8 +101,9 @@ mod tests {
     /// tests run on each).
     #[test]
     fn the_fmus_fmu_state_handles_differ_in_their_guid_bits() {
-        for (i, a) in FMUS.iter().enumerate() {
-            for b in &FMUS[i + 1..] {
+        let all: Vec<_> = FMUS.iter().chain(EXAMPLES).collect();
+        for (i, a) in all.iter().enumerate() {
+            for b in &all[i + 1..] {
                 assert_ne!(a.salt, b.salt, "{} and {}", a.identifier, b.identifier);
                 assert_ne!((a.token)(), (b.token)());
             }

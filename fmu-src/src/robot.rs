@@ -3,7 +3,7 @@
 //! written from it, and the glue keeps the values, which the model reads by typed keys.
 
 use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
-use crate::shared::{PAPER_EXPERIMENT, UNITS};
+use crate::shared::ROBOT_INFO;
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
 use diffdrive_model::controller::{Controller, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
@@ -146,8 +146,8 @@ impl Model for Robot {
         model_identifier: "DiffDriveRobot",
         description: "Differential-drive mobile robot (Boltzmann-Hamel dynamics) following a \
                       path under a two-layer adaptive controller that estimates its inertia",
-        units: UNITS,
-        default_experiment: PAPER_EXPERIMENT,
+        documentation: &["DiffDriveRobot.html", "coupling-adaptive.html", "paper-corrections.html"],
+        ..ROBOT_INFO
     };
 
     const VARIABLES: &'static [Variable] = &VARIABLES;

@@ -1,6 +1,7 @@
 //! What the three FMUs of this crate share: their unit definitions, the default experiment,
 //! and the choice of integrator with its rules.
 
+use fmi_glue::ModelInfo;
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
 use diffdrive_model::controller::Coupling;
@@ -10,7 +11,7 @@ use fmi_glue::StepFailure;
 use nalgebra::SVector;
 
 const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
-    Unit { name, base: BaseUnit { kg, m, s, rad } }
+    Unit { name, base: BaseUnit { kg, m, s, rad, ..BaseUnit::ONE } }
 }
 
 /// Every unit a variable of these FMUs uses (`<UnitDefinitions>`).
@@ -33,8 +34,18 @@ pub const UNITS: &[Unit] = &[
     u("kg.s2", 1, 0, 2, 0),
 ];
 
+/// What the three FMUs' descriptions share: author, units, the paper's experiment, the icon;
+/// each binding adds its names, description and documentation pages.
+pub const ROBOT_INFO: ModelInfo = ModelInfo {
+    author: "DiffDriveRobot developers",
+    units: UNITS,
+    default_experiment: PAPER_EXPERIMENT,
+    icon: Some("model.png"),
+    ..ModelInfo::DEFAULT
+};
+
 /// The paper's Section 5 run: 0 to 20 s, communication step 0.01 s; the tolerance of the
-/// adaptive solver (README, "Solvers and tolerance").
+/// adaptive solver (the book's "Solvers and tolerance").
 pub const PAPER_EXPERIMENT: DefaultExperiment =
     DefaultExperiment { start_time: 0.0, stop_time: 20.0, step_size: 0.01, tolerance: 1e-10 };
 
@@ -48,7 +59,7 @@ pub const RK4_STEP: f64 = 1e-3;
 /// one is raised to it.
 pub const MIN_TOLERANCE: f64 = 100.0 * f64::EPSILON;
 
-/// The coupling extension the parameters choose (README, "Beyond the paper"): `None`, the
+/// The coupling extension the parameters choose (the book's "Beyond the paper"): `None`, the
 /// paper's law, unless `adapt_coupling` is set; the gains are checked either way.
 pub fn coupling(
     adapt_coupling: bool,

@@ -29,8 +29,18 @@ fn row(
     )
 }
 
-/// The page of the `fmi` FMU; `intro` is trusted HTML (the model's own text).
-pub fn to_html(md: &ModelDescription, intro: &str, fmi: Fmi) -> String {
+/// A number as people write it: `1e-10`, `0.01`, `20`, `2.5e6`.
+pub fn number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-3..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// The page of the `fmi` FMU; `intro` is trusted HTML (the model's own text); `icon`: the FMU
+/// carries `model.png`, which the page shows.
+pub fn to_html(md: &ModelDescription, intro: &str, fmi: Fmi, icon: bool) -> String {
     let mut rows = String::new();
     if fmi == Fmi::V3 {
         let vr = time_value_reference(md);
@@ -40,7 +50,7 @@ pub fn to_html(md: &ModelDescription, intro: &str, fmi: Fmi) -> String {
     for v in &md.variables {
         let (unit, start) = match v.ty {
             Type::Real { unit, start } => {
-                (unit.unwrap_or(""), start.map(|s| format!("{s:?}")).unwrap_or_default())
+                (unit.unwrap_or(""), start.map(number).unwrap_or_default())
             }
             Type::Integer { start, min, max } => {
                 let range = match (min, max) {
@@ -73,16 +83,21 @@ pub fn to_html(md: &ModelDescription, intro: &str, fmi: Fmi) -> String {
          <title>{name}</title>\n<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;\
          line-height:1.45}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;\
          padding:2px 6px;text-align:left;vertical-align:top}}</style></head>\n<body>\n\
-         <h1>{name}</h1>\n<p><i>{description}</i></p>\n{intro}\n\
+         <h1>{name}</h1>\n{icon}<p><i>{description}</i></p>\n{intro}\n\
          <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>value reference</th><th>causality</th>\
          <th>type</th><th>unit</th><th>default</th><th>meaning</th></tr>\n{rows}</table>\n\
          <h2>Default experiment</h2>\n<p>From {} s to {} s, communication step {} s, tolerance {}.</p>\n\
          <p>{standard} {interfaces}, model identifier <code>{id}</code>, {token} <code>{guid}</code>, \
          version {version}.</p>\n</body>\n</html>\n",
-        de.start_time,
-        de.stop_time,
-        de.step_size,
-        de.tolerance,
+        number(de.start_time),
+        number(de.stop_time),
+        number(de.step_size),
+        number(de.tolerance),
+        icon = if icon {
+            "<p><img src=\"../model.png\" alt=\"icon\" style=\"height:6em\"></p>\n"
+        } else {
+            ""
+        },
         interfaces = match md.model_exchange {
             Some(_) => format!(
                 "Co-Simulation and Model Exchange (continuous states: {}, event indicators: {})",

@@ -121,13 +121,37 @@ impl ScalarVariable {
     }
 }
 
-/// Exponents of the SI base units of a unit (section 2.2.2).
+/// Exponents of the SI base units of a unit, and of rad (FMI 2.0 section 2.2.2, FMI 3.0
+/// section 2.4.3: kg, m, s, A, K, mol, cd, rad).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct BaseUnit {
     pub kg: i32,
     pub m: i32,
     pub s: i32,
+    pub a: i32,
+    pub k: i32,
+    pub mol: i32,
+    pub cd: i32,
     pub rad: i32,
+}
+
+impl BaseUnit {
+    /// A dimensionless unit; `BaseUnit { m: 1, ..BaseUnit::ONE }` etc. in const context.
+    pub const ONE: BaseUnit = BaseUnit { kg: 0, m: 0, s: 0, a: 0, k: 0, mol: 0, cd: 0, rad: 0 };
+
+    /// The exponents with their attribute names, in the standard's order.
+    pub fn exponents(&self) -> [(&'static str, i32); 8] {
+        [
+            ("kg", self.kg),
+            ("m", self.m),
+            ("s", self.s),
+            ("A", self.a),
+            ("K", self.k),
+            ("mol", self.mol),
+            ("cd", self.cd),
+            ("rad", self.rad),
+        ]
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -246,7 +246,7 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
 /// `<BaseUnit>` with the unit's nonzero exponents (FMI 2.0 section 2.2.2, FMI 3.0 2.4.3).
 pub(crate) fn base_unit(w: &mut Writer<Vec<u8>>, u: &Unit) -> io::Result<()> {
     let mut b = w.create_element("BaseUnit");
-    let exps = [("kg", u.base.kg), ("m", u.base.m), ("s", u.base.s), ("rad", u.base.rad)];
+    let exps = u.base.exponents();
     let text: Vec<(&str, String)> =
         exps.into_iter().filter(|(_, e)| *e != 0).map(|(k, e)| (k, e.to_string())).collect();
     for (k, e) in &text {

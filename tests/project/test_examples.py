@@ -132,7 +132,23 @@ def test_model_exchange_example_reports_cvode_and_euler_against_the_reference():
     assert 1.8 < deviations[3] / deviations[4] < 2.2 and 1.8 < deviations[4] / deviations[5] < 2.2
 
 
-@pytest.mark.parametrize("example", sorted(p.name for p in EXAMPLES.glob("*.py")))
+def test_quickstart_lists_the_parameters_with_units_and_plots_e_y(tmp_path):
+    """The README's ten lines (examples/quickstart.py), run where a user runs them: in a
+    folder with target/fmu/DiffDriveRobot.fmu."""
+    (tmp_path / "target").mkdir()
+    (tmp_path / "target" / "fmu").symlink_to(ROOT / "target" / "fmu")
+    proc = subprocess.run([sys.executable, str(EXAMPLES / "quickstart.py")], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    rows = {line.split()[0]: line.split()[1:3] for line in proc.stdout.splitlines()}
+    assert rows["m"] == ["9.0", "kg"] and rows["J"] == ["0.5", "kg.m2"], rows
+    assert rows["path_type"][0] == "0" and rows["adapt_coupling"][0] == "false"
+    assert (tmp_path / "e_y.png").stat().st_size > 10000
+
+
+# quickstart.py is the README's ten lines, with no options
+@pytest.mark.parametrize("example", sorted(p.name for p in EXAMPLES.glob("*.py")
+                                           if p.name != "quickstart.py"))
 def test_every_example_explains_itself_whole_in_its_help(example):
     """`--help` prints the example's whole description (its module docstring), not a line cut
     mid-sentence, and runs nothing."""

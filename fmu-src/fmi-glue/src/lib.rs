@@ -27,6 +27,16 @@
 pub mod abi;
 mod export;
 mod export3;
+
+/// An FMU's library: exports the FMI 2.0 ([`export_fmi2!`]) and FMI 3.0 ([`export_fmi3!`])
+/// functions of a [`Model`] type, the whole of an FMU crate's `lib.rs`.
+#[macro_export]
+macro_rules! export {
+    ($model:ty) => {
+        $crate::export_fmi2!($model);
+        $crate::export_fmi3!($model);
+    };
+}
 pub mod fmi2_types;
 pub mod fmi3_types;
 pub mod instance;
@@ -61,16 +71,58 @@ pub struct StepFailure {
     pub retry: bool,
 }
 
-/// The static facts of a model that go into its description (its instantiation token is
-/// computed from them and the table, [`token`]).
+/// The static facts of a model that go into its description and its FMU (its instantiation
+/// token is computed from them and the table, [`token`]). Everything here is the model's own:
+/// the glue adds nothing of any particular model. Start from [`ModelInfo::DEFAULT`].
 #[derive(Clone, Copy)]
 pub struct ModelInfo {
     pub model_name: &'static str,
     pub model_identifier: &'static str,
     pub description: &'static str,
+    /// `author` (FMI 2.0 section 2.2.1)
+    pub author: &'static str,
+    /// the model's `version`
+    pub version: &'static str,
+    /// `generationTool`
+    pub generation_tool: &'static str,
+    /// Unit definitions to draw from: the description declares those its variables use
+    /// (a variable's unit missing here is an error of the description's check).
     pub units: &'static [Unit],
     pub default_experiment: DefaultExperiment,
+    /// The Co-Simulation flags (section 4.3.1); the Model Exchange ones (section 3.3.1) follow
+    /// from them. A model may turn off what [`CAPABILITIES`] offers, not turn on more.
+    pub capabilities: CoSimulationCapabilities,
+    /// The pages of `documentation/index.html` (section 2.4), files of
+    /// `modelDescription/docs/`, in order; the variable tables follow them.
+    pub documentation: &'static [&'static str],
+    /// `model.png` (section 2.4): a PNG file of `modelDescription/assets/`, or none.
+    pub icon: Option<&'static str>,
 }
+
+impl ModelInfo {
+    /// No names, no units, 0 to 1 s: what a binding's `..ModelInfo::DEFAULT` leaves.
+    pub const DEFAULT: ModelInfo = ModelInfo {
+        model_name: "",
+        model_identifier: "",
+        description: "",
+        author: "",
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: GENERATION_TOOL,
+        units: &[],
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.01,
+            tolerance: 1e-6,
+        },
+        capabilities: CAPABILITIES,
+        documentation: &[],
+        icon: None,
+    };
+}
+
+/// The tool that writes the descriptions and packs the FMUs.
+pub const GENERATION_TOOL: &str = concat!("build-fmu ", env!("CARGO_PKG_VERSION"));
 
 /// What a [`Model::update`] follows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -156,16 +208,22 @@ pub const CAPABILITIES: CoSimulationCapabilities = CoSimulationCapabilities {
     provides_directional_derivative: false,
 };
 
-/// The `<ModelExchange>` flags of this glue (section 3.3.1); whether a model needs
-/// fmi2CompletedIntegratorStep is its own ([`Model::NEEDS_COMPLETED_INTEGRATOR_STEP`]).
-pub const MODEL_EXCHANGE: ModelExchangeCapabilities = ModelExchangeCapabilities {
-    completed_integrator_step_not_needed: true,
-    can_be_instantiated_only_once_per_process: false,
-    can_not_use_memory_management_functions: true,
-    can_get_and_set_fmu_state: true,
-    can_serialize_fmu_state: true,
-    provides_directional_derivative: false,
-};
+/// The `<ModelExchange>` flags of a model (section 3.3.1): those it shares with its
+/// Co-Simulation flags, and whether it needs fmi2CompletedIntegratorStep
+/// ([`Model::NEEDS_COMPLETED_INTEGRATOR_STEP`]).
+pub const fn model_exchange_capabilities(
+    cs: &CoSimulationCapabilities,
+    needs_completed_integrator_step: bool,
+) -> ModelExchangeCapabilities {
+    ModelExchangeCapabilities {
+        completed_integrator_step_not_needed: !needs_completed_integrator_step,
+        can_be_instantiated_only_once_per_process: cs.can_be_instantiated_only_once_per_process,
+        can_not_use_memory_management_functions: cs.can_not_use_memory_management_functions,
+        can_get_and_set_fmu_state: cs.can_get_and_set_fmu_state,
+        can_serialize_fmu_state: cs.can_serialize_fmu_state,
+        provides_directional_derivative: cs.provides_directional_derivative,
+    }
+}
 
 /// The model description of `M`, ready for [`model_description::to_xml`]. It offers Model
 /// Exchange when the model has continuous states (derivative variables).
@@ -176,18 +234,15 @@ pub fn description<M: Model>() -> ModelDescription {
         model_identifier: info.model_identifier,
         guid: token::token::<M>(),
         description: info.description,
-        author: "DiffDriveRobot developers",
-        version: env!("CARGO_PKG_VERSION"),
-        generation_tool: concat!("build-fmu ", env!("CARGO_PKG_VERSION")),
-        capabilities: CAPABILITIES,
+        author: info.author,
+        version: info.version,
+        generation_tool: info.generation_tool,
+        capabilities: info.capabilities,
         model_exchange: (!variables::states_and_derivatives(M::VARIABLES).is_empty()).then_some(
-            ModelExchangeCapabilities {
-                completed_integrator_step_not_needed: !M::NEEDS_COMPLETED_INTEGRATOR_STEP,
-                ..MODEL_EXCHANGE
-            },
+            model_exchange_capabilities(&info.capabilities, M::NEEDS_COMPLETED_INTEGRATOR_STEP),
         ),
         event_indicators: variables::event_indicators(M::VARIABLES),
-        units: info.units.to_vec(),
+        units: variables::units_used(info.units, M::VARIABLES),
         log_categories: LOG_CATEGORIES.to_vec(),
         default_experiment: info.default_experiment,
         variables: M::VARIABLES

@@ -8,7 +8,7 @@
 //! by its kind only.
 
 use crate::variables::{Role, Start, Variable, VariableKind};
-use crate::{Model, ModelInfo, CAPABILITIES, MODEL_EXCHANGE};
+use crate::{Model, ModelInfo};
 
 /// FNV-1a over a stream of fields, each ended by its length, so that no two streams of
 /// different fields hash alike by concatenation.
@@ -86,21 +86,24 @@ pub const fn fingerprint(info: &ModelInfo, table: &[Variable], needs_step: bool)
     let mut h = Hash(0xcbf2_9ce4_8422_2325).text("fmi-glue instantiation token 1");
     h = h.text(env!("CARGO_PKG_VERSION"));
     h = h.text(info.model_name).text(info.model_identifier).text(info.description);
+    h = h.text(info.author).text(info.version).text(info.generation_tool);
     let mut i = 0;
     while i < info.units.len() {
-        let u = &info.units[i];
-        h = h.text(u.name).raw(u.base.kg as u64).raw(u.base.m as u64);
-        h = h.raw(u.base.s as u64).raw(u.base.rad as u64);
+        let (u, b) = (&info.units[i], &info.units[i].base);
+        h = h.text(u.name).raw(b.kg as u64).raw(b.m as u64).raw(b.s as u64).raw(b.a as u64);
+        h = h.raw(b.k as u64).raw(b.mol as u64).raw(b.cd as u64).raw(b.rad as u64);
         i += 1;
     }
     let e = &info.default_experiment;
     h = h.raw(e.start_time.to_bits()).raw(e.stop_time.to_bits());
     h = h.raw(e.step_size.to_bits()).raw(e.tolerance.to_bits());
-    let (cs, me) = (CAPABILITIES, MODEL_EXCHANGE);
+    let cs = &info.capabilities;
     h = h.flag(cs.can_handle_variable_communication_step_size).flag(cs.can_interpolate_inputs);
     h = h.raw(cs.max_output_derivative_order as u64).flag(cs.can_run_asynchronuously);
     h = h.flag(cs.can_get_and_set_fmu_state).flag(cs.can_serialize_fmu_state);
-    h = h.flag(cs.provides_directional_derivative).flag(me.provides_directional_derivative);
+    h = h.flag(cs.provides_directional_derivative);
+    h = h.flag(cs.can_be_instantiated_only_once_per_process);
+    h = h.flag(cs.can_not_use_memory_management_functions);
     h = h.flag(needs_step);
     i = 0;
     while i < table.len() {

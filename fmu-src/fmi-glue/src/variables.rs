@@ -3,7 +3,7 @@
 //! is its index in the table, and the values are stored by type indexed the same way
 //! ([`crate::values`]), so a Get is an array read.
 
-use model_description::{Causality, ScalarVariable, Type, Variability};
+use model_description::{Causality, ScalarVariable, Type, Unit, Variability};
 
 use super::state::State;
 use super::values::{string_position, ValueStore};
@@ -357,4 +357,17 @@ pub fn start_values<M: Model>() -> M::Values {
         v.apply_start(vr, M::VARIABLES, &mut values);
     }
     values
+}
+
+/// The definitions of `units` that a variable of `table` uses, in `units`' order (the
+/// `<UnitDefinitions>` of its description), and `s` when defined: FMI 3.0's independent
+/// variable `time` is in it (section 2.4.7.5).
+pub fn units_used(units: &[Unit], table: &[Variable]) -> Vec<Unit> {
+    let used = |name: &str| {
+        name == "s"
+            || table
+                .iter()
+                .any(|v| matches!(v.kind, VariableKind::Real { unit: Some(u), .. } if u == name))
+    };
+    units.iter().filter(|u| used(u.name)).copied().collect()
 }

@@ -28,12 +28,12 @@ pub mod ssp;
 use std::sync::OnceLock;
 
 macro_rules! fmus {
-    ($($id:ident: $binding:ty, $package:literal, [$($page:literal),*];)*) => {
+    ($($id:ident: $module:ident::$binding:ident, $package:literal;)*) => {
         $(
             #[allow(non_snake_case)]
             mod $id {
-                fmi_glue::export_fmi2!($binding, unmangled);
-                fmi_glue::export_fmi3!($binding, unmangled);
+                fmi_glue::export_fmi2!(diffdrive_fmu::$module::$binding, unmangled);
+                fmi_glue::export_fmi3!(diffdrive_fmu::$module::$binding, unmangled);
             }
         )*
 
@@ -47,9 +47,9 @@ macro_rules! fmus {
                     let f2 = crate::fmi2_table!($id::fmi2_exports);
                     let f3 = crate::fmi3_table!($id::fmi3_exports);
                     if data.first().is_some_and(|b| b & 2 != 0) {
-                        fmi3::run::<$binding>(&f2, &f3, data)
+                        fmi3::run::<diffdrive_fmu::$module::$binding>(&f2, &f3, data)
                     } else {
-                        fmi2::run::<$binding>(&f2, &f3, data)
+                        fmi2::run::<diffdrive_fmu::$module::$binding>(&f2, &f3, data)
                     }
                 })*
                 _ => panic!("FUZZ_FMU={name:?} names no FMU; these are: {}", NAMES.join(", ")),

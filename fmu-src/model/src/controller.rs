@@ -12,7 +12,7 @@
 //!
 //! Beyond the paper, [`Coupling`]: with the centre of mass c ahead of the axle the plant is
 //! `m v' - m c omega^2 = u1 / r`, `J omega' + m c v omega = b u2 / (2 r)` (see
-//! [`crate::dynamics`]), whose coupling terms eq. (25) drops. The extended law (README,
+//! [`crate::dynamics`]), whose coupling terms eq. (25) drops. The extended law (the book,
 //! "Beyond the paper") adds two estimates: `u2 = rho_hat nu + beta_hat v omega` with
 //! `nu = omega_d' - k2 e_omega`, `beta_hat' = -gamma_beta e_omega v omega` (ideal
 //! beta = 2 r m c / b), and `u1 = r (m_nom nu_v - mu_hat omega^2)` with

@@ -4,7 +4,6 @@
 //! Never packed into an FMU.
 
 use fmi_glue::{Model, ModelInfo, StepFailure, Variable};
-use model_description::DefaultExperiment;
 
 const VARIABLES: [Variable; 1] = [Variable::output("x", None, "Never computed")];
 
@@ -16,13 +15,7 @@ impl Model for PanicProbe {
         model_name: "PanicProbe",
         model_identifier: "PanicProbe",
         description: "fmi2DoStep panics",
-        units: &[],
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 1.0,
-            step_size: 0.1,
-            tolerance: 1e-6,
-        },
+        ..ModelInfo::DEFAULT
     };
     const VARIABLES: &'static [Variable] = &VARIABLES;
 

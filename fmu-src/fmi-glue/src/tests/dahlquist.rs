@@ -60,13 +60,15 @@ impl Model for Dahlquist {
         model_name: "Dahlquist",
         model_identifier: "Dahlquist",
         description: "x' = -k x",
-        units: &[Unit { name: "1/s", base: BaseUnit { kg: 0, m: 0, s: -1, rad: 0 } }],
+        author: "fmi-glue's tests",
+        units: &[Unit { name: "1/s", base: BaseUnit { s: -1, ..BaseUnit::ONE } }],
         default_experiment: DefaultExperiment {
             start_time: 0.0,
             stop_time: 1.0,
             step_size: 0.1,
             tolerance: 1e-6,
         },
+        ..ModelInfo::DEFAULT
     };
     const VARIABLES: &'static [Variable] = VARIABLES;
     type Values = Store;
