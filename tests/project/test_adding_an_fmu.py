@@ -2,6 +2,7 @@
 target/fmu/examples/): it carries nothing of the robot, it is exact against its closed-form
 solution in both interfaces and both standards, the generic hostile cases leave it standing;
 and the shipped FMUs' documentation pages stand alone."""
+import os
 import re
 import zipfile
 
@@ -80,3 +81,50 @@ def test_shipped_documentation_stands_alone_shows_the_icon_and_writes_numbers_pl
     assert '<img src="../model.png"' in page and "model.png" in z.namelist()
     assert "tolerance 1e-10" in page, "the default experiment's tolerance as people write it"
     assert not re.search(r"0\.0000\d", page), "no long runs of zeros"
+
+
+@pytest.mark.full
+def test_the_books_three_steps_add_a_fourth_fmu(tmp_path):
+    """The book's "Adding an FMU", done in a copy of the repository to a new FMU, Lag2 (the
+    example's binding renamed): (1) a binding file in fmu-src/src/ with its documentation page,
+    (2) a crate in fmu-src/fmus/ whose lib.rs is one line, (3) one registry line. Nothing
+    else is edited; build-fmu then builds, checks and packs it, and fmpy validates and runs
+    it."""
+    import shutil
+    import subprocess
+    from paths import ROOT
+    files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True,
+                           check=True).stdout.split()
+    repo = tmp_path / "repo"
+    for f in files:
+        (repo / f).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / f, repo / f)
+    # (1) the binding and its page
+    src = (ROOT / "fmu-src/src/first_order_lag.rs").read_text()
+    (repo / "fmu-src/src/lag2.rs").write_text(
+        src.replace("FirstOrderLag", "Lag2").replace("first-order lag", "second lag"))
+    shutil.copy(ROOT / "modelDescription/docs/FirstOrderLag.html",
+                repo / "modelDescription/docs/Lag2.html")
+    # (2) the crate
+    crate = repo / "fmu-src/fmus/lag2"
+    (crate / "src").mkdir(parents=True)
+    (crate / "Cargo.toml").write_text(
+        (ROOT / "fmu-src/fmus/first-order-lag/Cargo.toml").read_text()
+        .replace('name = "first-order-lag"', 'name = "lag2"'))
+    (crate / "src/lib.rs").write_text("fmi_glue::export!(diffdrive_fmu::lag2::Lag2);\n")
+    # (3) the registry line
+    registry = repo / "fmu-src/src/registry.rs"
+    text = registry.read_text()
+    line = '            FirstOrderLag: first_order_lag::FirstOrderLag, "first-order-lag";\n'
+    assert line in text
+    registry.write_text(text.replace(line, line + '            Lag2: lag2::Lag2, "lag2";\n'))
+    env = dict(os.environ, CARGO_TARGET_DIR=str(ROOT / "target" / "adding-an-fmu"))
+    build = subprocess.run(["cargo", "run", "--quiet", "--release", "-p", "build-fmu"],
+                           cwd=repo, env=env, capture_output=True, text=True, timeout=1800)
+    assert build.returncode == 0, build.stderr[-3000:]
+    examples = repo / "target" / "fmu" / "examples"
+    assert (examples / "fmus.txt").read_text().split() == ["FirstOrderLag", "Lag2"]
+    for fmu in (examples / "Lag2.fmu", examples / "fmi3" / "Lag2.fmu"):
+        assert validate_fmu(str(fmu)) == []
+        res = simulate_fmu(str(fmu), start_values={"T": 0.5})
+        assert abs(res["y"][-1] - (1 - np.exp(-10))) < 1e-12
