@@ -304,6 +304,44 @@ fn write_calling_sequence(out: &Path) -> Result<()> {
     Ok(())
 }
 
+/// `variables.md`, for the book (`scripts/docs` includes it): every shipped FMU's variables,
+/// from the same descriptions the XML is written from.
+fn write_variables(out: &Path) -> Result<()> {
+    use model_description::{number, Type, Variability};
+    let mut md = String::new();
+    for fmu in FMUS {
+        let description = (fmu.description)();
+        md += &format!("### {}\n\n{}\n\n", description.model_name, description.description);
+        md += "| name | causality | type | unit | default | meaning |\n|---|---|---|---|---|---|\n";
+        for v in &description.variables {
+            let causality = match (v.causality, v.variability) {
+                (Causality::Parameter, Variability::Tunable) => "tunable parameter",
+                (Causality::Parameter, _) => "parameter",
+                (Causality::CalculatedParameter, _) => "calculated parameter",
+                (Causality::Input, _) => "input",
+                (Causality::Output, _) => "output",
+                (Causality::Local, _) => "local",
+            };
+            let (unit, start) = match v.ty {
+                Type::Real { unit, start } => (unit.unwrap_or(""), start.map(number)),
+                Type::Integer { start, .. } => ("", start.map(|s| s.to_string())),
+                Type::Boolean { start } => ("", start.map(|s| s.to_string())),
+                Type::String { start } => ("", start.map(|s| format!("{s:?}"))),
+            };
+            md += &format!(
+                "| `{}` | {causality} | {} | {unit} | {} | {} |\n",
+                v.name,
+                v.ty.xml_name(),
+                start.unwrap_or_default(),
+                v.description.replace('|', "\\|")
+            );
+        }
+        md.push('\n');
+    }
+    let path = out.join("variables.md");
+    fs::write(&path, md).map_err(|e| format!("{}: {e}", path.display()))
+}
+
 fn run(options: &Options) -> Result<Vec<PathBuf>> {
     let root = workspace_root();
     let mut platforms = vec![&HOST];
@@ -331,6 +369,7 @@ fn run(options: &Options) -> Result<Vec<PathBuf>> {
     }
     built.push(build_system(&root)?);
     write_calling_sequence(&root.join("target").join("fmu"))?;
+    write_variables(&root.join("target").join("fmu"))?;
     if options.platform_tests {
         for platform in &platforms {
             platform_tests(&root, platform)?;

@@ -11,7 +11,7 @@ mod write3;
 pub mod xml;
 
 pub use check::check;
-pub use html::to_html;
+pub use html::{number, to_html};
 pub use write::to_xml;
 pub use write3::{time_value_reference, to_xml3};
 
