@@ -664,7 +664,7 @@ def case_model_exchange_refuses_null_arrays_wrong_sizes_and_non_finite_states(li
     assert s.vector("fmi2GetContinuousStates", nx) == x0, "every refusal changed nothing"
     dx = s.vector("fmi2GetDerivatives", nx)
     assert all(math.isfinite(v) for v in dx) and any(v != 0 for v in dx)
-    # the importer may set time past the stop time and go on (fmpy's CVode does)
+    # no stop time defined here: any finite time (the stop time's limit is a generic case)
     assert s.f("fmi2SetTime", 1e9) == OK
     assert s.f("fmi2EnterEventMode") == OK and s.f("fmi2Terminate") == OK
     s.free()

@@ -115,5 +115,40 @@ def run_model_exchange(lib):
     s.free()
 
 
-CASES = {"co_simulation": run, "model_exchange": run_model_exchange}
+def model_exchange_computes_nothing_past_the_stop_time(lib):
+    """FMI 2.0.5 section 2.1.6: "If the environment tries to compute past stopTime the FMU
+    has to return fmi2Error". With stopTime = 1 (from 0), fmi2SetTime(1.5) is refused, names
+    both times and changes nothing, and the instance goes on; a solver's look-ahead up to
+    1/50 of the run past the stop (fmpy's CVode, whose steps are at most that long) is
+    allowed; without a defined stop time (fmuCheck's and fmusim's Model Exchange) any
+    finite time is."""
+    nx = lib.nx
+    s = Instance(lib, name=b"me", kind=MODEL_EXCHANGE)
+    s.initialize(stop=1.0)
+    s.to_continuous_time_mode()
+    assert s.f("fmi2SetTime", 1.0) == OK
+    assert s.f("fmi2SetTime", 1.0 + 0.99 / 50) == OK, lib.text()
+    x, dx = s.vector("fmi2GetContinuousStates", nx), s.vector("fmi2GetDerivatives", nx)
+    assert s.f("fmi2SetTime", 1.5) == ERROR
+    message = lib.messages[-1][4]
+    assert "fmi2SetTime: time = 1.5 is past the stop time 1 of the experiment" in message, message
+    assert "the time stays 1.0198" in message, message
+    assert s.f("fmi2SetTime", 1.0 + 1.01 / 50) == ERROR
+    assert s.vector("fmi2GetContinuousStates", nx) == x and s.vector("fmi2GetDerivatives", nx) == dx
+    assert s.f("fmi2SetTime", 1.0) == OK, "the instance goes on"
+    done, stop = C.c_int(), C.c_int()
+    assert s.f("fmi2CompletedIntegratorStep", 1, C.byref(done), C.byref(stop)) == OK
+    assert s.f("fmi2Terminate") == OK
+    s.free()
+    free = Instance(lib, name=b"free", kind=MODEL_EXCHANGE)
+    free.initialize()
+    free.to_continuous_time_mode()
+    assert free.f("fmi2SetTime", 1e9) == OK, "no stop time defined: no limit"
+    assert free.f("fmi2Terminate") == OK
+    free.free()
+
+
+CASES = {"co_simulation": run, "model_exchange": run_model_exchange,
+         "model_exchange_computes_nothing_past_the_stop_time":
+             model_exchange_computes_nothing_past_the_stop_time}
 LIBRARY = Library

@@ -143,9 +143,11 @@ def forged(raw, patch):
     guid_len = struct.unpack_from("<I", b, 20)[0]
     # then interface u8, standard u8, FMI state u8
     flags = 24 + guid_len + 3
-    # flags u8, time f64, stop time f64, tolerance f64, then the settable values' count
-    n = struct.unpack_from("<I", b, flags + 25)[0]
-    fields = {"flags": flags, "values": flags + 29, "n": n}
+    # flags u8, time f64, start time f64, stop time f64, tolerance f64, then the settable
+    # values' count
+    n = struct.unpack_from("<I", b, flags + 33)[0]
+    fields = {"flags": flags, "start": flags + 9, "stop": flags + 17, "values": flags + 37,
+              "n": n}
     patch(b, fields)
     struct.pack_into("<Q", b, len(b) - 8, fnv1a(b[:-8]))
     return bytes(b)
@@ -184,13 +186,18 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
         b[f["flags"]] &= ~8
 
     names = {v.name: v for v in lib.md.modelVariables}
+    def stop_before_start(b, f):
+        b[f["flags"]] |= 1
+        struct.pack_into("<d", b, f["stop"], -1.0)
+
     forgeries = [(clear_initialized, "initialized = false: a forged state"),
+                 (stop_before_start, "stop time -1.0 before the start 0.0: a forged state"),
                  (value("m", -1.0), "m = -1 must be finite and > 0"),
                  (value("r", 0.0), "r = 0 must be finite and > 0")]
     if "path_type" in names:
         forgeries.append((value("path_type", 5, "<i"), "path_type = 5 is outside [0, 1]"))
     forgeries = [(p, why) for p, why in forgeries
-                 if p is clear_initialized or why.split(" ")[0] in names]
+                 if p in (clear_initialized, stop_before_start) or why.split(" ")[0] in names]
     assert len(forgeries) >= 2
     for patch, why in forgeries:
         out = C.c_void_p()

@@ -117,3 +117,26 @@ def test_the_controller_alone_runs_in_model_exchange_with_its_inputs_held():
     for name in ("rho_hat", "tau1", "tau2", "e_y", "e_theta"):
         dev = np.max(np.abs(res[name] - ref[name]))
         assert dev <= 1e-9, f"{name}: max deviation {dev:.3e}"
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_fmpys_cvode_looks_ahead_past_the_stop_time_within_what_the_fmus_allow(fmi):
+    """fmpy passes the stop time to a Model Exchange FMU and its CVode evaluates past it
+    (trial steps beyond the last output point, at most its max step (stop - start)/50): the
+    FMUs refuse to compute past the stop time only beyond that look-ahead (the glue's
+    `look_ahead`), so the run ends normally. Measured here, not assumed: the largest time
+    fmpy sets is past the stop, and within 1/50 of the run."""
+    import re
+    times = []
+
+    def log(call):
+        found = re.match(r"fmi[23]SetTime\(.*time=([-+0-9.e]+)\) -> OK", call)
+        if found:
+            times.append(float(found.group(1)))
+        assert " -> Error" not in call, call
+
+    fmu = FMUS / f"DiffDriveRobot.fmu" if fmi == 2 else FMUS / "fmi3" / "DiffDriveRobot.fmu"
+    res = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=5.0,
+                       relative_tolerance=1e-6, fmi_call_logger=log)
+    assert res["time"][-1] == 5.0
+    assert 5.0 < max(times) <= 5.0 + 5.0 / 50, max(times)

@@ -510,6 +510,29 @@ def check_table(lib, kind):
     assert checked > 200, checked
 
 
+def case_model_exchange_computes_nothing_past_the_stop_time(lib):
+    """FMI 3.0.2 section 2.3.2: computing past stopTime is an error. fmi3SetTime(1.5) with
+    stopTime = 1 is refused (and, as every fmi3Error, enters Terminated: section 2.3.1);
+    a solver's look-ahead of up to 1/50 of the run (fmpy's CVode) is allowed; fmi3Reset
+    recovers; without a stop time any finite time is allowed."""
+    nx = lib.nx
+    s = Instance3(lib, "me")
+    s.initialize(stop=1.0)
+    s.to_continuous_time_mode()
+    assert s.f("fmi3SetTime", 1.0 + 0.99 / 50) == OK, lib.text()
+    x = s.vector("fmi3GetContinuousStates", nx)
+    expect_error(lib, s.f("fmi3SetTime", 1.5),
+                 "fmi3SetTime: time = 1.5 is past the stop time 1 of the experiment",
+                 "the time stays 1.0198")
+    assert s.vector("fmi3GetContinuousStates", nx) == x, "the refusal changed nothing"
+    expect_error(lib, s.f("fmi3SetTime", 1.0), "not allowed in state Terminated")
+    assert s.f("fmi3Reset") == OK
+    s.initialize()
+    s.to_continuous_time_mode()
+    assert s.f("fmi3SetTime", 1e9) == OK, "no stop time defined: no limit"
+    s.free()
+
+
 def case_every_co_simulation_function_in_every_state_follows_the_table(lib):
     check_table(lib, "cs")
 

@@ -5,7 +5,7 @@
 //! ```text
 //! magic "RSFMU2ST" | version u32 | total length u64 | GUID (u32 length + bytes)
 //! | interface u8 (0 ME, 1 CS) | standard u8 (2 FMI 2.0, 3 FMI 3.0) | FMI state u8 (index in State::ALL) | flags u8 (stop time defined, dirty, wants to terminate, initialized, tolerance defined)
-//! | time f64 | stop time f64 | tolerance f64
+//! | time f64 | start time f64 | stop time f64 | tolerance f64
 //! | n u32 + the n settable values (parameters and inputs, table order), each by its type:
 //!   Real f64, Integer i32, Boolean u8 (0 or 1), String u32 length + UTF-8 bytes
 //! | m u32 + m state values f64
@@ -20,8 +20,8 @@ use super::variables::VariableKind;
 use super::Model;
 
 const MAGIC: &[u8; 8] = b"RSFMU2ST";
-/// 5: values by type (4 and before: every value an f64)
-const VERSION: u32 = 5;
+/// 6: the experiment's start time; 5: values by type (4 and before: every value an f64)
+const VERSION: u32 = 6;
 
 /// FNV-1a, 64 bits: the state's checksum, and (at compile time) the GUID bits of handles.
 pub(crate) const fn fnv1a(bytes: &[u8]) -> u64 {
@@ -106,6 +106,7 @@ impl<M: Model> FmuState<M> {
             | (self.tolerance.is_some() as u8) << 4;
         b.push(flags);
         b.extend_from_slice(&self.time.to_le_bytes());
+        b.extend_from_slice(&self.start_time.to_le_bytes());
         b.extend_from_slice(&self.stop_time.unwrap_or(0.0).to_le_bytes());
         b.extend_from_slice(&self.tolerance.unwrap_or(0.0).to_le_bytes());
         b.extend_from_slice(&(n as u32).to_le_bytes());
@@ -170,6 +171,7 @@ impl<M: Model> FmuState<M> {
             .ok_or_else(|| format!("invalid FMI state code {code} for {interface:?}"))?;
         let flags = r.take(1)?[0];
         let time = r.f64()?;
+        let start = r.f64()?;
         let stop = r.f64()?;
         let tolerance = r.f64()?;
         if flags & 16 != 0 && !(tolerance.is_finite() && tolerance > 0.0) {
@@ -184,8 +186,11 @@ impl<M: Model> FmuState<M> {
             read_value::<M>(&mut r, &mut restored.values, vr)?;
         }
         let x = r.list()?;
-        if x.iter().any(|v| !v.is_finite()) || !time.is_finite() || stop.is_nan() {
+        if x.iter().any(|v| !v.is_finite()) || !time.is_finite() || !start.is_finite() {
             return Err("the state holds a non-finite number".into());
+        }
+        if flags & 1 != 0 && (stop.is_nan() || stop < start) {
+            return Err(format!("stop time {stop:?} before the start {start:?}: a forged state"));
         }
         // the whole state: the state vector and the memory after it (Model::continuous_state)
         let whole = restored.model.continuous_state().len();
@@ -206,6 +211,7 @@ impl<M: Model> FmuState<M> {
         }
         restored.state = state;
         restored.time = time;
+        restored.start_time = start;
         restored.stop_time = (flags & 1 != 0).then_some(stop);
         restored.tolerance = (flags & 16 != 0).then_some(tolerance);
         restored.wants_to_terminate = flags & 4 != 0;

@@ -69,6 +69,7 @@ impl<M: Model> Instance<M> {
             }
         }
         self.fmu.time = start;
+        self.fmu.start_time = start;
         self.fmu.stop_time = stop;
         self.fmu.tolerance = tolerance;
         Ok(())

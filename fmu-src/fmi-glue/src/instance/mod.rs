@@ -19,6 +19,7 @@ mod fmu_states;
 mod get_set;
 mod lifecycle;
 mod model_exchange;
+pub use model_exchange::look_ahead;
 mod report;
 
 pub use co_simulation::{
@@ -48,6 +49,8 @@ pub struct FmuState<M: Model> {
     pub(crate) values: M::Values,
     pub(crate) state: State,
     pub(crate) time: f64,
+    /// the experiment's start (fmi2SetupExperiment's startTime)
+    pub(crate) start_time: f64,
     pub(crate) stop_time: Option<f64>,
     /// fmi2SetupExperiment's tolerance, if defined there
     pub(crate) tolerance: Option<f64>,
@@ -68,6 +71,7 @@ impl<M: Model> FmuState<M> {
             values: start_values::<M>(),
             state: State::Instantiated,
             time: 0.0,
+            start_time: 0.0,
             stop_time: None,
             tolerance: None,
             dirty: true,

@@ -92,12 +92,25 @@ impl<M: Model> Instance<M> {
         Ok((false, false))
     }
 
-    /// fmi2SetTime. The models are autonomous: time is kept for the messages and the
-    /// FMU state.
+    /// fmi2SetTime, fmi3SetTime. The models are autonomous: time is kept for the messages
+    /// and the FMU state. Past a defined stop time the FMU refuses to compute (FMI 2.0.5
+    /// section 2.1.6, FMI 3.0.2 section 2.3.2), beyond a solver's look-ahead
+    /// ([`look_ahead`]).
     pub fn set_time(&mut self, t: f64) -> Result<(), Fault> {
         self.require(Func::SetTime)?;
         if !t.is_finite() {
             return Err(refused(format!("time = {t} must be finite")));
+        }
+        if let Some(stop) = self.fmu.stop_time {
+            let ahead = look_ahead(self.fmu.start_time, stop);
+            if t > stop + ahead {
+                return Err(refused(format!(
+                    "time = {t} is past the stop time {stop} of the experiment by more than a \
+                     solver's look-ahead ({ahead:e} s): the FMU computes nothing past the stop \
+                     time; the time stays {}",
+                    self.fmu.time
+                )));
+            }
         }
         self.fmu.time = t;
         Ok(())
@@ -172,4 +185,14 @@ impl<M: Model> Instance<M> {
         nominals.fill(1.0);
         Ok(())
     }
+}
+
+/// How far past the stop time a Model Exchange solver may set time: 1/50 of the run, and the
+/// rounding of the times at the end. fmpy's CVode (the importer here that gives Model
+/// Exchange FMUs the stop time; fmuCheck and fmusim leave it undefined) limits its internal
+/// steps to (stop - start)/50 and evaluates up to one step ahead of its output point, so its
+/// last evaluations come at most that far past the stop (measured: 20.0057 for a stop of 20);
+/// no result is computed there, only trial derivatives that the solver interpolates back.
+pub fn look_ahead(start: f64, stop: f64) -> f64 {
+    (stop - start) / 50.0 + 16.0 * f64::EPSILON * stop.abs().max(start.abs())
 }

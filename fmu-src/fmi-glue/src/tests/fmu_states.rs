@@ -90,10 +90,10 @@ fn truncated_corrupted_or_foreign_buffers_are_refused() {
     let mut version = bytes.clone();
     version[8] = 9;
     assert!(refused(&version).contains("version 9"));
-    // a state of the previous release (format 4, every value an f64) says so
-    version[8] = 4;
+    // a state of the previous release (format 5, no start time) says so
+    version[8] = 5;
     let old = refused(&version);
-    assert!(old.contains("serialization version 4, this FMU reads 5"), "{old}");
+    assert!(old.contains("serialization version 5, this FMU reads 6"), "{old}");
     assert!(old.contains("another release of this FMU"), "{old}");
     assert!(refused(b"PK\x03\x04 not a state at all, just some bytes").contains("header"));
     // every single-byte truncation and corruption is refused, never accepted or panicking
@@ -133,9 +133,10 @@ fn forged_states_with_a_valid_checksum_are_refused_at_deserialize() {
     let h = i.get_fmu_state(None).unwrap();
     let bytes = serialized(&i, h);
     // layout of serialize.rs: header, GUID, interface, standard, state, flags, time,
-    // stop, tolerance, values
+    // start, stop, tolerance, values
     let flags = 8 + 4 + 8 + 4 + crate::token::token::<Dahlquist>().len() + 3;
-    let tolerance = flags + 1 + 8 + 8;
+    let stop = flags + 1 + 8 + 8;
+    let tolerance = stop + 8;
     let first_value = tolerance + 8 + 4;
     let forge = |at: usize, patch: &[u8]| {
         let mut b = bytes.clone();
@@ -150,6 +151,11 @@ fn forged_states_with_a_valid_checksum_are_refused_at_deserialize() {
     let k = first_value; // k is the first settable variable
     assert!(refused(forge(k, &(-1.0f64).to_le_bytes())).contains("k = -1 must be"));
     assert!(refused(forge(k, &f64::NAN.to_le_bytes())).contains("k = NaN"));
+    let stop_defined = forge(flags, &[bytes[flags] | 1]);
+    let mut early = stop_defined.clone();
+    early[stop..stop + 8].copy_from_slice(&(-1.0f64).to_le_bytes());
+    crate::serialize::reseal(&mut early);
+    assert!(refused(early).contains("stop time -1.0 before the start 0.0"));
     let cleared = bytes[flags] & !8;
     assert!(refused(forge(flags, &[cleared])).contains("initialized = false"));
     let mut b = forge(flags, &[bytes[flags] | 16]);

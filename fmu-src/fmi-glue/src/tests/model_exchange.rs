@@ -130,3 +130,30 @@ fn a_continuous_state_is_set_by_its_value_reference_where_the_standard_allows() 
     three.get_continuous_states(&mut x).unwrap();
     assert_eq!(x, [0.25]);
 }
+
+/// FMI 2.0.5 section 2.1.6: nothing is computed past a defined stop time (1 here, from 0);
+/// a solver may look ahead by 1/50 of the run (fmpy's CVode: its steps are at most that
+/// long). Without a stop time there is no limit.
+#[test]
+fn time_past_the_stop_time_is_refused_beyond_a_solvers_look_ahead() {
+    let mut i = initialized(Interface::ModelExchange);
+    i.new_discrete_states(&mut EventInfo::default()).unwrap();
+    i.enter_continuous_time_mode().unwrap();
+    assert_eq!(crate::instance::look_ahead(0.0, 1.0), 0.02 + 16.0 * f64::EPSILON);
+    i.set_time(1.0 + 0.0199).unwrap();
+    let refused = i.set_time(1.0 + 0.0201);
+    assert!(
+        matches!(&refused, Err(Fault::Refused(m)) if m.contains("time = 1.0201 is past the stop time 1")
+            && m.contains("the time stays 1.0199")),
+        "{refused:?}"
+    );
+    assert_eq!(i.state(), State::ContinuousTimeMode, "FMI 2.0: a refusal changes nothing");
+    i.set_time(1.0).unwrap();
+    let mut free = instance(Interface::ModelExchange);
+    free.setup_experiment(None, 0.0, None).unwrap();
+    free.enter_initialization_mode().unwrap();
+    free.exit_initialization_mode().unwrap();
+    free.new_discrete_states(&mut EventInfo::default()).unwrap();
+    free.enter_continuous_time_mode().unwrap();
+    free.set_time(1e9).unwrap();
+}
