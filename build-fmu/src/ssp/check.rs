@@ -8,6 +8,7 @@ use std::io::{Cursor, Read};
 
 use model_description::xml::{parse, Element};
 
+use super::write::{OPENMODELICA, OPEN_SIMULATION_PLATFORM};
 use super::Result;
 
 /// The most one entry of an archive (or of an FMU inside it) may inflate to, and all of an
@@ -224,6 +225,7 @@ fn check_archive(bytes: &[u8]) -> Result<Vec<String>> {
                 }
             }
         }
+        master_steps(&root, &mut problem);
         for k in root.all(&["ssd:System", "ssd:Connections", "ssd:Connection"]) {
             let ends = [
                 (k.attr("startElement"), k.attr("startConnector"), "output"),
@@ -263,6 +265,54 @@ fn check_archive(bytes: &[u8]) -> Result<Vec<String>> {
         }
     }
     Ok(problems)
+}
+
+/// The fixed steps the masters this archive is written for read from their annotations:
+/// libcosim's `osp:FixedStepAlgorithm baseStepSize` (on ssd:DefaultExperiment) and
+/// OMSimulator's `oms:FixedStepMaster stepSize` (on ssd:System). Each that is present must be
+/// a positive number, and both the same step.
+fn master_steps(root: &Element, problem: &mut dyn FnMut(String)) {
+    let of = |at: &'static [&'static str], kind: &'static str, path: &'static [&'static str]| {
+        root.all(at)
+            .filter(move |a| a.attr("type") == kind)
+            .flat_map(move |a| a.all(path))
+            .collect::<Vec<_>>()
+    };
+    let found = [
+        (
+            "libcosim's osp:FixedStepAlgorithm baseStepSize",
+            of(
+                &["ssd:DefaultExperiment", "ssd:Annotations", "ssc:Annotation"],
+                OPEN_SIMULATION_PLATFORM,
+                &["osp:Algorithm", "osp:FixedStepAlgorithm"],
+            ),
+            "baseStepSize",
+        ),
+        (
+            "OMSimulator's oms:FixedStepMaster stepSize",
+            of(
+                &["ssd:System", "ssd:Annotations", "ssc:Annotation"],
+                OPENMODELICA,
+                &["oms:Annotations", "oms:SimulationInformation", "oms:FixedStepMaster"],
+            ),
+            "stepSize",
+        ),
+    ];
+    let mut steps = Vec::new();
+    for (what, elements, attr) in found {
+        for e in elements {
+            let text = e.attr(attr);
+            match text.parse::<f64>() {
+                Ok(h) if h.is_finite() && h > 0.0 => steps.push((what, h)),
+                _ => problem(format!("{what} = {text:?} is not a positive number")),
+            }
+        }
+    }
+    if let [(a, ha), (b, hb), ..] = steps[..] {
+        if ha != hb {
+            problem(format!("the masters' steps differ: {a} {ha}, {b} {hb}"));
+        }
+    }
 }
 
 /// One element's rule of the SSP 1.0 schemas (SystemStructureDescription.xsd,

@@ -129,6 +129,31 @@ mod tests {
             .contains("connection plant.y -> controller.y: plant.y is an input, not an output"));
     }
 
+    /// Both masters' annotations carry the system's step (libcosim's on the default
+    /// experiment, OMSimulator's on the system); a step that is no number, or two that differ,
+    /// are named.
+    #[test]
+    fn both_masters_annotations_carry_the_same_step_and_the_checker_compares_them() {
+        archive(|files| {
+            let ssd = text(files, "SystemStructure.ssd");
+            let flat: String = ssd.split_whitespace().collect::<Vec<_>>().join(" ");
+            assert!(flat.contains(r#"</ssd:Connections> <ssd:Annotations> <ssc:Annotation type="org.openmodelica"> <oms:Annotations> <oms:SimulationInformation> <oms:FixedStepMaster description="oms-ma" stepSize="0.001"/>"#), "{ssd}");
+            assert!(ssd.contains(r#"<osp:FixedStepAlgorithm baseStepSize="0.001"/>"#), "{ssd}");
+        });
+        let edit = |from: &'static str, to: &'static str| {
+            check(&archive(|files| {
+                let ssd = text(files, "SystemStructure.ssd").replace(from, to);
+                files.iter_mut().find(|f| f.0 == "SystemStructure.ssd").unwrap().1 =
+                    ssd.into_bytes();
+            }))
+            .join("\n")
+        };
+        let differ = edit(r#"stepSize="0.001""#, r#"stepSize="0.002""#);
+        assert!(differ.contains("the masters' steps differ: libcosim's osp:FixedStepAlgorithm baseStepSize 0.001, OMSimulator's oms:FixedStepMaster stepSize 0.002"), "{differ}");
+        let nonsense = edit(r#"baseStepSize="0.001""#, r#"baseStepSize="-1""#);
+        assert!(nonsense.contains(r#"baseStepSize = "-1" is not a positive number"#), "{nonsense}");
+    }
+
     #[test]
     fn an_archive_without_the_default_description_is_refused() {
         let broken = archive(|files| files.retain(|f| f.0 != "SystemStructure.ssd"));

@@ -15,6 +15,9 @@ const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
 const OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+/// OMSimulator's annotations (its `schema/oms.xsd`)
+const OMS: &str =
+    "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 
 fn fmu_file(md: &ModelDescription) -> String {
     format!("resources/{}.fmu", md.model_identifier)
@@ -70,6 +73,7 @@ pub fn ssd(system: &System, variant: &Variant) -> Result<String> {
             .with_attribute(("xmlns:ssc", SSC))
             .with_attribute(("xmlns:ssv", SSV))
             .with_attribute(("xmlns:osp", OSP))
+            .with_attribute(("xmlns:oms", OMS))
             .with_attribute(("version", "1.0"))
             .with_attribute(("name", system.name))
             .write_inner_content(|w| {
@@ -95,7 +99,24 @@ pub fn ssd(system: &System, variant: &Variant) -> Result<String> {
                             }
                             Ok(())
                         })?;
-                        Ok(())
+                        // OMSimulator takes the system's kind and master from its own
+                        // annotation on ssd:System; the step is libcosim's (below)
+                        let step = real(system.step_size);
+                        annotation(w, OPENMODELICA, |w| {
+                            w.create_element("oms:Annotations").write_inner_content(|w| {
+                                w.create_element("oms:SimulationInformation").write_inner_content(
+                                    |w| {
+                                        w.create_element("oms:FixedStepMaster")
+                                            .with_attribute(("description", "oms-ma"))
+                                            .with_attribute(("stepSize", step.as_str()))
+                                            .write_empty()?;
+                                        Ok(())
+                                    },
+                                )?;
+                                Ok(())
+                            })?;
+                            Ok(())
+                        })
                     })?;
                 units(w, system)?;
                 let de = &system.components[0].md.default_experiment;
@@ -105,7 +126,7 @@ pub fn ssd(system: &System, variant: &Variant) -> Result<String> {
                     .with_attribute(("stopTime", stop.as_str()))
                     .write_inner_content(|w| {
                         let step = real(system.step_size);
-                        annotation(w, |w| {
+                        annotation(w, OPEN_SIMULATION_PLATFORM, |w| {
                             w.create_element("osp:Algorithm").write_inner_content(|w| {
                                 w.create_element("osp:FixedStepAlgorithm")
                                     .with_attribute(("baseStepSize", step.as_str()))
@@ -121,15 +142,21 @@ pub fn ssd(system: &System, variant: &Variant) -> Result<String> {
     })
 }
 
-/// `<ssd:Annotations>` with one `com.opensimulationplatform` annotation (what libcosim
-/// reads for its master algorithm; a tool ignores the annotation types it does not know).
+/// The annotation type libcosim reads its master algorithm from (on ssd:DefaultExperiment).
+pub const OPEN_SIMULATION_PLATFORM: &str = "com.opensimulationplatform";
+/// The annotation type OMSimulator reads a system's kind and master from (on ssd:System).
+pub const OPENMODELICA: &str = "org.openmodelica";
+
+/// `<ssd:Annotations>` with one annotation of `kind` (SSP 1.0 section 2.1: a tool reads its
+/// own annotation types and ignores the others).
 fn annotation(
     w: &mut Writer<Vec<u8>>,
+    kind: &str,
     inner: impl FnOnce(&mut Writer<Vec<u8>>) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
     w.create_element("ssd:Annotations").write_inner_content(|w| {
         w.create_element("ssc:Annotation")
-            .with_attribute(("type", "com.opensimulationplatform"))
+            .with_attribute(("type", kind))
             .write_inner_content(inner)?;
         Ok(())
     })?;
