@@ -1,6 +1,6 @@
-"""Hostile and careless calls on the raw C ABI, one case per function. Run as
-`python hostile_cases.py FMU CASE`; test_hostile.py runs each case in its own process so that
-a crash shows up as a failed test. Each case asserts the status the standard asks for, the
+"""Hostile and careless calls on the raw C ABI, one case per function. test_fmi2_cases.py
+runs each case in its own process (support/cases.py) so that a crash shows up as a failed
+test. Each case asserts the status the standard asks for, the
 message the importer's logger receives, and that the instance stays usable."""
 import ctypes as C
 import math

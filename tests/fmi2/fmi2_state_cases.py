@@ -1,6 +1,6 @@
 """The hostile cases that apply to every FMU: extreme parameters, FMU-state ownership
 (foreign, freed, other-FMU and other-instance states), forged serialized states, unfreed
-states at fmi2FreeInstance. `python state_cases.py FMU CASE`; test_state_cases.py runs each
+states at fmi2FreeInstance. test_fmi2_cases.py runs each
 in its own process, per FMU and platform. Value references come from the model description."""
 import ctypes as C
 import math

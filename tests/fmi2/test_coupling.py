@@ -1,4 +1,4 @@
-"""The coupling-adaptive controller (README, "Beyond the paper") on the built FMUs: against
+"""The coupling-adaptive controller (the book's "Beyond the paper") on the built FMUs: against
 an independent scipy solution of the extended loop on the body-frame plant
 (reference.coupled_solution), the steady lateral error it removes, its Lyapunov function,
 the paper's law left untouched when it is off, and the split co-simulation."""

@@ -1,5 +1,5 @@
 """Model Exchange of the three built FMUs, integrated by fmpy's own solvers (CVode, Euler),
-against the independent scipy solutions of tests/reference.py, the same FMU's Co-Simulation,
+against the independent scipy solutions of tests/support/reference.py, the same FMU's Co-Simulation,
 and physical invariants."""
 import math
 

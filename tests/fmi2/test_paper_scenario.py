@@ -1,5 +1,5 @@
 """The paper's Section 5 scenario through fmpy.simulate_fmu, against the independent scipy
-solution of the reduced equations (tests/reference.py)."""
+solution of the reduced equations (tests/support/reference.py)."""
 import numpy as np
 import pytest
 from fmpy import simulate_fmu

@@ -106,7 +106,7 @@ def test_ecos_runs_the_archive_and_converges_to_the_monolith_at_first_order(tmp_
     assert devs[-1] <= 1e-3, devs
     for coarse, fine in zip(devs, devs[1:]):
         assert 1.7 < coarse / fine < 2.3, devs
-    # and the fmpy master, as the hand-wired ecos coupling (tests/test_importers.py)
+    # and the fmpy master, as the hand-wired ecos coupling (tests/importers/test_importers.py)
     ref = simulate_coupled(1e-3)
     from ecospy import EcosSimulation
     with EcosSimulation(step_size=1e-3, ssp_path=str(SSP)) as sim:

@@ -4,7 +4,7 @@ registry (FUZZ_FMU names it) for a bounded time from the FMU's checked-in seed c
 no fmi2Fatal or fmi3Fatal, no non-finite value after an OK status, no leak, no call over
 10 s; and the SSP checker's target (`build-fmu --check-ssp`) from its seeds
 (fmu-src/fuzz/seeds/ssp.tar.gz): every archive answered, no crash or panic. Prints libFuzzer's
-executions and coverage, which the README reports. FUZZ_SECONDS sets the time per target."""
+executions and coverage, which the book's Tests and fuzzing reports. FUZZ_SECONDS sets the time per target."""
 import os
 import re
 import subprocess

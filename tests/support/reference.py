@@ -64,7 +64,7 @@ def solve_tight(t_eval, **overrides):
     return dict(e_y=e_y, e_theta=e_theta, e_omega=e_omega, rho_hat=rho_hat)
 
 
-# ---- references for the cross-check layout (python tests/reference.py MODEL OUT.csv) ----
+# ---- references for the cross-check layout (python tests/support/reference.py MODEL OUT.csv) ----
 
 def paper_start(p=PAPER):
     """The pose and velocities of the Section 5 start: P on the normal of the circle at
@@ -159,7 +159,7 @@ if __name__ == "__main__":
                   {k: np.array([v, v]) for k, v in INPUTS[model].items()})
 
 
-# ---- the coupling extension (README, "Beyond the paper"), on the body-frame plant ----
+# ---- the coupling extension (the book's "Beyond the paper"), on the body-frame plant ----
 
 COUPLED = dict(PAPER, m=9.0, c=0.1, m_nom=None, k_v=5.0, v_ref=1.0, adapt=True,
                gamma_beta=10.0, gamma_mu=200.0, beta_hat0=0.0, mu_hat0=0.0)

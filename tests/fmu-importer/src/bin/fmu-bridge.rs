@@ -1,4 +1,4 @@
-//! `fmu-bridge <library>`: lets the Python hostile suite (`tests/raw_fmu.py`) call an FMU
+//! `fmu-bridge <library>`: lets the Python hostile suite (`tests/support/fmi2_raw.py`) call an FMU
 //! library built for another platform, run under wine or qemu. It loads the library as an
 //! importer does and executes, one by one, the FMI calls it reads from stdin; buffers are
 //! copied in and out, the logger's messages travel back with each reply. Calls from different
