@@ -9,7 +9,8 @@
 
 use crate::shared::ROBOT_INFO;
 use diffdrive_model::controller::{Control, Controller, Estimates, Gains, Measurement};
-use diffdrive_model::path::{Heading, Path, LEAST_CLEARANCE};
+use diffdrive_model::path::{Heading, Path, PathParameters, Track, LEAST_CLEARANCE};
+use crate::shared::PathCache;
 use diffdrive_model::{Invalid, Quantity, Rule};
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 
@@ -20,7 +21,7 @@ fmi_glue::lookup!(VARIABLES);
 /// The controller's own state `[rho_hat, beta_hat, mu_hat, b_x, b_y]`: the estimates (eq. 33
 /// and the coupling extension's; the Model Exchange state vector) and the branch vector of
 /// the last accepted measurement (see [`Path::project`]).
-type Internal = [f64; 5];
+type Internal = [f64; 6];
 const RHO_HAT: usize = 0;
 const BETA_HAT: usize = 1;
 const MU_HAT: usize = 2;
@@ -28,23 +29,30 @@ const MU_HAT: usize = 2;
 const ESTIMATES: usize = 3;
 const B_X: usize = ESTIMATES;
 const B_Y: usize = ESTIMATES + 1;
+/// the arc length of the last accepted projection: where a chain's next one starts
+const S: usize = ESTIMATES + 2;
 
 /// The control law, the path and the controller's own state (the glue keeps the values).
 #[derive(Clone, Debug, Default)]
 pub struct AdaptivePathController {
     controller: Controller,
     path: Path,
+    paths: PathCache,
     internal: Internal,
     control: Control,
 }
 
 impl AdaptivePathController {
     fn build(&mut self, v: &Store) -> Result<(), String> {
-        self.path = Path::from_parameters(
-            v[const { integer("path_type") }],
-            v[const { real("path_radius") }],
-        )
-        .map_err(catalogue::named)?;
+        let path = self.paths.path(PathParameters {
+            path_type: v[const { integer("path_type") }],
+            radius: v[const { real("path_radius") }],
+            lane_width: v[const { real("lane_width") }],
+            length: v[const { real("path_length") }],
+        })?;
+        if *path != self.path {
+            self.path = path.clone();
+        }
         let gains = Gains {
             k1: v[const { real("k1") }],
             k2: v[const { real("k2") }],
@@ -72,11 +80,10 @@ impl AdaptivePathController {
     fn control(&mut self, v: &mut Store, continued: bool) -> Result<(), String> {
         let heading = Heading::new(v[const { real("theta") }]);
         let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
-        let branch = (self.internal[B_X], self.internal[B_Y]);
         let projection = if continued {
-            self.path.project_continued(x, y, &heading, branch)
+            self.path.project_continued(x, y, &heading, self.track())
         } else {
-            self.path.project(x, y, &heading, branch).map_err(|e| e.to_string())?
+            self.path.project(x, y, &heading, self.track()).map_err(|e| e.to_string())?
         };
         let meas = Measurement {
             projection,
@@ -119,6 +126,25 @@ impl AdaptivePathController {
     }
 }
 
+impl AdaptivePathController {
+    fn track(&self) -> Track {
+        Track { branch: (self.internal[B_X], self.internal[B_Y]), s: self.internal[S] }
+    }
+
+    /// The track at the measured pose: the circle's branch there, or where a chain's
+    /// projection from the last one lands (on the side of the centre of curvature of it).
+    fn track_at(&self, v: &Store) -> Option<Track> {
+        let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
+        if let Path::Chain(_) = self.path {
+            let heading = Heading::new(v[const { real("theta") }]);
+            let p = self.path.project(x, y, &heading, self.track()).ok()?;
+            return p.s.is_finite().then_some(Track { s: p.s, ..self.track() });
+        }
+        let branch = self.path.branch_at(x, y)?;
+        Some(Track { branch, ..self.track() })
+    }
+}
+
 impl Model for AdaptivePathController {
     const INFO: ModelInfo = ModelInfo {
         model_name: "AdaptivePathController",
@@ -142,9 +168,11 @@ impl Model for AdaptivePathController {
             // finite, as every Real parameter (fmi2SetReal's rule)
             let (beta_0, mu_0) = (v[const { real("beta_hat_0") }], v[const { real("mu_hat_0") }]);
             // before the first sample there is no history: the branch is the measurement's
-            let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
-            let (bx, by) = self.path.branch_at(x, y).unwrap_or(self.path.start_branch());
-            self.internal = [1.0 / a_hat_0, beta_0, mu_0, bx, by];
+            let (bx, by) = self.path.start_branch();
+            self.internal = [1.0 / a_hat_0, beta_0, mu_0, bx, by, 0.0];
+            let start = self.track_at(v).unwrap_or(self.track());
+            (self.internal[B_X], self.internal[B_Y], self.internal[S]) =
+                (start.branch.0, start.branch.1, start.s);
         }
         self.control(v, phase == Phase::SolverTrial)
     }
@@ -155,15 +183,15 @@ impl Model for AdaptivePathController {
     /// on an estimate, so the adaptive solver has nothing to do here (no `solver` parameter).
     fn step(&mut self, v: &mut Store, h: f64, _: f64) -> Result<(), StepFailure> {
         let before = self.internal;
-        let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
-        let (bx, by) = self.path.branch_at(x, y).unwrap_or((before[B_X], before[B_Y]));
+        let track = self.track_at(v).unwrap_or(self.track());
         let c = &self.control;
         self.internal = [
             before[RHO_HAT] + h * c.rho_hat_dot,
             before[BETA_HAT] + h * c.beta_hat_dot,
             before[MU_HAT] + h * c.mu_hat_dot,
-            bx,
-            by,
+            track.branch.0,
+            track.branch.1,
+            track.s,
         ];
         self.control(v, false).map_err(|message| {
             self.internal = before;
@@ -191,10 +219,9 @@ impl Model for AdaptivePathController {
     const NEEDS_COMPLETED_INTEGRATOR_STEP: bool = true;
 
     fn accept(&mut self, v: &Store) {
-        let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
         let projection_ok = v[const { real("clearance") }] > 0.0;
-        if let (true, Some((bx, by))) = (projection_ok, self.path.branch_at(x, y)) {
-            (self.internal[B_X], self.internal[B_Y]) = (bx, by);
+        if let (true, Some(t)) = (projection_ok, self.track_at(v)) {
+            (self.internal[B_X], self.internal[B_Y], self.internal[S]) = (t.branch.0, t.branch.1, t.s);
         }
     }
 }
@@ -205,7 +232,7 @@ use fmi_glue::variables::Start::Computed;
 /// The controller's variables; a value reference is the index here (append only). The
 /// measurement inputs start at the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
-const VARIABLES: [Variable; 37] = [
+const VARIABLES: [Variable; 39] = [
     catalogue::K1, catalogue::K2, catalogue::GAMMA_RHO, catalogue::K_V, catalogue::A_HAT_0, catalogue::PATH_RADIUS, catalogue::PATH_TYPE,
     catalogue::M.described("Nominal mass of the robot for the speed loop"),
     catalogue::R.described("Wheel radius for the speed loop"),
@@ -222,6 +249,7 @@ const VARIABLES: [Variable; 37] = [
     catalogue::CLEARANCE_LEFT,
     catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0,
     catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
+    catalogue::LANE_WIDTH, catalogue::PATH_LENGTH,
 ];
 
 #[cfg(test)]

@@ -124,18 +124,30 @@ pub const PATH_RADIUS: Variable = Variable::parameter(
     "path_radius",
     Some("m"),
     2.0,
-    "Radius of the counter-clockwise circular path centred at the origin",
+    "Radius of the counter-clockwise circular path centred at the origin (path_type 0); the least radius of the other built-in paths' curves (2 to 4)",
 );
 pub const PATH_TYPE: Variable = Variable::integer_parameter(
     "path_type",
-    (0, 0, 1),
-    "Reference path: 0 circle of radius path_radius, 1 straight line along x",
+    (0, 0, 4),
+    "Reference path: 0 circle of radius path_radius, 1 straight line along x, 2 lane change, 3 figure-eight, 4 rounded rectangle (lines, arcs and clothoids)",
+);
+pub const LANE_WIDTH: Variable = Variable::parameter(
+    "lane_width",
+    Some("m"),
+    3.5,
+    "Lateral offset of the lane change (path_type 2), to the left if > 0",
+);
+pub const PATH_LENGTH: Variable = Variable::parameter(
+    "path_length",
+    Some("m"),
+    10.0,
+    "Straights of the built-in paths: the lane change's lead-in and lead-out, the rounded rectangle's long sides (its short sides are half)",
 );
 pub const E_Y_0: Variable = Variable::parameter(
     "e_y_0",
     Some("m"),
     0.5,
-    "Initial lateral error e_y(0), positive towards the circle's centre",
+    "Initial lateral error e_y(0) at s = 0, positive to the left of the path (towards the circle's centre)",
 );
 pub const E_THETA_0: Variable =
     Variable::parameter("e_theta_0", Some("rad"), 0.2, "Initial heading error e_theta(0)");
@@ -229,6 +241,8 @@ pub fn variable_of(q: Quantity) -> &'static str {
         KV => K_V,
         PathRadius => PATH_RADIUS,
         PathType => PATH_TYPE,
+        LaneWidth => LANE_WIDTH,
+        PathLength => PATH_LENGTH,
         InitialLateralError => E_Y_0,
         InitialHeadingError => E_THETA_0,
         InitialRateError => E_OMEGA_0,

@@ -2,12 +2,12 @@
 //! `VARIABLES` is the one declaration of the FMU's variables; the model description is
 //! written from it, and the glue keeps the values, which the model reads by typed keys.
 
-use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
+use crate::shared::{check_internal_step, check_substeps, integrator, PathCache, StateAndStep};
 use crate::shared::ROBOT_INFO;
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
 use diffdrive_model::controller::{Controller, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
-use diffdrive_model::path::{Path, LEAST_CLEARANCE};
+use diffdrive_model::path::{PathParameters, LEAST_CLEARANCE};
 use diffdrive_model::{Invalid, Quantity, Rule};
 use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
@@ -45,6 +45,7 @@ const RATE: [Real; 11] = [
 #[derive(Clone, Debug, Default)]
 pub struct Robot {
     closed_loop: ClosedLoop,
+    paths: PathCache,
     /// the state ([`LoopState`]) and the step size the adaptive solver carries to the next
     /// communication step (0: none yet), which an FMU state keeps too
     kept: StateAndStep<12>,
@@ -57,12 +58,14 @@ type Store = Values<{ VARIABLES.len() }>;
 fmi_glue::lookup!(VARIABLES);
 
 impl Robot {
-    fn build(v: &Store) -> Result<ClosedLoop, String> {
-        let path = Path::from_parameters(
-            v[const { integer("path_type") }],
-            v[const { real("path_radius") }],
-        )
-        .map_err(catalogue::named)?;
+    fn build(v: &Store, paths: &mut PathCache) -> Result<ClosedLoop, String> {
+        let path = paths.path(PathParameters {
+            path_type: v[const { integer("path_type") }],
+            radius: v[const { real("path_radius") }],
+            lane_width: v[const { real("lane_width") }],
+            length: v[const { real("path_length") }],
+        })?;
+        let path = path.clone();
         let gains = Gains {
             k1: v[const { real("k1") }],
             k2: v[const { real("k2") }],
@@ -158,7 +161,7 @@ impl Model for Robot {
     /// `clearance` <= 0), which a Model Exchange solver may try, and which the next
     /// co-simulation step refuses.
     fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
-        self.closed_loop = Self::build(v)?;
+        self.closed_loop = Self::build(v, &mut self.paths)?;
         if phase == Phase::Start {
             let start = self
                 .closed_loop
@@ -186,7 +189,7 @@ impl Model for Robot {
             self.kept.carried_step(),
         );
         check_substeps(h, &solver)?;
-        let cl = self.closed_loop;
+        let cl = &self.closed_loop;
         match cl.advance(self.kept.state(), self.rate.take(), v_ref, h, solver) {
             Ok(end) => {
                 self.kept.keep(&end.state, end.step);
@@ -224,7 +227,7 @@ impl Model for Robot {
 use crate::catalogue;
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-const VARIABLES: [Variable; 60] = [
+const VARIABLES: [Variable; 62] = [
     catalogue::M, catalogue::J, catalogue::B, catalogue::R, catalogue::C,
     catalogue::K1, catalogue::K2, catalogue::GAMMA_RHO, catalogue::K_V, catalogue::A_HAT_0, catalogue::PATH_RADIUS,
     catalogue::E_Y_0, catalogue::E_THETA_0, catalogue::E_OMEGA_0,
@@ -246,6 +249,7 @@ const VARIABLES: [Variable; 60] = [
     catalogue::SOLVER,
     catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0, catalogue::M_NOM,
     catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
+    catalogue::LANE_WIDTH, catalogue::PATH_LENGTH,
 ];
 
 #[cfg(test)]

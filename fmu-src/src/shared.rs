@@ -6,6 +6,7 @@ use model_description::{BaseUnit, DefaultExperiment, Unit};
 
 use diffdrive_model::controller::Coupling;
 use diffdrive_model::integrator::Solver;
+use diffdrive_model::path::{Path, PathParameters};
 use diffdrive_model::Num;
 use fmi_glue::StepFailure;
 use nalgebra::SVector;
@@ -70,6 +71,24 @@ pub fn coupling(
     let coupling = Coupling { gamma_beta, gamma_mu, radius };
     coupling.validate().map_err(crate::catalogue::named)?;
     Ok(adapt_coupling.then_some(coupling))
+}
+
+/// The path the parameters choose, built again only when they change: a chain of
+/// segments is computed and allocated once, not on each evaluation.
+#[derive(Clone, Debug, Default)]
+pub struct PathCache {
+    built: Option<(PathParameters, Path)>,
+}
+
+impl PathCache {
+    pub fn path(&mut self, p: PathParameters) -> Result<&Path, String> {
+        if self.built.as_ref().is_none_or(|(key, _)| *key != p) {
+            let path = Path::from_parameters(&p).map_err(crate::catalogue::named)?;
+            self.built = Some((p, path));
+        }
+        // just built or kept
+        Ok(&self.built.as_ref().unwrap_or_else(|| unreachable!()).1)
+    }
 }
 
 /// The integrator the parameters `solver` (0 RK4, 1 Dormand-Prince 5(4)) and `h_max` (0:

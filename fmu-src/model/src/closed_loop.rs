@@ -12,7 +12,7 @@ use nalgebra::{SVector, Vector2};
 use crate::controller::{Control, Controller, Estimates, Measurement};
 use crate::dynamics::Plant;
 use crate::integrator::{self, Halt, Reached, Solver, Stopped, System};
-use crate::path::{Heading, Path, Singular, LEAST_CLEARANCE};
+use crate::path::{Heading, Path, Singular, Track, LEAST_CLEARANCE};
 use crate::{Invalid, Num, Quantity, Rule};
 
 /// The closed loop's state `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y, beta_hat,
@@ -110,7 +110,7 @@ pub struct InitialErrors {
     pub mu_hat: f64,
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct ClosedLoop {
     pub plant: Plant,
     pub path: Path,
@@ -129,11 +129,11 @@ impl ClosedLoop {
         let phi_dot = Vector2::new(s[at::PHI1_DOT], s[at::PHI2_DOT]);
         let (v, omega) = self.plant.body_velocity(&phi_dot);
         let heading = Heading::new(s[at::THETA]);
-        let branch = (s[at::B_X], s[at::B_Y]);
+        let track = Track { branch: (s[at::B_X], s[at::B_Y]), s: s[at::S] };
         let projection = if CONTINUED {
-            self.path.project_continued(s[at::X], s[at::Y], &heading, branch)
+            self.path.project_continued(s[at::X], s[at::Y], &heading, track)
         } else {
-            self.path.project(s[at::X], s[at::Y], &heading, branch).map_err(|singular| {
+            self.path.project(s[at::X], s[at::Y], &heading, track).map_err(|singular| {
                 if singular.e_y.is_finite() && s.sum().is_finite() {
                     Breakdown::Singular(singular)
                 } else {
@@ -170,7 +170,8 @@ impl ClosedLoop {
         if 1.0 - c_r * init.e_y <= 0.0 {
             return Err(past(init.e_y));
         }
-        let p = self.path.project_continued(x, y, &Heading::new(theta), self.path.start_branch());
+        let start = Track { branch: self.path.start_branch(), s: 0.0 };
+        let p = self.path.project_continued(x, y, &Heading::new(theta), start);
         if !(x.is_finite() && y.is_finite() && p.e_y.is_finite()) {
             let what = "the start pose's distance from the path (eq. 17)";
             return Err(Invalid::new(InitialLateralError, init.e_y, Rule::Overflows(what)));
@@ -352,6 +353,7 @@ mod tests {
     use super::*;
     use crate::controller::Gains;
     use crate::dynamics::RobotParams;
+    use crate::path::PathParameters;
 
     fn paper_loop(c: f64) -> ClosedLoop {
         let params = RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c };
@@ -465,7 +467,8 @@ mod tests {
             let (_, o) = cl.evaluate(&s, 1.0).unwrap();
             assert!((o.e_y - 0.01).abs() <= 4.0 * f64::EPSILON * radius, "R = {radius}: {o:?}");
         }
-        let err = Path::from_parameters(0, 1e308).unwrap_err().to_string();
+        let circle = PathParameters { path_type: 0, radius: 1e308, lane_width: 3.5, length: 10.0 };
+        let err = Path::from_parameters(&circle).unwrap_err().to_string();
         assert!(err.starts_with("R = 1e308 must be at most 1e150") && err.contains("overflows"));
         cl.path = Path::Circle { radius: 2.0 };
         let err = cl.initial_state(&InitialErrors { e_y: -1e300, ..START }).unwrap_err();

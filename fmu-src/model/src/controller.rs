@@ -136,10 +136,12 @@ impl Controller {
         let v_dot = k_v * (v_ref - v);
         let e_y_dot = v * sin_e;
         let e_theta_dot = omega - omega_r;
-        // both paths have a constant curvature: c_r' = 0
-        let d_dot = -(c_r * e_y_dot);
+        // with c_r varying along s (c_r' = dc_r/ds, 0 on lines and arcs), c_r changes at
+        // c_r' s' in time: d' = -(c_r e_y' + c_r' s' e_y) and omega_r' = c_r s'' + c_r' s'^2
+        let c_r_rate = p.curvature_rate;
+        let d_dot = -(c_r * e_y_dot + c_r_rate * s_dot * p.e_y);
         let s_ddot = ((v_dot * cos_e - v * sin_e * e_theta_dot) * d - v * cos_e * d_dot) / (d * d);
-        let omega_r_dot = c_r * s_ddot;
+        let omega_r_dot = c_r * s_ddot + c_r_rate * s_dot * s_dot;
         let omega_d_dot = -(e_y_dot * v + p.e_y * v_dot) + omega_r_dot - k1 * e_theta_dot;
 
         // eq. (32), (33)
@@ -203,6 +205,8 @@ mod tests {
                 sin_e: e_theta.sin(),
                 cos_e: e_theta.cos(),
                 curvature: 0.5,
+                curvature_rate: 0.0,
+                s: 0.0,
             },
             v,
             omega,

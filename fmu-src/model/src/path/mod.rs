@@ -5,17 +5,47 @@
 //! a counter-clockwise circle), `e_theta = theta - theta_r` wrapped to (-pi, pi].
 
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 use crate::{Invalid, Num, Quantity, Rule};
 
+pub mod chain;
+pub mod shapes;
+
+pub use chain::{Chain, ChainError, Pose, Segment};
+
 /// A smooth planar reference path, parameterised by arc length s (s = 0 at the start point).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub enum Path {
     /// Counter-clockwise circle centred at the origin; s = 0 at (radius, 0), heading +y.
     Circle { radius: f64 },
     /// Straight line along the x axis, s = 0 at the origin, heading +x.
     #[default]
     Line,
+    /// Lines, arcs and clothoids ([`Chain`]), shared by the instances that follow it.
+    Chain(Arc<Chain>),
+}
+
+/// How a path's projection is followed continuously: the unit vector from the circle's
+/// centre to the projection point (it turns at omega_r of eq. 20), and the projection's arc
+/// length, the starting point of a chain's projection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Track {
+    pub branch: (f64, f64),
+    pub s: f64,
+}
+
+/// The parameters that choose a built-in path ([`Path::from_parameters`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathParameters {
+    /// 0 circle, 1 line, 2 lane change, 3 figure-eight, 4 rounded rectangle
+    pub path_type: i32,
+    /// the circle's radius, the least radius of the other shapes' curves
+    pub radius: f64,
+    /// the lane change's lateral offset
+    pub lane_width: f64,
+    /// the straights of the lane change and the rounded rectangle
+    pub length: f64,
 }
 
 /// Where P stands relative to the path (eq. 17 with e_x = 0) and the geometry at R.
@@ -28,6 +58,11 @@ pub struct Projection {
     pub cos_e: f64,
     /// curvature c_r at R (eq. 20), positive for a left turn
     pub curvature: f64,
+    /// its rate along the path, c_r' = dc_r/ds (0 on lines and arcs)
+    pub curvature_rate: f64,
+    /// the arc length of R: the foot point for the line and the chains, the tracked value
+    /// for the circle
+    pub s: f64,
 }
 
 impl Projection {
@@ -81,13 +116,39 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 impl Path {
-    /// The path the parameters `path_type` (0 circle, 1 line) and `path_radius` name.
-    pub fn from_parameters(path_type: i32, radius: f64) -> Result<Path, Invalid> {
-        let path = match path_type {
-            0 => Path::Circle { radius },
+    /// The path the parameters choose: `path_type` 0 circle of radius R, 1 line, or a
+    /// built-in chain ([`shapes`]) sized by R and the lane width and straight length.
+    pub fn from_parameters(p: &PathParameters) -> Result<Path, Invalid> {
+        let chain = |built: Result<Chain, ChainError>| {
+            // the shapes are built from checked numbers: a failure is an extreme size
+            built.map(|c| Path::Chain(Arc::new(c))).map_err(|_| {
+                Invalid::new(Quantity::PathRadius, p.radius, Rule::Overflows("the path's pieces"))
+            })
+        };
+        let positive = |q, x| Invalid::check(q, x, Rule::FiniteAndPositive);
+        let path = match p.path_type {
+            0 => Path::Circle { radius: p.radius },
             1 => Path::Line,
+            2..=4 => {
+                positive(Quantity::PathRadius, p.radius)?;
+                positive(Quantity::PathLength, p.length)?;
+                match p.path_type {
+                    2 => {
+                        Invalid::check(Quantity::LaneWidth, p.lane_width, Rule::Finite)?;
+                        if p.lane_width == 0.0 {
+                            let rule = Rule::OneOf("non-zero (a lane change to the left if > 0)");
+                            return Err(Invalid::new(Quantity::LaneWidth, 0.0, rule));
+                        }
+                        chain(shapes::lane_change(p.radius, p.lane_width, p.length))?
+                    }
+                    3 => chain(shapes::figure_eight(p.radius))?,
+                    _ => chain(shapes::rounded_rectangle(p.radius, p.length))?,
+                }
+            }
             k => {
-                let rule = Rule::OneOf("0 (circle) or 1 (line)");
+                let rule = Rule::OneOf(
+                    "0 (circle), 1 (line), 2 (lane change), 3 (figure-eight) or 4 (rounded rectangle)",
+                );
                 return Err(Invalid::new(Quantity::PathType, k as f64, rule));
             }
         };
@@ -105,7 +166,7 @@ impl Path {
                     Rule::AtMost { bound: MAX_RADIUS, why: OVERFLOW },
                 )
             }
-            Path::Line => Ok(()),
+            Path::Line | Path::Chain(_) => Ok(()),
         }
     }
 
@@ -115,6 +176,10 @@ impl Path {
         match *self {
             Path::Circle { radius } => (radius, 0.0, PI / 2.0, (0.0, 1.0)),
             Path::Line => (0.0, 0.0, 0.0, (1.0, 0.0)),
+            Path::Chain(ref c) => {
+                let p = c.start();
+                (p.x, p.y, p.heading, c.start_tangent())
+            }
         }
     }
 
@@ -123,6 +188,7 @@ impl Path {
         match *self {
             Path::Circle { radius } => 1.0 / radius,
             Path::Line => 0.0,
+            Path::Chain(ref c) => c.point(0.0).curvature,
         }
     }
 
@@ -138,7 +204,7 @@ impl Path {
     pub fn start_branch(&self) -> (f64, f64) {
         match *self {
             Path::Circle { .. } => (1.0, 0.0),
-            Path::Line => (0.0, 1.0),
+            Path::Line | Path::Chain(_) => (0.0, 1.0),
         }
     }
 
@@ -150,13 +216,12 @@ impl Path {
                 let rho = (x * x + y * y).sqrt();
                 (rho > 0.0 && rho.is_finite()).then(|| (x / rho, y / rho))
             }
-            Path::Line => Some((0.0, 1.0)),
+            Path::Line | Path::Chain(_) => Some((0.0, 1.0)),
         }
     }
 
-    /// Projects the pose on the path, eq. (17). `branch` points from the centre of curvature
-    /// to the projection point as followed continuously (it turns at omega_r of eq. 20); a
-    /// pose on the far side of the centre from it, or where `1 - c_r e_y <= 0`, is refused.
+    /// Projects the pose on the path, eq. (17), on the branch `track` follows; a pose on
+    /// the far side of the circle's centre from it, or where `1 - c_r e_y <= 0`, is refused.
     /// The heading comes with its sine and cosine, so no trigonometry is repeated here.
     #[inline(always)]
     pub fn project(
@@ -164,9 +229,9 @@ impl Path {
         x: f64,
         y: f64,
         heading: &Heading,
-        branch: (f64, f64),
+        track: Track,
     ) -> Result<Projection, Singular> {
-        let p = self.project_continued(x, y, heading, branch);
+        let p = self.project_continued(x, y, heading, track);
         if p.clearance() > 0.0 {
             Ok(p)
         } else {
@@ -180,18 +245,13 @@ impl Path {
     /// event indicator for an ODE solver, which may try states just past it). Only the side
     /// `clearance() > 0` is the physical projection.
     #[inline(always)]
-    pub fn project_continued(
-        &self,
-        x: f64,
-        y: f64,
-        heading: &Heading,
-        branch: (f64, f64),
-    ) -> Projection {
+    pub fn project_continued(&self, x: f64, y: f64, heading: &Heading, track: Track) -> Projection {
         match *self {
             Path::Circle { radius } => {
                 let rho = (x * x + y * y).sqrt();
                 let curvature = 1.0 / radius;
                 // +1 on the branch's side of the centre, -1 past it
+                let branch = track.branch;
                 let side = if x * branch.0 + y * branch.1 > 0.0 { 1.0 } else { -1.0 };
                 let e_y = radius - side * rho;
                 // the tangent at the radial direction (cp, sp) is t = (-sp, cp); the heading
@@ -200,7 +260,9 @@ impl Path {
                 let (cp, sp) = (x * inv_rho, y * inv_rho);
                 let cos_e = -sp * heading.cos + cp * heading.sin;
                 let sin_e = -sp * heading.sin - cp * heading.cos;
-                Projection { e_y, e_theta: sin_e.atan2(cos_e), sin_e, cos_e, curvature }
+                let e_theta = sin_e.atan2(cos_e);
+                let s = track.s;
+                Projection { e_y, e_theta, sin_e, cos_e, curvature, curvature_rate: 0.0, s }
             }
             Path::Line => Projection {
                 e_y: y,
@@ -208,7 +270,10 @@ impl Path {
                 sin_e: heading.sin,
                 cos_e: heading.cos,
                 curvature: 0.0,
+                curvature_rate: 0.0,
+                s: x,
             },
+            Path::Chain(ref c) => c.project(x, y, heading, track.s),
         }
     }
 }
@@ -232,11 +297,15 @@ impl Heading {
 mod tests {
     use super::*;
 
+    fn on(branch: (f64, f64)) -> Track {
+        Track { branch, s: 0.0 }
+    }
+
     #[test]
     fn circle_projection_matches_eq17_rotation() {
         let path = Path::Circle { radius: 2.0 };
         let (x, y, theta) = (1.2, 0.9, 2.0);
-        let p = path.project(x, y, &Heading::new(theta), (1.0, 0.0)).unwrap();
+        let p = path.project(x, y, &Heading::new(theta), on((1.0, 0.0))).unwrap();
         // eq. (17) with R the radial projection and theta_r its tangent direction
         let psi = y.atan2(x);
         let (xr, yr, thr) = (2.0 * psi.cos(), 2.0 * psi.sin(), psi + PI / 2.0);
@@ -254,7 +323,7 @@ mod tests {
         let (x, y, theta) = path.pose_from_errors(0.5, 0.2);
         assert_eq!((x, y), (1.5, 0.0), "exactly on the normal, no rounded cos(pi/2)");
         assert!((theta - (PI / 2.0 + 0.2)).abs() < 1e-15);
-        let p = path.project(x, y, &Heading::new(theta), (1.0, 0.0)).unwrap();
+        let p = path.project(x, y, &Heading::new(theta), on((1.0, 0.0))).unwrap();
         assert!((p.e_y - 0.5).abs() < 1e-15 && (p.e_theta - 0.2).abs() < 1e-15);
         let line = Path::Line;
         let (x, y, theta) = line.pose_from_errors(0.5, 0.2);
@@ -265,15 +334,15 @@ mod tests {
     fn pose_at_or_past_the_centre_of_curvature_is_singular() {
         let path = Path::Circle { radius: 2.0 };
         let h = Heading::new(0.0);
-        assert!(path.project(0.0, 0.0, &h, (1.0, 0.0)).is_err());
-        assert!(path.project(0.01, 0.0, &h, (1.0, 0.0)).is_ok());
+        assert!(path.project(0.0, 0.0, &h, on((1.0, 0.0))).is_err());
+        assert!(path.project(0.01, 0.0, &h, on((1.0, 0.0))).is_ok());
         // just past the centre, seen from the tracked point at s = 0
-        let err = path.project(-0.01, 0.0, &h, (1.0, 0.0)).unwrap_err();
+        let err = path.project(-0.01, 0.0, &h, on((1.0, 0.0))).unwrap_err();
         assert!((err.e_y - 2.01).abs() < 1e-15);
         assert!(err.to_string().contains("1 - c_r e_y"));
         // the same point is fine when the tracked point is on its side
-        assert!(path.project(-0.01, 0.0, &h, (-1.0, 0.0)).is_ok());
-        assert!(Path::Line.project(0.0, 1e9, &h, (0.0, 1.0)).is_ok());
+        assert!(path.project(-0.01, 0.0, &h, on((-1.0, 0.0))).is_ok());
+        assert!(Path::Line.project(0.0, 1e9, &h, on((0.0, 1.0))).is_ok());
     }
 
     /// Through the centre along a line, e_y and e_theta of the continued projection are
@@ -282,13 +351,13 @@ mod tests {
     fn continued_projection_is_smooth_through_the_centre_of_curvature() {
         let path = Path::Circle { radius: 2.0 };
         let h = Heading::new(PI);
-        let at = |x: f64| path.project_continued(x, 0.0, &h, (1.0, 0.0));
+        let at = |x: f64| path.project_continued(x, 0.0, &h, on((1.0, 0.0)));
         let (before, after) = (at(1e-3), at(-1e-3));
         assert!(before.clearance() > 0.0 && after.clearance() < 0.0);
         assert!((before.clearance() - 5e-4).abs() < 1e-15);
         assert!((after.e_y - before.e_y - 2e-3).abs() < 1e-12);
         assert!((after.e_theta - before.e_theta).abs() < 1e-12);
-        assert_eq!(path.project(1e-3, 0.0, &h, (1.0, 0.0)), Ok(before));
+        assert_eq!(path.project(1e-3, 0.0, &h, on((1.0, 0.0))), Ok(before));
     }
 
     #[test]

@@ -1,0 +1,518 @@
+//! A chain of lines, arcs and clothoids (curvature linear in arc length) from a start pose:
+//! the "smooth planar curve" of Section 3, parameterised by arc length s from 0 at the
+//! start. Joints are G1 (position and heading continuous); the curvature may jump there.
+//!
+//! Each segment is cut into pieces short enough that the Taylor series of the unit tangent
+//! `t(w) = exp(i theta(w))` about the piece's centre, with `theta' = c + c' w`, converges to
+//! rounding in a few terms (`(n + 1) a_{n+1} = i (c a_n + c' a_{n-1})`); the position is its
+//! integral. Evaluating a point is then two short polynomials, no trigonometry and no
+//! quadrature, and a point's piece is found by bisection over the pieces' starts.
+
+use std::fmt;
+
+use super::{wrap_angle, Heading, Projection};
+use crate::Num;
+
+/// Position (1e-9 m) and heading (1e-9 rad) continuity demanded at a joint.
+pub const POSITION_TOLERANCE: f64 = 1e-9;
+pub const HEADING_TOLERANCE: f64 = 1e-9;
+
+/// The most pieces a chain may have (each turns at most about one radian): a chain that
+/// needs more is refused rather than allocated.
+pub const MAX_PIECES: usize = 1 << 20;
+
+/// Terms of a piece's Taylor series, at most.
+const TERMS: usize = 24;
+
+/// A pose in the plane: position [m] and heading [rad].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Pose {
+    pub x: f64,
+    pub y: f64,
+    pub heading: f64,
+}
+
+/// One segment: its length and the curvature at its start and end (equal for an arc,
+/// both 0 for a line; positive for a left turn), linear in between.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    pub length: f64,
+    pub curvature_start: f64,
+    pub curvature_end: f64,
+}
+
+impl Segment {
+    pub const fn line(length: f64) -> Self {
+        Segment { length, curvature_start: 0.0, curvature_end: 0.0 }
+    }
+    pub const fn arc(length: f64, curvature: f64) -> Self {
+        Segment { length, curvature_start: curvature, curvature_end: curvature }
+    }
+    pub const fn clothoid(length: f64, curvature_start: f64, curvature_end: f64) -> Self {
+        Segment { length, curvature_start, curvature_end }
+    }
+
+    /// The heading change over the segment.
+    pub fn turn(&self) -> f64 {
+        0.5 * (self.curvature_start + self.curvature_end) * self.length
+    }
+}
+
+/// Why a chain cannot be built. `segment` counts from 0.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ChainError {
+    /// no segment at all
+    Empty,
+    /// a length that is not finite and > 0
+    Length { segment: usize, length: f64 },
+    /// a curvature that is not finite
+    Curvature { segment: usize, curvature: f64 },
+    /// a start pose that is not finite
+    Start { segment: usize },
+    /// the segment does not start where the previous one ends
+    Gap { segment: usize, distance: f64 },
+    /// the segment does not start in the previous one's end heading
+    Kink { segment: usize, angle: f64 },
+    /// the chain turns so much that it needs more than [`MAX_PIECES`] pieces
+    TooLong { pieces: usize },
+}
+
+impl fmt::Display for ChainError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            ChainError::Empty => write!(f, "the path has no segment"),
+            ChainError::Length { segment, length } => {
+                write!(f, "segment {segment}: length {} must be finite and > 0", Num(length))
+            }
+            ChainError::Curvature { segment, curvature } => {
+                write!(f, "segment {segment}: curvature {} must be finite", Num(curvature))
+            }
+            ChainError::Start { segment } => {
+                write!(f, "segment {segment}: its start pose must be finite")
+            }
+            ChainError::Gap { segment, distance } => write!(
+                f,
+                "segment {segment} starts {distance:.3e} m from where segment {} ends: more \
+                 than the {} m a joint may leave",
+                segment - 1,
+                Num(POSITION_TOLERANCE)
+            ),
+            ChainError::Kink { segment, angle } => write!(
+                f,
+                "segment {segment} starts {angle:.3e} rad off the heading segment {} ends \
+                 in: more than the {} rad a joint may turn",
+                segment - 1,
+                Num(HEADING_TOLERANCE)
+            ),
+            ChainError::TooLong { pieces } => write!(
+                f,
+                "the path turns too often: it needs {pieces} pieces of about a radian each, \
+                 at most {MAX_PIECES}"
+            ),
+        }
+    }
+}
+
+/// A point of the chain: position, unit tangent, curvature and its rate dc/ds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    pub x: f64,
+    pub y: f64,
+    pub tangent: (f64, f64),
+    pub curvature: f64,
+    pub curvature_rate: f64,
+}
+
+type C = [f64; 2];
+
+#[inline(always)]
+fn mul(a: C, b: C) -> C {
+    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
+}
+
+/// A piece of one segment, expanded about its centre.
+#[derive(Clone, Debug, PartialEq)]
+struct Piece {
+    /// arc length at the piece's start and centre
+    start: f64,
+    centre: f64,
+    /// position at the centre
+    at: C,
+    curvature: f64,
+    curvature_rate: f64,
+    /// Taylor coefficients of the unit tangent about the centre, and of the position's
+    /// offset from it divided by w: `a_n / (n + 1)`
+    tangent: Vec<C>,
+    offset: Vec<C>,
+}
+
+impl Piece {
+    fn new(start: f64, half: f64, at: C, heading: f64, curvature: f64, rate: f64) -> Piece {
+        let (sin, cos) = heading.sin_cos();
+        let mut a: Vec<C> = vec![[cos, sin]];
+        let mut before = [0.0, 0.0];
+        // grows until two consecutive terms are below rounding over the half length
+        let mut small = 0;
+        let mut scale = 1.0;
+        while a.len() < TERMS && small < 2 {
+            let n = a.len() - 1;
+            let an = a[n];
+            let sum = [curvature * an[0] + rate * before[0], curvature * an[1] + rate * before[1]];
+            let next = mul([0.0, 1.0 / (n as f64 + 1.0)], sum);
+            before = an;
+            scale *= half;
+            small = if (next[0].abs() + next[1].abs()) * scale < 1e-18 { small + 1 } else { 0 };
+            a.push(next);
+        }
+        let offset =
+            a.iter().enumerate().map(|(n, c)| [c[0] / (n as f64 + 1.0), c[1] / (n as f64 + 1.0)]);
+        let offset = offset.collect();
+        Piece {
+            start,
+            centre: start + half,
+            at,
+            curvature,
+            curvature_rate: rate,
+            tangent: a,
+            offset,
+        }
+    }
+
+    #[inline(always)]
+    fn horner(coefficients: &[C], w: f64) -> C {
+        let mut acc = [0.0, 0.0];
+        for c in coefficients.iter().rev() {
+            acc = [acc[0] * w + c[0], acc[1] * w + c[1]];
+        }
+        acc
+    }
+
+    /// The point `w` from the centre.
+    #[inline(always)]
+    fn point(&self, w: f64) -> Point {
+        let t = Self::horner(&self.tangent, w);
+        let d = Self::horner(&self.offset, w);
+        Point {
+            x: self.at[0] + w * d[0],
+            y: self.at[1] + w * d[1],
+            tangent: (t[0], t[1]),
+            curvature: self.curvature + self.curvature_rate * w,
+            curvature_rate: self.curvature_rate,
+        }
+    }
+}
+
+/// A chain of segments, ready to evaluate and project on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    start: Pose,
+    start_tangent: (f64, f64),
+    end: Point,
+    length: f64,
+    closed: bool,
+    /// arc length at each joint between segments (not 0 nor the end)
+    joints: Vec<f64>,
+    pieces: Vec<Piece>,
+}
+
+impl Chain {
+    /// The chain of `segments` from `start`, each joint continuous by construction.
+    pub fn new(start: Pose, segments: &[Segment]) -> Result<Chain, ChainError> {
+        let legs: Vec<(Option<Pose>, Segment)> = segments.iter().map(|s| (None, *s)).collect();
+        Self::build(start, &legs)
+    }
+
+    /// The chain of segments that each carry their own start pose (as OpenDRIVE's
+    /// `<geometry>` does): each must start where the previous one ends, to
+    /// [`POSITION_TOLERANCE`] and [`HEADING_TOLERANCE`].
+    pub fn from_poses(legs: &[(Pose, Segment)]) -> Result<Chain, ChainError> {
+        let first = legs.first().ok_or(ChainError::Empty)?.0;
+        let legs: Vec<(Option<Pose>, Segment)> = legs.iter().map(|(p, s)| (Some(*p), *s)).collect();
+        Self::build(first, &legs)
+    }
+
+    fn build(start: Pose, legs: &[(Option<Pose>, Segment)]) -> Result<Chain, ChainError> {
+        if legs.is_empty() {
+            return Err(ChainError::Empty);
+        }
+        let mut pieces_needed = 0usize;
+        for (k, (pose, seg)) in legs.iter().enumerate() {
+            if !(seg.length.is_finite() && seg.length > 0.0) {
+                return Err(ChainError::Length { segment: k, length: seg.length });
+            }
+            for curvature in [seg.curvature_start, seg.curvature_end] {
+                if !curvature.is_finite() {
+                    return Err(ChainError::Curvature { segment: k, curvature });
+                }
+            }
+            let p = pose.unwrap_or(start);
+            if !(p.x.is_finite() && p.y.is_finite() && p.heading.is_finite()) {
+                return Err(ChainError::Start { segment: k });
+            }
+            pieces_needed = pieces_needed.saturating_add(Self::pieces_of(seg));
+        }
+        if pieces_needed > MAX_PIECES {
+            return Err(ChainError::TooLong { pieces: pieces_needed });
+        }
+        let mut pieces = Vec::with_capacity(pieces_needed);
+        let mut joints = Vec::with_capacity(legs.len());
+        let (mut at, mut heading, mut s) = ([start.x, start.y], start.heading, 0.0);
+        let mut end = None;
+        for (k, (pose, seg)) in legs.iter().enumerate() {
+            if let (Some(p), true) = (pose, k > 0) {
+                let distance = (p.x - at[0]).hypot(p.y - at[1]);
+                if distance.is_nan() || distance > POSITION_TOLERANCE {
+                    return Err(ChainError::Gap { segment: k, distance });
+                }
+                let angle = wrap_angle(p.heading - heading);
+                if angle.is_nan() || angle.abs() > HEADING_TOLERANCE {
+                    return Err(ChainError::Kink { segment: k, angle });
+                }
+                (at, heading) = ([p.x, p.y], p.heading);
+            }
+            if k > 0 {
+                joints.push(s);
+            }
+            let n = Self::pieces_of(seg);
+            let half = 0.5 * seg.length / n as f64;
+            let rate = (seg.curvature_end - seg.curvature_start) / seg.length;
+            for j in 0..n {
+                // the centre's offset into the segment, its heading and curvature exactly
+                let u = (2 * j + 1) as f64 * half;
+                let centre_heading = heading + seg.curvature_start * u + 0.5 * rate * u * u;
+                let curvature = seg.curvature_start + rate * u;
+                let piece = Piece::new(
+                    s + 2.0 * j as f64 * half,
+                    half,
+                    [0.0, 0.0],
+                    centre_heading,
+                    curvature,
+                    rate,
+                );
+                // the centre is the start plus the offset from -half to 0
+                let back = piece.point(-half);
+                let at_centre = [at[0] - back.x, at[1] - back.y];
+                let piece = Piece { at: at_centre, ..piece };
+                let ahead = piece.point(half);
+                at = [ahead.x, ahead.y];
+                end = Some(ahead);
+                pieces.push(piece);
+            }
+            heading += seg.curvature_start * seg.length + 0.5 * rate * seg.length * seg.length;
+            s += seg.length;
+        }
+        let mut end = end.ok_or(ChainError::Empty)?;
+        let (hs, hc) = heading.sin_cos();
+        end.tangent = (hc, hs);
+        let first = &legs[0].1;
+        let closed = (end.x - start.x).hypot(end.y - start.y) <= POSITION_TOLERANCE
+            && wrap_angle(heading - start.heading).abs() <= HEADING_TOLERANCE
+            && (end.curvature - first.curvature_start).abs() <= 1e-9;
+        let (ss, sc) = start.heading.sin_cos();
+        Ok(Chain { start, start_tangent: (sc, ss), end, length: s, closed, joints, pieces })
+    }
+
+    /// Pieces for a segment: the half length h keeps |c| h and |c'| h^2 at most 1/2.
+    fn pieces_of(seg: &Segment) -> usize {
+        let c = seg.curvature_start.abs().max(seg.curvature_end.abs());
+        let rate = (seg.curvature_end - seg.curvature_start).abs() / seg.length;
+        let n = (c * seg.length).max(seg.length * (2.0 * rate).sqrt() / 2.0).ceil();
+        if n.is_finite() && n >= 1.0 {
+            n.min(MAX_PIECES as f64 + 1.0) as usize
+        } else if n.is_finite() {
+            1
+        } else {
+            MAX_PIECES + 1
+        }
+    }
+
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// Whether the end pose and curvature equal the start's: s then wraps.
+    pub fn is_closed(&self) -> bool {
+        self.closed
+    }
+
+    pub fn start(&self) -> Pose {
+        self.start
+    }
+
+    pub fn start_tangent(&self) -> (f64, f64) {
+        self.start_tangent
+    }
+
+    /// The arc lengths of the joints between segments, in (0, length).
+    pub fn joints(&self) -> &[f64] {
+        &self.joints
+    }
+
+    /// The point at arc length s. A closed chain wraps; an open one continues along its
+    /// end tangents as straight lines before 0 and past its length.
+    #[inline]
+    pub fn point(&self, s: f64) -> Point {
+        let s = if self.closed { s.rem_euclid(self.length) } else { s };
+        if s < 0.0 {
+            let (c, d) = self.start_tangent;
+            return Point {
+                x: self.start.x + s * c,
+                y: self.start.y + s * d,
+                tangent: (c, d),
+                curvature: 0.0,
+                curvature_rate: 0.0,
+            };
+        }
+        if s > self.length {
+            let e = &self.end;
+            let w = s - self.length;
+            return Point {
+                x: e.x + w * e.tangent.0,
+                y: e.y + w * e.tangent.1,
+                tangent: e.tangent,
+                curvature: 0.0,
+                curvature_rate: 0.0,
+            };
+        }
+        let k = self.pieces.partition_point(|p| p.start <= s).max(1) - 1;
+        let piece = &self.pieces[k];
+        piece.point(s - piece.centre)
+    }
+
+    /// Projects P = (x, y) with `heading` on the chain by Newton's method on
+    /// `(P - r(s)) . t(s) = 0` from `guess` (the tracked arc length, so the branch followed
+    /// stays the one the guess is on): the step is `(P - r) . t / (1 - c_r e_y)`. Stops
+    /// where the step is below rounding, or (`continued`) where the clearance is <= 0.
+    #[inline]
+    pub fn project(&self, x: f64, y: f64, heading: &Heading, guess: f64) -> Projection {
+        let tolerance = 4.0 * f64::EPSILON * (1.0 + self.length + x.abs() + y.abs());
+        let mut s = guess;
+        let mut last = None;
+        for _ in 0..8 {
+            let r = self.point(s);
+            let (dx, dy) = (x - r.x, y - r.y);
+            let (tx, ty) = r.tangent;
+            let along = dx * tx + dy * ty;
+            let e_y = tx * dy - ty * dx;
+            let clearance = 1.0 - r.curvature * e_y;
+            let cos_e = tx * heading.cos + ty * heading.sin;
+            let sin_e = tx * heading.sin - ty * heading.cos;
+            let p = Projection {
+                e_y,
+                e_theta: sin_e.atan2(cos_e),
+                sin_e,
+                cos_e,
+                curvature: r.curvature,
+                curvature_rate: r.curvature_rate,
+                s,
+            };
+            last = Some(p);
+            // a NaN ends it too
+            let converged = along.abs() <= tolerance || along.is_nan();
+            if clearance <= 0.0 || clearance.is_nan() || converged {
+                break;
+            }
+            s += along / clearance;
+        }
+        // at least one evaluation ran
+        last.unwrap_or_else(|| unreachable!())
+    }
+
+    /// The heading at s (exact for the built segments, from the tangent past the ends).
+    pub fn heading(&self, s: f64) -> f64 {
+        let t = self.point(s).tangent;
+        t.1.atan2(t.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// An arc of the chain lies on its circle: centre (0, R) from (0, 0) heading +x.
+    #[test]
+    fn an_arc_lies_on_its_circle_to_rounding() {
+        let r = 2.0;
+        let chain = Chain::new(Pose::default(), &[Segment::arc(10.0, 1.0 / r)]).unwrap();
+        for k in 0..=100 {
+            let s = 0.1 * k as f64;
+            let p = chain.point(s);
+            let (x, y) = (r * (s / r).sin(), r - r * (s / r).cos());
+            assert!((p.x - x).abs() < 1e-14 && (p.y - y).abs() < 1e-14, "s = {s}: {p:?}");
+            assert!((p.tangent.0 - (s / r).cos()).abs() < 1e-15);
+        }
+    }
+
+    /// A clothoid from curvature 0: heading s^2 / (2 A^2), position by a fine midpoint
+    /// quadrature of (cos, sin) of it.
+    #[test]
+    fn a_clothoid_matches_a_quadrature_of_its_heading() {
+        let (l, k1) = (5.0, 1.5);
+        let chain = Chain::new(Pose::default(), &[Segment::clothoid(l, 0.0, k1)]).unwrap();
+        let n = 200_000;
+        let h = l / n as f64;
+        let (mut x, mut y) = (0.0, 0.0);
+        for i in 0..n {
+            let u = (i as f64 + 0.5) * h;
+            let th = 0.5 * k1 / l * u * u;
+            x += h * th.cos();
+            y += h * th.sin();
+        }
+        let p = chain.point(l);
+        assert!((p.x - x).abs() < 1e-9 && (p.y - y).abs() < 1e-9, "{p:?} vs {x}, {y}");
+        assert!((p.curvature - k1).abs() < 1e-15 && (p.curvature_rate - k1 / l).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_gap_or_kink_between_posed_segments_is_refused_with_where() {
+        let a = (Pose::default(), Segment::line(1.0));
+        let b = (Pose { x: 1.0 + 1e-6, y: 0.0, heading: 0.0 }, Segment::line(1.0));
+        let err = Chain::from_poses(&[a, b]).unwrap_err();
+        assert!(matches!(err, ChainError::Gap { segment: 1, .. }), "{err}");
+        assert!(err.to_string().contains("segment 1 starts 1.000e-6 m"), "{err}");
+        let c = (Pose { x: 1.0, y: 0.0, heading: 1e-6 }, Segment::line(1.0));
+        let err = Chain::from_poses(&[a, c]).unwrap_err();
+        assert!(matches!(err, ChainError::Kink { segment: 1, .. }), "{err}");
+    }
+
+    #[test]
+    fn bad_lengths_and_curvatures_are_refused() {
+        for length in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let err = Chain::new(Pose::default(), &[Segment::line(length)]).unwrap_err();
+            assert!(matches!(err, ChainError::Length { segment: 0, .. }), "{err}");
+        }
+        for k in [f64::NAN, f64::INFINITY] {
+            let err = Chain::new(Pose::default(), &[Segment::line(1.0), Segment::arc(1.0, k)]);
+            assert!(matches!(err.unwrap_err(), ChainError::Curvature { segment: 1, .. }));
+        }
+        let err = Chain::new(Pose::default(), &[Segment::arc(1e9, 1e3)]).unwrap_err();
+        assert!(matches!(err, ChainError::TooLong { .. }), "{err}");
+    }
+
+    /// Newton's projection finds the foot point: P - r(s) is normal to the tangent.
+    #[test]
+    fn the_projection_is_the_foot_of_the_normal() {
+        let segs = [Segment::line(2.0), Segment::clothoid(3.0, 0.0, 0.8), Segment::arc(2.0, 0.8)];
+        let chain = Chain::new(Pose { x: 1.0, y: -1.0, heading: 0.3 }, &segs).unwrap();
+        for (s0, e_y) in [(1.0, 0.3), (3.5, -0.4), (4.9, 0.5), (6.0, -0.2)] {
+            let r = chain.point(s0);
+            let (x, y) = (r.x - e_y * r.tangent.1, r.y + e_y * r.tangent.0);
+            let p = chain.project(x, y, &Heading::new(0.0), s0 + 0.05);
+            assert!((p.s - s0).abs() < 1e-12 && (p.e_y - e_y).abs() < 1e-12, "{s0}: {p:?}");
+        }
+    }
+
+    #[test]
+    fn a_chain_that_returns_to_its_start_pose_is_closed_and_wraps() {
+        let r = 1.5;
+        let chain = Chain::new(Pose::default(), &[Segment::arc(2.0 * PI * r, 1.0 / r)]).unwrap();
+        assert!(chain.is_closed());
+        let (a, b) = (chain.point(0.3), chain.point(0.3 + chain.length()));
+        assert!((a.x - b.x).abs() < 1e-12 && (a.y - b.y).abs() < 1e-12);
+        let open = Chain::new(Pose::default(), &[Segment::arc(PI * r, 1.0 / r)]).unwrap();
+        assert!(!open.is_closed());
+        let past = open.point(open.length() + 1.0);
+        assert!((past.x - -1.0).abs() < 1e-12 && (past.y - 2.0 * r).abs() < 1e-12, "{past:?}");
+    }
+}

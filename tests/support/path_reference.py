@@ -1,0 +1,217 @@
+"""Independent reference for the chains of lines, arcs and clothoids: the built-in shapes'
+segment tables derived again from their definitions (the book's "Paths"), the geometry by
+adaptive quadrature of the heading (scipy's quad, not the FMU's Taylor pieces), and the
+paper's reduced error model with the projection's arc length s as a state:
+
+    s' = v cos e_theta / (1 - c_r e_y),  e_y' = v sin e_theta,  e_theta' = omega - c_r s',
+
+eq. (18), (20), under eq. (22), (32), (33), with c_r(s) and c_r'(s) from the segment table
+and omega_d' by a complex step of eq. (22) along them. Integrated joint to joint (the
+right-hand side is not smooth there), v held at v_ref as the speed loop does for c = 0.
+"""
+import numpy as np
+from scipy.integrate import quad, solve_ivp
+from scipy.optimize import brentq, minimize_scalar
+
+from reference import PAPER
+
+# ---- segments: (length, curvature at start, curvature at end) ----
+
+
+def line(length):
+    return (length, 0.0, 0.0)
+
+
+def arc(length, k):
+    return (length, k, k)
+
+
+def clothoid(length, k0, k1):
+    return (length, k0, k1)
+
+
+def _heading(th0, seg, u):
+    length, k0, k1 = seg
+    return th0 + k0 * u + 0.5 * (k1 - k0) / length * u * u
+
+
+def _advance(pose, seg, u):
+    """The pose u along `seg` from `pose` = (x, y, heading), by quadrature."""
+    x0, y0, th0 = pose
+    if u == 0.0:
+        return pose
+    opts = dict(epsabs=1e-14, epsrel=1e-13, limit=400)
+    dx = quad(lambda w: np.cos(_heading(th0, seg, w)), 0.0, u, **opts)[0]
+    dy = quad(lambda w: np.sin(_heading(th0, seg, w)), 0.0, u, **opts)[0]
+    return (x0 + dx, y0 + dy, _heading(th0, seg, u))
+
+
+class Chain:
+    def __init__(self, start, segments):
+        self.segments = list(segments)
+        self.starts = [start]
+        self.s0 = [0.0]
+        for seg in self.segments:
+            self.starts.append(_advance(self.starts[-1], seg, seg[0]))
+            self.s0.append(self.s0[-1] + seg[0])
+        self.length = self.s0[-1]
+        end, first = self.starts[-1], self.starts[0]
+        turn = (end[2] - first[2] + np.pi) % (2 * np.pi) - np.pi
+        self.closed = (np.hypot(end[0] - first[0], end[1] - first[1]) <= 1e-9
+                       and abs(turn) <= 1e-9
+                       and abs(self.segments[-1][2] - self.segments[0][1]) <= 1e-9)
+
+    def joints(self):
+        return self.s0[1:-1]
+
+    def locate(self, s):
+        """(segment index or -1 / n for the extensions, offset into it) of s."""
+        if self.closed:
+            s = s % self.length
+        if s < 0.0:
+            return -1, s
+        if s > self.length:
+            return len(self.segments), s - self.length
+        k = min(int(np.searchsorted(self.s0, s, side="right")) - 1, len(self.segments) - 1)
+        return k, s - self.s0[k]
+
+    def curvature(self, s):
+        """c_r and c_r' at s (0 on the extensions)."""
+        k, u = self.locate(s)
+        if k < 0 or k >= len(self.segments):
+            return 0.0, 0.0
+        length, k0, k1 = self.segments[k]
+        rate = (k1 - k0) / length
+        return k0 + rate * u, rate
+
+    def pose(self, s):
+        k, u = self.locate(s)
+        if k < 0:
+            x, y, th = self.starts[0]
+            return (x + u * np.cos(th), y + u * np.sin(th), th)
+        if k >= len(self.segments):
+            x, y, th = self.starts[-1]
+            return (x + u * np.cos(th), y + u * np.sin(th), th)
+        return _advance(self.starts[k], self.segments[k], u)
+
+
+# ---- the built-in shapes, from their definitions ----
+
+
+def lane_change(R=2.0, W=3.5, L=10.0):
+    k = np.sign(W) / R
+
+    def pair(lc):
+        return Chain((0.0, 0.0, 0.0), [clothoid(lc, 0.0, k), clothoid(lc, k, 0.0)]).starts[-1][1]
+
+    most = R * np.pi / 6
+    at_most = 2 * pair(most)
+    if abs(W) >= abs(at_most):
+        lc, middle = most, (abs(W) - abs(at_most)) / np.sin(np.pi / 6)
+    else:
+        lc, middle = brentq(lambda lc: abs(2 * pair(lc)) - abs(W), 1e-9, most, xtol=1e-15), 0.0
+    segs = [line(L), clothoid(lc, 0.0, k), clothoid(lc, k, 0.0)]
+    if middle > 0:
+        segs.append(line(middle))
+    segs += [clothoid(lc, 0.0, -k), clothoid(lc, -k, 0.0), line(L)]
+    return Chain((0.0, 0.0, 0.0), segs)
+
+
+def figure_eight(R=2.0):
+    k, lc, la = 1 / R, R, R * (1.5 * np.pi - 1)
+    start = (0.0, 0.0, np.pi / 4)
+    half = Chain(start, [clothoid(lc, 0.0, k), arc(la / 2, k)])
+    a = -np.sqrt(2) * half.starts[-1][0]
+    return Chain(start, [line(a), clothoid(lc, 0, k), arc(la, k), clothoid(lc, k, 0),
+                         line(2 * a), clothoid(lc, 0, -k), arc(la, -k), clothoid(lc, -k, 0),
+                         line(a)])
+
+
+def rounded_rectangle(R=2.0, L=10.0):
+    k, lc = 1 / R, R * np.pi / 4
+    corner = [clothoid(lc, 0, k), arc(R * np.pi / 4, k), clothoid(lc, k, 0)]
+    segs = [line(L / 2)]
+    for side in (L / 2, L, L / 2, L / 2):
+        segs += corner + [line(side)]
+    return Chain((0.0, 0.0, 0.0), segs)
+
+
+SHAPES = {2: lane_change, 3: figure_eight, 4: rounded_rectangle}
+
+# ---- the reduced error model with s as a state ----
+
+
+def rhs(_t, z, chain, p):
+    s, e_y, e_theta, e_omega, rho_hat = z
+    v = p["v"]
+    a = p["b"] / (2.0 * p["r"] * p["J"])
+    c, rate = chain.curvature(s)
+    s_ref = s
+
+    def omega_d(e_y, e_theta, s):  # eq. (22), c_r linear in s about the real s
+        c_r = c + rate * (s - s_ref)
+        s_dot = v * np.cos(e_theta) / (1.0 - c_r * e_y)
+        return -e_y * v + c_r * s_dot - p["k1"] * e_theta
+
+    d = 1.0 - c * e_y
+    s_dot = v * np.cos(e_theta) / d
+    w_d = omega_d(e_y, e_theta, s)
+    omega = w_d + e_omega
+    e_y_dot = v * np.sin(e_theta)
+    e_theta_dot = omega - c * s_dot
+    h = 1e-30
+    w_d_dot = np.imag(omega_d(e_y + 1j * h * e_y_dot, e_theta + 1j * h * e_theta_dot,
+                              s + 1j * h * s_dot)) / h
+    w = -p["k2"] * e_omega + w_d_dot
+    return [s_dot, e_y_dot, e_theta_dot, a * rho_hat * w - w_d_dot, -p["gamma"] * e_omega * w]
+
+
+def solve(chain, t_eval, **overrides):
+    """e_y, e_theta, e_omega, rho_hat, s, x, y at `t_eval`, integrated from joint to joint."""
+    p = dict(PAPER, **overrides)
+    z = np.array([0.0, p["e_y0"], p["e_theta0"], p["e_omega0"], 1.0 / p["a_hat0"]])
+    t_eval = np.asarray(t_eval)
+    out = np.empty((len(t_eval), 5))
+    t, i = t_eval[0], 0
+    period = chain.length if chain.closed else np.inf
+    joints = np.array([0.0, *chain.joints()] + ([chain.length] if chain.closed else []))
+    while i < len(t_eval):
+        # the next joint ahead of s (joints repeat with the period of a closed chain)
+        base = np.floor(z[0] / period) * period if chain.closed else 0.0
+        ahead = [base + j for j in joints if base + j > z[0] + 1e-12]
+        if chain.closed:
+            ahead.append(base + period)
+        nxt = min(ahead) if ahead else np.inf
+
+        def joint(_t, zz, *_args, nxt=nxt):
+            return zz[0] - nxt
+        joint.terminal, joint.direction = True, 1
+        te = t_eval[i:]
+        sol = solve_ivp(rhs, (t, t_eval[-1]), z, method="DOP853", t_eval=te, rtol=1e-13,
+                        atol=1e-13, args=(chain, p), events=joint if np.isfinite(nxt) else None)
+        assert sol.status >= 0, sol.message
+        n = sol.y.shape[1]
+        out[i:i + n] = sol.y.T
+        i += n
+        if sol.status == 1:
+            t, z = sol.t_events[0][0], sol.y_events[0][0].copy()
+            z[0] = nxt  # exactly on the joint: the next piece starts past it
+        else:
+            break
+    s, e_y, e_theta, e_omega, rho_hat = out.T
+    return dict(s=s, e_y=e_y, e_theta=e_theta, e_omega=e_omega, rho_hat=rho_hat)
+
+
+def positions(chain, s, e_y):
+    """x, y of P from the projection's s and e_y: R plus e_y along the left normal."""
+    x, y, th = np.array([chain.pose(si) for si in s]).T
+    return x - e_y * np.sin(th), y + e_y * np.cos(th)
+
+
+def nearest_distance(chain, x, y, s_guess, window=0.5):
+    """The least distance from (x, y) to the chain within `window` of arc length around
+    s_guess (the branch being followed), by bounded scalar minimization."""
+    f = lambda s: np.hypot(x - chain.pose(s)[0], y - chain.pose(s)[1])
+    res = minimize_scalar(f, bounds=(s_guess - window, s_guess + window), method="bounded",
+                          options=dict(xatol=1e-12))
+    return res.fun
