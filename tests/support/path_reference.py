@@ -9,8 +9,10 @@ eq. (18), (20), under eq. (22), (32), (33), with c_r(s) and c_r'(s) from the seg
 and omega_d' by a complex step of eq. (22) along them. Integrated joint to joint (the
 right-hand side is not smooth there), v held at v_ref as the speed loop does for c = 0.
 """
+import warnings
+
 import numpy as np
-from scipy.integrate import quad, solve_ivp
+from scipy.integrate import IntegrationWarning, quad, solve_ivp
 from scipy.optimize import brentq, minimize_scalar
 
 from reference import PAPER
@@ -41,8 +43,11 @@ def _advance(pose, seg, u):
     if u == 0.0:
         return pose
     opts = dict(epsabs=1e-14, epsrel=1e-13, limit=400)
-    dx = quad(lambda w: np.cos(_heading(th0, seg, w)), 0.0, u, **opts)[0]
-    dy = quad(lambda w: np.sin(_heading(th0, seg, w)), 0.0, u, **opts)[0]
+    with warnings.catch_warnings():
+        # quad says when rounding keeps it from 1e-14; it is then at rounding
+        warnings.simplefilter("ignore", IntegrationWarning)
+        dx = quad(lambda w: np.cos(_heading(th0, seg, w)), 0.0, u, **opts)[0]
+        dy = quad(lambda w: np.sin(_heading(th0, seg, w)), 0.0, u, **opts)[0]
     return (x0 + dx, y0 + dy, _heading(th0, seg, u))
 
 
