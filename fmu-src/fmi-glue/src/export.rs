@@ -85,12 +85,12 @@ macro_rules! export_fmi2 {
                 name: *const c_char,
                 fmu_type: c_int,
                 guid: *const c_char,
-                _resources: *const c_char,
+                resources: *const c_char,
                 cb: *const CallbackFunctions,
                 _visible: c_int,
                 logging_on: c_int,
             ) -> Component {
-                fmi2::instantiate::<M>(name, fmu_type, guid, cb, logging_on)
+                fmi2::instantiate::<M>(name, fmu_type, guid, resources, cb, logging_on)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
@@ -161,7 +161,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut *const c_char,
             ) -> c_int {
-                fmi2::no_such_type::<M, *const c_char>(c, Func::GetString, "String", vr, n, v)
+                fmi2::get_string::<M>(c, vr, n, v)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2SetReal(
@@ -197,7 +197,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const *const c_char,
             ) -> c_int {
-                fmi2::no_such_type::<M, *const c_char>(c, Func::SetString, "String", vr, n, v)
+                fmi2::set_string::<M>(c, vr, n, v)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut RawFmuState) -> c_int {

@@ -126,20 +126,21 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3InstantiateModelExchange(
                 name: fmi3String,
                 token: fmi3String,
-                _resources: fmi3String,
+                resources: fmi3String,
                 _visible: fmi3Boolean,
                 logging_on: fmi3Boolean,
                 env: fmi3InstanceEnvironment,
                 log: fmi3LogMessageCallback,
             ) -> Component {
                 let me = Interface::ModelExchange;
-                fmi3::instantiate::<M>(me, name, token, logging_on, (0, 0), env, log)
+                let names = (name, token, resources);
+                fmi3::instantiate::<M>(me, names, logging_on, (0, 0), env, log)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 name: fmi3String,
                 token: fmi3String,
-                _resources: fmi3String,
+                resources: fmi3String,
                 _visible: fmi3Boolean,
                 logging_on: fmi3Boolean,
                 event_mode_used: fmi3Boolean,
@@ -152,7 +153,8 @@ macro_rules! export_fmi3 {
             ) -> Component {
                 let options = (event_mode_used, early_return_allowed);
                 let cs = Interface::CoSimulation;
-                fmi3::instantiate::<M>(cs, name, token, logging_on, options, env, log)
+                let names = (name, token, resources);
+                fmi3::instantiate::<M>(cs, names, logging_on, options, env, log)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
@@ -201,7 +203,7 @@ macro_rules! export_fmi3 {
                 common::simple::<M>(c, Func::Reset, |i| i.reset())
             }
 
-            // the types of this FMU's variables: Float64, Int32, Boolean
+            // the types of this FMU's variables: Float64, Int32, Boolean, String
             $(#[$export])?
             pub unsafe extern "C" fn fmi3GetFloat64(
                 c: Component, vr: Vr, nvr: usize, v: *mut f64, nv: usize,
@@ -247,6 +249,21 @@ macro_rules! export_fmi3 {
                 })
             }
 
+            $(#[$export])?
+            pub unsafe extern "C" fn fmi3GetString(
+                c: Component, vr: Vr, nvr: usize, v: *mut fmi3String, nv: usize,
+            ) -> fmi3Status {
+                fmi3::get::<M, fmi3String>(c, Func::GetString, (vr, nvr), (v, nv), |i, r, v| {
+                    i.get_string_pointers(r, v)
+                })
+            }
+            $(#[$export])?
+            pub unsafe extern "C" fn fmi3SetString(
+                c: Component, vr: Vr, nvr: usize, v: *const fmi3String, nv: usize,
+            ) -> fmi3Status {
+                fmi3::set_string::<M>(c, (vr, nvr), (v, nv))
+            }
+
             // types this FMU has no variables of: any value reference is refused
             $crate::export_fmi3!(@none [$($export)?] Func::GetFloat32, fmi3GetFloat32, "Float32", *mut f32);
             $crate::export_fmi3!(@none [$($export)?] Func::GetInt8, fmi3GetInt8, "Int8", *mut i8);
@@ -256,7 +273,6 @@ macro_rules! export_fmi3 {
             $crate::export_fmi3!(@none [$($export)?] Func::GetUInt32, fmi3GetUInt32, "UInt32", *mut u32);
             $crate::export_fmi3!(@none [$($export)?] Func::GetInt64, fmi3GetInt64, "Int64", *mut i64);
             $crate::export_fmi3!(@none [$($export)?] Func::GetUInt64, fmi3GetUInt64, "UInt64", *mut u64);
-            $crate::export_fmi3!(@none [$($export)?] Func::GetString, fmi3GetString, "String", *mut fmi3String);
             $crate::export_fmi3!(@none [$($export)?] Func::SetFloat32, fmi3SetFloat32, "Float32", *const f32);
             $crate::export_fmi3!(@none [$($export)?] Func::SetInt8, fmi3SetInt8, "Int8", *const i8);
             $crate::export_fmi3!(@none [$($export)?] Func::SetUInt8, fmi3SetUInt8, "UInt8", *const u8);
@@ -265,7 +281,6 @@ macro_rules! export_fmi3 {
             $crate::export_fmi3!(@none [$($export)?] Func::SetUInt32, fmi3SetUInt32, "UInt32", *const u32);
             $crate::export_fmi3!(@none [$($export)?] Func::SetInt64, fmi3SetInt64, "Int64", *const i64);
             $crate::export_fmi3!(@none [$($export)?] Func::SetUInt64, fmi3SetUInt64, "UInt64", *const u64);
-            $crate::export_fmi3!(@none [$($export)?] Func::SetString, fmi3SetString, "String", *const fmi3String);
             $(#[$export])?
             pub unsafe extern "C" fn fmi3GetBinary(
                 c: Component, vr: Vr, nvr: usize, sizes: *mut usize, v: *mut fmi3Binary, _nv: usize,

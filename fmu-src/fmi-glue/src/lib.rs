@@ -40,6 +40,7 @@ macro_rules! export {
 pub mod fmi2_types;
 pub mod fmi3_types;
 pub mod instance;
+pub mod resources;
 pub mod serialize;
 pub mod state;
 pub mod state_store;
@@ -177,6 +178,13 @@ pub trait Model: Default + Clone + 'static {
     /// Model Exchange: does [`Model::accept`] need every completed integrator step
     /// (`completedIntegratorStepNotNeeded` false)?
     const NEEDS_COMPLETED_INTEGRATOR_STEP: bool = false;
+
+    /// The FMU's resources folder, if the importer named one ([`resources`]): given to a
+    /// fresh model at instantiation and reset, and to each FMU state set. A model that reads
+    /// files resolves relative names against it.
+    fn set_resources(&mut self, folder: Option<&std::path::Path>) {
+        let _ = folder;
+    }
 
     /// Model Exchange: the importer accepted the current state (a completed integrator
     /// step, or an event that does not end the run); a model with memory beyond its state

@@ -78,6 +78,9 @@ fn read_value<M: Model>(r: &mut Reader, values: &mut M::Values, vr: usize) -> Re
             let n = r.u32()? as usize;
             let text = std::str::from_utf8(r.take(n)?)
                 .map_err(|_| in_state(format!("{} is not UTF-8", v.name)))?;
+            if text.contains('\0') {
+                return Err(in_state(format!("{} holds a NUL character", v.name)));
+            }
             values.strings_mut()[string_position(M::VARIABLES, vr)] = text.to_string();
         }
     }

@@ -7,7 +7,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::instances::{call, register, Component};
 use super::logger::{LogSink, LoggerFn};
-use super::pointers::{array, array_mut, c_string, null, out_arg, str_arg};
+use super::pointers::{array, array_mut, c_string, null, out_arg, str_arg, str_elements};
 use crate::instance;
 use crate::state::{Func, Standard};
 use crate::status::Fault;
@@ -52,6 +52,7 @@ pub unsafe fn instantiate<M: Model>(
     name: *const c_char,
     fmu_type: c_int,
     guid: *const c_char,
+    resources: *const c_char,
     callbacks: *const CallbackFunctions,
     logging_on: c_int,
 ) -> Component {
@@ -69,7 +70,13 @@ pub unsafe fn instantiate<M: Model>(
         // SAFETY: NULL or a NUL-terminated string (the function's contract)
         let guid = unsafe { str_arg(guid) };
         let guid = (!guid_ptr_is_null).then(|| guid.unwrap_or("<not UTF-8>"));
-        let new = |log| Instance::<M>::new(log, fmu_type, guid, logging_on != 0);
+        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        let resources = unsafe { str_arg(resources) };
+        let new = |log| {
+            let mut inst = Instance::<M>::new(log, fmu_type, guid, logging_on != 0)?;
+            inst.set_resource_location(resources);
+            Ok(inst)
+        };
         register::<M>(log, Standard::Fmi2, instance_name, new)
     }));
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
@@ -198,24 +205,43 @@ pub unsafe fn set_boolean<M: Model>(
     unsafe { call::<M>(c, Func::SetBoolean, f) }
 }
 
-/// Get/Set of String: this glue's models have no such variables.
-pub unsafe fn no_such_type<M: Model, T>(
+/// fmi2GetString: pointers to strings the instance keeps until the next GetString.
+pub unsafe fn get_string<M: Model>(
     c: Component,
-    func: Func,
-    type_name: &'static str,
     vr: *const u32,
     n: usize,
-    values: *const T,
+    v: *mut *const c_char,
+) -> c_int {
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, n, "vr[]") }?;
+        // SAFETY: value[] holds n elements of ours to write, or is NULL (the function's contract)
+        let v = unsafe { array_mut(v, n, "value[]") }?;
+        inst.get_string_pointers(vr, v)
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::GetString, f) }
+}
+
+/// fmi2SetString: the FMU copies the strings (section 2.1.7); a NULL or non-UTF-8 element
+/// is refused.
+pub unsafe fn set_string<M: Model>(
+    c: Component,
+    vr: *const u32,
+    n: usize,
+    v: *const *const c_char,
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
         let vr = unsafe { array(vr, n, "vr[]") }?;
         // SAFETY: value[] holds n elements, or is NULL (the function's contract)
-        unsafe { array(values, n, "value[]") }?;
-        inst.no_variables_of_type(func, type_name, vr)
+        let v = unsafe { array(v, n, "value[]") }?;
+        // SAFETY: each is NULL or a NUL-terminated string alive during the call (the contract)
+        let strings = unsafe { str_elements(v, "value") }?;
+        inst.set_string(vr, &strings)
     };
     // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    unsafe { call::<M>(c, Func::SetString, f) }
 }
 
 pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64) -> c_int {

@@ -7,21 +7,20 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use super::fmi2;
 use super::instances::{call, register, Component};
 use super::logger::{LogMessageFn, LogSink};
-use super::pointers::{array, array_mut, c_string, out_arg, str_arg};
+use super::pointers::{array, array_mut, c_string, out_arg, str_arg, str_elements};
 use crate::instance::{EventInfo, StepEnd};
 use crate::state::{Func, Interface, Standard};
 use crate::status::{Fault, Status};
 use crate::{Instance, Model};
 
-/// fmi3InstantiateModelExchange and fmi3InstantiateCoSimulation. `options` is
-/// (eventModeUsed, earlyReturnAllowed), false for Model Exchange. The resource path, the
-/// visible flag, the required intermediate variables and the intermediate update callback
-/// are not used: this FMU reads no resources, shows nothing and offers no intermediate
-/// update (`providesIntermediateUpdate` false).
+/// fmi3InstantiateModelExchange and fmi3InstantiateCoSimulation. `names` is
+/// (instanceName, instantiationToken, resourcePath); `options` (eventModeUsed,
+/// earlyReturnAllowed), false for Model Exchange. The visible flag, the required
+/// intermediate variables and the intermediate update callback are not used: this FMU
+/// shows nothing and offers no intermediate update (`providesIntermediateUpdate` false).
 pub unsafe fn instantiate<M: Model>(
     interface: Interface,
-    name: *const c_char,
-    token: *const c_char,
+    (name, token, resources): (*const c_char, *const c_char, *const c_char),
     logging_on: u8,
     options: (u8, u8),
     env: *mut std::ffi::c_void,
@@ -32,7 +31,14 @@ pub unsafe fn instantiate<M: Model>(
         // SAFETY: NULL or a NUL-terminated string (the function's contract)
         let token = (!token.is_null()).then(|| unsafe { str_arg(token) }.unwrap_or("<not UTF-8>"));
         let options = (options.0 != 0, options.1 != 0);
-        let new = |log| Instance::<M>::new_fmi3(log, interface, token, logging_on != 0, options);
+        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        let resources = unsafe { str_arg(resources) };
+        let new = |log| {
+            let mut inst =
+                Instance::<M>::new_fmi3(log, interface, token, logging_on != 0, options)?;
+            inst.set_resource_path(resources);
+            Ok(inst)
+        };
         // SAFETY: NULL or a NUL-terminated string (the function's contract)
         let name = unsafe { str_arg(name) };
         register::<M>(log, Standard::Fmi3, name, new)
@@ -133,7 +139,28 @@ pub unsafe fn set<M: Model, T>(
     unsafe { call::<M>(c, func, f) }
 }
 
-/// Get/Set of a type this FMU has no variables of (Float32, the other integers, String,
+/// fmi3SetString: the FMU copies the strings (section 2.2.6.2); a NULL or non-UTF-8 element
+/// is refused.
+pub unsafe fn set_string<M: Model>(
+    c: Component,
+    (vr, nvr): (*const u32, usize),
+    (v, n_values): (*const *const c_char, usize),
+) -> c_int {
+    let f = |inst: &mut Instance<M>| {
+        scalars(nvr, n_values)?;
+        // SAFETY: valueReferences[] holds nvr elements, or is NULL (the function's contract)
+        let vr = unsafe { array(vr, nvr, "valueReferences[]") }?;
+        // SAFETY: values[] holds n_values elements, or is NULL (the function's contract)
+        let v = unsafe { array(v, n_values, "values[]") }?;
+        // SAFETY: each is NULL or a NUL-terminated string alive during the call (the contract)
+        let strings = unsafe { str_elements(v, "values") }?;
+        inst.set_string(vr, &strings)
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, Func::SetString, f) }
+}
+
+/// Get/Set of a type this FMU has no variables of (Float32, the other integers,
 /// Binary, Clock and the clocks' intervals and shifts): any value reference is refused,
 /// none is fmi3OK. `values` is the first value array, checked like any other.
 pub unsafe fn no_such_type<M: Model, T>(

@@ -260,7 +260,9 @@ mod tests {
             component_environment: std::ptr::null_mut(),
         };
         // SAFETY: valid strings and callbacks (copied by instantiate)
-        let c = unsafe { instantiate::<Dahlquist>(name.as_ptr(), 1, guid.as_ptr(), &cb, 0) };
+        let c = unsafe {
+            instantiate::<Dahlquist>(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0)
+        };
         assert!(!c.is_null());
         c
     }

@@ -27,6 +27,24 @@ pub unsafe fn str_arg<'a>(p: *const c_char) -> Option<&'a str> {
     }
 }
 
+/// The strings of a C array of strings (the array argument `what`), borrowed; an element
+/// that is NULL or not UTF-8 is refused by its index.
+///
+/// # Safety
+/// Each element is NULL or a NUL-terminated string that outlives `'a`.
+pub unsafe fn str_elements<'a>(p: &[*const c_char], what: &str) -> Result<Vec<&'a str>, Fault> {
+    let mut out = Vec::with_capacity(p.len());
+    for (i, &s) in p.iter().enumerate() {
+        if s.is_null() {
+            return Err(Fault::Refused(format!("{what}[{i}] is NULL")));
+        }
+        // SAFETY: not NULL, so NUL-terminated and alive (the caller's contract)
+        let text = unsafe { CStr::from_ptr(s) }.to_str();
+        out.push(text.map_err(|e| Fault::Refused(format!("{what}[{i}] is not UTF-8: {e}")))?);
+    }
+    Ok(out)
+}
+
 /// Whether `n` elements at `p` can be a slice at all: not NULL, aligned, and not more
 /// bytes than a slice may span; anything then may be read (the caller's contract).
 #[inline]

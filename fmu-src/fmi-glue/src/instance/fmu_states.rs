@@ -59,6 +59,7 @@ impl<M: Model> Instance<M> {
             ));
         }
         self.fmu = saved.clone();
+        self.give_resources();
         self.event(|| format!("FMU state restored to t = {}", self.fmu.time));
         Ok(())
     }

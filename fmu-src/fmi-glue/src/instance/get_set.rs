@@ -117,6 +117,25 @@ impl<M: Model> Instance<M> {
         })
     }
 
+    /// fmi2GetString and fmi3GetString through the C ABI: pointers to C strings the instance
+    /// keeps until the next GetString or its freeing (FMI 2.0 section 2.1.7; FMI 3.0 section
+    /// 2.2.6.2: valid until the next call for the instance).
+    pub fn get_string_pointers(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [*const std::ffi::c_char],
+    ) -> Result<(), Fault> {
+        let mut values = vec![String::new(); vrs.len()];
+        self.get_string(vrs, &mut values)?;
+        // a stored String holds no NUL: SetString takes C strings, a state's are checked
+        let strings = values.into_iter().map(|s| std::ffi::CString::new(s).unwrap_or_default());
+        self.returned_strings = strings.collect();
+        for (o, s) in out.iter_mut().zip(&self.returned_strings) {
+            *o = s.as_ptr();
+        }
+        Ok(())
+    }
+
     /// A Get of a type other than Real: each value of `type_name`, as `read` takes it from
     /// the store by value reference.
     fn get_typed<T>(

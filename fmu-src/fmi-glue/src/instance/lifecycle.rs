@@ -120,6 +120,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> Result<(), Fault> {
         self.require(Func::Reset)?;
         self.fmu = FmuState::fresh(self.fmu.interface, self.fmu.standard);
+        self.give_resources();
         self.event(|| "reset to start values".into());
         Ok(())
     }

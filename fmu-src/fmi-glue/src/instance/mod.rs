@@ -142,6 +142,10 @@ pub struct Instance<M: Model> {
     indicators: Box<[u32]>,
     /// the FMU states handed out and not yet freed: dropped with the instance
     states: StateStore<M>,
+    /// the resources folder the importer named ([`Model::set_resources`])
+    resources: Option<std::path::PathBuf>,
+    /// what the last GetString returned, valid until the next one (FMI 2.0 section 2.1.7)
+    pub(crate) returned_strings: Vec<std::ffi::CString>,
 }
 
 const ALL_CATEGORIES: u8 = (1 << LOG_CATEGORIES.len()) - 1;
@@ -224,7 +228,34 @@ impl<M: Model> Instance<M> {
             state_vrs: states.iter().map(|(x, _)| *x).collect(),
             indicators: event_indicators(M::VARIABLES).into_boxed_slice(),
             states: StateStore::default(),
+            resources: None,
+            returned_strings: Vec::new(),
         })
+    }
+
+    /// fmi2Instantiate's fmuResourceLocation, a `file:` URI ([`crate::resources`]), kept
+    /// and handed to the model ([`Model::set_resources`]); another URI names no folder.
+    pub fn set_resource_location(&mut self, uri: Option<&str>) {
+        self.resources = uri.and_then(crate::resources::folder_from_uri);
+        self.give_resources();
+    }
+
+    /// fmi3Instantiate*'s resourcePath, a native path, as
+    /// [`Instance::set_resource_location`].
+    pub fn set_resource_path(&mut self, path: Option<&str>) {
+        self.resources = path.map(std::path::PathBuf::from);
+        self.give_resources();
+    }
+
+    /// The model, for the glue's tests.
+    #[cfg(test)]
+    pub(crate) fn model(&self) -> &M {
+        &self.fmu.model
+    }
+
+    /// Hands the resources folder to the model now in the instance.
+    pub(crate) fn give_resources(&mut self) {
+        self.fmu.model.set_resources(self.resources.as_deref());
     }
 
     pub fn state(&self) -> State {

@@ -148,3 +148,46 @@ fn a_string_is_kept_as_text_and_travels_with_fmu_states() {
     let r = i.set_string(&[vr("k")], &["1"]);
     assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("is Real k, not String")));
 }
+
+/// What GetString hands the C ABI points at the instance's own copies: a later Set does
+/// not change them, and they stay readable until the next GetString.
+#[test]
+fn string_pointers_stay_valid_and_unchanged_until_the_next_get_string() {
+    let mut i = initialized(Interface::CoSimulation);
+    let mut out = [std::ptr::null(); 2];
+    i.get_string_pointers(&[vr("label"), vr("label")], &mut out).unwrap();
+    i.set_string(&[vr("label")], &["changed"]).unwrap();
+    i.do_step(0.0, 0.1).unwrap();
+    #[allow(unsafe_code)]
+    fn read(p: *const std::ffi::c_char) -> String {
+        // SAFETY: a pointer into the instance's returned strings, not yet replaced
+        unsafe { std::ffi::CStr::from_ptr(p) }.to_str().unwrap().to_owned()
+    }
+    assert_eq!((read(out[0]), read(out[1])), ("decay".into(), "decay".into()));
+    i.get_string_pointers(&[vr("label")], &mut out[..1]).unwrap();
+    assert_eq!(read(out[0]), "changed");
+    let r = i.get_string_pointers(&[vr("k")], &mut out[..1]);
+    assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("is Real k, not String")));
+}
+
+/// The resources folder of fmi2Instantiate's URI reaches the model, and stays through a
+/// reset and an FMU state restored from bytes.
+#[test]
+fn the_resources_folder_reaches_the_model_through_reset_and_fmu_states() {
+    let folder = || Some(std::path::PathBuf::from("/tmp/an fmu/resources"));
+    let mut i = initialized(Interface::CoSimulation);
+    i.set_resource_location(Some("file:///tmp/an%20fmu/resources"));
+    assert_eq!(i.model().resources, folder());
+    let h = i.get_fmu_state(None).unwrap();
+    let bytes = serialized(&i, h);
+    i.reset().unwrap();
+    assert_eq!(i.model().resources, folder(), "after reset");
+    let copy = i.deserialize(&bytes, None).unwrap();
+    i.set_fmu_state(copy).unwrap();
+    assert_eq!(i.model().resources, folder(), "after a deserialized state");
+    i.set_resource_location(Some("http://example.org/r"));
+    assert_eq!(i.model().resources, None, "not a file: URI");
+    let mut j = instance3(Interface::CoSimulation, (false, false));
+    j.set_resource_path(Some("/opt/fmu/resources/"));
+    assert_eq!(j.model().resources, Some("/opt/fmu/resources/".into()));
+}

@@ -29,6 +29,8 @@ crate::lookup!(VARIABLES);
 #[derive(Clone, Debug, Default)]
 pub struct Dahlquist {
     x: [f64; 1],
+    /// the resources folder the glue gave it
+    pub resources: Option<std::path::PathBuf>,
 }
 
 /// A step stops after this many seconds (as a solver's budget), its state valid there.
@@ -119,5 +121,9 @@ impl Model for Dahlquist {
             }
             _ => Err(format!("{} state values, the model has 1", x.len())),
         }
+    }
+
+    fn set_resources(&mut self, folder: Option<&std::path::Path>) {
+        self.resources = folder.map(Into::into);
     }
 }

@@ -170,6 +170,8 @@ fn forged_states_with_a_valid_checksum_are_refused_at_deserialize() {
     assert_eq!(&bytes[label..label + 5], b"decay");
     let not_utf8 = refused(forge(label, &[0xff]));
     assert!(not_utf8.contains("label is not UTF-8 in the state"), "{not_utf8}");
+    let nul = refused(forge(label + 2, &[0]));
+    assert!(nul.contains("label holds a NUL character in the state"), "{nul}");
     assert_eq!(i.saved_states(), 1, "no forged state was kept");
     assert!(i.deserialize(&forge(k, &2.0f64.to_le_bytes()), None).is_ok(), "a valid k");
 }
