@@ -67,6 +67,8 @@ fn build_library(root: &Path, platform: &Platform, package: &str) -> Result<Vec<
 struct Extras {
     documentation: String,
     icon: Option<Vec<u8>>,
+    /// `resources/<name>` entries
+    resources: Vec<(String, Vec<u8>)>,
 }
 
 /// One `binaries/<folder>/<modelIdentifier>.<ext>` entry per platform.
@@ -84,6 +86,7 @@ fn pack(fmu: &Path, xml: &str, libraries: &Libraries, extras: &Extras) -> Result
     if let Some(icon) = &extras.icon {
         entries.push(("model.png", icon));
     }
+    entries.extend(extras.resources.iter().map(|(name, bytes)| (name.as_str(), bytes.as_slice())));
     for (name, bytes) in entries {
         zip.start_file(name, options).map_err(|e| e.to_string())?;
         zip.write_all(bytes).map_err(|e| e.to_string())?;
@@ -120,9 +123,16 @@ fn build(root: &Path, out: &Path, platforms: &[&Platform], fmu: &Fmu) -> Result<
         }
         None => None,
     };
+    let mut resources = Vec::new();
+    for file in fmu.resources {
+        let path = root.join("modelDescription").join("resources").join(file);
+        let bytes = fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        resources.push((format!("resources/{file}"), bytes));
+    }
     let extras = |fmi| Extras {
         documentation: model_description::to_html(&description, &intro, fmi, icon.is_some()),
         icon: icon.clone(),
+        resources: resources.clone(),
     };
     pack(&path, &xml, &libraries, &extras(Fmi::V2))?;
     // FMI 3.0: the same libraries under the FMI 3.0 platform folders

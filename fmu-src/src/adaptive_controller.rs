@@ -15,7 +15,7 @@ use diffdrive_model::{Invalid, Quantity, Rule};
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 
 /// Where the values live; `real("x")` and friends are their typed keys.
-type Store = Values<{ VARIABLES.len() }>;
+type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(&VARIABLES) }>;
 fmi_glue::lookup!(VARIABLES);
 
 /// The controller's own state `[rho_hat, beta_hat, mu_hat, b_x, b_y]`: the estimates (eq. 33
@@ -38,18 +38,21 @@ pub struct AdaptivePathController {
     controller: Controller,
     path: Path,
     paths: PathCache,
+    /// the FMU's resources folder, where a relative path_file is
+    resources: Option<std::path::PathBuf>,
     internal: Internal,
     control: Control,
 }
 
 impl AdaptivePathController {
     fn build(&mut self, v: &Store) -> Result<(), String> {
+        let resources = self.resources.as_deref();
         let path = self.paths.path(PathParameters {
             path_type: v[const { integer("path_type") }],
             radius: v[const { real("path_radius") }],
             lane_width: v[const { real("lane_width") }],
             length: v[const { real("path_length") }],
-        })?;
+        }, &v[const { string("path_file") }], resources)?;
         if *path != self.path {
             self.path = path.clone();
         }
@@ -152,6 +155,7 @@ impl Model for AdaptivePathController {
         description: "Two-layer adaptive path-following controller of a differential-drive \
                       robot (kinematic loop eq. 22, adaptive velocity loop eq. 32-33), digital",
         documentation: &["AdaptivePathController.html", "coupling-adaptive.html", "paper-corrections.html"],
+        resources: crate::shared::PATH_FILES,
         ..ROBOT_INFO
     };
 
@@ -214,6 +218,10 @@ impl Model for AdaptivePathController {
         Ok(())
     }
 
+    fn set_resources(&mut self, folder: Option<&std::path::Path>) {
+        self.resources = folder.map(Into::into);
+    }
+
     /// Model Exchange keeps the co-simulation rule: the side of the centre of curvature is
     /// the one of the last accepted measurement.
     const NEEDS_COMPLETED_INTEGRATOR_STEP: bool = true;
@@ -232,7 +240,7 @@ use fmi_glue::variables::Start::Computed;
 /// The controller's variables; a value reference is the index here (append only). The
 /// measurement inputs start at the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
-const VARIABLES: [Variable; 39] = [
+const VARIABLES: [Variable; 40] = [
     catalogue::K1, catalogue::K2, catalogue::GAMMA_RHO, catalogue::K_V, catalogue::A_HAT_0, catalogue::PATH_RADIUS, catalogue::PATH_TYPE,
     catalogue::M.described("Nominal mass of the robot for the speed loop"),
     catalogue::R.described("Wheel radius for the speed loop"),
@@ -249,7 +257,7 @@ const VARIABLES: [Variable; 39] = [
     catalogue::CLEARANCE_LEFT,
     catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0,
     catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
-    catalogue::LANE_WIDTH, catalogue::PATH_LENGTH,
+    catalogue::LANE_WIDTH, catalogue::PATH_LENGTH, catalogue::PATH_FILE,
 ];
 
 #[cfg(test)]

@@ -128,8 +128,13 @@ pub const PATH_RADIUS: Variable = Variable::parameter(
 );
 pub const PATH_TYPE: Variable = Variable::integer_parameter(
     "path_type",
-    (0, 0, 4),
-    "Reference path: 0 circle of radius path_radius, 1 straight line along x, 2 lane change, 3 figure-eight, 4 rounded rectangle (lines, arcs and clothoids)",
+    (0, 0, 5),
+    "Reference path: 0 circle of radius path_radius, 1 straight line along x, 2 lane change, 3 figure-eight, 4 rounded rectangle (lines, arcs and clothoids), 5 the file path_file names",
+);
+pub const PATH_FILE: Variable = Variable::string_parameter(
+    "path_file",
+    "",
+    "With path_type 5: an OpenDRIVE road (.xodr, the first road's planView of line, arc and spiral) or a segment table (.csv), relative to the FMU's resources folder unless absolute; ignored for the other path types",
 );
 pub const LANE_WIDTH: Variable = Variable::parameter(
     "lane_width",

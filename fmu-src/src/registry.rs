@@ -52,6 +52,8 @@ pub struct Fmu {
     pub documentation: &'static [&'static str],
     /// its icon in `modelDescription/assets/` (the binding's)
     pub icon: Option<&'static str>,
+    /// its files in `modelDescription/resources/` (the binding's)
+    pub resources: &'static [&'static str],
 }
 
 macro_rules! table {
@@ -66,6 +68,7 @@ macro_rules! table {
             model_identifier: <crate::$module::$binding as Model>::INFO.model_identifier,
             documentation: <crate::$module::$binding as Model>::INFO.documentation,
             icon: <crate::$module::$binding as Model>::INFO.icon,
+            resources: <crate::$module::$binding as Model>::INFO.resources,
         },)*];
     };
 }

@@ -46,6 +46,8 @@ const RATE: [Real; 11] = [
 pub struct Robot {
     closed_loop: ClosedLoop,
     paths: PathCache,
+    /// the FMU's resources folder, where a relative path_file is
+    resources: Option<std::path::PathBuf>,
     /// the state ([`LoopState`]) and the step size the adaptive solver carries to the next
     /// communication step (0: none yet), which an FMU state keeps too
     kept: StateAndStep<12>,
@@ -54,17 +56,21 @@ pub struct Robot {
 }
 
 /// Where the values live; `real("x")` and friends are their typed keys.
-type Store = Values<{ VARIABLES.len() }>;
+type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(&VARIABLES) }>;
 fmi_glue::lookup!(VARIABLES);
 
 impl Robot {
-    fn build(v: &Store, paths: &mut PathCache) -> Result<ClosedLoop, String> {
+    fn build(
+        v: &Store,
+        paths: &mut PathCache,
+        resources: Option<&std::path::Path>,
+    ) -> Result<ClosedLoop, String> {
         let path = paths.path(PathParameters {
             path_type: v[const { integer("path_type") }],
             radius: v[const { real("path_radius") }],
             lane_width: v[const { real("lane_width") }],
             length: v[const { real("path_length") }],
-        })?;
+        }, &v[const { string("path_file") }], resources)?;
         let path = path.clone();
         let gains = Gains {
             k1: v[const { real("k1") }],
@@ -150,6 +156,7 @@ impl Model for Robot {
         description: "Differential-drive mobile robot (Boltzmann-Hamel dynamics) following a \
                       path under a two-layer adaptive controller that estimates its inertia",
         documentation: &["DiffDriveRobot.html", "coupling-adaptive.html", "paper-corrections.html"],
+        resources: crate::shared::PATH_FILES,
         ..ROBOT_INFO
     };
 
@@ -161,7 +168,7 @@ impl Model for Robot {
     /// `clearance` <= 0), which a Model Exchange solver may try, and which the next
     /// co-simulation step refuses.
     fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
-        self.closed_loop = Self::build(v, &mut self.paths)?;
+        self.closed_loop = Self::build(v, &mut self.paths, self.resources.as_deref())?;
         if phase == Phase::Start {
             let start = self
                 .closed_loop
@@ -222,12 +229,16 @@ impl Model for Robot {
         self.rate = None;
         Ok(())
     }
+
+    fn set_resources(&mut self, folder: Option<&std::path::Path>) {
+        self.resources = folder.map(Into::into);
+    }
 }
 
 use crate::catalogue;
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-const VARIABLES: [Variable; 62] = [
+const VARIABLES: [Variable; 63] = [
     catalogue::M, catalogue::J, catalogue::B, catalogue::R, catalogue::C,
     catalogue::K1, catalogue::K2, catalogue::GAMMA_RHO, catalogue::K_V, catalogue::A_HAT_0, catalogue::PATH_RADIUS,
     catalogue::E_Y_0, catalogue::E_THETA_0, catalogue::E_OMEGA_0,
@@ -249,7 +260,7 @@ const VARIABLES: [Variable; 62] = [
     catalogue::SOLVER,
     catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0, catalogue::M_NOM,
     catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
-    catalogue::LANE_WIDTH, catalogue::PATH_LENGTH,
+    catalogue::LANE_WIDTH, catalogue::PATH_LENGTH, catalogue::PATH_FILE,
 ];
 
 #[cfg(test)]

@@ -69,20 +69,24 @@ class Chain:
     def joints(self):
         return self.s0[1:-1]
 
-    def locate(self, s):
-        """(segment index or -1 / n for the extensions, offset into it) of s."""
+    def locate(self, s, before=False):
+        """(segment index or -1 / n for the extensions, offset into it) of s; at a joint the
+        segment that starts there, or (`before`) the one that ends there."""
         if self.closed:
             s = s % self.length
-        if s < 0.0:
+            if before and s == 0.0:
+                s = self.length
+        if s < 0.0 or (before and s == 0.0):
             return -1, s
-        if s > self.length:
+        if s > self.length or (not before and s == self.length):
             return len(self.segments), s - self.length
-        k = min(int(np.searchsorted(self.s0, s, side="right")) - 1, len(self.segments) - 1)
+        side = "left" if before else "right"
+        k = min(int(np.searchsorted(self.s0, s, side=side)) - 1, len(self.segments) - 1)
         return k, s - self.s0[k]
 
-    def curvature(self, s):
+    def curvature(self, s, before=False):
         """c_r and c_r' at s (0 on the extensions)."""
-        k, u = self.locate(s)
+        k, u = self.locate(s, before)
         if k < 0 or k >= len(self.segments):
             return 0.0, 0.0
         length, k0, k1 = self.segments[k]
@@ -143,6 +147,80 @@ def rounded_rectangle(R=2.0, L=10.0):
 
 SHAPES = {2: lane_change, 3: figure_eight, 4: rounded_rectangle}
 
+# ---- files: an OpenDRIVE plan view or a segment table of a chain ----
+
+
+def xodr_text(chain):
+    """An OpenDRIVE 1.8 document whose first road's plan view is `chain`, each geometry's
+    start pose from this module's quadrature."""
+    rows = []
+    for (x, y, hdg), s0, (length, k0, k1) in zip(chain.starts, chain.s0, chain.segments):
+        if k0 == k1 == 0.0:
+            shape = "<line/>"
+        elif k0 == k1:
+            shape = f'<arc curvature="{k0!r}"/>'
+        else:
+            shape = f'<spiral curvStart="{k0!r}" curvEnd="{k1!r}"/>'
+        rows.append(f'      <geometry s="{s0!r}" x="{x!r}" y="{y!r}" hdg="{hdg!r}" '
+                    f'length="{length!r}">{shape}</geometry>')
+    geometries = "\n".join(rows)
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<OpenDRIVE>
+  <header revMajor="1" revMinor="8" name="path" version="1"/>
+  <road name="reference" length="{chain.length!r}" id="1" junction="-1">
+    <planView>
+{geometries}
+    </planView>
+  </road>
+</OpenDRIVE>
+"""
+
+
+def csv_text(chain):
+    x, y, hdg = chain.starts[0]
+    rows = [f"{x!r},{y!r},{hdg!r}"]
+    for length, k0, k1 in chain.segments:
+        kind = "line" if k0 == k1 == 0.0 else "arc" if k0 == k1 else "clothoid"
+        rows.append(f"{kind},{length!r},{k0!r},{k1!r}")
+    return "# x,y,heading; then kind,length,curvature_start,curvature_end\n" + "\n".join(rows) + "\n"
+
+
+def s_bend():
+    """A line, clothoids, a left and a right arc, G2: the shipped s-bend.xodr."""
+    k = 0.4
+    return Chain((1.0, -2.0, 0.3), [line(6.0), clothoid(2.5, 0.0, k), arc(3.0, k),
+                                    clothoid(5.0, k, -k), arc(2.0, -k), clothoid(2.5, -k, 0.0),
+                                    line(8.0)])
+
+
+def chicane():
+    """Lines and arcs of both signs that meet with curvature jumps (G1, not G2): the shipped
+    chicane.xodr."""
+    return Chain((0.0, 0.0, 0.0), [line(8.0), arc(3.0, 0.25), arc(6.0, -0.25), arc(3.0, 0.25),
+                                   line(10.0)])
+
+
+def warehouse_loop():
+    """A closed loop of 12 m by 6 m straights and clothoid-arc-clothoid corners of radius
+    1.5 m: the shipped warehouse-loop.csv."""
+    k, lc = 1 / 1.5, 1.5 * np.pi / 4
+    corner = [clothoid(lc, 0.0, k), arc(1.5 * np.pi / 4, k), clothoid(lc, k, 0.0)]
+    segs = [line(6.0)]
+    for side in (6.0, 12.0, 6.0, 6.0):
+        segs += corner + [line(side)]
+    return Chain((0.0, 0.0, 0.0), segs)
+
+
+SHIPPED = {"s-bend.xodr": s_bend, "chicane.xodr": chicane, "warehouse-loop.csv": warehouse_loop}
+
+
+def write_shipped(folder):
+    """Writes the shipped example files (`python tests/support/path_reference.py FOLDER`)."""
+    import pathlib
+    for name, make in SHIPPED.items():
+        text = xodr_text(make()) if name.endswith(".xodr") else csv_text(make())
+        (pathlib.Path(folder) / name).write_text(text)
+
 # ---- the reduced error model with s as a state ----
 
 
@@ -169,6 +247,13 @@ def rhs(_t, z, chain, p):
                               s + 1j * h * s_dot)) / h
     w = -p["k2"] * e_omega + w_d_dot
     return [s_dot, e_y_dot, e_theta_dot, a * rho_hat * w - w_d_dot, -p["gamma"] * e_omega * w]
+
+
+def omega_d_at(chain, s, e_y, e_theta, v, k1, before=False):
+    """omega_d of eq. (22) at s, with the curvature of the segment that ends there when
+    `before` (a joint where the curvature jumps)."""
+    c = chain.curvature(s, before)[0]
+    return -e_y * v + c * v * np.cos(e_theta) / (1.0 - c * e_y) - k1 * e_theta
 
 
 def solve(chain, t_eval, **overrides):
@@ -201,6 +286,9 @@ def solve(chain, t_eval, **overrides):
         if sol.status == 1:
             t, z = sol.t_events[0][0], sol.y_events[0][0].copy()
             z[0] = nxt  # exactly on the joint: the next piece starts past it
+            # omega is continuous: a jump of c_r moves omega_d, and e_omega by as much
+            args = (z[1], z[2], p["v"], p["k1"])
+            z[3] += omega_d_at(chain, nxt, *args, before=True) - omega_d_at(chain, nxt, *args)
         else:
             break
     s, e_y, e_theta, e_omega, rho_hat = out.T
@@ -211,6 +299,11 @@ def positions(chain, s, e_y):
     """x, y of P from the projection's s and e_y: R plus e_y along the left normal."""
     x, y, th = np.array([chain.pose(si) for si in s]).T
     return x - e_y * np.sin(th), y + e_y * np.cos(th)
+
+
+if __name__ == "__main__":
+    import sys
+    write_shipped(sys.argv[1])
 
 
 def nearest_distance(chain, x, y, s_guess, window=0.5):

@@ -98,6 +98,9 @@ pub struct ModelInfo {
     pub documentation: &'static [&'static str],
     /// `model.png` (section 2.4): a PNG file of `modelDescription/assets/`, or none.
     pub icon: Option<&'static str>,
+    /// Files of `modelDescription/resources/` packed into the FMU's `resources/` (section
+    /// 2.4), where the model finds them ([`Model::set_resources`]).
+    pub resources: &'static [&'static str],
 }
 
 impl ModelInfo {
@@ -119,6 +122,7 @@ impl ModelInfo {
         capabilities: CAPABILITIES,
         documentation: &[],
         icon: None,
+        resources: &[],
     };
 }
 

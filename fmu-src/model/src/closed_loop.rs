@@ -346,6 +346,14 @@ impl<const N: usize> System<N> for Driven<'_> {
     fn evaluate(&self, s: &LoopState<N>) -> Result<(LoopState<N>, Outputs), Breakdown> {
         self.closed_loop.evaluate_with::<false, N>(s, self.v_ref)
     }
+    /// A chain's joint between the two states' arc lengths (the curvature or its rate
+    /// changes there), as a fraction of the way.
+    #[inline]
+    fn crossing(&self, from: &LoopState<N>, to: &LoopState<N>) -> Option<f64> {
+        let Path::Chain(chain) = &self.closed_loop.path else { return None };
+        let (a, b) = (from[at::S], to[at::S]);
+        chain.joint_between(a, b).map(|joint| (joint - a) / (b - a))
+    }
 }
 
 #[cfg(test)]

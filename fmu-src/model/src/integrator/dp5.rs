@@ -157,6 +157,8 @@ pub fn integrate<S: System<N>, const N: usize>(
     let mut h = natural.max(floor).min(max_step);
     let (mut t, mut y) = (0.0, y0);
     let mut rejected = false;
+    // the step size to go on with after a step shortened to end on a joint
+    let mut resume = None;
     loop {
         let remaining = span - t;
         // the last step ends on the span's end exactly
@@ -172,6 +174,13 @@ pub fn integrate<S: System<N>, const N: usize>(
         let outcome = stages(&f, &y, &k1, step)
             .map(|(y_new, k7, out, err)| (scaled_norm(&err, &y, &y_new, tol), y_new, k7, out));
         match outcome {
+            Ok((error, y_new, ..)) if landing(&f, &y, &y_new).is_some() => {
+                // a step across a joint of the right-hand side: again, to end on it; then
+                // on at the size the error control accepted (if it did)
+                let theta = landing(&f, &y, &y_new).unwrap_or(1.0);
+                resume = (error < 1.0).then_some(h.max(step));
+                h = step * theta;
+            }
             Ok((error, y_new, k7, out)) if error < 1.0 => {
                 let mut factor =
                     if error == 0.0 { MAX_FACTOR } else { SAFETY * inverse_fifth_root(error) }
@@ -179,8 +188,10 @@ pub fn integrate<S: System<N>, const N: usize>(
                 if rejected {
                     factor = factor.min(1.0);
                 }
-                // a step shortened to end on the span keeps the size the rules gave before
-                let proposal = (step * factor).max(if last { h } else { 0.0 }).min(max_step);
+                // a step shortened to end on the span or a joint keeps the size the rules
+                // gave before
+                let before = resume.take().unwrap_or(if last { h } else { 0.0 });
+                let proposal = (step * factor).max(before).min(max_step);
                 if last {
                     return Ok(Reached { state: y_new, rate: k7, read: out, step: proposal });
                 }
@@ -202,6 +213,18 @@ pub fn integrate<S: System<N>, const N: usize>(
             }
         }
     }
+}
+
+/// Where a step from `y` to `y_new` crosses a joint of the system, as a fraction of the
+/// step, when that is worth a shorter step: not in the step's first or last percent (a
+/// step that starts or ends on the joint, as a landed one does).
+#[inline(always)]
+fn landing<S: System<N>, const N: usize>(
+    f: &S,
+    y: &SVector<f64, N>,
+    y_new: &SVector<f64, N>,
+) -> Option<f64> {
+    f.crossing(y, y_new).filter(|theta| (0.01..0.99).contains(theta))
 }
 
 type Trial<T, const N: usize> = (SVector<f64, N>, SVector<f64, N>, T, SVector<f64, N>);

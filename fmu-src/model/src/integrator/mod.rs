@@ -18,6 +18,13 @@ pub trait System<const N: usize> {
     fn rate(&self, y: &SVector<f64, N>) -> Result<SVector<f64, N>, Self::Error>;
     /// `f(y)` and what the caller reads at `y`
     fn evaluate(&self, y: &SVector<f64, N>) -> Result<(SVector<f64, N>, Self::Read), Self::Error>;
+    /// Where between `from` and `to` (a fraction in (0, 1], linear in some component) the
+    /// right-hand side stops being smooth, if it does: the adaptive solver ends a step there
+    /// rather than across it.
+    fn crossing(&self, from: &SVector<f64, N>, to: &SVector<f64, N>) -> Option<f64> {
+        let _ = (from, to);
+        None
+    }
 }
 
 impl<F, E, T, const N: usize> System<N> for F

@@ -348,6 +348,41 @@ impl Chain {
         &self.joints
     }
 
+    /// The first joint (where the curvature or its rate may change) met going from arc
+    /// length `a` to `b`, strictly after `a`: the joints between segments, and for a closed
+    /// chain its start, repeating with its length.
+    pub fn joint_between(&self, a: f64, b: f64) -> Option<f64> {
+        if !(a.is_finite() && b.is_finite()) || a == b {
+            return None;
+        }
+        let (base, period) = if self.closed {
+            let period = self.length;
+            ((a / period).floor() * period, period)
+        } else {
+            (0.0, f64::INFINITY)
+        };
+        let local = a - base;
+        let joint = if b > a {
+            // the first joint after `local`, or the next turn's start
+            let k = self.joints.partition_point(|&j| j <= local);
+            match self.joints.get(k) {
+                Some(&j) => base + j,
+                None if self.closed => base + period,
+                None => return None,
+            }
+        } else {
+            let k = self.joints.partition_point(|&j| j < local);
+            match k.checked_sub(1).map(|k| self.joints[k]) {
+                Some(j) => base + j,
+                None if self.closed && local > 0.0 => base,
+                None if self.closed => base - period + self.joints.last().copied().unwrap_or(0.0),
+                None => return None,
+            }
+        };
+        let inside = if b > a { joint > a && joint < b } else { joint < a && joint > b };
+        inside.then_some(joint)
+    }
+
     /// The point at arc length s. A closed chain wraps; an open one continues along its
     /// end tangents as straight lines before 0 and past its length.
     #[inline]
@@ -501,6 +536,24 @@ mod tests {
             let p = chain.project(x, y, &Heading::new(0.0), s0 + 0.05);
             assert!((p.s - s0).abs() < 1e-12 && (p.e_y - e_y).abs() < 1e-12, "{s0}: {p:?}");
         }
+    }
+
+    #[test]
+    fn the_joint_met_between_two_arc_lengths_is_the_first_one_either_way() {
+        let segs = [Segment::line(1.0), Segment::arc(2.0, 0.1), Segment::line(3.0)];
+        let open = Chain::new(Pose::default(), &segs).unwrap();
+        assert_eq!(open.joint_between(0.5, 2.0), Some(1.0));
+        assert_eq!(open.joint_between(1.0, 2.5), None, "strictly after the start");
+        assert_eq!(open.joint_between(3.5, 0.5), Some(3.0), "backwards");
+        assert_eq!(open.joint_between(3.5, 9.0), None);
+        let r = 1.0;
+        let circle = [Segment::arc(PI * r, 1.0 / r), Segment::arc(PI * r, 1.0 / r)];
+        let closed = Chain::new(Pose::default(), &circle).unwrap();
+        assert!(closed.is_closed());
+        let l = closed.length();
+        assert_eq!(closed.joint_between(0.9 * l, 1.1 * l), Some(l), "the start, again");
+        assert_eq!(closed.joint_between(l + 0.1, l + 0.6 * l), Some(l + PI));
+        assert_eq!(closed.joint_between(0.1, -0.1), Some(0.0));
     }
 
     #[test]

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use crate::{Invalid, Num, Quantity, Rule};
 
 pub mod chain;
+pub mod file;
 pub mod shapes;
 
 pub use chain::{Chain, ChainError, Pose, Segment};
@@ -147,7 +148,7 @@ impl Path {
             }
             k => {
                 let rule = Rule::OneOf(
-                    "0 (circle), 1 (line), 2 (lane change), 3 (figure-eight) or 4 (rounded rectangle)",
+                    "0 (circle), 1 (line), 2 (lane change), 3 (figure-eight), 4 (rounded rectangle) or 5 (a path file)",
                 );
                 return Err(Invalid::new(Quantity::PathType, k as f64, rule));
             }

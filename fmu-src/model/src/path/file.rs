@@ -1,0 +1,375 @@
+//! Paths from files: the reference line of an ASAM OpenDRIVE road's `<planView>` (`.xodr`:
+//! `<geometry s x y hdg length>` holding `<line/>`, `<arc curvature/>` or
+//! `<spiral curvStart curvEnd/>`), or a CSV of segments (`.csv`: a start-pose row
+//! `x,y,heading`, then rows `kind,length,curvature_start,curvature_end`, `#` comments).
+//! Every refusal names the file, the element or line, and the rule.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::Reader;
+
+use super::chain::{Chain, ChainError, Pose, Segment};
+
+/// The largest path file read; a larger one is refused by its size, before it is read.
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
+
+/// Why a path file gives no path: `at` is the line or element ("" for the whole file).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileError {
+    pub file: PathBuf,
+    pub at: String,
+    pub rule: String,
+}
+
+impl fmt::Display for FileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.at.is_empty() {
+            write!(f, "{}: {}", self.file.display(), self.rule)
+        } else {
+            write!(f, "{}: {}: {}", self.file.display(), self.at, self.rule)
+        }
+    }
+}
+
+/// Where `name` is: as given when absolute, else in the FMU's resources folder.
+pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, FileError> {
+    let path = Path::new(name);
+    if path.is_absolute() {
+        return Ok(path.to_path_buf());
+    }
+    match resources {
+        Some(folder) => Ok(folder.join(path)),
+        None => Err(FileError {
+            file: path.to_path_buf(),
+            at: String::new(),
+            rule: "a relative name is looked up in the FMU's resources folder, which the \
+                   importer did not give (name the file by its absolute path)"
+                .into(),
+        }),
+    }
+}
+
+/// The chain of the file `name` (relative to `resources` unless absolute).
+pub fn load(name: &str, resources: Option<&Path>) -> Result<Chain, FileError> {
+    let file = resolve(name, resources)?;
+    let fail = |rule: String| FileError { file: file.clone(), at: String::new(), rule };
+    let meta = std::fs::metadata(&file).map_err(|e| fail(format!("cannot be read: {e}")))?;
+    if !meta.is_file() {
+        return Err(fail("is not a file".into()));
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        let rule =
+            format!("{} bytes, more than the {MAX_FILE_BYTES} a path file may have", meta.len());
+        return Err(fail(rule));
+    }
+    let bytes = std::fs::read(&file).map_err(|e| fail(format!("cannot be read: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|e| fail(format!("is not UTF-8: {e}")))?;
+    let kind = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    match kind.as_deref() {
+        Some("xodr") => opendrive(&text, &file),
+        Some("csv") => csv(&text, &file),
+        _ => Err(fail("is neither OpenDRIVE (.xodr) nor a segment table (.csv)".into())),
+    }
+}
+
+fn chain_error(file: &Path, err: ChainError, at: impl Fn(usize) -> String) -> FileError {
+    let (at, rule) = match &err {
+        ChainError::Length { segment, .. }
+        | ChainError::Curvature { segment, .. }
+        | ChainError::Start { segment }
+        | ChainError::Gap { segment, .. }
+        | ChainError::Kink { segment, .. } => (at(*segment), err.to_string()),
+        ChainError::Empty | ChainError::TooLong { .. } => (String::new(), err.to_string()),
+    };
+    FileError { file: file.to_path_buf(), at, rule }
+}
+
+/// The segment table: `x,y,heading`, then `line,L`, `arc,L,c`, `clothoid,L,c0,c1` (the
+/// curvatures of a line may be given as 0, an arc's as two equal values).
+pub fn csv(text: &str, file: &Path) -> Result<Chain, FileError> {
+    let fail = |line: usize, rule: String| FileError {
+        file: file.into(),
+        at: format!("line {line}"),
+        rule,
+    };
+    let mut start = None;
+    let mut segments = Vec::new();
+    let mut lines = Vec::new();
+    for (k, raw) in text.lines().enumerate() {
+        let line = k + 1;
+        let row = raw.trim();
+        if row.is_empty() || row.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
+        let number = |i: usize, what: &str| -> Result<f64, FileError> {
+            let cell = cells.get(i).ok_or_else(|| fail(line, format!("no {what}")))?;
+            let x: f64 =
+                cell.parse().map_err(|_| fail(line, format!("{what} {cell:?} is not a number")))?;
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(fail(line, format!("{what} {cell} must be finite")))
+            }
+        };
+        let Some(_) = start else {
+            if cells.len() != 3 {
+                let rule = "the first row is the start pose: x,y,heading (m, m, rad)".to_string();
+                return Err(fail(line, rule));
+            }
+            start = Some(Pose {
+                x: number(0, "x")?,
+                y: number(1, "y")?,
+                heading: number(2, "heading")?,
+            });
+            continue;
+        };
+        let length = number(1, "the length")?;
+        let seg = match cells[0].to_ascii_lowercase().as_str() {
+            "line" => {
+                for i in 2..cells.len() {
+                    if number(i, "a curvature")? != 0.0 {
+                        return Err(fail(line, "a line's curvature is 0".into()));
+                    }
+                }
+                Segment::line(length)
+            }
+            "arc" => {
+                let c = number(2, "the curvature")?;
+                if cells.len() > 3 && number(3, "the end curvature")? != c {
+                    return Err(fail(
+                        line,
+                        "an arc's curvature is constant: start and end equal".into(),
+                    ));
+                }
+                Segment::arc(length, c)
+            }
+            "clothoid" | "spiral" => Segment::clothoid(
+                length,
+                number(2, "the start curvature")?,
+                number(3, "the end curvature")?,
+            ),
+            other => {
+                let rule = format!("kind {other:?}: must be line, arc or clothoid");
+                return Err(fail(line, rule));
+            }
+        };
+        if cells.len() > 4 {
+            return Err(fail(line, "at most kind,length,curvature_start,curvature_end".into()));
+        }
+        segments.push(seg);
+        lines.push(line);
+    }
+    let start = start.ok_or_else(|| FileError {
+        file: file.into(),
+        at: String::new(),
+        rule: "no start pose and no segment".into(),
+    })?;
+    Chain::new(start, &segments).map_err(|e| chain_error(file, e, |k| format!("line {}", lines[k])))
+}
+
+/// The reference line of the first `<road>`'s `<planView>`.
+pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
+    let line_of = |pos: u64| {
+        text.as_bytes()[..(pos as usize).min(text.len())].iter().filter(|&&b| b == b'\n').count()
+            + 1
+    };
+    let fail = |at: String, rule: String| FileError { file: file.into(), at, rule };
+    let mut reader = Reader::from_str(text);
+    reader.config_mut().check_end_names = true;
+    // where we are: inside the first road, its plan view, a geometry
+    let (mut roads, mut in_road, mut in_plan, mut plan_views) = (0, false, false, 0);
+    let mut geometry: Option<(Pose, f64, usize)> = None;
+    let mut legs: Vec<(Pose, Segment)> = Vec::new();
+    let mut where_: Vec<String> = Vec::new();
+    loop {
+        let pos = reader.buffer_position();
+        let event = reader.read_event().map_err(|e| {
+            let at = format!("line {}", line_of(reader.error_position()));
+            fail(at, format!("not well-formed XML: {e}"))
+        })?;
+        let (e, empty) = match &event {
+            Event::Start(e) => (Some(e), false),
+            Event::Empty(e) => (Some(e), true),
+            Event::End(e) => {
+                match e.name().as_ref() {
+                    "road" if in_road => in_road = false,
+                    "planView" if in_plan => in_plan = false,
+                    "geometry" if geometry.is_some() => {
+                        let (_, _, line) = geometry.take().unwrap_or_default();
+                        let rule = "holds no <line/>, <arc/> or <spiral/>".to_string();
+                        return Err(fail(format!("<geometry> at line {line}"), rule));
+                    }
+                    _ => {}
+                }
+                (None, false)
+            }
+            Event::Eof => break,
+            _ => (None, false),
+        };
+        let Some(e) = e else { continue };
+        let line = line_of(pos);
+        let name = e.name();
+        let name = name.as_ref();
+        let at = |what: &str| format!("<{what}> at line {line}");
+        match name {
+            "road" => {
+                roads += 1;
+                in_road = roads == 1 && !empty;
+            }
+            "planView" if in_road => {
+                plan_views += 1;
+                in_plan = plan_views == 1 && !empty;
+            }
+            "geometry" if in_plan => {
+                let number = |key: &str| attribute(e, key).map_err(|r| fail(at("geometry"), r));
+                let pose = Pose { x: number("x")?, y: number("y")?, heading: number("hdg")? };
+                let length = number("length")?;
+                number("s")?;
+                if empty {
+                    return Err(fail(
+                        at("geometry"),
+                        "holds no <line/>, <arc/> or <spiral/>".into(),
+                    ));
+                }
+                geometry = Some((pose, length, line));
+            }
+            "line" | "arc" | "spiral" | "poly3" | "paramPoly3" if geometry.is_some() => {
+                let (pose, length, _) = geometry.take().unwrap_or_default();
+                let kind = name.to_string();
+                let number = |key: &str| attribute(e, key).map_err(|r| fail(at(&kind), r));
+                let seg = match name {
+                    "line" => Segment::line(length),
+                    "arc" => Segment::arc(length, number("curvature")?),
+                    "spiral" => Segment::clothoid(length, number("curvStart")?, number("curvEnd")?),
+                    _ => {
+                        let rule =
+                            "is not supported: a plan view of <line/>, <arc/> and <spiral/> only";
+                        return Err(fail(at(&kind), rule.into()));
+                    }
+                };
+                legs.push((pose, seg));
+                where_.push(at(&kind));
+            }
+            // OpenDRIVE's additional data may stand anywhere
+            "userData" | "include" | "dataQuality" => {}
+            _ if geometry.is_some() => {
+                let kind = name.to_string();
+                let rule = "is not a geometry: a <geometry> holds <line/>, <arc/> or <spiral/>";
+                return Err(fail(at(&kind), rule.into()));
+            }
+            _ => {}
+        }
+    }
+    let whole = |rule: &str| fail(String::new(), rule.into());
+    if roads == 0 {
+        return Err(whole("holds no <road>"));
+    }
+    if plan_views == 0 {
+        return Err(whole("the first <road> has no <planView>"));
+    }
+    if legs.is_empty() {
+        return Err(whole("the first <road>'s <planView> holds no <geometry>"));
+    }
+    Chain::from_poses(&legs).map_err(|e| chain_error(file, e, |k| where_[k].clone()))
+}
+
+/// A finite number attribute.
+fn attribute(e: &BytesStart, key: &str) -> Result<f64, String> {
+    for a in e.attributes() {
+        let a = a.map_err(|e| format!("an attribute is not well-formed: {e}"))?;
+        if a.key.as_ref() == key {
+            let value = a
+                .normalized_value(quick_xml::XmlVersion::Explicit1_0)
+                .map_err(|e| format!("{key}: {e}"))?
+                .into_owned();
+            let x: f64 =
+                value.trim().parse().map_err(|_| format!("{key}=\"{value}\" is not a number"))?;
+            return if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(format!("{key}=\"{value}\" must be finite"))
+            };
+        }
+    }
+    Err(format!("has no {key} attribute"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn xodr(geometries: &str) -> String {
+        format!(
+            "<?xml version=\"1.0\"?>\n<OpenDRIVE>\n<header/>\n<road length=\"1\" id=\"1\">\n\
+             <planView>\n{geometries}</planView>\n</road>\n</OpenDRIVE>\n"
+        )
+    }
+
+    #[test]
+    fn a_plan_view_of_line_arc_and_spiral_reads_into_its_chain() {
+        let text = xodr(
+            "<geometry s=\"0\" x=\"1\" y=\"2\" hdg=\"0\" length=\"3\"><line/></geometry>\n\
+             <geometry s=\"3\" x=\"4\" y=\"2\" hdg=\"0\" length=\"2\"><spiral curvStart=\"0\" curvEnd=\"0.5\"/></geometry>\n",
+        );
+        let chain = opendrive(&text, Path::new("r.xodr")).unwrap();
+        assert_eq!(chain.length(), 5.0);
+        assert_eq!(chain.joints(), [3.0]);
+        assert_eq!(chain.point(5.0).curvature, 0.5);
+    }
+
+    #[test]
+    fn refusals_name_the_file_the_element_and_the_rule() {
+        let file = Path::new("road.xodr");
+        let err = |g: &str| opendrive(&xodr(g), file).unwrap_err().to_string();
+        let poly = err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"1\"><poly3 a=\"0\" b=\"0\" c=\"0\" d=\"0\"/></geometry>\n");
+        assert_eq!(poly, "road.xodr: <poly3> at line 6: is not supported: a plan view of <line/>, <arc/> and <spiral/> only");
+        let gap = err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"1\"><line/></geometry>\n\
+                       <geometry s=\"1\" x=\"1.001\" y=\"0\" hdg=\"0\" length=\"1\"><line/></geometry>\n");
+        assert!(
+            gap.starts_with("road.xodr: <line> at line 7: segment 1 starts 1.000e-3 m"),
+            "{gap}"
+        );
+        let nan =
+            err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"NaN\"><line/></geometry>\n");
+        assert!(nan.contains("<geometry> at line 6: length=\"NaN\" must be finite"), "{nan}");
+        let zero =
+            err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"0\"><line/></geometry>\n");
+        assert!(
+            zero.contains("<line> at line 6: segment 0: length 0 must be finite and > 0"),
+            "{zero}"
+        );
+        let broken = opendrive("<OpenDRIVE><road></OpenDRIVE>", file).unwrap_err().to_string();
+        assert!(broken.starts_with("road.xodr: line 1: not well-formed XML"), "{broken}");
+        let none = opendrive("<OpenDRIVE/>", file).unwrap_err().to_string();
+        assert_eq!(none, "road.xodr: holds no <road>");
+        let unknown =
+            err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"1\"><circle/></geometry>\n");
+        assert!(unknown.contains("<circle> at line 6: is not a geometry"), "{unknown}");
+    }
+
+    #[test]
+    fn a_segment_table_reads_and_its_faults_name_the_line() {
+        let file = Path::new("p.csv");
+        let chain = csv("# a path\nx,y,heading\n", file);
+        assert!(chain.is_err(), "a header row is no start pose");
+        let chain = csv("0,0,0\nline,2\narc,1,0.5\nclothoid,1,0.5,0\n", file).unwrap();
+        assert_eq!(chain.length(), 4.0);
+        let err = |t: &str| csv(t, file).unwrap_err().to_string();
+        assert_eq!(
+            err("0,0,0\nline,2\nspline,1,0,0\n"),
+            "p.csv: line 3: kind \"spline\": must be line, arc or clothoid"
+        );
+        assert_eq!(
+            err("0,0,0\nline,-2\n"),
+            "p.csv: line 2: segment 0: length -2 must be finite and > 0"
+        );
+        assert_eq!(err("0,0,0\narc,1,inf\n"), "p.csv: line 2: the curvature inf must be finite");
+        assert_eq!(
+            err("0,0,0\narc,1,0.5,0.4\n"),
+            "p.csv: line 2: an arc's curvature is constant: start and end equal"
+        );
+    }
+}
