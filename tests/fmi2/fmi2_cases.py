@@ -727,6 +727,57 @@ def case_many_instances_stepped_from_threads_never_affect_each_other(lib):
         s.free()
 
 
+def case_strings_are_copied_checked_and_stay_valid_until_the_next_get(lib):
+    """fmi2SetString copies (the importer's buffer may be overwritten and freed at once);
+    what fmi2GetString returns stays valid across other calls until the next GetString;
+    NULL and invalid UTF-8 are refused by index; a megabyte string is kept whole; the
+    fixed path_file cannot be set once initialized; FMU states carry the string."""
+    s = Instance(lib)
+    vr = vrs(lib.vr["path_file"])
+    out = (C.c_char_p * 1)()
+    # Get is allowed from initialization mode on (section 2.1.6's table), Set before
+    assert s.f("fmi2GetString", vr, 1, out) == ERROR
+    assert s.f("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
+    assert s.f("fmi2EnterInitializationMode") == OK
+    assert s.f("fmi2GetString", vr, 1, out) == OK and out[0] == b"", "the start value"
+    given = C.create_string_buffer(b"road.xodr")
+    assert s.f("fmi2SetString", vr, 1, (C.c_char_p * 1)(C.addressof(given))) == OK
+    C.memset(given, ord("x"), 9)
+    del given
+    assert s.f("fmi2GetString", vr, 1, out) == OK and out[0] == b"road.xodr"
+    pointer = C.cast(out, C.POINTER(C.c_void_p))[0]
+    assert s.f("fmi2SetString", vr, 1, (C.c_char_p * 1)(b"other.csv")) == OK
+    assert s.set(v_ref=1.0) == OK
+    assert C.string_at(pointer) == b"road.xodr", "valid until the next fmi2GetString"
+    n = len(lib.messages)
+    assert s.f("fmi2SetString", vr, 1, (C.c_char_p * 1)(None)) == ERROR
+    assert "value[0] is NULL" in lib.text()
+    assert s.f("fmi2SetString", vr, 1, (C.c_char_p * 1)(b"\xff\xfe.xodr")) == ERROR
+    assert "value[0] is not UTF-8" in lib.text()
+    assert all(m[2] == ERROR for m in lib.messages[n:])
+    assert s.f("fmi2GetString", vr, 1, out) == OK and out[0] == b"other.csv", "unchanged"
+    big = b"d/" * (2**19) + b"road.xodr"
+    assert s.f("fmi2SetString", vr, 1, (C.c_char_p * 1)(big)) == OK
+    assert s.f("fmi2GetString", vr, 1, out) == OK and out[0] == big
+    state, saved = s.save()
+    assert s.f("fmi2SetString", vr, 1, (C.c_char_p * 1)(b"later.xodr")) == OK
+    assert s.f("fmi2SetFMUstate", state) == OK
+    assert s.f("fmi2GetString", vr, 1, out) == OK and out[0] == big, "the state's string"
+    assert s.f("fmi2FreeFMUstate", C.byref(C.c_void_p(state.value))) == OK
+    fresh = Instance(lib)
+    copy = C.c_void_p()
+    assert fresh.f("fmi2DeSerializeFMUstate", saved, len(saved), C.byref(copy)) == OK
+    assert fresh.f("fmi2SetFMUstate", copy) == OK
+    assert fresh.f("fmi2GetString", vr, 1, out) == OK and out[0] == big, "deserialized"
+    fresh.free()
+    s.f("fmi2SetString", vr, 1, (C.c_char_p * 1)(b""))
+    assert s.f("fmi2ExitInitializationMode") == OK, lib.text()
+    assert s.f("fmi2SetString", vr, 1, (C.c_char_p * 1)(b"late.xodr")) == ERROR
+    assert "path_file (Parameter, Fixed) cannot be set in state stepComplete" in lib.text()
+    assert s.step(0.0, 0.1) == OK
+    s.free()
+
+
 CASES = {name[5:]: f for name, f in list(globals().items()) if name.startswith("case_")}
 
 LIBRARY = Library

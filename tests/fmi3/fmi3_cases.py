@@ -597,6 +597,52 @@ def case_a_call_from_the_logger_callback_is_refused_and_the_running_call_complet
     lib.dll.fmi3FreeInstance(c)
 
 
+def case_strings_are_copied_checked_and_stay_valid_until_the_next_get(lib):
+    """fmi3SetString copies; fmi3GetString's pointers stay valid until the next GetString;
+    NULL and invalid UTF-8 are refused by index, nValues must match; a megabyte string is
+    kept; the fixed path_file cannot be set once initialized; FMU states carry it."""
+    if "path_file" not in lib.vr:
+        return  # DiffDrivePlant has no String variable (its refusals: value_references...)
+    s = Instance3(lib)
+    vr = vrs(lib.vr["path_file"])
+    out = (C.c_char_p * 1)()
+    assert s.f("fmi3GetString", vr, 1, out, 1) == OK and out[0] == b""
+    given = C.create_string_buffer(b"road.xodr")
+    assert s.f("fmi3SetString", vr, 1, (C.c_char_p * 1)(C.addressof(given)), 1) == OK
+    C.memset(given, ord("x"), 9)
+    del given
+    assert s.f("fmi3GetString", vr, 1, out, 1) == OK and out[0] == b"road.xodr"
+    pointer = C.cast(out, C.POINTER(C.c_void_p))[0]
+    assert s.f("fmi3SetString", vr, 1, (C.c_char_p * 1)(b"other.csv"), 1) == OK
+    assert C.string_at(pointer) == b"road.xodr", "valid until the next fmi3GetString"
+    expect_error(lib, s.f("fmi3SetString", vr, 1, (C.c_char_p * 1)(None), 1),
+                 "values[0] is NULL")
+    s.free()
+    s = Instance3(lib)
+    expect_error(lib, s.f("fmi3SetString", vr, 1, (C.c_char_p * 1)(b"\xff.csv"), 1),
+                 "values[0] is not UTF-8")
+    s.free()
+    s = Instance3(lib)
+    expect_error(lib, s.f("fmi3SetString", vr, 1, (C.c_char_p * 2)(b"a", b"b"), 2),
+                 "nValues = 2")
+    s.free()
+    s = Instance3(lib)
+    big = b"d/" * (2**19) + b"road.xodr"
+    assert s.f("fmi3SetString", vr, 1, (C.c_char_p * 1)(big), 1) == OK
+    assert s.f("fmi3GetString", vr, 1, out, 1) == OK and out[0] == big
+    state = C.c_void_p()
+    assert s.f("fmi3GetFMUState", C.byref(state)) == OK
+    assert s.f("fmi3SetString", vr, 1, (C.c_char_p * 1)(b"later.xodr"), 1) == OK
+    assert s.f("fmi3SetFMUState", state) == OK
+    assert s.f("fmi3GetString", vr, 1, out, 1) == OK and out[0] == big, "the state's string"
+    assert s.f("fmi3FreeFMUState", C.byref(state)) == OK
+    assert s.f("fmi3SetString", vr, 1, (C.c_char_p * 1)(b""), 1) == OK
+    s.initialize()
+    expect_error(lib, s.f("fmi3SetString", vr, 1, (C.c_char_p * 1)(b"late.xodr"), 1),
+                 "path_file (Parameter, Fixed) cannot be set")
+    s.free()
+
+
 CASES = {name[5:]: f for name, f in list(globals().items()) if name.startswith("case_")}
 
 LIBRARY = Library3

@@ -1,0 +1,217 @@
+"""path_type 5: the path a file names (path_file), an OpenDRIVE plan view or a segment table,
+on the built FMUs: the shipped examples and a road these tests draw afresh each run, against
+the independent reduced model (tests/support/path_reference.py); the refusals of bad files,
+each fmi2Error with a message naming the file, the element or line, and the rule."""
+import ctypes
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.fmi1 import FMICallException
+
+import fmi2_raw as raw
+import path_reference as pr
+from fmi_helpers import Slave
+from paths import FMUS, FMUS3
+
+ROBOT = str(FMUS / "DiffDriveRobot.fmu")
+CONTROLLER = str(FMUS / "AdaptivePathController.fmu")
+
+
+def run(path_file, step=1e-2, fmi=2, stop=20.0, **start):
+    fmu = (FMUS if fmi == 2 else FMUS3) / "DiffDriveRobot.fmu"
+    return simulate_fmu(str(fmu), stop_time=stop, step_size=step, output_interval=step,
+                        start_values=dict(path_type=5, path_file=str(path_file), **start))
+
+
+def agreement(res, chain):
+    """Max deviation of the errors, rho_hat, s and (on 200 samples) x, y from the reference."""
+    ref = pr.solve(chain, res["time"])
+    dev = {n: np.max(np.abs(res[n] - ref[n])) for n in ("e_y", "e_theta", "e_omega",
+                                                        "rho_hat", "s")}
+    every = max(1, len(res["time"]) // 200)
+    x, y = pr.positions(chain, ref["s"][::every], ref["e_y"][::every])
+    dev["x"] = np.max(np.abs(res["x"][::every] - x))
+    dev["y"] = np.max(np.abs(res["y"][::every] - y))
+    return dev
+
+
+@pytest.mark.parametrize("step", [1e-3, 1e-2, 1e-1])
+@pytest.mark.parametrize("name", sorted(pr.SHIPPED))
+def test_each_shipped_path_file_is_followed_as_the_reduced_model(name, step):
+    dev = agreement(run(name, step), pr.SHIPPED[name]())
+    assert max(dev.values()) <= 1e-7, (name, step, dev)
+
+
+@pytest.mark.parametrize("name", sorted(pr.SHIPPED))
+def test_the_fmi3_fmu_reads_the_same_file_from_its_resource_path(name):
+    two, three = run(name), run(name, fmi=3)
+    for var in ("x", "y", "e_y", "e_theta", "e_omega", "rho_hat", "s"):
+        assert np.array_equal(two[var], three[var]), var
+
+
+def unseen_road(rng):
+    """A road no test has seen: a line, a clothoid into a left arc, a clothoid through zero
+    into a right arc, then a curvature jump onto a line and a jump onto a left arc."""
+    k1, k2, k3 = rng.uniform(0.15, 0.45), -rng.uniform(0.15, 0.45), rng.uniform(0.05, 0.3)
+    L = lambda lo, hi: float(rng.uniform(lo, hi))
+    return pr.Chain((L(-50, 50), L(-50, 50), L(-np.pi, np.pi)),
+                    [pr.line(L(4, 9)), pr.clothoid(L(1, 4), 0.0, k1), pr.arc(L(1, 3), k1),
+                     pr.clothoid(L(2, 5), k1, k2), pr.arc(L(1, 3), k2), pr.line(L(2, 4)),
+                     pr.arc(L(3, 8), k3)])
+
+
+def test_an_opendrive_road_drawn_afresh_is_followed_as_the_reduced_model(tmp_path):
+    seed = int(np.random.SeedSequence().entropy % 2**32)
+    chain = unseen_road(np.random.default_rng(seed))
+    road = tmp_path / "unseen.xodr"
+    road.write_text(pr.xodr_text(chain))
+    for step in (1e-3, 1e-2, 1e-1):
+        dev = agreement(run(road.resolve(), step), chain)
+        assert max(dev.values()) <= 1e-7, (f"seed {seed}", step, dev)
+
+
+def test_path_file_is_ignored_unless_path_type_is_5():
+    circle = simulate_fmu(ROBOT, stop_time=5.0)
+    named = simulate_fmu(ROBOT, stop_time=5.0, start_values=dict(path_file="no such file.xodr"))
+    for var in ("x", "y", "e_y", "rho_hat"):
+        assert np.array_equal(circle[var], named[var]), var
+
+
+def test_the_controller_fmu_follows_a_path_file_as_the_robot_fmu():
+    """The digital controller on its own, fed the robot FMU's pose each step: the same
+    torques as the robot FMU's law at the same pose (to the ZOH of one step)."""
+    res = run("chicane.xodr", step=1e-2, stop=10.0)
+    with Slave(CONTROLLER) as s:
+        s.fmu.setupExperiment(startTime=0.0)
+        s.fmu.setInteger([s.vr["path_type"]], [5])
+        s.fmu.setString([s.vr["path_file"]], ["chicane.xodr"])
+        names = ["x", "y", "theta", "v", "omega"]
+        s.fmu.setReal([s.vr[n] for n in names], [float(res[n][0]) for n in names])
+        s.fmu.enterInitializationMode()
+        s.fmu.exitInitializationMode()
+        e_y = s.real("e_y")[0]
+    assert e_y == pytest.approx(res["e_y"][0], abs=1e-12)
+
+
+# ---- refusals ----
+
+def refusal(path_file, path_type=5):
+    """The message of the fmi2Error that setting `path_file` and initializing ends in; then
+    fmi2Reset makes the instance usable again (a shipped file initializes)."""
+    with Slave(ROBOT) as s:
+        f = s.fmu
+        try:
+            f.setupExperiment(startTime=0.0)
+            f.setInteger([s.vr["path_type"]], [path_type])
+            f.setString([s.vr["path_file"]], [str(path_file)])
+            f.enterInitializationMode()
+            f.exitInitializationMode()
+        except FMICallException:
+            pass
+        else:
+            pytest.fail(f"{path_file} was accepted")
+        errors = [m for m in s.recorder.messages if m[2] == 3]
+        assert errors, s.recorder.text()
+        f.reset()
+        f.setupExperiment(startTime=0.0)
+        f.setInteger([s.vr["path_type"]], [5])
+        f.setString([s.vr["path_file"]], ["s-bend.xodr"])
+        f.enterInitializationMode()
+        f.exitInitializationMode()
+        f.doStep(0.0, 0.1)
+        return errors[-1][4]
+
+
+GEOMETRY = '<geometry s="0" x="0" y="0" hdg="0" length="{length}">{shape}</geometry>'
+
+
+def road(tmp_path, *geometries, name="bad.xodr"):
+    path = tmp_path / name
+    body = "\n".join(geometries)
+    path.write_text(f'<?xml version="1.0"?>\n<OpenDRIVE>\n<road id="1" length="1">\n'
+                    f'<planView>\n{body}\n</planView>\n</road>\n</OpenDRIVE>\n')
+    return path
+
+
+@pytest.mark.parametrize("length, shape, expected", [
+    ("1", "<poly3 a='0' b='0' c='0' d='0'/>", "<poly3> at line 5: is not supported"),
+    ("1", "<paramPoly3/>", "<paramPoly3> at line 5: is not supported"),
+    ("1", "<clothoid/>", "<clothoid> at line 5: is not a geometry"),
+    ("0", "<line/>", "<line> at line 5: segment 0: length 0 must be finite and > 0"),
+    ("-2", "<line/>", "<line> at line 5: segment 0: length -2 must be finite and > 0"),
+    ("NaN", "<line/>", '<geometry> at line 5: length="NaN" must be finite'),
+    ("inf", "<line/>", '<geometry> at line 5: length="inf" must be finite'),
+    ("1", "<arc curvature='nan'/>", "<arc> at line 5: curvature=\"nan\" must be finite"),
+    ("1", "<spiral curvStart='0' curvEnd='-Infinity'/>", "<spiral> at line 5: curvEnd="),
+    ("1", "<arc/>", "<arc> at line 5: has no curvature attribute"),
+])
+def test_a_bad_geometry_is_refused_naming_the_element_and_the_rule(tmp_path, length, shape,
+                                                                   expected):
+    path = road(tmp_path, GEOMETRY.format(length=length, shape=shape))
+    message = refusal(path)
+    assert f"path_file: {path}: {expected}" in message, message
+
+
+def test_a_gap_or_a_kink_between_geometries_is_refused_saying_where(tmp_path):
+    first = GEOMETRY.format(length="1", shape="<line/>")
+    gap = road(tmp_path, first, '<geometry s="1" x="1.000001" y="0" hdg="0" length="1">'
+                                '<line/></geometry>')
+    assert "<line> at line 6: segment 1 starts 1.000e-6 m from where segment 0 ends" \
+        in refusal(gap)
+    kink = road(tmp_path, first, '<geometry s="1" x="1" y="0" hdg="1e-6" length="1">'
+                                 '<line/></geometry>', name="kink.xodr")
+    assert "<line> at line 6: segment 1 starts 1.000e-6 rad off the heading" in refusal(kink)
+
+
+def test_xml_that_is_not_an_opendrive_road_is_refused(tmp_path):
+    broken = tmp_path / "broken.xodr"
+    broken.write_text("<OpenDRIVE>\n<road>\n</OpenDRIVE>\n")
+    assert f"{broken}: line 3: not well-formed XML" in refusal(broken)
+    empty = tmp_path / "empty.xodr"
+    empty.write_text("<OpenDRIVE><header/></OpenDRIVE>")
+    assert f"{empty}: holds no <road>" in refusal(empty)
+    binary = tmp_path / "binary.xodr"
+    binary.write_bytes(b"<OpenDRIVE>\xff\xfe</OpenDRIVE>")
+    assert f"{binary}: is not UTF-8" in refusal(binary)
+
+
+def test_a_missing_unreadable_or_huge_file_is_refused_before_it_is_read(tmp_path):
+    assert "nowhere.xodr: cannot be read" in refusal("nowhere.xodr")
+    assert "is not a file" in refusal(tmp_path)
+    huge = tmp_path / "huge.xodr"
+    with open(huge, "wb") as f:
+        f.truncate(100 * 2**20)  # sparse: 100 MB that take no disk
+    assert f"{huge}: 104857600 bytes, more than the 16777216 a path file may have" \
+        in refusal(huge)
+    other = tmp_path / "road.txt"
+    other.write_text("0,0,0\nline,1\n")
+    assert "is neither OpenDRIVE (.xodr) nor a segment table (.csv)" in refusal(other)
+    assert "path_type = 5 follows the file path_file names, and path_file is empty" \
+        in refusal("")
+
+
+def test_a_bad_segment_table_is_refused_naming_the_line(tmp_path):
+    table = tmp_path / "bad.csv"
+    table.write_text("# start\n0,0,0\nline,2\nspline,1,0,0\n")
+    assert f"{table}: line 4: kind \"spline\": must be line, arc or clothoid" in refusal(table)
+    table.write_text("0,0,0\narc,1,0.5,0.4\n")
+    assert f"{table}: line 2: an arc's curvature is constant" in refusal(table)
+
+
+def test_a_relative_name_without_a_resources_folder_is_refused():
+    """fmi2Instantiate with fmuResourceLocation NULL: a relative name has nowhere to be."""
+    lib = raw.Library(ROBOT)
+    inst = raw.Instance(lib)
+    vr = raw.vrs(lib.vr["path_type"])
+    assert inst.f("fmi2SetInteger", vr, 1, (ctypes.c_int * 1)(5)) == raw.OK
+    name = (ctypes.c_char_p * 1)(b"s-bend.xodr")
+    assert inst.f("fmi2SetString", raw.vrs(lib.vr["path_file"]), 1, name) == raw.OK
+    assert inst.f("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == raw.OK
+    status = inst.f("fmi2EnterInitializationMode")
+    if status == raw.OK:
+        status = inst.f("fmi2ExitInitializationMode")
+    assert status == raw.ERROR
+    assert "which the importer did not give (name the file by its absolute path)" in lib.text()
+    inst.free()
+    lib._unpacked.cleanup()
