@@ -160,9 +160,9 @@ def case_nonphysical_parameters_are_refused_with_the_rule(lib):
         assert lib.messages[-1][4].startswith("fmi2ExitInitializationMode:")
         assert s.step(0.0, 0.1) == ERROR, "the error state allows no step"
         assert s.f("fmi2Reset") == OK
-    i = (C.c_int * 1)(2)
+    i = (C.c_int * 1)(6)
     assert s.f("fmi2SetInteger", vrs(lib.vr["path_type"]), 1, i) == ERROR
-    assert "path_type = 2 is outside [0, 1]" in lib.text()
+    assert "path_type = 6 is outside [0, 5]" in lib.text()
     s.initialize()
     assert s.step(0.0, 0.1) == OK
     s.free()

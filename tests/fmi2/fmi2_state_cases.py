@@ -195,7 +195,7 @@ def case_forged_states_with_a_valid_checksum_are_refused_at_deserialize(lib):
                  (value("m", -1.0), "m = -1 must be finite and > 0"),
                  (value("r", 0.0), "r = 0 must be finite and > 0")]
     if "path_type" in names:
-        forgeries.append((value("path_type", 5, "<i"), "path_type = 5 is outside [0, 1]"))
+        forgeries.append((value("path_type", 6, "<i"), "path_type = 6 is outside [0, 5]"))
     forgeries = [(p, why) for p, why in forgeries
                  if p in (clear_initialized, stop_before_start) or why.split(" ")[0] in names]
     assert len(forgeries) >= 2

@@ -86,6 +86,11 @@ def test_every_start_value_in_the_xml_is_what_the_library_reports(fmu_path):
                 assert got == (v.start == "true"), v.name
                 with pytest.raises(FMICallException):
                     s.fmu.getInteger([v.valueReference])
+            elif v.type == "String":
+                (got,) = s.fmu.getString([v.valueReference])
+                assert got.decode() == (v.start or ""), v.name
+                with pytest.raises(FMICallException):
+                    s.fmu.getReal([v.valueReference])
             else:
                 assert v.type == "Integer"
                 (got,) = s.fmu.getInteger([v.valueReference])

@@ -55,7 +55,7 @@ def test_the_fmi3_fmu_has_the_fmi2_fmus_variables_structure_and_files(name):
     assert pairs3 == pairs2
     time = next(v for v in three.modelVariables if v.causality == "independent")
     assert time.name == "time" and time.valueReference == len(pairs2) and time.unit == "s"
-    types = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
+    types = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "String": "String"}
     for v2, v3 in zip(two.modelVariables, [v for v in three.modelVariables if v.name != "time"]):
         assert v3.type == types[v2.type] and v3.causality == v2.causality, v2.name
         assert v3.start == v2.start and v3.unit == v2.unit, v2.name
