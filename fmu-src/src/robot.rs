@@ -146,6 +146,7 @@ impl Robot {
         v[const { real("tau2") }] = c.tau2;
         v[const { real("a_hat") }] = 1.0 / o.rho_hat;
         v[const { real("omega_r") }] = c.omega_r;
+        v[const { real("joint_switch") }] = self.closed_loop.path.joint_indicator(o.s);
     }
 }
 
@@ -238,7 +239,7 @@ impl Model for Robot {
 use crate::catalogue;
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-const VARIABLES: [Variable; 63] = [
+const VARIABLES: [Variable; 64] = [
     catalogue::M, catalogue::J, catalogue::B, catalogue::R, catalogue::C,
     catalogue::K1, catalogue::K2, catalogue::GAMMA_RHO, catalogue::K_V, catalogue::A_HAT_0, catalogue::PATH_RADIUS,
     catalogue::E_Y_0, catalogue::E_THETA_0, catalogue::E_OMEGA_0,
@@ -261,6 +262,7 @@ const VARIABLES: [Variable; 63] = [
     catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0, catalogue::M_NOM,
     catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
     catalogue::LANE_WIDTH, catalogue::PATH_LENGTH, catalogue::PATH_FILE,
+    Variable::local("joint_switch", Some("m"), "Changes sign at each joint of a path of segments (path_type 2 to 5), where the curvature or its rate jumps: a state event, at which a Model Exchange solver restarts; 1 on the circle and the line").switch_indicator(),
 ];
 
 #[cfg(test)]

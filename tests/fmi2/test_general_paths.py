@@ -102,3 +102,36 @@ def test_the_controller_fmu_on_the_plant_fmu_follows_each_path_as_the_robot_fmu(
     mono = simulate_monolithic(1e-3, stop=20.0, start=dict(path_type=path_type))
     dev = deviation(coupled, mono)
     assert dev < 5e-4, f"{SHAPES[path_type]}: {dev:.2e}"  # 1.2e-4 measured, the start's
+
+
+ME_CASES = [(k, {}) for k in SHAPES] + [(5, {"path_file": n}) for n in sorted(pr.SHIPPED)]
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("path_type, start", ME_CASES, ids=lambda c: str(c))
+def test_model_exchange_restarts_on_each_joint_and_follows_the_reduced_model(path_type, start,
+                                                                             fmi):
+    """joint_switch changes sign at each joint: CVode (fmpy, rtol 1e-10) stops there, the
+    FMU's event iteration goes on, and the run agrees with the reference to 1e-7 (away from
+    the event instants, where e_omega jumps with a jump of the curvature)."""
+    chain = pr.SHIPPED[start["path_file"]]() if start else pr.SHAPES[path_type]()
+    fmu = (FMUS if fmi == 2 else FMUS3) / "DiffDriveRobot.fmu"
+    res = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=20.0,
+                       output_interval=0.01, relative_tolerance=1e-10,
+                       start_values=dict(path_type=path_type, **start))
+    t = res["time"]
+    at_event = np.r_[np.diff(t) == 0, False]
+    events = t[at_event]
+    res = res[~at_event]
+    ref = pr.solve(chain, res["time"])
+    # every joint the projection passed, once (a closed chain's repeat each turn)
+    turns = np.arange(0, int(ref["s"][-1] // chain.length) + 1) if chain.closed else [0]
+    joints = sorted(j + n * chain.length for n in turns
+                    for j in [*chain.joints()] + ([chain.length] if chain.closed else []))
+    passed = [j for j in joints if 0 < j < ref["s"][-1]]
+    assert len(events) == len(passed), (events, passed)
+    away = np.min(np.abs(res["time"][:, None] - events[None, :]), axis=1) > 1e-6 \
+        if len(events) else np.ones(len(res["time"]), bool)
+    for name in ("e_y", "e_theta", "e_omega", "rho_hat", "s"):
+        dev = np.max(np.abs(res[name] - ref[name])[away])
+        assert dev <= 1e-7, f"{path_type} {start}, {name}: {dev:.2e}"

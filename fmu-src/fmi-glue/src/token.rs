@@ -78,6 +78,7 @@ const fn variable(h: Hash, v: &Variable) -> Hash {
         Role::Plain => h.raw(0),
         Role::Derivative(state) => h.raw(1).text(state),
         Role::EventIndicator => h.raw(2),
+        Role::Switch => h.raw(3),
     }
 }
 

@@ -59,6 +59,9 @@ pub enum Role {
     /// an event indicator (section 3.1): the model is defined while it is > 0, and the
     /// simulation ends where it reaches 0
     EventIndicator,
+    /// an event indicator whose sign change marks where the right-hand side stops being
+    /// smooth (section 3.1, a state event): the solver restarts there, the run goes on
+    Switch,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -215,6 +218,12 @@ impl Variable {
         self
     }
 
+    /// The same variable, as an event indicator of a discontinuity ([`Role::Switch`]).
+    pub const fn switch_indicator(mut self) -> Self {
+        self.role = Role::Switch;
+        self
+    }
+
     pub const fn is_real(&self) -> bool {
         matches!(self.kind, VariableKind::Real { .. })
     }
@@ -327,6 +336,13 @@ pub fn states_and_derivatives(table: &[Variable]) -> Vec<(u32, u32)> {
 
 /// The value references of the event indicators, in table order.
 pub fn event_indicators(table: &[Variable]) -> Vec<u32> {
+    let indicator = |v: &Variable| matches!(v.role, Role::EventIndicator | Role::Switch);
+    (0..table.len() as u32).filter(|i| indicator(&table[*i as usize])).collect()
+}
+
+/// The value references of the event indicators that end a run where they reach 0
+/// ([`Role::EventIndicator`]), in table order.
+pub fn domain_edges(table: &[Variable]) -> Vec<u32> {
     (0..table.len() as u32).filter(|i| table[*i as usize].role == Role::EventIndicator).collect()
 }
 

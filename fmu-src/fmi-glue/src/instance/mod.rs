@@ -140,6 +140,8 @@ pub struct Instance<M: Model> {
     state_vrs: Box<[u32]>,
     /// value references of the event indicators
     indicators: Box<[u32]>,
+    /// those of them that end the run where they reach 0 (the others mark joints)
+    edges: Box<[u32]>,
     /// the FMU states handed out and not yet freed: dropped with the instance
     states: StateStore<M>,
     /// the resources folder the importer named ([`Model::set_resources`])
@@ -227,6 +229,7 @@ impl<M: Model> Instance<M> {
             derivatives: states.iter().map(|(_, d)| *d).collect(),
             state_vrs: states.iter().map(|(x, _)| *x).collect(),
             indicators: event_indicators(M::VARIABLES).into_boxed_slice(),
+            edges: crate::variables::domain_edges(M::VARIABLES).into_boxed_slice(),
             states: StateStore::default(),
             resources: None,
             returned_strings: Vec::new(),

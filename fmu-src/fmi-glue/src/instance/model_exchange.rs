@@ -42,15 +42,16 @@ impl<M: Model> Instance<M> {
         Ok(self.indicators.len())
     }
 
-    /// fmi2NewDiscreteStates: this glue's models have no discrete states, so the only event
-    /// is an indicator that reached 0, the edge of the model's domain: the simulation ends
-    /// there (terminateSimulation, with a warning naming the indicator).
+    /// fmi2NewDiscreteStates: this glue's models have no discrete states. An event is an
+    /// indicator that reached 0 at the edge of the model's domain, where the simulation
+    /// ends (terminateSimulation, with a warning naming the indicator), or a switch
+    /// indicator's sign change, a joint the solver restarts at.
     pub fn new_discrete_states(&mut self, info: &mut EventInfo) -> Result<(), Fault> {
         self.require(Func::NewDiscreteStates)?;
         self.refresh()?;
         *info = EventInfo::default();
         let values = self.fmu.values.reals();
-        let ended = self.indicators.iter().find(|vr| values[**vr as usize] <= 0.0);
+        let ended = self.edges.iter().find(|vr| values[**vr as usize] <= 0.0);
         if let Some(vr) = ended {
             let v = &M::VARIABLES[*vr as usize];
             let z = values[*vr as usize];

@@ -3,7 +3,8 @@
 //! robot. Its event indicator `x - x_end` ends a Model Exchange run where x falls to x_end,
 //! and a Co-Simulation step stops there (the edge of the model's domain); steps longer than
 //! [`BUDGET`] stop after it, and longer than [`LONGEST`] are refused at their start (shorter
-//! steps would pass); the Boolean `held` stops the decay.
+//! steps would pass); the Boolean `held` stops the decay; `past_half`, a switch indicator,
+//! changes sign where x halves, an event that does not end the run.
 
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
@@ -21,6 +22,12 @@ pub const VARIABLES: &[Variable] = &[
         .event_indicator(),
     Variable::boolean_parameter("held", false, "x is held (no decay) while true").tunable(),
     Variable::string_parameter("label", "decay", "A name for the run").tunable(),
+    Variable::local(
+        "past_half",
+        None,
+        "x0 / 2 - x: changes sign where x halves (an event, no end)",
+    )
+    .switch_indicator(),
 ];
 
 crate::lookup!(VARIABLES);
@@ -54,6 +61,7 @@ impl Dahlquist {
         v[const { real("x") }] = self.x[0];
         v[const { real("der(x)") }] = -rate * self.x[0];
         v[const { real("above_end") }] = self.x[0] - v[const { real("x_end") }];
+        v[const { real("past_half") }] = 0.5 * v[const { real("x0") }] - self.x[0];
     }
 }
 

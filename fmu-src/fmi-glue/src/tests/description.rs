@@ -8,7 +8,7 @@ fn model_description_offers_both_interfaces_and_has_no_problems() {
     let xml = model_description::to_xml(&md);
     assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
     assert!(md.model_exchange.is_some());
-    assert_eq!(md.number_of_event_indicators(), 1);
+    assert_eq!(md.number_of_event_indicators(), 2);
     assert_eq!(md.state_indices(), [vr("x") as usize + 1]);
     assert_eq!(md.derivative_indices(), [vr("der(x)") as usize + 1]);
 }

@@ -46,7 +46,7 @@ fn model_exchange_refuses_wrong_sizes_non_finite_states_and_wrong_modes() {
     let r = i.set_continuous_states(&[f64::NAN]);
     assert!(matches!(r, Err(Fault::Refused(m)) if m.contains("x[0] = NaN")));
     assert!(i.get_derivatives(&mut []).is_err());
-    assert!(i.get_event_indicators(&mut [0.0; 2]).is_err());
+    assert!(i.get_event_indicators(&mut [0.0; 3]).is_err());
     assert!(i.set_time(f64::INFINITY).is_err());
     assert!(i.new_discrete_states(&mut EventInfo::default()).is_err(), "not in event mode");
     assert!(i.set_integer(&[], &[]).is_err(), "no discrete Set in continuous-time mode");
@@ -69,9 +69,9 @@ fn an_event_indicator_reaching_zero_terminates_the_simulation_with_a_warning() {
     let mut i = instance(Interface::ModelExchange);
     i.set_real(&[vr("x_end")], &[0.5]).unwrap();
     i.enter_initialization_mode().unwrap();
-    let mut z = [0.0];
+    let mut z = [0.0; 2];
     i.get_event_indicators(&mut z).unwrap();
-    assert_eq!(z, [0.5]);
+    assert_eq!(z, [0.5, -0.5]);
     i.exit_initialization_mode().unwrap();
     i.new_discrete_states(&mut EventInfo::default()).unwrap();
     i.enter_continuous_time_mode().unwrap();
@@ -89,12 +89,34 @@ fn an_event_indicator_reaching_zero_terminates_the_simulation_with_a_warning() {
     i.terminate().unwrap();
 }
 
+/// A switch indicator's sign change is an event the run goes on from: no termination,
+/// the state kept, continuous-time mode again.
+#[test]
+fn a_switch_indicator_changing_sign_is_an_event_that_does_not_end_the_run() {
+    let mut i = initialized(Interface::ModelExchange);
+    i.new_discrete_states(&mut EventInfo::default()).unwrap();
+    i.enter_continuous_time_mode().unwrap();
+    i.set_time(0.7).unwrap();
+    i.set_continuous_states(&[0.49]).unwrap();
+    let mut z = [0.0; 2];
+    i.get_event_indicators(&mut z).unwrap();
+    assert!(z[1] > 0.0, "past half: {z:?}");
+    i.enter_event_mode().unwrap();
+    let mut info = EventInfo::default();
+    i.new_discrete_states(&mut info).unwrap();
+    assert_eq!(info, EventInfo::default());
+    i.enter_continuous_time_mode().unwrap();
+    let mut x = [0.0];
+    i.get_continuous_states(&mut x).unwrap();
+    assert_eq!(x, [0.49]);
+}
+
 /// fmi3GetNumberOf*: the same counts as the model description's.
 #[test]
 fn fmi3_model_exchange_counts_states_and_event_indicators() {
     let i = instance3(Interface::ModelExchange, (true, true));
     assert_eq!(i.number_of_continuous_states(), Ok(1));
-    assert_eq!(i.number_of_event_indicators(), Ok(1));
+    assert_eq!(i.number_of_event_indicators(), Ok(2));
 }
 
 /// A continuous-time state is set by its value reference in continuous-time mode (FMI 2.0.5

@@ -383,6 +383,26 @@ impl Chain {
         inside.then_some(joint)
     }
 
+    /// A function of s that changes sign at each joint and nowhere else, smooth between
+    /// them: `(-1)^k (s - s_k) (s_{k+1} - s) / (s_{k+1} - s_k)` on segment k (counted on
+    /// over the turns of a closed chain), continued past an open chain's ends: the event
+    /// indicator of an ODE solver, which then restarts on the joint.
+    pub fn joint_indicator(&self, s: f64) -> f64 {
+        let n = self.joints.len() + 1;
+        let (turn, local) = if self.closed {
+            let turn = (s / self.length).floor();
+            (turn, (s - turn * self.length).clamp(0.0, self.length))
+        } else {
+            (0.0, s)
+        };
+        let k = self.joints.partition_point(|&j| j <= local);
+        let start = if k == 0 { 0.0 } else { self.joints[k - 1] };
+        let end = self.joints.get(k).copied().unwrap_or(self.length);
+        let parity = (k as i64).wrapping_add((n as i64).wrapping_mul(turn as i64)) & 1;
+        let sign = if parity == 0 { 1.0 } else { -1.0 };
+        sign * (local - start) * (end - local) / (end - start)
+    }
+
     /// The point at arc length s. A closed chain wraps; an open one continues along its
     /// end tangents as straight lines before 0 and past its length.
     #[inline]
@@ -554,6 +574,39 @@ mod tests {
         assert_eq!(closed.joint_between(0.9 * l, 1.1 * l), Some(l), "the start, again");
         assert_eq!(closed.joint_between(l + 0.1, l + 0.6 * l), Some(l + PI));
         assert_eq!(closed.joint_between(0.1, -0.1), Some(0.0));
+    }
+
+    /// The indicator changes sign at each joint and nowhere else, over the turns of a
+    /// closed chain with an odd number of segments too.
+    #[test]
+    fn the_joint_indicator_changes_sign_exactly_at_the_joints() {
+        let r = 1.0;
+        let thirds = [Segment::arc(2.0 * PI * r / 3.0, 1.0 / r); 3];
+        let closed = Chain::new(Pose::default(), &thirds).unwrap();
+        let open =
+            Chain::new(Pose::default(), &[Segment::line(1.0), Segment::arc(2.0, 0.3)]).unwrap();
+        for (chain, from, to) in [(&closed, -3.0, 3.0 * closed.length()), (&open, -2.0, 6.0)] {
+            let mut joints = vec![];
+            let n = 100_000;
+            let step = (to - from) / n as f64;
+            for i in 0..n {
+                let (a, b) = (from + i as f64 * step, from + (i + 1) as f64 * step);
+                let (za, zb) = (chain.joint_indicator(a), chain.joint_indicator(b));
+                if za * zb < 0.0 || (zb == 0.0 && za != 0.0) {
+                    joints.push(b);
+                }
+            }
+            let expected: Vec<f64> = if chain.is_closed() {
+                let l = chain.length();
+                (-1..=9).map(|k| k as f64 * l / 3.0).filter(|s| *s > from && *s <= to).collect()
+            } else {
+                vec![0.0, 1.0, 3.0]
+            };
+            assert_eq!(joints.len(), expected.len(), "{joints:?} vs {expected:?}");
+            for (j, e) in joints.iter().zip(&expected) {
+                assert!((j - e).abs() <= step, "{j} vs {e}");
+            }
+        }
     }
 
     #[test]

@@ -200,6 +200,15 @@ impl Path {
         (x0 - e_y * s, y0 + e_y * c, heading + e_theta)
     }
 
+    /// Changes sign at each joint of a chain ([`Chain::joint_indicator`]); 1 on the circle
+    /// and the line, which have none.
+    pub fn joint_indicator(&self, s: f64) -> f64 {
+        match self {
+            Path::Chain(c) => c.joint_indicator(s),
+            Path::Circle { .. } | Path::Line => 1.0,
+        }
+    }
+
     /// Unit vector from the centre of curvature to the start point: the initial branch of
     /// [`Path::project`]. (For the line, which has no centre, it is never read.)
     pub fn start_branch(&self) -> (f64, f64) {
