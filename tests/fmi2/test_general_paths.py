@@ -111,13 +111,13 @@ ME_CASES = [(k, {}) for k in SHAPES] + [(5, {"path_file": n}) for n in sorted(pr
 @pytest.mark.parametrize("path_type, start", ME_CASES, ids=lambda c: str(c))
 def test_model_exchange_restarts_on_each_joint_and_follows_the_reduced_model(path_type, start,
                                                                              fmi):
-    """joint_switch changes sign at each joint: CVode (fmpy, rtol 1e-10) stops there, the
+    """joint_switch changes sign at each joint: CVode (fmpy, rtol 1e-11) stops there, the
     FMU's event iteration goes on, and the run agrees with the reference to 1e-7 (away from
     the event instants, where e_omega jumps with a jump of the curvature)."""
     chain = pr.SHIPPED[start["path_file"]]() if start else pr.SHAPES[path_type]()
     fmu = (FMUS if fmi == 2 else FMUS3) / "DiffDriveRobot.fmu"
     res = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=20.0,
-                       output_interval=0.01, relative_tolerance=1e-10,
+                       output_interval=0.01, relative_tolerance=1e-11,
                        start_values=dict(path_type=path_type, **start))
     t = res["time"]
     at_event = np.r_[np.diff(t) == 0, False]

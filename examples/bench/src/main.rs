@@ -32,6 +32,8 @@ use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
+mod paths;
+
 use diffdrive_fmu::robot::Robot;
 use diffdrive_robot::fmi2_exports as linked;
 use fmi_glue::variables::{start_values, states_and_derivatives};
@@ -266,7 +268,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if !(3..=8).contains(&args.len()) {
         eprintln!(
-            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
+            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | paths | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
         );
         std::process::exit(2);
     }
@@ -290,6 +292,10 @@ fn main() {
             component_environment: null_mut(),
         },
     };
+    if args.len() == 4 && args[3] == "paths" {
+        paths::report();
+        return;
+    }
     if args.len() == 4 && args[3] == "fmi3" {
         fmi3_against_fmi2(&bench);
         return;

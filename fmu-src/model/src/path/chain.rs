@@ -17,9 +17,13 @@ use crate::Num;
 pub const POSITION_TOLERANCE: f64 = 1e-9;
 pub const HEADING_TOLERANCE: f64 = 1e-9;
 
-/// The most pieces a chain may have (each turns at most about one radian): a chain that
-/// needs more is refused rather than allocated.
+/// The most pieces a chain may have (each turns at most 0.2 rad): a chain that needs more
+/// is refused rather than allocated.
 pub const MAX_PIECES: usize = 1 << 20;
+
+/// A piece's half length h keeps |c| h and |c'|^(1/2) h at most this: its Taylor series
+/// then reaches rounding in about eight terms.
+const REACH: f64 = 0.1;
 
 /// Terms of a piece's Taylor series, at most.
 const TERMS: usize = 24;
@@ -113,11 +117,13 @@ impl fmt::Display for ChainError {
     }
 }
 
-/// A point of the chain: position, unit tangent, curvature and its rate dc/ds.
+/// A point of the chain: position, heading and unit tangent, curvature and its rate dc/ds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Point {
     pub x: f64,
     pub y: f64,
+    /// the heading, exact (the segments' quadratic in s, not an angle of the tangent)
+    pub heading: f64,
     pub tangent: (f64, f64),
     pub curvature: f64,
     pub curvature_rate: f64,
@@ -130,72 +136,91 @@ fn mul(a: C, b: C) -> C {
     [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
 }
 
-/// A piece of one segment, expanded about its centre.
+/// A piece of one segment, expanded about its centre; its Taylor coefficients are rows of
+/// the chain's one table: `[t_re, t_im, d_re, d_im]`, the unit tangent's `a_n` and the
+/// position's offset from the centre divided by w, `a_n / (n + 1)`.
 #[derive(Clone, Debug, PartialEq)]
 struct Piece {
-    /// arc length at the piece's start and centre
-    start: f64,
+    /// arc length at the piece's centre
     centre: f64,
-    /// position at the centre
+    /// position and heading at the centre
     at: C,
+    heading: f64,
     curvature: f64,
     curvature_rate: f64,
-    /// Taylor coefficients of the unit tangent about the centre, and of the position's
-    /// offset from it divided by w: `a_n / (n + 1)`
-    tangent: Vec<C>,
-    offset: Vec<C>,
+    /// its rows of the coefficient table
+    first: u32,
+    count: u32,
 }
 
 impl Piece {
-    fn new(start: f64, half: f64, at: C, heading: f64, curvature: f64, rate: f64) -> Piece {
+    /// The piece about arc length `centre` (heading, curvature and rate there), its
+    /// coefficients appended to `table` up to the last term above rounding (2^-56 of the
+    /// unit tangent) over the half length: the series runs until two consecutive terms are
+    /// below it, then those are dropped.
+    fn new(
+        centre: f64,
+        half: f64,
+        heading: f64,
+        curvature: f64,
+        rate: f64,
+        table: &mut Vec<[f64; 4]>,
+    ) -> Piece {
+        const ROUNDING: f64 = 1.0 / (1u64 << 56) as f64;
         let (sin, cos) = heading.sin_cos();
-        let mut a: Vec<C> = vec![[cos, sin]];
-        let mut before = [0.0, 0.0];
-        // grows until two consecutive terms are below rounding over the half length
-        let mut small = 0;
-        let mut scale = 1.0;
-        while a.len() < TERMS && small < 2 {
-            let n = a.len() - 1;
-            let an = a[n];
+        let first = table.len();
+        let (mut an, mut before) = ([cos, sin], [0.0, 0.0]);
+        let (mut small, mut scale, mut n) = (0, 1.0, 0);
+        loop {
+            let k = 1.0 / (n as f64 + 1.0);
+            table.push([an[0], an[1], an[0] * k, an[1] * k]);
+            if n + 1 == TERMS || small == 2 {
+                break;
+            }
             let sum = [curvature * an[0] + rate * before[0], curvature * an[1] + rate * before[1]];
-            let next = mul([0.0, 1.0 / (n as f64 + 1.0)], sum);
-            before = an;
+            let next = mul([0.0, k], sum);
+            (before, an) = (an, next);
             scale *= half;
-            small = if (next[0].abs() + next[1].abs()) * scale < 1e-18 { small + 1 } else { 0 };
-            a.push(next);
+            small = if (next[0].abs() + next[1].abs()) * scale < ROUNDING { small + 1 } else { 0 };
+            n += 1;
         }
-        let offset =
-            a.iter().enumerate().map(|(n, c)| [c[0] / (n as f64 + 1.0), c[1] / (n as f64 + 1.0)]);
-        let offset = offset.collect();
+        table.truncate(table.len() - small);
+        let count = (table.len() - first) as u32;
         Piece {
-            start,
-            centre: start + half,
-            at,
+            centre,
+            at: [0.0, 0.0],
+            heading,
             curvature,
             curvature_rate: rate,
-            tangent: a,
-            offset,
+            first: first as u32,
+            count,
         }
     }
 
+    /// The point `w` from the centre: both series at once, each split into its even and
+    /// odd terms, `p(w) = E(w^2) + w O(w^2)`, two Horner chains of half the length.
     #[inline(always)]
-    fn horner(coefficients: &[C], w: f64) -> C {
-        let mut acc = [0.0, 0.0];
-        for c in coefficients.iter().rev() {
-            acc = [acc[0] * w + c[0], acc[1] * w + c[1]];
+    fn point(&self, table: &[[f64; 4]], w: f64) -> Point {
+        let rows = &table[self.first as usize..(self.first + self.count) as usize];
+        let w2 = w * w;
+        let (mut even, mut odd) = ([0.0; 4], [0.0; 4]);
+        let pairs = rows.chunks_exact(2);
+        // an odd count leaves the highest term, an even power, to start E with
+        if let [last] = pairs.remainder() {
+            even = *last;
         }
-        acc
-    }
-
-    /// The point `w` from the centre.
-    #[inline(always)]
-    fn point(&self, w: f64) -> Point {
-        let t = Self::horner(&self.tangent, w);
-        let d = Self::horner(&self.offset, w);
+        for pair in pairs.rev() {
+            for i in 0..4 {
+                even[i] = even[i] * w2 + pair[0][i];
+                odd[i] = odd[i] * w2 + pair[1][i];
+            }
+        }
+        let acc: [f64; 4] = std::array::from_fn(|i| even[i] + w * odd[i]);
         Point {
-            x: self.at[0] + w * d[0],
-            y: self.at[1] + w * d[1],
-            tangent: (t[0], t[1]),
+            x: self.at[0] + w * acc[2],
+            y: self.at[1] + w * acc[3],
+            heading: self.heading + (self.curvature + 0.5 * self.curvature_rate * w) * w,
+            tangent: (acc[0], acc[1]),
             curvature: self.curvature + self.curvature_rate * w,
             curvature_rate: self.curvature_rate,
         }
@@ -212,7 +237,16 @@ pub struct Chain {
     closed: bool,
     /// arc length at each joint between segments (not 0 nor the end)
     joints: Vec<f64>,
+    /// arc length at each piece's start
+    starts: Vec<f64>,
+    /// the piece at each of `cells` equal steps of arc length from 0: where a lookup's
+    /// search begins, and the next cell's where it ends
+    grid: Vec<u32>,
+    /// cells per metre
+    cells_per_metre: f64,
     pieces: Vec<Piece>,
+    /// the pieces' Taylor coefficients
+    table: Vec<[f64; 4]>,
 }
 
 impl Chain {
@@ -255,6 +289,8 @@ impl Chain {
             return Err(ChainError::TooLong { pieces: pieces_needed });
         }
         let mut pieces = Vec::with_capacity(pieces_needed);
+        let mut starts = Vec::with_capacity(pieces_needed);
+        let mut table = Vec::new();
         let mut joints = Vec::with_capacity(legs.len());
         let (mut at, mut heading, mut s) = ([start.x, start.y], start.heading, 0.0);
         let mut end = None;
@@ -281,21 +317,16 @@ impl Chain {
                 let u = (2 * j + 1) as f64 * half;
                 let centre_heading = heading + seg.curvature_start * u + 0.5 * rate * u * u;
                 let curvature = seg.curvature_start + rate * u;
-                let piece = Piece::new(
-                    s + 2.0 * j as f64 * half,
-                    half,
-                    [0.0, 0.0],
-                    centre_heading,
-                    curvature,
-                    rate,
-                );
+                let start = s + 2.0 * j as f64 * half;
+                let mut piece =
+                    Piece::new(start + half, half, centre_heading, curvature, rate, &mut table);
                 // the centre is the start plus the offset from -half to 0
-                let back = piece.point(-half);
-                let at_centre = [at[0] - back.x, at[1] - back.y];
-                let piece = Piece { at: at_centre, ..piece };
-                let ahead = piece.point(half);
+                let back = piece.point(&table, -half);
+                piece.at = [at[0] - back.x, at[1] - back.y];
+                let ahead = piece.point(&table, half);
                 at = [ahead.x, ahead.y];
                 end = Some(ahead);
+                starts.push(start);
                 pieces.push(piece);
             }
             heading += seg.curvature_start * seg.length + 0.5 * rate * seg.length * seg.length;
@@ -303,20 +334,42 @@ impl Chain {
         }
         let mut end = end.ok_or(ChainError::Empty)?;
         let (hs, hc) = heading.sin_cos();
-        end.tangent = (hc, hs);
+        (end.tangent, end.heading) = ((hc, hs), heading);
         let first = &legs[0].1;
         let closed = (end.x - start.x).hypot(end.y - start.y) <= POSITION_TOLERANCE
             && wrap_angle(heading - start.heading).abs() <= HEADING_TOLERANCE
             && (end.curvature - first.curvature_start).abs() <= 1e-9;
         let (ss, sc) = start.heading.sin_cos();
-        Ok(Chain { start, start_tangent: (sc, ss), end, length: s, closed, joints, pieces })
+        let start_tangent = (sc, ss);
+        // two cells per piece: most lookups then compare one or two starts
+        let cells = 2 * pieces.len();
+        let cells_per_metre = cells as f64 / s;
+        let grid = (0..=cells)
+            .map(|k| {
+                (starts.partition_point(|&a| a <= k as f64 / cells_per_metre).max(1) - 1) as u32
+            })
+            .collect();
+        Ok(Chain {
+            start,
+            start_tangent,
+            end,
+            length: s,
+            closed,
+            joints,
+            starts,
+            grid,
+            cells_per_metre,
+            pieces,
+            table,
+        })
     }
 
-    /// Pieces for a segment: the half length h keeps |c| h and |c'| h^2 at most 1/2.
+    /// Pieces for a segment: the half length h keeps |c| h and |c'|^(1/2) h at most [`REACH`].
     fn pieces_of(seg: &Segment) -> usize {
         let c = seg.curvature_start.abs().max(seg.curvature_end.abs());
         let rate = (seg.curvature_end - seg.curvature_start).abs() / seg.length;
-        let n = (c * seg.length).max(seg.length * (2.0 * rate).sqrt() / 2.0).ceil();
+        let n = (c * seg.length).max(seg.length * rate.sqrt()) / (2.0 * REACH);
+        let n = n.ceil();
         if n.is_finite() && n >= 1.0 {
             n.min(MAX_PIECES as f64 + 1.0) as usize
         } else if n.is_finite() {
@@ -407,76 +460,125 @@ impl Chain {
     /// end tangents as straight lines before 0 and past its length.
     #[inline]
     pub fn point(&self, s: f64) -> Point {
-        let s = if self.closed { s.rem_euclid(self.length) } else { s };
+        self.point_within(s).0
+    }
+
+    /// [`Chain::point`], and the interval of arc length around s over which the chain is
+    /// one smooth piece (no joint inside).
+    #[inline(always)]
+    fn point_within(&self, s: f64) -> (Point, f64, f64) {
+        let (s, turn) = if self.closed && !(0.0..self.length).contains(&s) {
+            let turn = (s / self.length).floor() * self.length;
+            ((s - turn).clamp(0.0, self.length), turn)
+        } else {
+            (s, 0.0)
+        };
         if s < 0.0 {
             let (c, d) = self.start_tangent;
-            return Point {
+            let point = Point {
                 x: self.start.x + s * c,
                 y: self.start.y + s * d,
+                heading: self.start.heading,
                 tangent: (c, d),
                 curvature: 0.0,
                 curvature_rate: 0.0,
             };
+            return (point, f64::NEG_INFINITY, 0.0);
         }
         if s > self.length {
             let e = &self.end;
             let w = s - self.length;
-            return Point {
+            let point = Point {
                 x: e.x + w * e.tangent.0,
                 y: e.y + w * e.tangent.1,
+                heading: e.heading,
                 tangent: e.tangent,
                 curvature: 0.0,
                 curvature_rate: 0.0,
             };
+            return (point, self.length, f64::INFINITY);
         }
-        let k = self.pieces.partition_point(|p| p.start <= s).max(1) - 1;
+        let k = self.piece_at(s);
         let piece = &self.pieces[k];
-        piece.point(s - piece.centre)
+        let end = self.starts.get(k + 1).copied().unwrap_or(self.length);
+        (piece.point(&self.table, s - piece.centre), turn + self.starts[k], turn + end)
+    }
+
+    /// The piece that holds s in [0, length]: the last one starting at or before s, searched
+    /// for between the pieces of s's cell and of the next.
+    #[inline(always)]
+    fn piece_at(&self, s: f64) -> usize {
+        let cell = ((s * self.cells_per_metre) as usize).min(self.grid.len() - 2);
+        let (lo, hi) = (self.grid[cell] as usize, self.grid[cell + 1] as usize);
+        if hi <= lo + 1 {
+            return if hi > lo && self.starts[hi] <= s { hi } else { lo };
+        }
+        lo + self.starts[lo..=hi].partition_point(|&a| a <= s).max(1) - 1
     }
 
     /// Projects P = (x, y) with `heading` on the chain by Newton's method on
     /// `(P - r(s)) . t(s) = 0` from `guess` (the tracked arc length, so the branch followed
     /// stays the one the guess is on): the step is `(P - r) . t / (1 - c_r e_y)`. Stops
-    /// where the step is below rounding, or (`continued`) where the clearance is <= 0.
-    #[inline]
+    /// where the clearance is <= 0, or where the step is small enough (1e-5 m and rad,
+    /// within one smooth piece) to be taken by the local expansion of the chain to second
+    /// order, without evaluating it again: the guess of an integrated s needs one evaluation.
+    #[inline(always)]
     pub fn project(&self, x: f64, y: f64, heading: &Heading, guess: f64) -> Projection {
-        let tolerance = 4.0 * f64::EPSILON * (1.0 + self.length + x.abs() + y.abs());
         let mut s = guess;
-        let mut last = None;
-        for _ in 0..8 {
-            let r = self.point(s);
+        let mut iterations = 0;
+        loop {
+            let (r, lo, hi) = self.point_within(s);
             let (dx, dy) = (x - r.x, y - r.y);
             let (tx, ty) = r.tangent;
             let along = dx * tx + dy * ty;
             let e_y = tx * dy - ty * dx;
             let clearance = 1.0 - r.curvature * e_y;
-            let cos_e = tx * heading.cos + ty * heading.sin;
-            let sin_e = tx * heading.sin - ty * heading.cos;
-            let p = Projection {
-                e_y,
-                e_theta: sin_e.atan2(cos_e),
-                sin_e,
-                cos_e,
-                curvature: r.curvature,
-                curvature_rate: r.curvature_rate,
-                s,
-            };
-            last = Some(p);
-            // a NaN ends it too
-            let converged = along.abs() <= tolerance || along.is_nan();
-            if clearance <= 0.0 || clearance.is_nan() || converged {
-                break;
+            let step = along / clearance;
+            let turn = r.curvature * step + 0.5 * r.curvature_rate * step * step;
+            let small = step.abs() <= 1e-5 && turn.abs() <= 1e-5 && (lo..=hi).contains(&(s + step));
+            iterations += 1;
+            if small || iterations == 8 || clearance <= 0.0 || !step.is_finite() {
+                let step = if small { step } else { 0.0 };
+                return Self::expanded(&r, (x, y), heading, s, step);
             }
-            s += along / clearance;
+            s += step;
         }
-        // at least one evaluation ran
-        last.unwrap_or_else(|| unreachable!())
     }
 
-    /// The heading at s (exact for the built segments, from the tangent past the ends).
+    /// The projection at `s + w` from the point `r` at s, by the chain's expansion to
+    /// second order in w: the tangent turned by `c w + c' w^2 / 2`, the point moved by
+    /// `w t + c w^2 / 2 n` (n the left normal).
+    #[inline(always)]
+    fn expanded(r: &Point, (x, y): (f64, f64), heading: &Heading, s: f64, w: f64) -> Projection {
+        let (tx, ty) = r.tangent;
+        let phi = r.curvature * w + 0.5 * r.curvature_rate * w * w;
+        let (sin, cos) = (phi, 1.0 - 0.5 * phi * phi);
+        let half = 0.5 * r.curvature * w * w;
+        let (px, py) = (r.x + w * tx - half * ty, r.y + w * ty + half * tx);
+        let (ux, uy) = (cos * tx - sin * ty, sin * tx + cos * ty);
+        let (dx, dy) = (x - px, y - py);
+        let e_y = ux * dy - uy * dx;
+        let cos_e = ux * heading.cos + uy * heading.sin;
+        let sin_e = ux * heading.sin - uy * heading.cos;
+        // e_theta from the headings, not atan2 of (sin_e, cos_e): glibc's correctly rounded
+        // atan2 takes its slow path on the pair of a rounded angle, as on an axis-parallel line
+        let d = heading.angle - (r.heading + phi);
+        let e_theta =
+            if d > -std::f64::consts::PI && d <= std::f64::consts::PI { d } else { wrap_angle(d) };
+        Projection {
+            e_y,
+            e_theta,
+            sin_e,
+            cos_e,
+            curvature: r.curvature + r.curvature_rate * w,
+            curvature_rate: r.curvature_rate,
+            s: s + w,
+        }
+    }
+
+    /// The heading at s.
     pub fn heading(&self, s: f64) -> f64 {
-        let t = self.point(s).tangent;
-        t.1.atan2(t.0)
+        self.point(s).heading
     }
 }
 
@@ -606,6 +708,29 @@ mod tests {
             for (j, e) in joints.iter().zip(&expected) {
                 assert!((j - e).abs() <= step, "{j} vs {e}");
             }
+        }
+    }
+
+    /// The grid's lookup finds the piece a bisection over all the starts finds.
+    #[test]
+    fn the_grid_lookup_finds_the_piece_of_any_arc_length() {
+        let segs = [
+            Segment::line(100.0),
+            Segment::arc(0.3, 20.0),
+            Segment::clothoid(0.5, 20.0, -3.0),
+            Segment::line(0.01),
+            Segment::arc(7.0, 0.4),
+        ];
+        let chain = Chain::new(Pose::default(), &segs).unwrap();
+        let n = 200_003;
+        for i in 0..=n {
+            let s = chain.length() * i as f64 / n as f64;
+            let bisected = chain.starts.partition_point(|&a| a <= s).max(1) - 1;
+            assert_eq!(chain.piece_at(s), bisected, "s = {s}");
+        }
+        for &a in &chain.starts {
+            let bisected = chain.starts.partition_point(|&b| b <= a).max(1) - 1;
+            assert_eq!(chain.piece_at(a), bisected, "at a start {a}");
         }
     }
 

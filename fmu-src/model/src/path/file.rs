@@ -317,7 +317,7 @@ mod tests {
         let chain = opendrive(&text, Path::new("r.xodr")).unwrap();
         assert_eq!(chain.length(), 5.0);
         assert_eq!(chain.joints(), [3.0]);
-        assert_eq!(chain.point(5.0).curvature, 0.5);
+        assert!((chain.point(5.0).curvature - 0.5).abs() < 1e-15);
     }
 
     #[test]

@@ -1,0 +1,107 @@
+//! The cost of one right-hand-side evaluation of the closed loop (projection, control law,
+//! plant: `ClosedLoop::evaluate`) on each built-in path against the paper's circle, over
+//! the states of each path's own 20 s run, timed interleaved, medians of the repeats.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use diffdrive_model::closed_loop::at;
+use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState};
+use diffdrive_model::controller::{Controller, Gains};
+use diffdrive_model::dynamics::{Plant, RobotParams};
+use diffdrive_model::integrator::Solver;
+use diffdrive_model::path::{Heading, Path, PathParameters, Track};
+
+const PATHS: [(&str, i32); 4] =
+    [("circle", 0), ("lane change", 2), ("figure-eight", 3), ("rounded rectangle", 4)];
+
+fn closed_loop(path_type: i32) -> ClosedLoop {
+    let p = PathParameters { path_type, radius: 2.0, lane_width: 3.5, length: 10.0 };
+    ClosedLoop {
+        plant: Plant::new(RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c: 0.0 }).expect("plant"),
+        path: Path::from_parameters(&p).expect("a built-in path"),
+        controller: Controller {
+            gains: Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 },
+            mass_times_radius: 0.9,
+            coupling: None,
+        },
+    }
+}
+
+/// The states of the paper's run on the path, every 10 ms.
+fn states(cl: &ClosedLoop) -> Vec<LoopState> {
+    let init = InitialErrors {
+        e_y: 0.5,
+        e_theta: 0.2,
+        e_omega: 0.1,
+        v: 1.0,
+        a_hat: 1.0,
+        beta_hat: 0.0,
+        mu_hat: 0.0,
+    };
+    let mut s = cl.initial_state(&init).expect("the paper's start");
+    let mut out = vec![s];
+    for _ in 0..2000 {
+        s = cl.advance(s, None, 1.0, 0.01, Solver::Rk4 { max_step: 1e-3 }).expect("a run").state;
+        out.push(s);
+    }
+    out
+}
+
+pub fn report() {
+    let loops: Vec<(ClosedLoop, Vec<LoopState>)> =
+        PATHS.iter().map(|&(_, k)| closed_loop(k)).map(|cl| (cl.clone(), states(&cl))).collect();
+    let mut ns = vec![Vec::new(); PATHS.len()];
+    for _ in 0..31 {
+        for (k, (cl, states)) in loops.iter().enumerate() {
+            let start = Instant::now();
+            for _ in 0..20 {
+                for s in states {
+                    black_box(cl.evaluate(black_box(s), 1.0).ok());
+                }
+            }
+            ns[k].push(start.elapsed().as_nanos() as f64 / (20 * states.len()) as f64);
+        }
+    }
+    // the projection alone, on the same states
+    let mut projection = vec![Vec::new(); PATHS.len()];
+    for _ in 0..31 {
+        for (k, (cl, states)) in loops.iter().enumerate() {
+            let poses: Vec<(f64, f64, Heading, Track)> = states
+                .iter()
+                .map(|s| {
+                    let track = Track { branch: (s[at::B_X], s[at::B_Y]), s: s[at::S] };
+                    (s[at::X], s[at::Y], Heading::new(s[at::THETA]), track)
+                })
+                .collect();
+            let start = Instant::now();
+            for _ in 0..20 {
+                for (x, y, h, t) in &poses {
+                    black_box(cl.path.project(black_box(*x), *y, h, *t).ok());
+                }
+            }
+            projection[k].push(start.elapsed().as_nanos() as f64 / (20 * states.len()) as f64);
+        }
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let circle = median(ns[0].clone());
+    println!("right-hand side (ClosedLoop::evaluate) per path, interleaved, median of 31:");
+    let circle_projection = median(projection[0].clone());
+    println!(
+        "{:>18} {:>10} {:>10} {:>14} {:>10}",
+        "path", "ns/eval", "/circle", "ns/projection", "/circle"
+    );
+    for (k, &(name, _)) in PATHS.iter().enumerate() {
+        let m = median(ns[k].clone());
+        let p = median(projection[k].clone());
+        println!(
+            "{name:>18} {m:>10.1} {:>10.3} {p:>14.1} {:>10.3}",
+            m / circle,
+            p / circle_projection
+        );
+        println!("paths name={} ns={m:.2} ratio={:.4}", name.replace(' ', "-"), m / circle);
+    }
+}
