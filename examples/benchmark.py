@@ -1,6 +1,7 @@
 """Benchmark of DiffDriveRobot.fmu: stepping cost through the C ABI against the model's own
 step function, instruction counts, accuracy per communication step, the share of an fmpy
-run spent inside the FMU, and the work-precision table and plot: error against
+run spent inside the FMU, the right-hand side on each built-in path against the circle's,
+and the work-precision table and plot: error against
 time per 20 s run for the FMU's RK4 and adaptive solvers, the C limit
 (examples/bench/c/limit.c, built by scripts/bench) and fmpy's CVode on the Model Exchange
 interface. Run it with `scripts/bench` (which builds everything first).
@@ -80,6 +81,12 @@ def report(tmp):
     native = subprocess.run([str(BENCH), so, xml], capture_output=True, text=True, check=True)
     print(native.stdout)
     timing = results(native.stdout)
+
+    # the built-in paths' right-hand side against the circle's, interleaved in one run
+    paths = subprocess.run([str(BENCH), so, xml, "paths"], capture_output=True, text=True,
+                           check=True)
+    print("\n".join(line for line in paths.stdout.splitlines()
+                    if not line.startswith("paths ")) + "\n")
 
     if shutil.which("valgrind"):
         # per-step instructions: the difference of a 20000- and a 40000-step run

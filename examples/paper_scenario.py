@@ -9,9 +9,14 @@ of the axle; --adapt-coupling runs the coupling-adaptive law (the book's "Beyond
 beside the paper's, in every plot, and its estimates. Each variant's files carry its name:
 --c 0.1 --adapt-coupling writes paper_scenario_c0.1.csv (the paper's law),
 paper_scenario_c0.1_coupling.csv (the coupling-adaptive law) and fig3_errors_c0.1_coupling.png
-etc. (both laws).
+etc. (both laws). With --path the robot follows another path from the same start errors
+at s = 0: a built-in one (lane-change, figure-eight, rectangle: path_type 2, 3, 4) or the
+file FILE names (path_type 5: OpenDRIVE .xodr or a segment table .csv; a file name that is
+not found here is looked up in the FMU's resources/, which ships s-bend.xodr, chicane.xodr
+and warehouse-loop.csv); the trajectory is drawn over the path the projection R traced,
+and the files carry the path's name (paper_scenario_figure-eight.csv, ...).
 
-    python examples/paper_scenario.py [--c 0.1] [--adapt-coupling] [--out out]
+    python examples/paper_scenario.py [--c 0.1] [--adapt-coupling] [--path PATH] [--out out]
 """
 import argparse
 import pathlib
@@ -29,7 +34,27 @@ PAPER, COUPLING = "paper's law", "coupling-adaptive"
 M, B, R = 9.0, 0.5, 0.1
 
 
-def plot(runs, c, out, suffix=""):
+BUILT_IN = {"lane-change": 2, "figure-eight": 3, "rectangle": 4}
+
+
+def path_values(path):
+    """The start values of --path: a built-in path's type, or a file's."""
+    if path is None:
+        return {}
+    if path in BUILT_IN:
+        return {"path_type": BUILT_IN[path]}
+    local = pathlib.Path(path)
+    return {"path_type": 5, "path_file": str(local.resolve()) if local.exists() else path}
+
+
+def traced_path(res):
+    """The points R the projection passed: P moved back by e_y along the left normal of the
+    path heading theta - e_theta (eq. 17 with e_x = 0)."""
+    theta_r = res["theta"] - res["e_theta"]
+    return res["x"] + res["e_y"] * np.sin(theta_r), res["y"] - res["e_y"] * np.cos(theta_r)
+
+
+def plot(runs, c, out, suffix="", circle=True):
     fig, axes = plt.subplots(1, len(runs), figsize=(7 * len(runs), 4), sharey=True,
                              squeeze=False)
     for ax, (law, res) in zip(axes[0], runs.items()):
@@ -57,13 +82,18 @@ def plot(runs, c, out, suffix=""):
     fig, ax = plt.subplots(figsize=(5.5, 5.5))
     for k, (law, res) in enumerate(runs.items()):
         ax.plot(res["x"], res["y"], f"C{k}", lw=4, alpha=0.45, label=f"robot P, {law}")
-    psi = np.linspace(0, 2 * np.pi, 400)
-    ax.plot(2 * np.cos(psi), 2 * np.sin(psi), "k--", lw=1.2, label="path (R = 2 m)", zorder=3)
+    if circle:
+        psi = np.linspace(0, 2 * np.pi, 400)
+        ax.plot(2 * np.cos(psi), 2 * np.sin(psi), "k--", lw=1.2, label="path (R = 2 m)",
+                zorder=3)
+    else:
+        xr, yr = traced_path(next(iter(runs.values())))
+        ax.plot(xr, yr, "k--", lw=1.2, label="path (as R traced it)", zorder=3)
     first = next(iter(runs.values()))
     ax.plot(first["x"][0], first["y"][0], "ko", ms=5, label="start", zorder=4)
     ax.set(xlabel="x [m]", ylabel="y [m]", title=f"Trajectory, c = {c:g} m", aspect="equal")
     ax.grid(True)
-    ax.legend(loc="center", fontsize=8)
+    ax.legend(loc="center" if circle else "best", fontsize=8)
     fig.tight_layout()
     fig.savefig(out / f"trajectory{suffix}.png", dpi=120)
 
@@ -90,7 +120,7 @@ def plot(runs, c, out, suffix=""):
     plt.close("all")
 
 
-def summary(law, res):
+def summary(law, res, circle=True):
     t = res["time"]
     above = np.nonzero(np.abs(res["e_y"]) >= 0.01)[0]
     settle = t[above[-1] + 1] if above.size and above[-1] + 1 < len(t) else None
@@ -103,8 +133,11 @@ def summary(law, res):
           else "    |e_y| >= 1 cm at the end")
     print(f"    max |u2|      = {np.max(np.abs(res['u2'])):.3f} N.m")
     print(f"    a_hat: {res['a_hat'][0]:.3f} -> {res['a_hat'][-1]:.3f} (true a = 5)")
-    print(f"    distance from the circle at the end: "
-          f"{abs(np.hypot(res['x'][-1], res['y'][-1]) - 2.0):.3e} m")
+    if circle:
+        print(f"    distance from the circle at the end: "
+              f"{abs(np.hypot(res['x'][-1], res['y'][-1]) - 2.0):.3e} m")
+    else:
+        print(f"    arc length travelled along the path: {res['s'][-1]:.3f} m")
 
 
 def main():
@@ -117,28 +150,35 @@ def main():
                         help="centre-of-mass offset ahead of the axle [m] (0: the paper's)")
     parser.add_argument("--adapt-coupling", action="store_true",
                         help="also run the coupling-adaptive law, beside the paper's")
+    parser.add_argument("--path", metavar="PATH",
+                        help="lane-change, figure-eight, rectangle or a path FILE (.xodr, "
+                             ".csv) instead of the circle")
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 
     # the DefaultExperiment: 0..20 s, step 0.01 s
-    runs = {PAPER: simulate_fmu(args.fmu, start_values={"c": args.c})}
+    start = {"c": args.c, **path_values(args.path)}
+    runs = {PAPER: simulate_fmu(args.fmu, start_values=start)}
     if args.adapt_coupling:
-        runs[COUPLING] = simulate_fmu(args.fmu, start_values={"c": args.c,
-                                                              "adapt_coupling": True})
+        runs[COUPLING] = simulate_fmu(args.fmu, start_values={**start, "adapt_coupling": True})
     # every variant its own file names: the paper's run keeps the plain ones
-    data = f"_c{args.c:g}" if args.c else ""
+    circle = args.path is None
+    name = "" if circle else "_" + (args.path if args.path in BUILT_IN
+                                    else pathlib.Path(args.path).stem)
+    data = name + (f"_c{args.c:g}" if args.c else "")
     suffix = data + ("_coupling" if args.adapt_coupling else "")
     write_csv(str(out / f"paper_scenario{data}.csv"), runs[PAPER])
     if COUPLING in runs:
         write_csv(str(out / f"paper_scenario{data}_coupling.csv"), runs[COUPLING])
         est = runs[COUPLING]
-    plot(runs, args.c, out, suffix)
+    plot(runs, args.c, out, suffix, circle)
 
-    print(f"DiffDriveRobot, paper Section 5 scenario (0..20 s, communication step 0.01 s), "
-          f"c = {args.c:g} m")
+    where = "" if circle else f" on the path {args.path}"
+    print(f"DiffDriveRobot, paper Section 5 scenario{where} (0..20 s, communication step "
+          f"0.01 s), c = {args.c:g} m")
     for law, res in runs.items():
-        summary(law, res)
+        summary(law, res, circle)
     if COUPLING in runs:
         print(f"    beta_hat -> {est['beta_hat'][-1]:.4f} (true 2 r m c / b = "
               f"{2 * R * M * args.c / B:.4f}), mu_hat -> {est['mu_hat'][-1]:.4f} "

@@ -31,6 +31,38 @@ def test_paper_scenario_writes_csv_and_the_papers_figures(tmp_path):
     assert abs(float(rows[-1]["e_y"])) < 1e-3 and float(rows[-1]["time"]) == 20.0
 
 
+@pytest.mark.parametrize("path", ["lane-change", "figure-eight", "rectangle", "chicane.xodr",
+                                  "LOCAL"])
+def test_paper_scenario_follows_another_path_and_plots_it(tmp_path, path):
+    """--path: a built-in path, a file of the FMU's resources, or a local file (here a copy
+    of warehouse-loop.csv); the trajectory is drawn over the path R traced, and the
+    projection R lies on the path (checked against the reference geometry for the file)."""
+    import path_reference as pr
+    if path == "LOCAL":
+        local = tmp_path / "my-loop.csv"
+        local.write_text(pr.csv_text(pr.warehouse_loop()))
+        path = str(local)
+    text = run("paper_scenario.py", "--path", path, "--out", str(tmp_path))
+    name = pathlib.Path(path).stem
+    for kind in ("paper_scenario", "fig3_errors", "fig4_u2", "trajectory", "a_hat"):
+        ext = ".csv" if kind == "paper_scenario" else ".png"
+        assert (tmp_path / f"{kind}_{name}{ext}").stat().st_size > 1000, kind
+    assert f"on the path {path}" in text and "arc length travelled" in text
+    with open(tmp_path / f"paper_scenario_{name}.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert float(rows[-1]["time"]) == 20.0 and float(rows[-1]["s"]) > 15.0
+    assert abs(float(rows[0]["e_y"]) - 0.5) < 1e-12, "the paper's start errors"
+    if path.endswith(".csv"):
+        chain = pr.warehouse_loop()
+        for row in rows[::200]:
+            theta_r = float(row["theta"]) - float(row["e_theta"])
+            e_y = float(row["e_y"])
+            xr = float(row["x"]) + e_y * np.sin(theta_r)
+            yr = float(row["y"]) - e_y * np.cos(theta_r)
+            x, y, _ = chain.pose(float(row["s"]))
+            assert np.hypot(xr - x, yr - y) < 1e-6, row["time"]
+
+
 def test_paper_scenario_shows_both_laws_side_by_side_for_an_offset_centre_of_mass(tmp_path):
     text = run("paper_scenario.py", "--c", "0.1", "--adapt-coupling", "--out", str(tmp_path))
     steady = [float(line.split("= ")[1].split()[0]) for line in text.splitlines()
