@@ -63,6 +63,19 @@ def test_paper_scenario_follows_another_path_and_plots_it(tmp_path, path):
             assert np.hypot(xr - x, yr - y) < 1e-6, row["time"]
 
 
+def test_paths_draws_every_path_with_its_joints_from_the_fmu(tmp_path):
+    """examples/paths.py: the book's pictures; each run stays on its path (it starts there
+    with the true estimate) and passes the joints the path has on that length."""
+    text = run("paths.py", "--out", str(tmp_path))
+    for stem in ("lane-change", "figure-eight", "rounded-rectangle", "s-bend", "chicane",
+                 "warehouse-loop"):
+        assert (tmp_path / f"path_{stem}.png").stat().st_size > 1000, stem
+    assert (tmp_path / "paths.png").stat().st_size > 1000
+    # lane change: 7 segments, 6 joints, plus its start and end within 30 m
+    assert "lane change:   30.00 m, 8 joints passed, |c_r| <= 0.499 1/m" in text, text
+    assert "chicane.xodr:" in text and "|c_r| <= 0.251 1/m" in text, text
+
+
 def test_paper_scenario_shows_both_laws_side_by_side_for_an_offset_centre_of_mass(tmp_path):
     text = run("paper_scenario.py", "--c", "0.1", "--adapt-coupling", "--out", str(tmp_path))
     steady = [float(line.split("= ")[1].split()[0]) for line in text.splitlines()
