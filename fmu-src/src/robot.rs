@@ -452,10 +452,11 @@ mod tests {
     fn model_exchange_state_and_derivatives_agree_with_a_short_co_simulation_step() {
         crate::shared::testing::check_model_exchange::<Robot>();
         let mut i = crate::shared::testing::continuous_time_instance::<Robot>();
-        let mut z = [0.0];
+        let mut z = [0.0; 2];
         i.get_event_indicators(&mut z).unwrap();
-        // the paper's start: e_y = 0.5 m on a circle of radius 2 m
+        // the paper's start: e_y = 0.5 m on a circle of radius 2 m, which has no joints
         assert!((z[0] - (1.0 - 0.5 / 2.0 - 1e-3)).abs() < 1e-15, "z = {}", z[0]);
+        assert_eq!(z[1], 1.0, "joint_switch on the circle");
     }
 
     /// A robot aimed straight at the centre of its circle: the clearance reaches 0 there,
@@ -467,7 +468,7 @@ mod tests {
         let mut i = crate::shared::testing::continuous_time_instance::<Robot>();
         let mut x = [0.0; 11];
         i.get_continuous_states(&mut x).unwrap();
-        let mut z = [0.0];
+        let mut z = [0.0; 2];
         let (mut dx, mut seen) = ([0.0; 11], vec![]);
         for (px, py) in [(1e-3, 0.0), (-1e-3, 0.0)] {
             (x[0], x[1]) = (px, py);

@@ -36,7 +36,9 @@ def test_each_fmu_offers_model_exchange_with_its_states_and_derivatives(name):
         assert state.variability == "continuous" and state.type == "Real"
     if name in STATES:
         assert [s.name for s in states] == STATES[name]
-        assert md.numberOfEventIndicators == (0 if name == "DiffDrivePlant" else 1)
+        # the robot: clearance_left and joint_switch; the controller: clearance_left
+        indicators = {"DiffDrivePlant": 0, "AdaptivePathController": 1, "DiffDriveRobot": 2}
+        assert md.numberOfEventIndicators == indicators[name]
 
 
 def test_cvode_reproduces_the_independent_paper_solution():

@@ -240,7 +240,8 @@ unsafe fn model_exchange_allocations(guid: &CString) -> f64 {
     linked::fmi2NewDiscreteStates(c, &mut info);
     linked::fmi2EnterContinuousTimeMode(c);
     let nx = states_and_derivatives(Robot::VARIABLES).len();
-    let (mut x, mut dx, mut z) = (vec![0.0; nx], vec![0.0; nx], [0.0]);
+    let nz = fmi_glue::variables::event_indicators(Robot::VARIABLES).len();
+    let (mut x, mut dx, mut z) = (vec![0.0; nx], vec![0.0; nx], vec![0.0; nz]);
     linked::fmi2GetContinuousStates(c, x.as_mut_ptr(), nx);
     let n = 10_000;
     let before = ALLOCATIONS.load(Ordering::Relaxed);
@@ -249,7 +250,7 @@ unsafe fn model_exchange_allocations(guid: &CString) -> f64 {
         linked::fmi2SetTime(c, k as f64 * h);
         linked::fmi2SetContinuousStates(c, x.as_ptr(), nx);
         assert_eq!(linked::fmi2GetDerivatives(c, dx.as_mut_ptr(), nx), 0);
-        linked::fmi2GetEventIndicators(c, z.as_mut_ptr(), 1);
+        assert_eq!(linked::fmi2GetEventIndicators(c, z.as_mut_ptr(), nz), 0);
         for (a, b) in x.iter_mut().zip(&dx) {
             *a += h * b;
         }
