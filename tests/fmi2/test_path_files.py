@@ -215,3 +215,34 @@ def test_a_relative_name_without_a_resources_folder_is_refused():
     assert "which the importer did not give (name the file by its absolute path)" in lib.text()
     inst.free()
     lib._unpacked.cleanup()
+
+
+def test_a_serialized_state_on_a_path_file_restores_into_a_fresh_instance_bit_identically():
+    """The state carries path_file; a fresh instance (its own resources folder) reads the
+    file again when it deserializes the state, and goes on exactly as the first."""
+    def started(s):
+        s.fmu.setupExperiment(startTime=0.0)
+        s.fmu.setInteger([s.vr["path_type"]], [5])
+        s.fmu.setString([s.vr["path_file"]], ["warehouse-loop.csv"])
+        s.fmu.enterInitializationMode()
+        s.fmu.exitInitializationMode()
+
+    names = ["x", "y", "e_y", "s", "rho_hat"]
+    with Slave(ROBOT) as a, Slave(ROBOT) as b:
+        started(a)
+        t = 0.0
+        for _ in range(300):
+            a.fmu.doStep(t, 0.01)
+            t += 0.01
+        state = a.fmu.getFMUstate()
+        saved = a.fmu.serializeFMUstate(state)
+        a.fmu.freeFMUstate(state)
+        copy = b.fmu.deSerializeFMUstate(saved)  # b: fresh, not initialized
+        b.fmu.setFMUstate(copy)
+        b.fmu.freeFMUstate(copy)
+        assert b.fmu.getString([b.vr["path_file"]])[0] == b"warehouse-loop.csv"
+        for _ in range(300):
+            a.fmu.doStep(t, 0.01)
+            b.fmu.doStep(t, 0.01)
+            t += 0.01
+        assert a.real(*names) == b.real(*names)

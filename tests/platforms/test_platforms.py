@@ -112,6 +112,33 @@ def test_each_binary_reproduces_the_linux64_trajectory(name, platform, tmp_path)
     assert worst <= 1e-12, (platform, why, worst)
 
 
+@pytest.mark.parametrize("platform", BUILT_CROSS)
+def test_each_binary_follows_a_path_file_of_its_resources_as_linux64(platform, tmp_path):
+    """fmu-run --path-file s-bend.xodr: DiffDriveRobot reads the OpenDRIVE road of its
+    resources/ through the fmuResourceLocation URI (a drive letter's under wine) and follows
+    it as on linux64, where the run is not the circle's."""
+    d = unzipped("DiffDriveRobot", tmp_path)
+    xml = d / "modelDescription.xml"
+    args = ("--path-file", "s-bend.xodr")
+    native = run_program("linux64", "fmu-run", *args, platforms.library_in(d, "linux64",
+                                                                            "DiffDriveRobot"), xml)
+    assert native.returncode == 0, native.stderr.decode()
+    circle = run_program("linux64", "fmu-run", platforms.library_in(d, "linux64",
+                                                                    "DiffDriveRobot"), xml)
+    assert circle.stdout != native.stdout, "the file's path, not the circle"
+    other = run_program(platform, "fmu-run", *args,
+                        platforms.library_in(d, platform, "DiffDriveRobot"), xml)
+    assert other.returncode == 0, other.stderr.decode()[-3000:]
+    want, got = trajectory(native.stdout), trajectory(other.stdout)
+    assert len(got) == len(want) == 2001
+    if ("DiffDriveRobot", platform) not in LIBM_ROUNDS_DIFFERENTLY:
+        assert other.stdout == native.stdout, f"bit-identical on {platform}"
+        return
+    worst = max(abs(a - b) / max(1.0, abs(a)) for ra, rb in zip(want, got)
+                for a, b in zip(ra, rb))
+    assert worst <= 1e-12, (platform, worst)
+
+
 @pytest.mark.parametrize("platform", BUILT)
 @pytest.mark.parametrize("name", FMUS)
 def test_each_fmi3_run_gives_the_fmi2_run_bit_for_bit_on(name, platform, tmp_path):

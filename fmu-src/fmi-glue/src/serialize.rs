@@ -128,8 +128,9 @@ impl<M: Model> FmuState<M> {
     }
 
     /// Reads a buffer written by [`FmuState::to_bytes`] (bytes past its length are ignored);
-    /// anything else is refused with the reason.
-    pub fn from_bytes(buffer: &[u8]) -> Result<Self, String> {
+    /// anything else is refused with the reason. The model is given the instance's
+    /// `resources` folder before the state is evaluated (a model may read files there).
+    pub fn from_bytes(buffer: &[u8], resources: Option<&std::path::Path>) -> Result<Self, String> {
         if buffer.len() < 20 + 8 || &buffer[..8] != MAGIC {
             return Err("not a serialized state of this FMU (no RSFMU2ST header)".into());
         }
@@ -181,6 +182,7 @@ impl<M: Model> FmuState<M> {
             return Err(format!("tolerance = {tolerance:?} in the state: a forged state"));
         }
         let mut restored = FmuState::<M>::fresh(interface, standard);
+        restored.model.set_resources(resources);
         let (n, want) = (r.u32()? as usize, settable::<M>().count());
         if n != want {
             return Err(format!("{n} values, this FMU has {want}"));

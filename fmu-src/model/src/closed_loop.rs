@@ -451,6 +451,29 @@ mod tests {
         }
     }
 
+    /// On a chain the refusal is `1 - c_r(s) e_y <= 0` at the start's s; a robot aimed at
+    /// the centre of a chain's arc stops before it as on the circle.
+    #[test]
+    fn a_chain_refuses_a_start_or_a_step_past_its_centre_of_curvature() {
+        use crate::path::{Chain, Pose, Segment};
+        let mut cl = paper_loop(0.0);
+        let chain = Chain::new(Pose::default(), &[Segment::arc(3.0, 0.5), Segment::line(5.0)]);
+        cl.path = Path::Chain(std::sync::Arc::new(chain.unwrap()));
+        for e_y in [2.0, 2.5] {
+            let err = cl.initial_state(&InitialErrors { e_y, ..START }).unwrap_err();
+            assert!(err.to_string().contains("1 - c_r e_y"), "{err}");
+        }
+        assert!(cl.initial_state(&InitialErrors { e_y: -3.0, ..START }).is_ok());
+        cl.plant = Plant::new(RobotParams { m: 9.0, j: 1e6, b: 0.5, r: 0.1, c: 0.0 }).unwrap();
+        cl.controller.gains.k1 = 1e-9;
+        let init =
+            InitialErrors { e_y: 1.5, e_theta: std::f64::consts::FRAC_PI_2, e_omega: 1.5, ..START };
+        let s0 = cl.initial_state(&init).unwrap();
+        let stop = cl.advance(s0, None, 1.0, 1.0, Solver::Rk4 { max_step: 1e-3 }).unwrap_err();
+        assert!(stop.time > 0.45 && stop.time <= 0.5, "stopped at {}", stop.time);
+        assert!(stop.error.to_string().contains("1 - c_r e_y"), "{}", stop.error);
+    }
+
     #[test]
     fn starting_past_the_centre_of_curvature_is_refused() {
         let cl = paper_loop(0.0);

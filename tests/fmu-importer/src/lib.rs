@@ -395,3 +395,23 @@ pub fn default_experiment(xml: &str) -> Option<(f64, f64, f64)> {
     let get = |k: &str| attribute(tag, k).and_then(|v| v.parse().ok());
     Some((get("startTime").unwrap_or(0.0), get("stopTime")?, get("stepSize")?))
 }
+
+/// The `file:` URI of the `resources` folder beside the model description `xml` (FMI 2.0
+/// section 2.1.5): `file:///C:/...` on Windows, `file:///tmp/...` elsewhere, with what is
+/// not a plain path character percent-encoded.
+pub fn resources_uri(xml: &str) -> Result<String, String> {
+    use std::fmt::Write as _;
+    let xml = std::path::absolute(xml).map_err(|e| e.to_string())?;
+    let folder = xml.parent().unwrap_or(&xml).join("resources");
+    let path = folder.to_string_lossy().replace('\\', "/");
+    let path = if path.starts_with('/') { path } else { format!("/{path}") };
+    let mut uri = String::from("file://");
+    for b in path.bytes() {
+        if b.is_ascii_alphanumeric() || b"/-._~:".contains(&b) {
+            uri.push(b as char);
+        } else {
+            let _ = write!(uri, "%{b:02X}");
+        }
+    }
+    Ok(uri)
+}

@@ -93,7 +93,7 @@ impl<M: Model> Instance<M> {
     /// [`FmuState::from_bytes`]).
     pub fn deserialize(&mut self, bytes: &[u8], into: Option<Handle>) -> Result<Handle, Fault> {
         self.require(Func::DeSerializeFMUstate)?;
-        let state = FmuState::from_bytes(bytes).map_err(refused)?;
+        let state = FmuState::from_bytes(bytes, self.resources.as_deref()).map_err(refused)?;
         if state.standard != self.fmu.standard {
             return Err(refused(format!(
                 "the state was serialized through {:?}, this instance is {:?}",

@@ -145,7 +145,7 @@ pub struct Instance<M: Model> {
     /// the FMU states handed out and not yet freed: dropped with the instance
     states: StateStore<M>,
     /// the resources folder the importer named ([`Model::set_resources`])
-    resources: Option<std::path::PathBuf>,
+    pub(crate) resources: Option<std::path::PathBuf>,
     /// what the last GetString returned, valid until the next one (FMI 2.0 section 2.1.7)
     pub(crate) returned_strings: Vec<std::ffi::CString>,
 }

@@ -106,6 +106,70 @@ impl Run<'_> {
         (f.fmi2ExitInitializationMode)(c)
     }
 
+    /// A path file (path_type 5) of the FMU's resources, found through the
+    /// fmuResourceLocation URI: run, Strings set, read and refused, FMU states with the
+    /// String, a refused file and a reset, a megabyte String.
+    unsafe fn path_files(&self, xml: &str) {
+        let f = &self.lib.f;
+        let uri = CString::new(fmu_importer::resources_uri(xml).expect("a resources URI")).unwrap();
+        let name = CString::new("paths").unwrap();
+        let c = (f.fmi2Instantiate)(
+            name.as_ptr(),
+            1,
+            self.guid.as_ptr(),
+            uri.as_ptr(),
+            &self.callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        let (kind, file) = (self.vr("path_type"), self.vr("path_file"));
+        let set_file = |text: &[u8]| {
+            let text = CString::new(text).unwrap();
+            (f.fmi2SetString)(c, &file, 1, &text.as_ptr())
+        };
+        expect!((f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, 20.0), OK);
+        expect!((f.fmi2SetInteger)(c, &kind, 1, &5), OK);
+        expect!(set_file(b"no-such-file.xodr"), OK);
+        expect!((f.fmi2SetString)(c, &file, 1, &null()), ERROR);
+        expect!(set_file(b"\xff\xfe.xodr"), ERROR);
+        expect!((f.fmi2EnterInitializationMode)(c), OK);
+        expect!((f.fmi2ExitInitializationMode)(c), ERROR);
+        expect!((f.fmi2Reset)(c), OK);
+        expect!((f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, 20.0), OK);
+        expect!((f.fmi2SetInteger)(c, &kind, 1, &5), OK);
+        let big = vec![b'd'; 1 << 20];
+        expect!(set_file(&big), OK);
+        expect!(set_file(b"s-bend.xodr"), OK);
+        expect!((f.fmi2EnterInitializationMode)(c), OK);
+        let mut got: *const c_char = null();
+        expect!((f.fmi2GetString)(c, &file, 1, &mut got), OK);
+        assert_eq!(std::ffi::CStr::from_ptr(got).to_bytes(), b"s-bend.xodr");
+        expect!((f.fmi2ExitInitializationMode)(c), OK);
+        let mut state = null_mut();
+        let (mut t, mut saved_at) = (0.0, 0.0);
+        for k in 0..2000 {
+            expect!((f.fmi2DoStep)(c, t, 1e-2, 1), OK);
+            t += 1e-2;
+            if k == 500 {
+                expect!((f.fmi2GetFMUstate)(c, &mut state), OK);
+                saved_at = t;
+            }
+        }
+        expect!((f.fmi2SetFMUstate)(c, state), OK);
+        let mut size = 0;
+        expect!((f.fmi2SerializedFMUstateSize)(c, state, &mut size), OK);
+        let mut bytes = vec![0 as c_char; size];
+        expect!((f.fmi2SerializeFMUstate)(c, state, bytes.as_mut_ptr(), size), OK);
+        let mut copy = null_mut();
+        expect!((f.fmi2DeSerializeFMUstate)(c, bytes.as_ptr(), size, &mut copy), OK);
+        expect!((f.fmi2SetFMUstate)(c, copy), OK);
+        expect!((f.fmi2DoStep)(c, saved_at, 1e-2, 1), OK);
+        expect!((f.fmi2FreeFMUstate)(c, &mut state), OK);
+        expect!((f.fmi2Terminate)(c), OK);
+        (f.fmi2FreeInstance)(c);
+    }
+
     /// The default experiment at 1 ms, reading every Real variable at every step.
     unsafe fn full_simulation(&self) {
         let f = &self.lib.f;
@@ -543,6 +607,9 @@ fn main() {
     // SAFETY: the library implements the FMI 2.0 signatures the harness declares.
     unsafe {
         run.full_simulation();
+        if run.has("path_file") {
+            run.path_files(&args[2]);
+        }
         run.model_exchange();
         run.hostile();
         run.many_instances();

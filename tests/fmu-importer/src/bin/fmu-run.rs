@@ -1,7 +1,9 @@
-//! `fmu-run [--fmi3] <library> <modelDescription.xml>`: loads an FMU's library as an importer
-//! does and runs its DefaultExperiment (the paper's Section 5 scenario), with the start
-//! values, at the experiment's step, through the FMI 2.0 functions (or with `--fmi3` the FMI
-//! 3.0 ones and an FMI 3.0 description). Prints one line per communication point: the bits of
+//! `fmu-run [--fmi3] [--path-file NAME] <library> <modelDescription.xml>`: loads an FMU's
+//! library as an importer does and runs its DefaultExperiment (the paper's Section 5
+//! scenario), with the start values, at the experiment's step, through the FMI 2.0 functions
+//! (or with `--fmi3` the FMI 3.0 ones and an FMI 3.0 description). With `--path-file` (FMI
+//! 2.0) it sets path_type 5 and path_file NAME, and gives fmi2Instantiate the `resources`
+//! folder beside the description as a `file:` URI. Prints one line per communication point: the bits of
 //! t and of every Real (Float64) variable as 16 hex digits each, so that runs on different
 //! platforms, and of the two standards, compare bit for bit. The platform tests run it
 //! natively and, cross-built, under wine and qemu.
@@ -118,8 +120,14 @@ fn main() {
     if fmi3 {
         args.remove(1);
     }
-    if args.len() != 3 {
-        eprintln!("usage: fmu-run [--fmi3] <library> <modelDescription.xml>");
+    let path_file = if args.get(1).is_some_and(|a| a == "--path-file") && args.len() > 2 {
+        args.remove(1);
+        Some(CString::new(args.remove(1)).unwrap_or_else(|e| fail(&e.to_string())))
+    } else {
+        None
+    };
+    if args.len() != 3 || (fmi3 && path_file.is_some()) {
+        eprintln!("usage: fmu-run [--fmi3] [--path-file NAME] <library> <modelDescription.xml>");
         std::process::exit(2);
     }
     let lib = Library::open(&args[1]).unwrap_or_else(|e| fail(&e));
@@ -131,8 +139,15 @@ fn main() {
         return;
     }
     let (guid, _) = scan_model_description(&xml);
-    let reals: Vec<u32> =
-        scan_variables(&xml).into_iter().filter(|v| v.kind == "Real").map(|v| v.vr).collect();
+    let variables = scan_variables(&xml);
+    let reals: Vec<u32> = variables.iter().filter(|v| v.kind == "Real").map(|v| v.vr).collect();
+    let vr_of = |name: &str| {
+        variables.iter().find(|v| v.name == name).map(|v| v.vr).unwrap_or_else(|| fail(name))
+    };
+    let resources = path_file.as_ref().map(|_| {
+        let uri = fmu_importer::resources_uri(&args[2]).unwrap_or_else(|e| fail(&e));
+        CString::new(uri).unwrap()
+    });
     let (start, stop, step) =
         default_experiment(&xml).unwrap_or_else(|| fail("no DefaultExperiment"));
     let steps = ((stop - start) / step).round() as usize;
@@ -150,7 +165,8 @@ fn main() {
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     // SAFETY: the FMI 2.0 calling sequence with valid arguments; the instance is freed last.
     unsafe {
-        let c = (f.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), null(), &callbacks, 0, 0);
+        let location = resources.as_ref().map_or(null(), |r| r.as_ptr());
+        let c = (f.fmi2Instantiate)(name.as_ptr(), 1, guid.as_ptr(), location, &callbacks, 0, 0);
         if c.is_null() {
             fail("fmi2Instantiate returned NULL");
         }
@@ -159,6 +175,11 @@ fn main() {
                 fail(&format!("{call} returned {status}"));
             }
         };
+        if let Some(file) = &path_file {
+            let (kind, name) = ([5], [file.as_ptr()]);
+            expect((f.fmi2SetInteger)(c, &vr_of("path_type"), 1, kind.as_ptr()), "fmi2SetInteger");
+            expect((f.fmi2SetString)(c, &vr_of("path_file"), 1, name.as_ptr()), "fmi2SetString");
+        }
         expect((f.fmi2SetupExperiment)(c, 0, 0.0, start, 1, stop), "fmi2SetupExperiment");
         expect((f.fmi2EnterInitializationMode)(c), "fmi2EnterInitializationMode");
         expect((f.fmi2ExitInitializationMode)(c), "fmi2ExitInitializationMode");
