@@ -197,6 +197,10 @@ def test_a_bad_segment_table_is_refused_naming_the_line(tmp_path):
     assert f"{table}: line 4: kind \"spline\": must be line, arc or clothoid" in refusal(table)
     table.write_text("0,0,0\narc,1,0.5,0.4\n")
     assert f"{table}: line 2: an arc's curvature is constant" in refusal(table)
+    # found by the fuzz target: a segment shorter than the rounding of where it starts
+    table.write_text("0,0,0\nline,1.7e20\narc,1.2,0.6\n")
+    assert (f"{table}: line 3: segment 1: length 1.2 is below the rounding of the arc length "
+            "1.7e20 where it starts") in refusal(table)
 
 
 def test_a_relative_name_without_a_resources_folder_is_refused():

@@ -3,7 +3,9 @@ registry (FUZZ_FMU names it) for a bounded time from the FMU's checked-in seed c
 (fmu-src/fuzz/seeds/<FMU>.tar.gz), through the FMI 2.0 and the FMI 3.0 functions: no crash,
 no fmi2Fatal or fmi3Fatal, no non-finite value after an OK status, no leak, no call over
 10 s; and the SSP checker's target (`build-fmu --check-ssp`) from its seeds
-(fmu-src/fuzz/seeds/ssp.tar.gz): every archive answered, no crash or panic. Prints libFuzzer's
+(fmu-src/fuzz/seeds/ssp.tar.gz): every archive answered, no crash or panic; and the
+path-file parsers' target from theirs (fmu-src/fuzz/seeds/path_file.tar.gz: the shipped
+files and broken ones): every text answered with a chain or a refusal naming the file. Prints libFuzzer's
 executions and coverage, which the book's Tests and fuzzing reports. FUZZ_SECONDS sets the time per target."""
 import os
 import re
@@ -33,7 +35,7 @@ def fuzz_build():
 def test_every_fmu_has_a_fuzz_target_and_a_seed_corpus(fuzz_build, tmp_path):
     targets = subprocess.run(["cargo", "fuzz", "list"], cwd=SRC, env=ENV, capture_output=True,
                              text=True, check=True).stdout.split()
-    assert targets == ["fmus", "ssp"]
+    assert targets == ["fmus", "path_file", "ssp"]
     # the target names the FMUs it fuzzes when FUZZ_FMU names none of them
     (tmp_path / "corpus").mkdir()
     proc = subprocess.run(["cargo", "fuzz", "run", "fmus", str(tmp_path / "corpus"), "--",
@@ -72,6 +74,13 @@ def run_target(target, seeds, tmp_path, env):
     runs = int(re.search(r"stat::number_of_executed_units: (\d+)", log).group(1))
     cov = re.findall(r"cov: (\d+) ft: (\d+)", log)[-1]
     return runs, seeded, cov
+
+
+def test_fuzzing_the_path_file_parsers_finds_no_crash_or_panic(fuzz_build, tmp_path):
+    runs, seeded, cov = run_target("path_file", SEEDS / "path_file.tar.gz", tmp_path, ENV)
+    print(f"path_file: {runs} executions in {SECONDS} s from {seeded} seeds, {cov[0]} "
+          f"coverage edges, {cov[1]} features")
+    assert runs > 5 * SECONDS, f"only {runs} executions"
 
 
 def test_fuzzing_the_ssp_checker_finds_no_crash_or_panic(fuzz_build, tmp_path):

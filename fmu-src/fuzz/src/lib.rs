@@ -12,7 +12,8 @@
 //! - [`session`]: the instance, its FMU states and its time, and the FMU-state operations
 //!   both standards perform alike.
 //!
-//! [`ssp`] is the program of the second target, the SSP checker's.
+//! [`ssp`] is the program of the second target, the SSP checker's; [`path_file`] that of
+//! the third, the path-file parsers'.
 //!
 //! `FUZZ_FMU` names the FMU (its model identifier); the FMUs come from
 //! [`diffdrive_fmu::for_each_fmu!`], each with its functions exported unmangled into this
@@ -22,6 +23,7 @@ pub mod fmi2;
 pub mod fmi3;
 pub mod input;
 pub mod op;
+pub mod path_file;
 pub mod session;
 pub mod ssp;
 

@@ -79,6 +79,8 @@ pub enum ChainError {
     Kink { segment: usize, angle: f64 },
     /// the chain turns so much that it needs more than [`MAX_PIECES`] pieces
     TooLong { pieces: usize },
+    /// the segment is shorter than the rounding of the arc length where it starts
+    Unresolved { segment: usize, length: f64, at: f64 },
 }
 
 impl fmt::Display for ChainError {
@@ -107,6 +109,13 @@ impl fmt::Display for ChainError {
                  in: more than the {} rad a joint may turn",
                 segment - 1,
                 Num(HEADING_TOLERANCE)
+            ),
+            ChainError::Unresolved { segment, length, at } => write!(
+                f,
+                "segment {segment}: length {} is below the rounding of the arc length {} where \
+                 it starts",
+                Num(length),
+                Num(at)
             ),
             ChainError::TooLong { pieces } => write!(
                 f,
@@ -308,6 +317,11 @@ impl Chain {
             }
             if k > 0 {
                 joints.push(s);
+            }
+            // the segment must end past its start in f64, or its joints would coincide
+            let past = s + seg.length;
+            if !past.is_finite() || past - s < 0.5 * seg.length {
+                return Err(ChainError::Unresolved { segment: k, length: seg.length, at: s });
             }
             let n = Self::pieces_of(seg);
             let half = 0.5 * seg.length / n as f64;
@@ -645,6 +659,11 @@ mod tests {
         }
         let err = Chain::new(Pose::default(), &[Segment::arc(1e9, 1e3)]).unwrap_err();
         assert!(matches!(err, ChainError::TooLong { .. }), "{err}");
+        // a segment below the rounding of where it starts (found by the fuzz target)
+        let err = Chain::new(Pose::default(), &[Segment::line(1.7e20), Segment::arc(1.2, 0.6)]);
+        let err = err.unwrap_err();
+        assert!(matches!(err, ChainError::Unresolved { segment: 1, .. }), "{err}");
+        assert!(err.to_string().contains("below the rounding of the arc length 1.7e20"), "{err}");
     }
 
     /// Newton's projection finds the foot point: P - r(s) is normal to the tangent.

@@ -80,7 +80,8 @@ fn chain_error(file: &Path, err: ChainError, at: impl Fn(usize) -> String) -> Fi
         | ChainError::Curvature { segment, .. }
         | ChainError::Start { segment }
         | ChainError::Gap { segment, .. }
-        | ChainError::Kink { segment, .. } => (at(*segment), err.to_string()),
+        | ChainError::Kink { segment, .. }
+        | ChainError::Unresolved { segment, .. } => (at(*segment), err.to_string()),
         ChainError::Empty | ChainError::TooLong { .. } => (String::new(), err.to_string()),
     };
     FileError { file: file.to_path_buf(), at, rule }
