@@ -1,8 +1,6 @@
 //! DiffDrivePlant: the robot's dynamics alone (eq. 5, 12-16) as an FMU, driven by the wheel
 //! torques as inputs; `VARIABLES` is the one declaration of its variables.
 
-use nalgebra::Vector2;
-
 use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
 use crate::shared::ROBOT_INFO;
 use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
@@ -34,12 +32,12 @@ pub struct DiffDrivePlant {
 }
 
 impl DiffDrivePlant {
-    fn tau(v: &Store) -> Vector2<f64> {
-        Vector2::new(v[const { real("tau1") }], v[const { real("tau2") }])
+    fn tau(v: &Store) -> [f64; 2] {
+        [v[const { real("tau1") }], v[const { real("tau2") }]]
     }
 
     /// The plant's derivative at a state; a state that is no longer finite is refused.
-    fn evaluate(&self, s: &PlantState, tau: &Vector2<f64>) -> Result<(PlantState, ()), String> {
+    fn evaluate(&self, s: &PlantState, tau: [f64; 2]) -> Result<(PlantState, ()), String> {
         if !s.sum().is_finite() {
             return Err("the state is no longer finite (overflow)".into());
         }
@@ -53,7 +51,7 @@ impl DiffDrivePlant {
     /// Writes the state, its derivative `rate` and the body velocity into the value array.
     fn store(&self, out: &mut Store, rate: &PlantState) {
         let s = self.kept.as_slice();
-        let (v, omega) = self.plant.body_velocity(&Vector2::new(s[3], s[4]));
+        let (v, omega) = self.plant.body_velocity([s[3], s[4]]);
         for k in 0..STATE.len() {
             out[STATE[k]] = s[k];
             out[RATE[k]] = rate[k];
@@ -93,7 +91,7 @@ impl Model for DiffDrivePlant {
                 (v[const { real("x_0") }], v[const { real("y_0") }], v[const { real("theta_0") }]);
             self.kept.keep(&PlantState::from([x, y, theta, phi[0], phi[1]]), 0.0);
         }
-        let (rate, ()) = self.evaluate(&self.kept.state(), &Self::tau(v))?;
+        let (rate, ()) = self.evaluate(&self.kept.state(), Self::tau(v))?;
         self.store(v, &rate);
         Ok(())
     }
@@ -110,7 +108,7 @@ impl Model for DiffDrivePlant {
         // the derivative at the state under these torques, stored by the update or the last
         // step (the glue updates after every Set): the first stage of this step
         let k0 = PlantState::from_fn(|k, _| v[RATE[k]]);
-        let f = |s: &PlantState| self.evaluate(s, &tau);
+        let f = |s: &PlantState| self.evaluate(s, tau);
         match integrator::advance(f, self.kept.state(), Some(k0), h, solver) {
             Ok(end) => {
                 self.kept.keep(&end.state, end.step);
@@ -119,7 +117,7 @@ impl Model for DiffDrivePlant {
             }
             Err(stop) => {
                 self.kept.keep(&stop.state, self.kept.carried_step());
-                let rate = self.plant.derivative(&stop.state, &tau);
+                let rate = self.plant.derivative(&stop.state, tau);
                 self.store(v, &rate);
                 let (message, retry) = (stop.error.to_string(), stop.error.retry());
                 Err(StepFailure { advanced: stop.time, message, retry })

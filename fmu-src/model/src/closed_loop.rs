@@ -7,13 +7,13 @@
 //! two are the coupling extension's estimates ([`crate::controller::Coupling`]); the paper's
 //! law integrates the first [`PAPER`] components alone, exactly as before the extension.
 
-use nalgebra::{SVector, Vector2};
+use nalgebra::SVector;
 
 use crate::controller::{Control, Controller, Estimates, Measurement};
 use crate::dynamics::Plant;
 use crate::integrator::{self, Halt, Reached, Solver, Stopped, System};
 use crate::path::{Heading, Path, Singular, Track, LEAST_CLEARANCE};
-use crate::{Invalid, Num, Quantity, Rule};
+use crate::{Invalid, Num, Quantity, Real, Rule};
 
 /// The closed loop's state `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y, beta_hat,
 /// mu_hat]`; `LoopState<PAPER>` is its first nine, the paper's law.
@@ -76,22 +76,22 @@ impl std::fmt::Display for Breakdown {
 
 /// Everything a user may want to see at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Outputs {
-    pub x: f64,
-    pub y: f64,
-    pub theta: f64,
-    pub v: f64,
-    pub omega: f64,
-    pub phi1_dot: f64,
-    pub phi2_dot: f64,
-    pub e_y: f64,
-    pub e_theta: f64,
-    pub rho_hat: f64,
+pub struct Outputs<T = f64> {
+    pub x: T,
+    pub y: T,
+    pub theta: T,
+    pub v: T,
+    pub omega: T,
+    pub phi1_dot: T,
+    pub phi2_dot: T,
+    pub e_y: T,
+    pub e_theta: T,
+    pub rho_hat: T,
     /// arc length of the projection point travelled since t = 0
-    pub s: f64,
+    pub s: T,
     /// `1 - c_r e_y` (eq. 20): > 0 before the centre of curvature
-    pub clearance: f64,
-    pub control: Control,
+    pub clearance: T,
+    pub control: Control<T>,
 }
 
 /// The initial condition of Section 5, in error coordinates.
@@ -120,21 +120,21 @@ pub struct ClosedLoop {
 impl ClosedLoop {
     /// `CONTINUED`: past the centre of curvature too ([`Path::project_continued`]).
     #[inline(always)]
-    fn measure<const CONTINUED: bool, const N: usize>(
+    fn measure<T: Real, const CONTINUED: bool, const N: usize>(
         &self,
-        s: &LoopState<N>,
-    ) -> Result<(Measurement, Vector2<f64>, Heading), Breakdown> {
+        s: &[T; N],
+    ) -> Result<Measured<T>, Breakdown> {
         // a state that is not finite fails the one finite test of the evaluation (below);
         // here it must not pass for a singular one
-        let phi_dot = Vector2::new(s[at::PHI1_DOT], s[at::PHI2_DOT]);
-        let (v, omega) = self.plant.body_velocity(&phi_dot);
+        let phi_dot = [s[at::PHI1_DOT], s[at::PHI2_DOT]];
+        let (v, omega) = self.plant.body_velocity(phi_dot);
         let heading = Heading::new(s[at::THETA]);
         let track = Track { branch: (s[at::B_X], s[at::B_Y]), s: s[at::S] };
         let projection = if CONTINUED {
             self.path.project_continued(s[at::X], s[at::Y], &heading, track)
         } else {
             self.path.project(s[at::X], s[at::Y], &heading, track).map_err(|singular| {
-                if singular.e_y.is_finite() && s.sum().is_finite() {
+                if singular.e_y.is_finite() && sum_of_values(s).is_finite() {
                     Breakdown::Singular(singular)
                 } else {
                     Breakdown::NonFinite
@@ -185,7 +185,7 @@ impl ClosedLoop {
         // omega_d(0) does not depend on omega itself (eq. 22)
         let meas = Measurement { projection, v: init.v, omega: 0.0 };
         let est = Estimates { rho_hat, beta_hat: init.beta_hat, mu_hat: init.mu_hat };
-        let omega_d = self.controller.control(&meas, init.v, &est).omega_d;
+        let omega_d: f64 = self.controller.control(&meas, init.v, &est).omega_d;
         let phi = self.plant.params.wheel_speeds(init.v, omega_d + init.e_omega);
         let (bx, by) = self.path.start_branch();
         let (beta, mu) = (init.beta_hat, init.mu_hat);
@@ -196,7 +196,24 @@ impl ClosedLoop {
     /// state at or past the centre of curvature is refused.
     #[inline]
     pub fn evaluate(&self, s: &LoopState, v_ref: f64) -> Result<(LoopState, Outputs), Breakdown> {
-        self.evaluate_with::<false, FULL>(s, v_ref)
+        let (rate, outputs) = self.evaluate_with::<f64, false, FULL>(&s.data.0[0], v_ref)?;
+        Ok((LoopState::from(rate), outputs))
+    }
+
+    /// [`ClosedLoop::evaluate`] (or with `continued` [`ClosedLoop::evaluate_continued`]) in
+    /// any scalar: with [`crate::Dual`] numbers seeded along a direction of the state and
+    /// v_ref, the rates and outputs come with their exact derivatives along it.
+    pub fn evaluate_in<T: Real>(
+        &self,
+        s: &[T; FULL],
+        v_ref: T,
+        continued: bool,
+    ) -> Result<([T; FULL], Outputs<T>), Breakdown> {
+        if continued {
+            self.evaluate_with::<T, true, FULL>(s, v_ref)
+        } else {
+            self.evaluate_with::<T, false, FULL>(s, v_ref)
+        }
     }
 
     /// [`ClosedLoop::evaluate`] continued past the centre of curvature, where the
@@ -206,19 +223,20 @@ impl ClosedLoop {
         s: &LoopState,
         v_ref: f64,
     ) -> Result<(LoopState, Outputs), Breakdown> {
-        self.evaluate_with::<true, FULL>(s, v_ref)
+        let (rate, outputs) = self.evaluate_with::<f64, true, FULL>(&s.data.0[0], v_ref)?;
+        Ok((LoopState::from(rate), outputs))
     }
 
     /// `N` = [`PAPER`] (the paper's law, no coupling estimates) or [`FULL`].
     #[inline(always)]
-    fn evaluate_with<const CONTINUED: bool, const N: usize>(
+    fn evaluate_with<T: Real, const CONTINUED: bool, const N: usize>(
         &self,
-        s: &LoopState<N>,
-        v_ref: f64,
-    ) -> Result<(LoopState<N>, Outputs), Breakdown> {
+        s: &[T; N],
+        v_ref: T,
+    ) -> Result<([T; N], Outputs<T>), Breakdown> {
         const { assert!(N == PAPER || N == FULL) };
-        let (meas, phi_dot, heading) = self.measure::<CONTINUED, N>(s)?;
-        let coupled = |k| if N == FULL { s[k] } else { 0.0 };
+        let (meas, phi_dot, heading) = self.measure::<T, CONTINUED, N>(s)?;
+        let coupled = |k| if N == FULL { s[k] } else { T::from(0.0) };
         let est = Estimates {
             rho_hat: s[at::RHO_HAT],
             beta_hat: coupled(at::BETA_HAT),
@@ -226,8 +244,7 @@ impl ClosedLoop {
         };
         let control = self.controller.control(&meas, v_ref, &est);
         let c = &control;
-        let tau = Vector2::new(c.tau1, c.tau2);
-        let r = self.plant.rates((heading.sin, heading.cos), &phi_dot, &tau);
+        let r = self.plant.rates((heading.sin, heading.cos), phi_dot, [c.tau1, c.tau2]);
         let full = [
             r.x_dot,
             r.y_dot,
@@ -241,15 +258,16 @@ impl ClosedLoop {
             c.beta_hat_dot,
             c.mu_hat_dot,
         ];
-        let rate = LoopState::<N>::from(std::array::from_fn(|i| full[i]));
+        let rate: [T; N] = std::array::from_fn(|i| full[i]);
         // One test for all: a NaN or inf of the state (each component but s enters a rate:
         // x, y, theta, b through the projection, the wheel speeds through v and omega,
         // rho_hat through u2; the coupling estimates are added, as the paper's law leaves
         // them out), of the control law (omega_d' and the estimates' rates enter the rates)
         // or of the plant (a barely invertible inertia matrix, u2 = rho_hat w past f64)
         // survives this sum; a finite sum that overflows is an overflow too.
-        let held = coupled(at::BETA_HAT) + coupled(at::MU_HAT);
-        if !(s[at::S] + held + rate.sum() + c.omega_d + c.u1 + c.u2).is_finite() {
+        let held = coupled(at::BETA_HAT).re() + coupled(at::MU_HAT).re();
+        let (omega_d, u1, u2) = (c.omega_d.re(), c.u1.re(), c.u2.re());
+        if !(s[at::S].re() + held + sum_of_values(&rate) + omega_d + u1 + u2).is_finite() {
             return Err(Breakdown::NonFinite);
         }
         let outputs = Outputs {
@@ -318,7 +336,8 @@ impl ClosedLoop {
         integrator::advance(driven, s, rate, span, solver).map_err(|mut stop| {
             if let Halt::StepTooSmall { .. } = stop.error {
                 // steps that shrink towards the centre of curvature: say so
-                let p = self.measure::<true, N>(&stop.state).ok().map(|m| m.0.projection);
+                let p = self.measure::<f64, true, N>(&stop.state.data.0[0]).ok();
+                let p = p.map(|m| m.0.projection);
                 if let Some(p) = p.filter(|p| p.clearance() < LEAST_CLEARANCE) {
                     let at = Singular { e_y: p.e_y, curvature: p.curvature };
                     stop.error = Halt::Model(Breakdown::NearlySingular(at));
@@ -327,6 +346,16 @@ impl ClosedLoop {
             stop
         })
     }
+}
+
+/// What [`ClosedLoop::measure`] finds: the measurement, the wheel speeds and the heading.
+type Measured<T> = (Measurement<T>, [T; 2], Heading<T>);
+
+/// The sum of the values, in order from 0 (as nalgebra's `sum`): finite exactly when every
+/// term is and the sum does not overflow.
+#[inline(always)]
+fn sum_of_values<T: Real>(x: &[T]) -> f64 {
+    x.iter().fold(0.0, |sum, x| sum + x.re())
 }
 
 /// The closed loop with `v_ref` held, as the integrator sees it.
@@ -340,11 +369,13 @@ impl<const N: usize> System<N> for Driven<'_> {
     type Read = Outputs;
     /// The rate alone: the outputs are left uncomputed (dead code once inlined here).
     fn rate(&self, s: &LoopState<N>) -> Result<LoopState<N>, Breakdown> {
-        self.closed_loop.evaluate_with::<false, N>(s, self.v_ref).map(|r| r.0)
+        let evaluated = self.closed_loop.evaluate_with::<f64, false, N>(&s.data.0[0], self.v_ref);
+        evaluated.map(|r| LoopState::from(r.0))
     }
     #[inline]
     fn evaluate(&self, s: &LoopState<N>) -> Result<(LoopState<N>, Outputs), Breakdown> {
-        self.closed_loop.evaluate_with::<false, N>(s, self.v_ref)
+        let evaluated = self.closed_loop.evaluate_with::<f64, false, N>(&s.data.0[0], self.v_ref);
+        evaluated.map(|(rate, outputs)| (LoopState::from(rate), outputs))
     }
     /// A chain's joint between the two states' arc lengths (the curvature or its rate
     /// changes there), as a fraction of the way.
@@ -472,6 +503,90 @@ mod tests {
         let stop = cl.advance(s0, None, 1.0, 1.0, Solver::Rk4 { max_step: 1e-3 }).unwrap_err();
         assert!(stop.time > 0.45 && stop.time <= 0.5, "stopped at {}", stop.time);
         assert!(stop.error.to_string().contains("1 - c_r e_y"), "{}", stop.error);
+    }
+
+    /// The dual evaluation's derivative along each state component and v_ref equals the
+    /// Richardson-extrapolated central difference of the f64 evaluation (relative 1e-7 of
+    /// the rate's scale), on the circle, the line and chains with clothoids, with and
+    /// without the coupling extension, at states along a run; its value is the f64 result.
+    #[test]
+    fn dual_rates_and_outputs_are_the_derivatives_of_the_f64_ones() {
+        use crate::controller::Coupling;
+        use crate::path::shapes;
+        use crate::Dual;
+        let paths = [
+            Path::Circle { radius: 2.0 },
+            Path::Line,
+            Path::Chain(std::sync::Arc::new(shapes::figure_eight(2.0).unwrap())),
+            Path::Chain(std::sync::Arc::new(shapes::lane_change(3.0, 2.0, 4.0).unwrap())),
+        ];
+        let coupling = Coupling { gamma_beta: 10.0, gamma_mu: 200.0, radius: 0.1 };
+        // the outputs a model reads, as one vector
+        let flat = |o: &Outputs| {
+            let c = &o.control;
+            [o.v, o.omega, o.e_y, o.e_theta, o.clearance, c.omega_d, c.e_omega, c.tau1, c.tau2]
+        };
+        let flat_dual = |o: &Outputs<Dual>| {
+            let c = &o.control;
+            [o.v, o.omega, o.e_y, o.e_theta, o.clearance, c.omega_d, c.e_omega, c.tau1, c.tau2]
+        };
+        let mut checked = 0;
+        for path in paths {
+            for coupled in [None, Some(coupling)] {
+                let mut cl = paper_loop(0.05);
+                cl.path = path.clone();
+                cl.controller.coupling = coupled;
+                let init = InitialErrors { beta_hat: 0.01, mu_hat: 0.02, ..START };
+                let mut s = cl.initial_state(&init).unwrap();
+                for _ in 0..4 {
+                    let v_ref = 1.0;
+                    let at = |s: &LoopState, v_ref: f64| {
+                        let (rate, o) = cl.evaluate(s, v_ref).unwrap();
+                        let mut all = rate.as_slice().to_vec();
+                        all.extend(flat(&o));
+                        all
+                    };
+                    let base = at(&s, v_ref);
+                    for k in 0..=FULL {
+                        let seeded =
+                            |x: f64, i: usize| Dual::new(x, if i == k { 1.0 } else { 0.0 });
+                        let sd: [Dual; FULL] = std::array::from_fn(|i| seeded(s[i], i));
+                        let (rate, o) = cl.evaluate_in(&sd, seeded(v_ref, FULL), false).unwrap();
+                        let mut dual: Vec<Dual> = rate.to_vec();
+                        dual.extend(flat_dual(&o));
+                        let moved = |h: f64| {
+                            let (mut a, mut b) = (s, s);
+                            let (mut va, mut vb) = (v_ref, v_ref);
+                            if k < FULL {
+                                a[k] += h;
+                                b[k] -= h;
+                            } else {
+                                va += h;
+                                vb -= h;
+                            }
+                            let (fa, fb) = (at(&a, va), at(&b, vb));
+                            fa.iter().zip(&fb).map(|(p, q)| (p - q) / (2.0 * h)).collect::<Vec<_>>()
+                        };
+                        let (d1, d2) = (moved(1e-4), moved(5e-5));
+                        for (i, d) in dual.iter().enumerate() {
+                            assert_eq!(d.re, base[i], "value {i}");
+                            let richardson = (4.0 * d2[i] - d1[i]) / 3.0;
+                            let scale = 1.0 + base[i].abs() + richardson.abs();
+                            let err = (d.du - richardson).abs() / scale;
+                            assert!(
+                                err < 1e-7,
+                                "{path:?} {coupled:?} k {k} i {i}: {} vs {richardson}",
+                                d.du
+                            );
+                            checked += 1;
+                        }
+                    }
+                    let step = Solver::Rk4 { max_step: 1e-3 };
+                    s = cl.advance(s, None, v_ref, 1.5, step).unwrap().state;
+                }
+            }
+        }
+        assert_eq!(checked, 4 * 2 * 4 * (FULL + 1) * (FULL + 9));
     }
 
     #[test]

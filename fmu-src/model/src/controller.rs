@@ -24,7 +24,7 @@
 //! (v_ref held).
 
 use crate::path::Projection;
-use crate::{Invalid, Quantity, Rule};
+use crate::{Invalid, Quantity, Real, Rule};
 
 /// Controller gains (Section 4) and the speed-loop gain.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -70,38 +70,38 @@ impl Coupling {
 /// The adaptive estimates: rho_hat of eq. (33); beta_hat and mu_hat of the coupling
 /// extension (unused without it).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Estimates {
-    pub rho_hat: f64,
-    pub beta_hat: f64,
-    pub mu_hat: f64,
+pub struct Estimates<T = f64> {
+    pub rho_hat: T,
+    pub beta_hat: T,
+    pub mu_hat: T,
 }
 
 /// What the controller measures.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Measurement {
-    pub projection: Projection,
-    pub v: f64,
-    pub omega: f64,
+pub struct Measurement<T = f64> {
+    pub projection: Projection<T>,
+    pub v: T,
+    pub omega: T,
 }
 
 /// Everything the control law computes at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Control {
+pub struct Control<T = f64> {
     /// speed of the projection point along the path, s' = v cos e_theta / (1 - c_r e_y)
-    pub s_dot: f64,
-    pub omega_r: f64,
-    pub omega_d: f64,
-    pub omega_d_dot: f64,
-    pub e_omega: f64,
-    pub u1: f64,
-    pub u2: f64,
-    pub tau1: f64,
-    pub tau2: f64,
-    pub rho_hat_dot: f64,
+    pub s_dot: T,
+    pub omega_r: T,
+    pub omega_d: T,
+    pub omega_d_dot: T,
+    pub e_omega: T,
+    pub u1: T,
+    pub u2: T,
+    pub tau1: T,
+    pub tau2: T,
+    pub rho_hat_dot: T,
     /// 0 without the coupling extension
-    pub beta_hat_dot: f64,
+    pub beta_hat_dot: T,
     /// 0 without the coupling extension
-    pub mu_hat_dot: f64,
+    pub mu_hat_dot: T,
 }
 
 /// The controller: gains and what it assumes of the robot (m r for the speed loop); the
@@ -118,7 +118,12 @@ impl Controller {
     /// The control law at one instant with the adaptive estimates `est`. Inlined into the
     /// closed loop's rate, where the outputs it does not need are never computed.
     #[inline(always)]
-    pub fn control(&self, meas: &Measurement, v_ref: f64, est: &Estimates) -> Control {
+    pub fn control<T: Real>(
+        &self,
+        meas: &Measurement<T>,
+        v_ref: T,
+        est: &Estimates<T>,
+    ) -> Control<T> {
         let Gains { k1, k2, gamma_rho, k_v } = self.gains;
         let p = &meas.projection;
         let (v, omega) = (meas.v, meas.omega);
@@ -130,10 +135,10 @@ impl Controller {
         let s_dot = v * cos_e / d;
         let omega_r = c_r * s_dot;
         // eq. (22)
-        let omega_d = -p.e_y * v + omega_r - k1 * p.e_theta;
+        let omega_d = -p.e_y * v + omega_r - p.e_theta * k1;
 
         // omega_d' analytically, along eq. (18) and the speed loop's v' = k_v (v_ref - v)
-        let v_dot = k_v * (v_ref - v);
+        let v_dot = (v_ref - v) * k_v;
         let e_y_dot = v * sin_e;
         let e_theta_dot = omega - omega_r;
         // with c_r varying along s (c_r' = dc_r/ds, 0 on lines and arcs), c_r changes at
@@ -142,24 +147,25 @@ impl Controller {
         let d_dot = -(c_r * e_y_dot + c_r_rate * s_dot * p.e_y);
         let s_ddot = ((v_dot * cos_e - v * sin_e * e_theta_dot) * d - v * cos_e * d_dot) / (d * d);
         let omega_r_dot = c_r * s_ddot + c_r_rate * s_dot * s_dot;
-        let omega_d_dot = -(e_y_dot * v + p.e_y * v_dot) + omega_r_dot - k1 * e_theta_dot;
+        let omega_d_dot = -(e_y_dot * v + p.e_y * v_dot) + omega_r_dot - e_theta_dot * k1;
 
         // eq. (32), (33)
         let e_omega = omega - omega_d;
-        let w = -k2 * e_omega + omega_d_dot;
-        let rho_hat_dot = -gamma_rho * e_omega * w;
+        let w = e_omega * -k2 + omega_d_dot;
+        let rho_hat_dot = e_omega * -gamma_rho * w;
+        let zero = T::from(0.0);
         let (u1, u2, beta_hat_dot, mu_hat_dot) = match self.coupling {
-            None => (self.mass_times_radius * v_dot, est.rho_hat * w, 0.0, 0.0),
+            None => (v_dot * self.mass_times_radius, est.rho_hat * w, zero, zero),
             Some(Coupling { gamma_beta, gamma_mu, radius }) => {
                 let (v_omega, omega2) = (v * omega, omega * omega);
                 // g = d omega_d / d v of eq. (22): -e_y + c_r cos e_theta / (1 - c_r e_y)
                 let g = -p.e_y + c_r * cos_e / d;
                 let e_v = v - v_ref;
                 (
-                    self.mass_times_radius * v_dot - radius * est.mu_hat * omega2,
+                    v_dot * self.mass_times_radius - est.mu_hat * radius * omega2,
                     est.rho_hat * w + est.beta_hat * v_omega,
-                    -gamma_beta * e_omega * v_omega,
-                    gamma_mu * omega2 * (e_v - g * e_omega),
+                    e_omega * -gamma_beta * v_omega,
+                    omega2 * gamma_mu * (e_v - g * e_omega),
                 )
             }
         };
@@ -172,8 +178,8 @@ impl Controller {
             e_omega,
             u1,
             u2,
-            tau1: 0.5 * (u1 + u2),
-            tau2: 0.5 * (u1 - u2),
+            tau1: (u1 + u2) * 0.5,
+            tau2: (u1 - u2) * 0.5,
             rho_hat_dot,
             beta_hat_dot,
             mu_hat_dot,

@@ -15,7 +15,7 @@
 
 use nalgebra::{Matrix2, SVector, Vector2};
 
-use crate::{Invalid, Quantity, Rule};
+use crate::{Invalid, Quantity, Real, Rule};
 
 /// Physical parameters of the robot (Section 2). Wheel 1 is the right wheel.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -93,12 +93,12 @@ pub type PlantState = SVector<f64, 5>;
 
 /// Time derivative of the plant state.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PlantRates {
-    pub x_dot: f64,
-    pub y_dot: f64,
-    pub theta_dot: f64,
+pub struct PlantRates<T = f64> {
+    pub x_dot: T,
+    pub y_dot: T,
+    pub theta_dot: T,
     /// wheel accelerations phi''
-    pub phi_ddot: Vector2<f64>,
+    pub phi_ddot: [T; 2],
 }
 
 impl Plant {
@@ -134,36 +134,35 @@ impl Plant {
     }
 
     /// The derivative of the plant alone under the torques `tau` (eq. 12 and the pose).
-    pub fn derivative(&self, s: &PlantState, tau: &Vector2<f64>) -> PlantState {
-        let r = self.rates(s[2].sin_cos(), &Vector2::new(s[3], s[4]), tau);
+    pub fn derivative(&self, s: &PlantState, tau: [f64; 2]) -> PlantState {
+        let r = self.rates(s[2].sin_cos(), [s[3], s[4]], tau);
         PlantState::from([r.x_dot, r.y_dot, r.theta_dot, r.phi_ddot[0], r.phi_ddot[1]])
     }
 
     /// (v, omega) from the wheel speeds, eq. (5), with the constants precomputed.
-    #[inline]
-    pub fn body_velocity(&self, phi_dot: &Vector2<f64>) -> (f64, f64) {
-        let w = self.wheels_to_body * phi_dot;
-        (w[0], w[1])
+    #[inline(always)]
+    pub fn body_velocity<T: Real>(&self, phi_dot: [T; 2]) -> (T, T) {
+        let w = &self.wheels_to_body;
+        (
+            phi_dot[0] * w[(0, 0)] + phi_dot[1] * w[(0, 1)],
+            phi_dot[0] * w[(1, 0)] + phi_dot[1] * w[(1, 1)],
+        )
     }
 
     /// `phi'' = M^-1 (tau - H phi')` (eq. 12) and the pose kinematics `x' = v cos theta`,
     /// `y' = v sin theta`, `theta' = omega`, given `(sin theta, cos theta)`.
-    #[inline]
-    pub fn rates(
-        &self,
-        (s, c): (f64, f64),
-        phi_dot: &Vector2<f64>,
-        tau: &Vector2<f64>,
-    ) -> PlantRates {
+    #[inline(always)]
+    pub fn rates<T: Real>(&self, (s, c): (T, T), phi_dot: [T; 2], tau: [T; 2]) -> PlantRates<T> {
         let (v, omega) = self.body_velocity(phi_dot);
         // H phi' with H = h [[0, 1], [-1, 0]] (module doc)
-        let h = self.coriolis * (phi_dot[0] - phi_dot[1]);
-        let h_phi = Vector2::new(h * phi_dot[1], -h * phi_dot[0]);
+        let h = (phi_dot[0] - phi_dot[1]) * self.coriolis;
+        let (f0, f1) = (tau[0] - h * phi_dot[1], tau[1] - -h * phi_dot[0]);
+        let m = &self.m_inv;
         PlantRates {
             x_dot: v * c,
             y_dot: v * s,
             theta_dot: omega,
-            phi_ddot: self.m_inv * (tau - h_phi),
+            phi_ddot: [f0 * m[(0, 0)] + f1 * m[(0, 1)], f0 * m[(1, 0)] + f1 * m[(1, 1)]],
         }
     }
 }
@@ -183,9 +182,9 @@ mod tests {
         let plant = Plant::new(p).unwrap();
         let phi_dot = Vector2::new(12.0, 7.0);
         let tau = Vector2::new(0.3, -0.2);
-        let rates = plant.rates(0.3f64.sin_cos(), &phi_dot, &tau);
+        let rates = plant.rates(0.3f64.sin_cos(), phi_dot.into(), tau.into());
         let (v, omega) = p.body_velocity(&phi_dot);
-        let (v_dot, omega_dot) = p.body_velocity(&rates.phi_ddot);
+        let (v_dot, omega_dot) = p.body_velocity(&rates.phi_ddot.into());
         let (u1, u2) = (tau[0] + tau[1], tau[0] - tau[1]);
         let lhs1 = p.m * v_dot - p.m * p.c * omega * omega;
         let lhs2 = p.j * omega_dot + p.m * p.c * v * omega;
@@ -232,7 +231,7 @@ mod tests {
         for c in [0.0, 0.05, -0.08] {
             let p = robot(c);
             let plant = Plant::new(p).unwrap();
-            let rhs = |s: &PlantState| Ok::<_, ()>((plant.derivative(s, &Vector2::zeros()), ()));
+            let rhs = |s: &PlantState| Ok::<_, ()>((plant.derivative(s, [0.0; 2]), ()));
             let w0 = p.wheel_speeds(1.0, 0.8);
             let s0 = PlantState::from([0.0, 0.0, 0.0, w0[0], w0[1]]);
             let s =
@@ -253,12 +252,12 @@ mod tests {
         let p = robot(0.07);
         let plant = Plant::new(p).unwrap();
         let phi_dot = Vector2::new(4.0, -1.5);
-        let (v, w) = plant.body_velocity(&phi_dot);
+        let (v, w) = plant.body_velocity(phi_dot.into());
         let (v0, w0) = p.body_velocity(&phi_dot);
         assert!((v - v0).abs() < 1e-15 && (w - w0).abs() < 1e-15);
-        let r = plant.rates((0.0, 1.0), &phi_dot, &Vector2::zeros());
+        let r = plant.rates((0.0, 1.0), phi_dot.into(), [0.0; 2]);
         let expected = plant.m_inv * -(p.coriolis_matrix(&phi_dot) * phi_dot);
-        assert!((r.phi_ddot - expected).norm() < 1e-12);
+        assert!((Vector2::from(r.phi_ddot) - expected).norm() < 1e-12);
     }
 
     #[test]

@@ -7,6 +7,7 @@
 //! - [`controller`]: the kinematic loop (22), the adaptive inner loop (32), (33).
 //! - [`closed_loop`]: all of it as one ODE.
 //! - [`integrator`]: RK4 and Dormand-Prince 5(4), steps that end on the communication points.
+//! - [`scalar`]: the equations' scalar, `f64` or a [`Dual`] number for exact derivatives.
 #![forbid(unsafe_code)]
 
 pub mod closed_loop;
@@ -15,5 +16,7 @@ pub mod dynamics;
 pub mod integrator;
 mod invalid;
 pub mod path;
+pub mod scalar;
 
 pub use invalid::{Invalid, Num, Quantity, Rule};
+pub use scalar::{Dual, Real};

@@ -11,7 +11,7 @@
 use std::fmt;
 
 use super::{wrap_angle, Heading, Projection};
-use crate::Num;
+use crate::{Num, Real};
 
 /// Position (1e-9 m) and heading (1e-9 rad) continuity demanded at a joint.
 pub const POSITION_TOLERANCE: f64 = 1e-9;
@@ -128,14 +128,14 @@ impl fmt::Display for ChainError {
 
 /// A point of the chain: position, heading and unit tangent, curvature and its rate dc/ds.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Point {
-    pub x: f64,
-    pub y: f64,
+pub struct Point<T = f64> {
+    pub x: T,
+    pub y: T,
     /// the heading, exact (the segments' quadratic in s, not an angle of the tangent)
-    pub heading: f64,
-    pub tangent: (f64, f64),
-    pub curvature: f64,
-    pub curvature_rate: f64,
+    pub heading: T,
+    pub tangent: (T, T),
+    pub curvature: T,
+    pub curvature_rate: T,
 }
 
 type C = [f64; 2];
@@ -209,14 +209,14 @@ impl Piece {
     /// The point `w` from the centre: both series at once, each split into its even and
     /// odd terms, `p(w) = E(w^2) + w O(w^2)`, two Horner chains of half the length.
     #[inline(always)]
-    fn point(&self, table: &[[f64; 4]], w: f64) -> Point {
+    fn point<T: Real>(&self, table: &[[f64; 4]], w: T) -> Point<T> {
         let rows = &table[self.first as usize..(self.first + self.count) as usize];
         let w2 = w * w;
-        let (mut even, mut odd) = ([0.0; 4], [0.0; 4]);
+        let (mut even, mut odd) = ([T::from(0.0); 4], [T::from(0.0); 4]);
         let pairs = rows.chunks_exact(2);
         // an odd count leaves the highest term, an even power, to start E with
         if let [last] = pairs.remainder() {
-            even = *last;
+            even = last.map(T::from);
         }
         for pair in pairs.rev() {
             for i in 0..4 {
@@ -224,14 +224,14 @@ impl Piece {
                 odd[i] = odd[i] * w2 + pair[1][i];
             }
         }
-        let acc: [f64; 4] = std::array::from_fn(|i| even[i] + w * odd[i]);
+        let acc: [T; 4] = std::array::from_fn(|i| even[i] + w * odd[i]);
         Point {
-            x: self.at[0] + w * acc[2],
-            y: self.at[1] + w * acc[3],
-            heading: self.heading + (self.curvature + 0.5 * self.curvature_rate * w) * w,
+            x: w * acc[2] + self.at[0],
+            y: w * acc[3] + self.at[1],
+            heading: (w * (0.5 * self.curvature_rate) + self.curvature) * w + self.heading,
             tangent: (acc[0], acc[1]),
-            curvature: self.curvature + self.curvature_rate * w,
-            curvature_rate: self.curvature_rate,
+            curvature: w * self.curvature_rate + self.curvature,
+            curvature_rate: T::from(self.curvature_rate),
         }
     }
 }
@@ -477,42 +477,58 @@ impl Chain {
         self.point_within(s).0
     }
 
+    /// The end point as a point of scalars `T`.
+    #[inline(always)]
+    fn end_as<T: Real>(&self) -> Point<T> {
+        let e = &self.end;
+        Point {
+            x: T::from(e.x),
+            y: T::from(e.y),
+            heading: T::from(e.heading),
+            tangent: (T::from(e.tangent.0), T::from(e.tangent.1)),
+            curvature: T::from(0.0),
+            curvature_rate: T::from(0.0),
+        }
+    }
+
     /// [`Chain::point`], and the interval of arc length around s over which the chain is
     /// one smooth piece (no joint inside).
     #[inline(always)]
-    fn point_within(&self, s: f64) -> (Point, f64, f64) {
-        let (s, turn) = if self.closed && !(0.0..self.length).contains(&s) {
-            let turn = (s / self.length).floor() * self.length;
-            ((s - turn).clamp(0.0, self.length), turn)
+    fn point_within<T: Real>(&self, s: T) -> (Point<T>, f64, f64) {
+        let (s, turn) = if self.closed && !(0.0..self.length).contains(&s.re()) {
+            let turn = (s.re() / self.length).floor() * self.length;
+            // clamped into [0, length] as f64::clamp does (a NaN stays)
+            let local = s - turn;
+            let local = if local.re() < 0.0 {
+                T::from(0.0)
+            } else if local.re() > self.length {
+                T::from(self.length)
+            } else {
+                local
+            };
+            (local, turn)
         } else {
             (s, 0.0)
         };
-        if s < 0.0 {
+        if s.re() < 0.0 {
             let (c, d) = self.start_tangent;
             let point = Point {
-                x: self.start.x + s * c,
-                y: self.start.y + s * d,
-                heading: self.start.heading,
-                tangent: (c, d),
-                curvature: 0.0,
-                curvature_rate: 0.0,
+                x: s * c + self.start.x,
+                y: s * d + self.start.y,
+                heading: T::from(self.start.heading),
+                tangent: (T::from(c), T::from(d)),
+                curvature: T::from(0.0),
+                curvature_rate: T::from(0.0),
             };
             return (point, f64::NEG_INFINITY, 0.0);
         }
-        if s > self.length {
-            let e = &self.end;
+        if s.re() > self.length {
+            let e = self.end_as::<T>();
             let w = s - self.length;
-            let point = Point {
-                x: e.x + w * e.tangent.0,
-                y: e.y + w * e.tangent.1,
-                heading: e.heading,
-                tangent: e.tangent,
-                curvature: 0.0,
-                curvature_rate: 0.0,
-            };
+            let point = Point { x: w * e.tangent.0 + e.x, y: w * e.tangent.1 + e.y, ..e };
             return (point, self.length, f64::INFINITY);
         }
-        let k = self.piece_at(s);
+        let k = self.piece_at(s.re());
         let piece = &self.pieces[k];
         let end = self.starts.get(k + 1).copied().unwrap_or(self.length);
         (piece.point(&self.table, s - piece.centre), turn + self.starts[k], turn + end)
@@ -537,7 +553,7 @@ impl Chain {
     /// within one smooth piece) to be taken by the local expansion of the chain to second
     /// order, without evaluating it again: the guess of an integrated s needs one evaluation.
     #[inline(always)]
-    pub fn project(&self, x: f64, y: f64, heading: &Heading, guess: f64) -> Projection {
+    pub fn project<T: Real>(&self, x: T, y: T, heading: &Heading<T>, guess: T) -> Projection<T> {
         let mut s = guess;
         let mut iterations = 0;
         loop {
@@ -546,13 +562,15 @@ impl Chain {
             let (tx, ty) = r.tangent;
             let along = dx * tx + dy * ty;
             let e_y = tx * dy - ty * dx;
-            let clearance = 1.0 - r.curvature * e_y;
+            let clearance = T::from(1.0) - r.curvature * e_y;
             let step = along / clearance;
-            let turn = r.curvature * step + 0.5 * r.curvature_rate * step * step;
-            let small = step.abs() <= 1e-5 && turn.abs() <= 1e-5 && (lo..=hi).contains(&(s + step));
+            let turn = r.curvature * step + r.curvature_rate * 0.5 * step * step;
+            let (step_re, next) = (step.re(), (s + step).re());
+            let small =
+                step_re.abs() <= 1e-5 && turn.re().abs() <= 1e-5 && (lo..=hi).contains(&next);
             iterations += 1;
-            if small || iterations == 8 || clearance <= 0.0 || !step.is_finite() {
-                let step = if small { step } else { 0.0 };
+            if small || iterations == 8 || clearance.re() <= 0.0 || !step_re.is_finite() {
+                let step = if small { step } else { T::from(0.0) };
                 return Self::expanded(&r, (x, y), heading, s, step);
             }
             s += step;
@@ -563,11 +581,17 @@ impl Chain {
     /// second order in w: the tangent turned by `c w + c' w^2 / 2`, the point moved by
     /// `w t + c w^2 / 2 n` (n the left normal).
     #[inline(always)]
-    fn expanded(r: &Point, (x, y): (f64, f64), heading: &Heading, s: f64, w: f64) -> Projection {
+    fn expanded<T: Real>(
+        r: &Point<T>,
+        (x, y): (T, T),
+        heading: &Heading<T>,
+        s: T,
+        w: T,
+    ) -> Projection<T> {
         let (tx, ty) = r.tangent;
-        let phi = r.curvature * w + 0.5 * r.curvature_rate * w * w;
-        let (sin, cos) = (phi, 1.0 - 0.5 * phi * phi);
-        let half = 0.5 * r.curvature * w * w;
+        let phi = r.curvature * w + r.curvature_rate * 0.5 * w * w;
+        let (sin, cos) = (phi, T::from(1.0) - phi * 0.5 * phi);
+        let half = r.curvature * 0.5 * w * w;
         let (px, py) = (r.x + w * tx - half * ty, r.y + w * ty + half * tx);
         let (ux, uy) = (cos * tx - sin * ty, sin * tx + cos * ty);
         let (dx, dy) = (x - px, y - py);
@@ -577,8 +601,8 @@ impl Chain {
         // e_theta from the headings, not atan2 of (sin_e, cos_e): glibc's correctly rounded
         // atan2 takes its slow path on the pair of a rounded angle, as on an axis-parallel line
         let d = heading.angle - (r.heading + phi);
-        let e_theta =
-            if d > -std::f64::consts::PI && d <= std::f64::consts::PI { d } else { wrap_angle(d) };
+        let inside = d.re() > -std::f64::consts::PI && d.re() <= std::f64::consts::PI;
+        let e_theta = if inside { d } else { wrap_angle(d) };
         Projection {
             e_y,
             e_theta,

@@ -7,7 +7,7 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use crate::{Invalid, Num, Quantity, Rule};
+use crate::{Invalid, Num, Quantity, Real, Rule};
 
 pub mod chain;
 pub mod file;
@@ -31,9 +31,9 @@ pub enum Path {
 /// centre to the projection point (it turns at omega_r of eq. 20), and the projection's arc
 /// length, the starting point of a chain's projection.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Track {
-    pub branch: (f64, f64),
-    pub s: f64,
+pub struct Track<T = f64> {
+    pub branch: (T, T),
+    pub s: T,
 }
 
 /// The parameters that choose a built-in path ([`Path::from_parameters`]).
@@ -51,25 +51,26 @@ pub struct PathParameters {
 
 /// Where P stands relative to the path (eq. 17 with e_x = 0) and the geometry at R.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Projection {
-    pub e_y: f64,
-    pub e_theta: f64,
+pub struct Projection<T = f64> {
+    pub e_y: T,
+    pub e_theta: T,
     /// sin and cos of e_theta
-    pub sin_e: f64,
-    pub cos_e: f64,
+    pub sin_e: T,
+    pub cos_e: T,
     /// curvature c_r at R (eq. 20), positive for a left turn
-    pub curvature: f64,
+    pub curvature: T,
     /// its rate along the path, c_r' = dc_r/ds (0 on lines and arcs)
-    pub curvature_rate: f64,
+    pub curvature_rate: T,
     /// the arc length of R: the foot point for the line and the chains, the tracked value
     /// for the circle
-    pub s: f64,
+    pub s: T,
 }
 
-impl Projection {
+impl<T: Real> Projection<T> {
     /// `1 - c_r e_y`, the denominator of eq. (20); > 0 while P is before the centre of curvature.
-    pub fn clearance(&self) -> f64 {
-        1.0 - self.curvature * self.e_y
+    #[inline(always)]
+    pub fn clearance(&self) -> T {
+        T::from(1.0) - self.curvature * self.e_y
     }
 }
 
@@ -107,9 +108,9 @@ const OVERFLOW: &str =
     "x^2 + y^2 of the projection, eq. (17), overflows beyond; a line is path_type = 1";
 
 /// Wraps an angle to (-pi, pi].
-pub fn wrap_angle(a: f64) -> f64 {
-    let w = a - 2.0 * PI * ((a + PI) / (2.0 * PI)).floor();
-    if w <= -PI {
+pub fn wrap_angle<T: Real>(a: T) -> T {
+    let w = a - ((a + PI) / (2.0 * PI)).floor() * (2.0 * PI);
+    if w.re() <= -PI {
         w + 2.0 * PI
     } else {
         w
@@ -234,18 +235,18 @@ impl Path {
     /// the far side of the circle's centre from it, or where `1 - c_r e_y <= 0`, is refused.
     /// The heading comes with its sine and cosine, so no trigonometry is repeated here.
     #[inline(always)]
-    pub fn project(
+    pub fn project<T: Real>(
         &self,
-        x: f64,
-        y: f64,
-        heading: &Heading,
-        track: Track,
-    ) -> Result<Projection, Singular> {
+        x: T,
+        y: T,
+        heading: &Heading<T>,
+        track: Track<T>,
+    ) -> Result<Projection<T>, Singular> {
         let p = self.project_continued(x, y, heading, track);
-        if p.clearance() > 0.0 {
+        if p.clearance().re() > 0.0 {
             Ok(p)
         } else {
-            Err(Singular { e_y: p.e_y, curvature: p.curvature })
+            Err(Singular { e_y: p.e_y.re(), curvature: p.curvature.re() })
         }
     }
 
@@ -255,32 +256,39 @@ impl Path {
     /// event indicator for an ODE solver, which may try states just past it). Only the side
     /// `clearance() > 0` is the physical projection.
     #[inline(always)]
-    pub fn project_continued(&self, x: f64, y: f64, heading: &Heading, track: Track) -> Projection {
+    pub fn project_continued<T: Real>(
+        &self,
+        x: T,
+        y: T,
+        heading: &Heading<T>,
+        track: Track<T>,
+    ) -> Projection<T> {
         match *self {
             Path::Circle { radius } => {
                 let rho = (x * x + y * y).sqrt();
-                let curvature = 1.0 / radius;
-                // +1 on the branch's side of the centre, -1 past it
-                let branch = track.branch;
-                let side = if x * branch.0 + y * branch.1 > 0.0 { 1.0 } else { -1.0 };
-                let e_y = radius - side * rho;
+                let curvature = T::from(1.0 / radius);
+                // +1 on the branch's side of the centre, -1 past it (the side has no
+                // derivative: it changes only through the centre)
+                let (bx, by) = (track.branch.0.re(), track.branch.1.re());
+                let side = if x.re() * bx + y.re() * by > 0.0 { 1.0 } else { -1.0 };
+                let e_y = T::from(radius) - rho * side;
                 // the tangent at the radial direction (cp, sp) is t = (-sp, cp); the heading
                 // h in the path frame: cos e_theta = t . h, sin e_theta = t x h (unit vectors)
-                let inv_rho = side / rho;
+                let inv_rho = T::from(side) / rho;
                 let (cp, sp) = (x * inv_rho, y * inv_rho);
                 let cos_e = -sp * heading.cos + cp * heading.sin;
                 let sin_e = -sp * heading.sin - cp * heading.cos;
                 let e_theta = sin_e.atan2(cos_e);
-                let s = track.s;
-                Projection { e_y, e_theta, sin_e, cos_e, curvature, curvature_rate: 0.0, s }
+                let (curvature_rate, s) = (T::from(0.0), track.s);
+                Projection { e_y, e_theta, sin_e, cos_e, curvature, curvature_rate, s }
             }
             Path::Line => Projection {
                 e_y: y,
                 e_theta: wrap_angle(heading.angle),
                 sin_e: heading.sin,
                 cos_e: heading.cos,
-                curvature: 0.0,
-                curvature_rate: 0.0,
+                curvature: T::from(0.0),
+                curvature_rate: T::from(0.0),
                 s: x,
             },
             Path::Chain(ref c) => c.project(x, y, heading, track.s),
@@ -290,14 +298,15 @@ impl Path {
 
 /// A heading angle with its sine and cosine, computed once per evaluation.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Heading {
-    pub angle: f64,
-    pub sin: f64,
-    pub cos: f64,
+pub struct Heading<T = f64> {
+    pub angle: T,
+    pub sin: T,
+    pub cos: T,
 }
 
-impl Heading {
-    pub fn new(angle: f64) -> Self {
+impl<T: Real> Heading<T> {
+    #[inline(always)]
+    pub fn new(angle: T) -> Self {
         let (sin, cos) = angle.sin_cos();
         Heading { angle, sin, cos }
     }
