@@ -10,7 +10,7 @@
 use nalgebra::SVector;
 
 use crate::controller::{Control, Controller, Estimates, Measurement};
-use crate::dynamics::Plant;
+use crate::dynamics::{Plant, RobotParams};
 use crate::integrator::{self, Halt, Reached, Solver, Stopped, System};
 use crate::path::{Heading, Path, Singular, Track, LEAST_CLEARANCE};
 use crate::{Invalid, Num, Quantity, Real, Rule};
@@ -96,31 +96,69 @@ pub struct Outputs<T = f64> {
 
 /// The initial condition of Section 5, in error coordinates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct InitialErrors {
-    pub e_y: f64,
-    pub e_theta: f64,
+pub struct InitialErrors<T = f64> {
+    pub e_y: T,
+    pub e_theta: T,
     /// e_omega(0) = omega(0) - omega_d(0)
-    pub e_omega: f64,
+    pub e_omega: T,
     /// initial speed v(0)
-    pub v: f64,
+    pub v: T,
     /// a_hat(0) = 1 / rho_hat(0)
-    pub a_hat: f64,
+    pub a_hat: T,
     /// beta_hat(0) and mu_hat(0) of the coupling extension
-    pub beta_hat: f64,
-    pub mu_hat: f64,
+    pub beta_hat: T,
+    pub mu_hat: T,
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct ClosedLoop {
-    pub plant: Plant,
-    pub path: Path,
-    pub controller: Controller,
+pub struct ClosedLoop<T = f64> {
+    pub plant: Plant<T>,
+    pub path: Path<T>,
+    pub controller: Controller<T>,
 }
 
 impl ClosedLoop {
+    /// The state whose error posture is `init` at s = 0 of the path.
+    pub fn initial_state(&self, init: &InitialErrors) -> Result<LoopState, Invalid> {
+        self.initial_state_in(init).map(LoopState::from)
+    }
+
+    /// The closed-loop right-hand side and the outputs at one state, from one evaluation; a
+    /// state at or past the centre of curvature is refused.
+    #[inline]
+    pub fn evaluate(&self, s: &LoopState, v_ref: f64) -> Result<(LoopState, Outputs), Breakdown> {
+        let (rate, outputs) = self.evaluate_with::<false, FULL>(&s.data.0[0], v_ref)?;
+        Ok((LoopState::from(rate), outputs))
+    }
+
+    /// [`ClosedLoop::evaluate`] continued past the centre of curvature, where the
+    /// clearance is <= 0: for an ODE solver that locates that point as a state event.
+    pub fn evaluate_continued(
+        &self,
+        s: &LoopState,
+        v_ref: f64,
+    ) -> Result<(LoopState, Outputs), Breakdown> {
+        let (rate, outputs) = self.evaluate_with::<true, FULL>(&s.data.0[0], v_ref)?;
+        Ok((LoopState::from(rate), outputs))
+    }
+
+    /// This closed loop in scalars `T` (its parameters constants: no derivative).
+    pub fn lift<T: Real>(&self) -> ClosedLoop<T> {
+        let RobotParams { m, j, b, r, c } = self.plant.params;
+        let params =
+            RobotParams { m: m.into(), j: j.into(), b: b.into(), r: r.into(), c: c.into() };
+        ClosedLoop {
+            plant: Plant::unchecked(params),
+            path: self.path.lift(),
+            controller: self.controller.lift(),
+        }
+    }
+}
+
+impl<T: Real> ClosedLoop<T> {
     /// `CONTINUED`: past the centre of curvature too ([`Path::project_continued`]).
     #[inline(always)]
-    fn measure<T: Real, const CONTINUED: bool, const N: usize>(
+    fn measure<const CONTINUED: bool, const N: usize>(
         &self,
         s: &[T; N],
     ) -> Result<Measured<T>, Breakdown> {
@@ -144,8 +182,10 @@ impl ClosedLoop {
         Ok((Measurement { projection, v, omega }, phi_dot, heading))
     }
 
-    /// The state whose error posture is `init` at s = 0 of the path.
-    pub fn initial_state(&self, init: &InitialErrors) -> Result<LoopState, Invalid> {
+    /// [`ClosedLoop::initial_state`] in any scalar: with [`crate::Dual`] parameters and
+    /// initial errors, the state comes with its derivative along their direction. The
+    /// checks look at the values.
+    pub fn initial_state_in(&self, init: &InitialErrors<T>) -> Result<[T; FULL], Invalid> {
         use Quantity::*;
         for (q, value) in [
             (InitialLateralError, init.e_y),
@@ -155,87 +195,71 @@ impl ClosedLoop {
             (InitialCouplingEstimate, init.beta_hat),
             (InitialMassOffsetEstimate, init.mu_hat),
         ] {
-            Invalid::check(q, value, Rule::Finite)?;
+            Invalid::check(q, value.re(), Rule::Finite)?;
         }
-        Invalid::check(InitialEstimate, init.a_hat, Rule::FiniteAndPositive)?;
+        Invalid::check(InitialEstimate, init.a_hat.re(), Rule::FiniteAndPositive)?;
         let (x, y, theta) = self.path.pose_from_errors(init.e_y, init.e_theta);
         // A pose past the centre projects to the far side of the path: check the request,
         // then that the pose projects back to it. The projection's e_y = R - |P| carries the
         // rounding of coordinates of size R (eq. 17), hence the tolerance.
-        let c_r = self.path.curvature_at_start();
+        let c_r = self.path.curvature_at_start().re();
         let past = |e_y| {
             let singular = Singular { e_y, curvature: c_r };
-            Invalid::new(InitialLateralError, init.e_y, Rule::PastTheCentre(singular))
+            Invalid::new(InitialLateralError, init.e_y.re(), Rule::PastTheCentre(singular))
         };
-        if 1.0 - c_r * init.e_y <= 0.0 {
-            return Err(past(init.e_y));
+        if 1.0 - c_r * init.e_y.re() <= 0.0 {
+            return Err(past(init.e_y.re()));
         }
-        let start = Track { branch: self.path.start_branch(), s: 0.0 };
+        let (bx, by) = self.path.start_branch();
+        let start = Track { branch: (T::from(bx), T::from(by)), s: T::from(0.0) };
         let p = self.path.project_continued(x, y, &Heading::new(theta), start);
-        if !(x.is_finite() && y.is_finite() && p.e_y.is_finite()) {
+        let (xr, yr, e_y) = (x.re(), y.re(), p.e_y.re());
+        if !(xr.is_finite() && yr.is_finite() && e_y.is_finite()) {
             let what = "the start pose's distance from the path (eq. 17)";
-            return Err(Invalid::new(InitialLateralError, init.e_y, Rule::Overflows(what)));
+            return Err(Invalid::new(InitialLateralError, init.e_y.re(), Rule::Overflows(what)));
         }
-        let tolerance = 1e-9 * (1.0 + init.e_y.abs()) + 8.0 * f64::EPSILON * (x.abs() + y.abs());
-        if p.clearance() <= 0.0 || (p.e_y - init.e_y).abs() > tolerance {
-            return Err(past(p.e_y));
+        let tolerance =
+            1e-9 * (1.0 + init.e_y.re().abs()) + 8.0 * f64::EPSILON * (xr.abs() + yr.abs());
+        if p.clearance().re() <= 0.0 || (e_y - init.e_y.re()).abs() > tolerance {
+            return Err(past(e_y));
         }
         let projection = p;
-        let rho_hat = 1.0 / init.a_hat;
+        let rho_hat = T::from(1.0) / init.a_hat;
         // omega_d(0) does not depend on omega itself (eq. 22)
-        let meas = Measurement { projection, v: init.v, omega: 0.0 };
+        let meas = Measurement { projection, v: init.v, omega: T::from(0.0) };
         let est = Estimates { rho_hat, beta_hat: init.beta_hat, mu_hat: init.mu_hat };
-        let omega_d: f64 = self.controller.control(&meas, init.v, &est).omega_d;
+        let omega_d = self.controller.control(&meas, init.v, &est).omega_d;
         let phi = self.plant.params.wheel_speeds(init.v, omega_d + init.e_omega);
-        let (bx, by) = self.path.start_branch();
         let (beta, mu) = (init.beta_hat, init.mu_hat);
-        Ok(LoopState::from([x, y, theta, phi[0], phi[1], rho_hat, 0.0, bx, by, beta, mu]))
-    }
-
-    /// The closed-loop right-hand side and the outputs at one state, from one evaluation; a
-    /// state at or past the centre of curvature is refused.
-    #[inline]
-    pub fn evaluate(&self, s: &LoopState, v_ref: f64) -> Result<(LoopState, Outputs), Breakdown> {
-        let (rate, outputs) = self.evaluate_with::<f64, false, FULL>(&s.data.0[0], v_ref)?;
-        Ok((LoopState::from(rate), outputs))
+        let (bx, by, zero) = (T::from(bx), T::from(by), T::from(0.0));
+        Ok([x, y, theta, phi[0], phi[1], rho_hat, zero, bx, by, beta, mu])
     }
 
     /// [`ClosedLoop::evaluate`] (or with `continued` [`ClosedLoop::evaluate_continued`]) in
-    /// any scalar: with [`crate::Dual`] numbers seeded along a direction of the state and
-    /// v_ref, the rates and outputs come with their exact derivatives along it.
-    pub fn evaluate_in<T: Real>(
+    /// any scalar: with [`crate::Dual`] numbers seeded along a direction of the state,
+    /// v_ref and the parameters, the rates and outputs come with their exact derivatives.
+    pub fn evaluate_in(
         &self,
         s: &[T; FULL],
         v_ref: T,
         continued: bool,
     ) -> Result<([T; FULL], Outputs<T>), Breakdown> {
         if continued {
-            self.evaluate_with::<T, true, FULL>(s, v_ref)
+            self.evaluate_with::<true, FULL>(s, v_ref)
         } else {
-            self.evaluate_with::<T, false, FULL>(s, v_ref)
+            self.evaluate_with::<false, FULL>(s, v_ref)
         }
-    }
-
-    /// [`ClosedLoop::evaluate`] continued past the centre of curvature, where the
-    /// clearance is <= 0: for an ODE solver that locates that point as a state event.
-    pub fn evaluate_continued(
-        &self,
-        s: &LoopState,
-        v_ref: f64,
-    ) -> Result<(LoopState, Outputs), Breakdown> {
-        let (rate, outputs) = self.evaluate_with::<f64, true, FULL>(&s.data.0[0], v_ref)?;
-        Ok((LoopState::from(rate), outputs))
     }
 
     /// `N` = [`PAPER`] (the paper's law, no coupling estimates) or [`FULL`].
     #[inline(always)]
-    fn evaluate_with<T: Real, const CONTINUED: bool, const N: usize>(
+    fn evaluate_with<const CONTINUED: bool, const N: usize>(
         &self,
         s: &[T; N],
         v_ref: T,
     ) -> Result<([T; N], Outputs<T>), Breakdown> {
         const { assert!(N == PAPER || N == FULL) };
-        let (meas, phi_dot, heading) = self.measure::<T, CONTINUED, N>(s)?;
+        let (meas, phi_dot, heading) = self.measure::<CONTINUED, N>(s)?;
         let coupled = |k| if N == FULL { s[k] } else { T::from(0.0) };
         let est = Estimates {
             rho_hat: s[at::RHO_HAT],
@@ -287,7 +311,9 @@ impl ClosedLoop {
         };
         Ok((rate, outputs))
     }
+}
 
+impl ClosedLoop {
     /// Advances `s` over `span` seconds with `solver`, `v_ref` held; `rate` is the
     /// derivative at `s` if known from the previous advance. Returns the new state with its
     /// derivative and outputs, or where a breakdown stopped it. Without the coupling
@@ -336,7 +362,7 @@ impl ClosedLoop {
         integrator::advance(driven, s, rate, span, solver).map_err(|mut stop| {
             if let Halt::StepTooSmall { .. } = stop.error {
                 // steps that shrink towards the centre of curvature: say so
-                let p = self.measure::<f64, true, N>(&stop.state.data.0[0]).ok();
+                let p = self.measure::<true, N>(&stop.state.data.0[0]).ok();
                 let p = p.map(|m| m.0.projection);
                 if let Some(p) = p.filter(|p| p.clearance() < LEAST_CLEARANCE) {
                     let at = Singular { e_y: p.e_y, curvature: p.curvature };
@@ -369,12 +395,12 @@ impl<const N: usize> System<N> for Driven<'_> {
     type Read = Outputs;
     /// The rate alone: the outputs are left uncomputed (dead code once inlined here).
     fn rate(&self, s: &LoopState<N>) -> Result<LoopState<N>, Breakdown> {
-        let evaluated = self.closed_loop.evaluate_with::<f64, false, N>(&s.data.0[0], self.v_ref);
+        let evaluated = self.closed_loop.evaluate_with::<false, N>(&s.data.0[0], self.v_ref);
         evaluated.map(|r| LoopState::from(r.0))
     }
     #[inline]
     fn evaluate(&self, s: &LoopState<N>) -> Result<(LoopState<N>, Outputs), Breakdown> {
-        let evaluated = self.closed_loop.evaluate_with::<f64, false, N>(&s.data.0[0], self.v_ref);
+        let evaluated = self.closed_loop.evaluate_with::<false, N>(&s.data.0[0], self.v_ref);
         evaluated.map(|(rate, outputs)| (LoopState::from(rate), outputs))
     }
     /// A chain's joint between the two states' arc lengths (the curvature or its rate
@@ -551,7 +577,9 @@ mod tests {
                         let seeded =
                             |x: f64, i: usize| Dual::new(x, if i == k { 1.0 } else { 0.0 });
                         let sd: [Dual; FULL] = std::array::from_fn(|i| seeded(s[i], i));
-                        let (rate, o) = cl.evaluate_in(&sd, seeded(v_ref, FULL), false).unwrap();
+                        let dual_loop = cl.lift::<Dual>();
+                        let (rate, o) =
+                            dual_loop.evaluate_in(&sd, seeded(v_ref, FULL), false).unwrap();
                         let mut dual: Vec<Dual> = rate.to_vec();
                         dual.extend(flat_dual(&o));
                         let moved = |h: f64| {
@@ -587,6 +615,75 @@ mod tests {
             }
         }
         assert_eq!(checked, 4 * 2 * 4 * (FULL + 1) * (FULL + 9));
+    }
+
+    /// The initial state, and the rates and outputs there, in dual numbers seeded along
+    /// each parameter and initial error: the Richardson-extrapolated central difference of
+    /// the f64 computation (relative 1e-7), with and without the coupling extension.
+    #[test]
+    fn dual_parameters_give_the_derivatives_of_the_initial_state_and_rates() {
+        use crate::controller::Coupling;
+        use crate::Dual;
+        // m, J, b, r, c, k1, k2, gamma_rho, k_v, m r, R, e_y, e_theta, e_omega, v,
+        // a_hat, beta_hat, mu_hat, gamma_beta, gamma_mu
+        const P: [f64; 20] = [
+            9.0, 0.5, 0.5, 0.1, 0.05, 2.0, 2.0, 2.0, 5.0, 0.9, 2.0, 0.5, 0.2, 0.1, 1.0, 1.0, 0.01,
+            0.02, 10.0, 200.0,
+        ];
+        fn run<T: Real>(p: [T; 20], coupled: bool) -> Vec<T> {
+            let params = RobotParams { m: p[0], j: p[1], b: p[2], r: p[3], c: p[4] };
+            let gains = Gains { k1: p[5], k2: p[6], gamma_rho: p[7], k_v: p[8] };
+            let coupling =
+                coupled.then_some(Coupling { gamma_beta: p[18], gamma_mu: p[19], radius: p[3] });
+            let cl = ClosedLoop {
+                plant: Plant::unchecked(params),
+                path: Path::Circle { radius: p[10] },
+                controller: Controller { gains, mass_times_radius: p[9], coupling },
+            };
+            let init = InitialErrors {
+                e_y: p[11],
+                e_theta: p[12],
+                e_omega: p[13],
+                v: p[14],
+                a_hat: p[15],
+                beta_hat: p[16],
+                mu_hat: p[17],
+            };
+            let s = cl.initial_state_in(&init).unwrap();
+            let (rate, o) = cl.evaluate_in(&s, p[14], false).unwrap();
+            let c = &o.control;
+            let mut all = s.to_vec();
+            all.extend(rate);
+            all.extend([o.v, o.omega, o.e_y, o.e_theta, c.omega_d, c.e_omega, c.tau1, c.tau2]);
+            all
+        }
+        for coupled in [false, true] {
+            let base = run(P, coupled);
+            for k in 0..P.len() {
+                let seeded =
+                    std::array::from_fn(|i| Dual::new(P[i], if i == k { 1.0 } else { 0.0 }));
+                let dual = run(seeded, coupled);
+                let moved = |h: f64| {
+                    let (mut a, mut b) = (P, P);
+                    a[k] += h * P[k];
+                    b[k] -= h * P[k];
+                    let (fa, fb) = (run(a, coupled), run(b, coupled));
+                    fa.iter().zip(&fb).map(|(x, y)| (x - y) / (2.0 * h * P[k])).collect::<Vec<_>>()
+                };
+                let (d1, d2) = (moved(1e-4), moved(5e-5));
+                for (i, d) in dual.iter().enumerate() {
+                    assert_eq!(d.re, base[i], "value {i}");
+                    let richardson = (4.0 * d2[i] - d1[i]) / 3.0;
+                    let scale = 1.0 + base[i].abs() + richardson.abs();
+                    let err = (d.du - richardson).abs() / scale;
+                    assert!(
+                        err < 1e-7,
+                        "coupled {coupled} parameter {k} value {i}: {} vs {richardson}",
+                        d.du
+                    );
+                }
+            }
+        }
     }
 
     #[test]

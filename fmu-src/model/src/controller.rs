@@ -28,12 +28,12 @@ use crate::{Invalid, Quantity, Real, Rule};
 
 /// Controller gains (Section 4) and the speed-loop gain.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Gains {
-    pub k1: f64,
-    pub k2: f64,
-    pub gamma_rho: f64,
+pub struct Gains<T = f64> {
+    pub k1: T,
+    pub k2: T,
+    pub gamma_rho: T,
     /// speed-loop gain k_v [1/s]
-    pub k_v: f64,
+    pub k_v: T,
 }
 
 impl Gains {
@@ -48,13 +48,13 @@ impl Gains {
 
 /// The coupling extension's adaptation gains and the wheel radius of its speed loop.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Coupling {
+pub struct Coupling<T = f64> {
     /// gain of beta_hat' = -gamma_beta e_omega v omega [kg.s2]
-    pub gamma_beta: f64,
+    pub gamma_beta: T,
     /// gain of mu_hat' = gamma_mu omega^2 (e_v - g e_omega) [kg.s2]
-    pub gamma_mu: f64,
+    pub gamma_mu: T,
     /// r [m] of u1 = r (m_nom nu_v - mu_hat omega^2)
-    pub radius: f64,
+    pub radius: T,
 }
 
 impl Coupling {
@@ -107,23 +107,33 @@ pub struct Control<T = f64> {
 /// The controller: gains and what it assumes of the robot (m r for the speed loop); the
 /// paper's law, or with `coupling` the extended one.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Controller {
-    pub gains: Gains,
+pub struct Controller<T = f64> {
+    pub gains: Gains<T>,
     /// nominal m r [kg.m] of the speed loop
-    pub mass_times_radius: f64,
-    pub coupling: Option<Coupling>,
+    pub mass_times_radius: T,
+    pub coupling: Option<Coupling<T>>,
 }
 
 impl Controller {
+    /// This controller in scalars `T` (constants: no derivative).
+    pub fn lift<T: Real>(&self) -> Controller<T> {
+        let Gains { k1, k2, gamma_rho, k_v } = self.gains;
+        let gains =
+            Gains { k1: k1.into(), k2: k2.into(), gamma_rho: gamma_rho.into(), k_v: k_v.into() };
+        let coupling = self.coupling.map(|c| Coupling {
+            gamma_beta: c.gamma_beta.into(),
+            gamma_mu: c.gamma_mu.into(),
+            radius: c.radius.into(),
+        });
+        Controller { gains, mass_times_radius: self.mass_times_radius.into(), coupling }
+    }
+}
+
+impl<T: Real> Controller<T> {
     /// The control law at one instant with the adaptive estimates `est`. Inlined into the
     /// closed loop's rate, where the outputs it does not need are never computed.
     #[inline(always)]
-    pub fn control<T: Real>(
-        &self,
-        meas: &Measurement<T>,
-        v_ref: T,
-        est: &Estimates<T>,
-    ) -> Control<T> {
+    pub fn control(&self, meas: &Measurement<T>, v_ref: T, est: &Estimates<T>) -> Control<T> {
         let Gains { k1, k2, gamma_rho, k_v } = self.gains;
         let p = &meas.projection;
         let (v, omega) = (meas.v, meas.omega);

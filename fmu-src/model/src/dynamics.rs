@@ -19,17 +19,17 @@ use crate::{Invalid, Quantity, Real, Rule};
 
 /// Physical parameters of the robot (Section 2). Wheel 1 is the right wheel.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RobotParams {
+pub struct RobotParams<T = f64> {
     /// total mass m [kg]
-    pub m: f64,
+    pub m: T,
     /// moment of inertia about the vertical axis through P, J [kg.m2]
-    pub j: f64,
+    pub j: T,
     /// wheel base (distance between the driving wheels) b [m]
-    pub b: f64,
+    pub b: T,
     /// wheel radius r [m]
-    pub r: f64,
+    pub r: T,
     /// distance of the centre of mass ahead of P, c [m]
-    pub c: f64,
+    pub c: T,
 }
 
 impl RobotParams {
@@ -49,9 +49,8 @@ impl RobotParams {
 
     /// Inertia matrix M of eq. (13).
     pub fn mass_matrix(&self) -> Matrix2<f64> {
-        let d = self.m * self.r * self.r / 4.0;
-        let o = self.r * self.r * self.j / (self.b * self.b);
-        Matrix2::new(d + o, d - o, d - o, d + o)
+        let [a, b, c, d] = self.mass_entries();
+        Matrix2::new(a, b, c, d)
     }
 
     /// Coriolis/centripetal matrix H(phi') of eq. (14), corrected (see module doc).
@@ -65,27 +64,37 @@ impl RobotParams {
         (self.r / 2.0 * (phi_dot[0] + phi_dot[1]), self.r / self.b * (phi_dot[0] - phi_dot[1]))
     }
 
-    /// Wheel speeds from body velocities, the inverse of eq. (5).
-    pub fn wheel_speeds(&self, v: f64, omega: f64) -> Vector2<f64> {
-        let half = self.b * omega / 2.0;
-        Vector2::new((v + half) / self.r, (v - half) / self.r)
-    }
-
     /// Kinetic energy T = 1/2 phi'^T M phi' (= 1/2 m v^2 + 1/2 J omega^2).
     pub fn kinetic_energy(&self, phi_dot: &Vector2<f64>) -> f64 {
         0.5 * phi_dot.dot(&(self.mass_matrix() * phi_dot))
     }
 }
 
+impl<T: Real> RobotParams<T> {
+    /// The entries of M, eq. (13), row by row.
+    fn mass_entries(&self) -> [T; 4] {
+        let d = self.m * self.r * self.r / 4.0;
+        let o = self.r * self.r * self.j / (self.b * self.b);
+        [d + o, d - o, d - o, d + o]
+    }
+
+    /// Wheel speeds from body velocities, the inverse of eq. (5).
+    pub fn wheel_speeds(&self, v: T, omega: T) -> [T; 2] {
+        let half = self.b * omega / 2.0;
+        [(v + half) / self.r, (v - half) / self.r]
+    }
+}
+
 /// The plant with its inverted inertia matrix precomputed.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Plant {
-    pub params: RobotParams,
-    m_inv: Matrix2<f64>,
-    /// eq. (5) as a matrix: (v, omega) = W phi'
-    wheels_to_body: Matrix2<f64>,
+pub struct Plant<T = f64> {
+    pub params: RobotParams<T>,
+    /// M^-1, row by row
+    m_inv: [T; 4],
+    /// eq. (5) as a matrix, row by row: (v, omega) = W phi'
+    wheels_to_body: [T; 4],
     /// m c r^3 / b^2, the coefficient of H
-    coriolis: f64,
+    coriolis: T,
 }
 
 /// The plant alone: `[x, y, theta, phi1', phi2']`.
@@ -113,24 +122,21 @@ impl Plant {
         if !(r / b).is_finite() {
             return overflow("r / b of eq. (5)", &[(WheelRadius, r), (WheelBase, b)]);
         }
-        let coriolis = m * c * r * r * r / (b * b);
-        if !coriolis.is_finite() {
+        let plant = Plant::unchecked(params);
+        if !plant.coriolis.is_finite() {
             let among = [(Mass, m), (CentreOfMassOffset, c), (WheelRadius, r), (WheelBase, b)];
             return overflow("m c r^3 / b^2, the coefficient of H in eq. (14)", &among);
         }
         let inertia = [(Mass, m), (Inertia, j), (WheelRadius, r), (WheelBase, b)];
-        let mass = params.mass_matrix();
-        if !mass.iter().all(|x| x.is_finite()) {
+        if !params.mass_entries().iter().all(|x| x.is_finite()) {
             return overflow("the inertia matrix M of eq. (13)", &inertia);
         }
-        // det M overflows (m r^2 / 4 beyond about 1e154) or vanishes: nalgebra then returns
-        // a NaN inverse or none
-        let m_inv = mass
-            .try_inverse()
-            .filter(|inv| inv.iter().all(|x| x.is_finite()))
-            .ok_or_else(|| Invalid::culprit(&inertia, Rule::SingularInertia))?;
-        let wheels_to_body = Matrix2::new(r / 2.0, r / 2.0, r / b, -r / b);
-        Ok(Self { params, m_inv, wheels_to_body, coriolis })
+        // det M overflows (m r^2 / 4 beyond about 1e154) or vanishes: the inverse is then
+        // not finite
+        if !plant.m_inv.iter().all(|x| x.is_finite()) {
+            return Err(Invalid::culprit(&inertia, Rule::SingularInertia));
+        }
+        Ok(plant)
     }
 
     /// The derivative of the plant alone under the torques `tau` (eq. 12 and the pose).
@@ -138,31 +144,42 @@ impl Plant {
         let r = self.rates(s[2].sin_cos(), [s[3], s[4]], tau);
         PlantState::from([r.x_dot, r.y_dot, r.theta_dot, r.phi_ddot[0], r.phi_ddot[1]])
     }
+}
+
+impl<T: Real> Plant<T> {
+    /// The plant of parameters [`Plant::new`] accepted (here, or as the values of these):
+    /// M^-1 by the cofactors over det M, as nalgebra inverts a 2 x 2 matrix.
+    pub fn unchecked(params: RobotParams<T>) -> Self {
+        let RobotParams { m, b, r, c, .. } = params;
+        let [m11, m12, m21, m22] = params.mass_entries();
+        let det = m11 * m22 - m21 * m12;
+        let m_inv = [m22 / det, -m12 / det, -m21 / det, m11 / det];
+        let wheels_to_body = [r / 2.0, r / 2.0, r / b, -r / b];
+        let coriolis = m * c * r * r * r / (b * b);
+        Plant { params, m_inv, wheels_to_body, coriolis }
+    }
 
     /// (v, omega) from the wheel speeds, eq. (5), with the constants precomputed.
     #[inline(always)]
-    pub fn body_velocity<T: Real>(&self, phi_dot: [T; 2]) -> (T, T) {
+    pub fn body_velocity(&self, phi_dot: [T; 2]) -> (T, T) {
         let w = &self.wheels_to_body;
-        (
-            phi_dot[0] * w[(0, 0)] + phi_dot[1] * w[(0, 1)],
-            phi_dot[0] * w[(1, 0)] + phi_dot[1] * w[(1, 1)],
-        )
+        (w[0] * phi_dot[0] + w[1] * phi_dot[1], w[2] * phi_dot[0] + w[3] * phi_dot[1])
     }
 
     /// `phi'' = M^-1 (tau - H phi')` (eq. 12) and the pose kinematics `x' = v cos theta`,
     /// `y' = v sin theta`, `theta' = omega`, given `(sin theta, cos theta)`.
     #[inline(always)]
-    pub fn rates<T: Real>(&self, (s, c): (T, T), phi_dot: [T; 2], tau: [T; 2]) -> PlantRates<T> {
+    pub fn rates(&self, (s, c): (T, T), phi_dot: [T; 2], tau: [T; 2]) -> PlantRates<T> {
         let (v, omega) = self.body_velocity(phi_dot);
         // H phi' with H = h [[0, 1], [-1, 0]] (module doc)
-        let h = (phi_dot[0] - phi_dot[1]) * self.coriolis;
+        let h = self.coriolis * (phi_dot[0] - phi_dot[1]);
         let (f0, f1) = (tau[0] - h * phi_dot[1], tau[1] - -h * phi_dot[0]);
         let m = &self.m_inv;
         PlantRates {
             x_dot: v * c,
             y_dot: v * s,
             theta_dot: omega,
-            phi_ddot: [f0 * m[(0, 0)] + f1 * m[(0, 1)], f0 * m[(1, 0)] + f1 * m[(1, 1)]],
+            phi_ddot: [m[0] * f0 + m[1] * f1, m[2] * f0 + m[3] * f1],
         }
     }
 }
@@ -236,7 +253,7 @@ mod tests {
             let s0 = PlantState::from([0.0, 0.0, 0.0, w0[0], w0[1]]);
             let s =
                 crate::integrator::rk4::integrate(rhs, s0, None, 0.0, 100.0, 1e-3).unwrap().state;
-            let e0 = p.kinetic_energy(&w0);
+            let e0 = p.kinetic_energy(&w0.into());
             let e1 = p.kinetic_energy(&Vector2::new(s[3], s[4]));
             let drift = ((e1 - e0) / e0).abs();
             assert!(drift <= 1e-9, "c = {c}: relative energy drift {drift:e}");
@@ -256,7 +273,8 @@ mod tests {
         let (v0, w0) = p.body_velocity(&phi_dot);
         assert!((v - v0).abs() < 1e-15 && (w - w0).abs() < 1e-15);
         let r = plant.rates((0.0, 1.0), phi_dot.into(), [0.0; 2]);
-        let expected = plant.m_inv * -(p.coriolis_matrix(&phi_dot) * phi_dot);
+        let expected =
+            Matrix2::from_row_slice(&plant.m_inv) * -(p.coriolis_matrix(&phi_dot) * phi_dot);
         assert!((Vector2::from(r.phi_ddot) - expected).norm() < 1e-12);
     }
 
@@ -264,7 +282,7 @@ mod tests {
     fn wheel_speeds_invert_eq5() {
         let p = robot(0.0);
         let w = p.wheel_speeds(1.0, 0.5);
-        let (v, omega) = p.body_velocity(&w);
+        let (v, omega) = p.body_velocity(&w.into());
         assert!((v - 1.0).abs() < 1e-15 && (omega - 0.5).abs() < 1e-15);
         assert!(w[0] > w[1], "turning left (omega > 0) needs the right wheel (1) faster");
     }

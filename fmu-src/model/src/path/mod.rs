@@ -17,9 +17,9 @@ pub use chain::{Chain, ChainError, Pose, Segment};
 
 /// A smooth planar reference path, parameterised by arc length s (s = 0 at the start point).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub enum Path {
+pub enum Path<T = f64> {
     /// Counter-clockwise circle centred at the origin; s = 0 at (radius, 0), heading +y.
-    Circle { radius: f64 },
+    Circle { radius: T },
     /// Straight line along the x axis, s = 0 at the origin, heading +x.
     #[default]
     Line,
@@ -172,50 +172,12 @@ impl Path {
         }
     }
 
-    /// Start point (x, y), heading, and the unit tangent (cos, sin of the heading, exact
-    /// rather than from a rounded angle) of the path at s = 0.
-    pub fn start(&self) -> (f64, f64, f64, (f64, f64)) {
-        match *self {
-            Path::Circle { radius } => (radius, 0.0, PI / 2.0, (0.0, 1.0)),
-            Path::Line => (0.0, 0.0, 0.0, (1.0, 0.0)),
-            Path::Chain(ref c) => {
-                let p = c.start();
-                (p.x, p.y, p.heading, c.start_tangent())
-            }
-        }
-    }
-
-    /// Curvature c_r at s = 0.
-    pub fn curvature_at_start(&self) -> f64 {
-        match *self {
-            Path::Circle { radius } => 1.0 / radius,
-            Path::Line => 0.0,
-            Path::Chain(ref c) => c.point(0.0).curvature,
-        }
-    }
-
-    /// The pose (x, y, theta) whose error posture at s = 0 is (e_y, e_theta).
-    pub fn pose_from_errors(&self, e_y: f64, e_theta: f64) -> (f64, f64, f64) {
-        let (x0, y0, heading, (c, s)) = self.start();
-        // left normal of the heading is (-sin, cos)
-        (x0 - e_y * s, y0 + e_y * c, heading + e_theta)
-    }
-
     /// Changes sign at each joint of a chain ([`Chain::joint_indicator`]); 1 on the circle
     /// and the line, which have none.
     pub fn joint_indicator(&self, s: f64) -> f64 {
         match self {
             Path::Chain(c) => c.joint_indicator(s),
             Path::Circle { .. } | Path::Line => 1.0,
-        }
-    }
-
-    /// Unit vector from the centre of curvature to the start point: the initial branch of
-    /// [`Path::project`]. (For the line, which has no centre, it is never read.)
-    pub fn start_branch(&self) -> (f64, f64) {
-        match *self {
-            Path::Circle { .. } => (1.0, 0.0),
-            Path::Line | Path::Chain(_) => (0.0, 1.0),
         }
     }
 
@@ -231,11 +193,62 @@ impl Path {
         }
     }
 
+    /// This path in scalars `T` (constants: no derivative). A chain's geometry stays f64:
+    /// no derivative flows through its sizes.
+    pub fn lift<T: Real>(&self) -> Path<T> {
+        match self {
+            Path::Circle { radius } => Path::Circle { radius: T::from(*radius) },
+            Path::Line => Path::Line,
+            Path::Chain(c) => Path::Chain(c.clone()),
+        }
+    }
+}
+
+impl<T: Real> Path<T> {
+    /// Start point (x, y), heading, and the unit tangent (cos, sin of the heading, exact
+    /// rather than from a rounded angle) of the path at s = 0.
+    pub fn start(&self) -> (T, T, T, (T, T)) {
+        let (zero, one) = (T::from(0.0), T::from(1.0));
+        match self {
+            Path::Circle { radius } => (*radius, zero, T::from(PI / 2.0), (zero, one)),
+            Path::Line => (zero, zero, zero, (one, zero)),
+            Path::Chain(c) => {
+                let (p, (tc, ts)) = (c.start(), c.start_tangent());
+                (p.x.into(), p.y.into(), p.heading.into(), (tc.into(), ts.into()))
+            }
+        }
+    }
+
+    /// Curvature c_r at s = 0.
+    pub fn curvature_at_start(&self) -> T {
+        match self {
+            Path::Circle { radius } => T::from(1.0) / *radius,
+            Path::Line => T::from(0.0),
+            Path::Chain(c) => c.point(0.0).curvature.into(),
+        }
+    }
+
+    /// The pose (x, y, theta) whose error posture at s = 0 is (e_y, e_theta).
+    pub fn pose_from_errors(&self, e_y: T, e_theta: T) -> (T, T, T) {
+        let (x0, y0, heading, (c, s)) = self.start();
+        // left normal of the heading is (-sin, cos)
+        (x0 - e_y * s, y0 + e_y * c, heading + e_theta)
+    }
+
+    /// Unit vector from the centre of curvature to the start point: the initial branch of
+    /// [`Path::project`]. (For the line, which has no centre, it is never read.)
+    pub fn start_branch(&self) -> (f64, f64) {
+        match *self {
+            Path::Circle { .. } => (1.0, 0.0),
+            Path::Line | Path::Chain(_) => (0.0, 1.0),
+        }
+    }
+
     /// Projects the pose on the path, eq. (17), on the branch `track` follows; a pose on
     /// the far side of the circle's centre from it, or where `1 - c_r e_y <= 0`, is refused.
     /// The heading comes with its sine and cosine, so no trigonometry is repeated here.
     #[inline(always)]
-    pub fn project<T: Real>(
+    pub fn project(
         &self,
         x: T,
         y: T,
@@ -256,22 +269,23 @@ impl Path {
     /// event indicator for an ODE solver, which may try states just past it). Only the side
     /// `clearance() > 0` is the physical projection.
     #[inline(always)]
-    pub fn project_continued<T: Real>(
+    pub fn project_continued(
         &self,
         x: T,
         y: T,
         heading: &Heading<T>,
         track: Track<T>,
     ) -> Projection<T> {
-        match *self {
+        match self {
             Path::Circle { radius } => {
+                let radius = *radius;
                 let rho = (x * x + y * y).sqrt();
-                let curvature = T::from(1.0 / radius);
+                let curvature = T::from(1.0) / radius;
                 // +1 on the branch's side of the centre, -1 past it (the side has no
                 // derivative: it changes only through the centre)
                 let (bx, by) = (track.branch.0.re(), track.branch.1.re());
                 let side = if x.re() * bx + y.re() * by > 0.0 { 1.0 } else { -1.0 };
-                let e_y = T::from(radius) - rho * side;
+                let e_y = radius - rho * side;
                 // the tangent at the radial direction (cp, sp) is t = (-sp, cp); the heading
                 // h in the path frame: cos e_theta = t . h, sin e_theta = t x h (unit vectors)
                 let inv_rho = T::from(side) / rho;
@@ -291,7 +305,7 @@ impl Path {
                 curvature_rate: T::from(0.0),
                 s: x,
             },
-            Path::Chain(ref c) => c.project(x, y, heading, track.s),
+            Path::Chain(c) => c.project(x, y, heading, track.s),
         }
     }
 }
