@@ -8,10 +8,11 @@
 //! The control law is the one of [`diffdrive_model::controller`].
 
 use crate::shared::ROBOT_INFO;
-use diffdrive_model::controller::{Control, Controller, Estimates, Gains, Measurement};
-use diffdrive_model::path::{Heading, Path, PathParameters, Track, LEAST_CLEARANCE};
+use diffdrive_model::controller::{Control, Controller, Coupling, Estimates, Gains, Measurement};
+use diffdrive_model::path::{Heading, Path, PathParameters, Projection, Track, LEAST_CLEARANCE};
 use crate::shared::PathCache;
-use diffdrive_model::{Invalid, Quantity, Rule};
+use diffdrive_model::{Dual, Invalid, Quantity, Real as Scalar, Rule};
+use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 
 /// Where the values live; `real("x")` and friends are their typed keys.
@@ -106,27 +107,60 @@ impl AdaptivePathController {
             return Err("the control law is no longer finite (overflow)".into());
         }
         self.control = c;
-        let out = v;
-        out[const { real("tau1") }] = c.tau1;
-        out[const { real("tau2") }] = c.tau2;
-        out[const { real("e_y") }] = projection.e_y;
-        out[const { real("e_theta") }] = projection.e_theta;
-        out[const { real("e_omega") }] = c.e_omega;
-        out[const { real("omega_d") }] = c.omega_d;
-        out[const { real("u1") }] = c.u1;
-        out[const { real("u2") }] = c.u2;
-        out[const { real("rho_hat") }] = est.rho_hat;
-        out[const { real("a_hat") }] = 1.0 / est.rho_hat;
-        out[const { real("beta_hat") }] = est.beta_hat;
-        out[const { real("mu_hat") }] = est.mu_hat;
-        // the continuous-time law (Model Exchange), eq. (33) and the extension's
-        out[const { real("der(rho_hat)") }] = c.rho_hat_dot;
-        out[const { real("der(beta_hat)") }] = c.beta_hat_dot;
-        out[const { real("der(mu_hat)") }] = c.mu_hat_dot;
-        out[const { real("clearance") }] = projection.clearance();
-        out[const { real("clearance_left") }] = projection.clearance() - LEAST_CLEARANCE;
+        each_output(&projection, &c, &est, |k, x| v[k] = x);
         Ok(())
     }
+
+    /// The controller in dual numbers: each parameter's value with its seed (the checks
+    /// are the f64 build's: the glue has updated first). A chain's geometry carries no
+    /// derivative (see [`crate::robot`]'s `dual_loop`).
+    fn dual_controller(&self, d: impl Fn(Real) -> Dual) -> (Controller<Dual>, Path<Dual>) {
+        let gains = Gains {
+            k1: d(const { real("k1") }),
+            k2: d(const { real("k2") }),
+            gamma_rho: d(const { real("gamma_rho") }),
+            k_v: d(const { real("k_v") }),
+        };
+        let (m, r) = (d(const { real("m") }), d(const { real("r") }));
+        let coupling = self.controller.coupling.map(|_| Coupling {
+            gamma_beta: d(const { real("gamma_beta") }),
+            gamma_mu: d(const { real("gamma_mu") }),
+            radius: r,
+        });
+        let path = match &self.path {
+            Path::Circle { .. } => Path::Circle { radius: d(const { real("path_radius") }) },
+            other => other.lift(),
+        };
+        (Controller { gains, mass_times_radius: m * r, coupling }, path)
+    }
+}
+
+/// Every value the control law computes, by key, in scalars `T`.
+#[inline(always)]
+fn each_output<T: Scalar>(
+    projection: &Projection<T>,
+    c: &Control<T>,
+    est: &Estimates<T>,
+    mut put: impl FnMut(Real, T),
+) {
+    put(const { real("tau1") }, c.tau1);
+    put(const { real("tau2") }, c.tau2);
+    put(const { real("e_y") }, projection.e_y);
+    put(const { real("e_theta") }, projection.e_theta);
+    put(const { real("e_omega") }, c.e_omega);
+    put(const { real("omega_d") }, c.omega_d);
+    put(const { real("u1") }, c.u1);
+    put(const { real("u2") }, c.u2);
+    put(const { real("rho_hat") }, est.rho_hat);
+    put(const { real("a_hat") }, T::from(1.0) / est.rho_hat);
+    put(const { real("beta_hat") }, est.beta_hat);
+    put(const { real("mu_hat") }, est.mu_hat);
+    // the continuous-time law (Model Exchange), eq. (33) and the extension's
+    put(const { real("der(rho_hat)") }, c.rho_hat_dot);
+    put(const { real("der(beta_hat)") }, c.beta_hat_dot);
+    put(const { real("der(mu_hat)") }, c.mu_hat_dot);
+    put(const { real("clearance") }, projection.clearance());
+    put(const { real("clearance_left") }, projection.clearance() - LEAST_CLEARANCE);
 }
 
 impl AdaptivePathController {
@@ -220,6 +254,46 @@ impl Model for AdaptivePathController {
 
     fn set_resources(&mut self, folder: Option<&std::path::Path>) {
         self.resources = folder.map(Into::into);
+    }
+
+    /// The control law (eq. 20, 22, 32, 33) in dual numbers at the measured inputs: in
+    /// Initialization Mode with the estimates from the seeded initial parameters, after it
+    /// at the estimates seeded by the states' directions. The tracked branch and arc length
+    /// (where a projection starts) carry no derivative.
+    fn directional(
+        &self,
+        v: &Store,
+        initial: bool,
+        seed: &[f64],
+        tangent: &mut [f64],
+    ) -> Result<(), String> {
+        let d = |k: Real| Dual::new(v[k], seed[k.vr()]);
+        let (controller, path) = self.dual_controller(d);
+        let est = if initial {
+            Estimates {
+                rho_hat: Dual::from(1.0) / d(const { real("a_hat_0") }),
+                beta_hat: d(const { real("beta_hat_0") }),
+                mu_hat: d(const { real("mu_hat_0") }),
+            }
+        } else {
+            let x = &self.internal;
+            let state = |k: usize, vr: Real| Dual::new(x[k], seed[vr.vr()]);
+            Estimates {
+                rho_hat: state(RHO_HAT, const { real("rho_hat") }),
+                beta_hat: state(BETA_HAT, const { real("beta_hat") }),
+                mu_hat: state(MU_HAT, const { real("mu_hat") }),
+            }
+        };
+        let t = self.track();
+        let track = Track { branch: (t.branch.0.into(), t.branch.1.into()), s: t.s.into() };
+        let heading = Heading::new(d(const { real("theta") }));
+        let (x, y) = (d(const { real("x") }), d(const { real("y") }));
+        let projection = path.project_continued(x, y, &heading, track);
+        let (v_meas, omega) = (d(const { real("v") }), d(const { real("omega") }));
+        let meas = Measurement { projection, v: v_meas, omega };
+        let c = controller.control(&meas, d(const { real("v_ref") }), &est);
+        each_output(&projection, &c, &est, |k, x| tangent[k.vr()] = x.du);
+        Ok(())
     }
 
     /// Model Exchange keeps the co-simulation rule: the side of the centre of curvature is

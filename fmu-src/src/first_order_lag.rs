@@ -3,6 +3,7 @@
 //! e^(-h/T)`. Nothing of the robot: its own author, units, documentation page and no icon.
 //! Built by build-fmu into `target/fmu/examples/`, never shipped.
 
+use diffdrive_model::{Dual, Real};
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
@@ -30,8 +31,13 @@ impl FirstOrderLag {
     fn store(&self, v: &mut Store) {
         let (t, k, u) = (v[const { real("T") }], v[const { real("K") }], v[const { real("u") }]);
         v[const { real("y") }] = self.y[0];
-        v[const { real("der(y)") }] = (k * u - self.y[0]) / t;
+        v[const { real("der(y)") }] = rate(t, k, u, self.y[0]);
     }
+}
+
+/// `y' = (K u - y) / T`, in f64 or in dual numbers.
+fn rate<T: Real>(t: T, k: T, u: T, y: T) -> T {
+    (k * u - y) / t
 }
 
 impl Model for FirstOrderLag {
@@ -65,6 +71,22 @@ impl Model for FirstOrderLag {
             self.y[0] = v[const { real("y_0") }];
         }
         self.store(v);
+        Ok(())
+    }
+
+    /// y and y' in dual numbers: in Initialization Mode y = y_0, after it the state.
+    fn directional(
+        &self,
+        v: &Store,
+        initial: bool,
+        seed: &[f64],
+        tangent: &mut [f64],
+    ) -> Result<(), String> {
+        let d = |k: fmi_glue::values::Real| Dual::new(v[k], seed[k.vr()]);
+        let y = if initial { d(const { real("y_0") }) } else { d(const { real("y") }) };
+        let der = rate(d(const { real("T") }), d(const { real("K") }), d(const { real("u") }), y);
+        tangent[const { real("y") }.vr()] = y.du;
+        tangent[const { real("der(y)") }.vr()] = der.du;
         Ok(())
     }
 

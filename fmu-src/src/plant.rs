@@ -5,6 +5,7 @@ use crate::shared::{check_internal_step, check_substeps, integrator, StateAndSte
 use crate::shared::ROBOT_INFO;
 use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
 use diffdrive_model::integrator;
+use diffdrive_model::{Dual, Real as Scalar};
 use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 
@@ -51,14 +52,21 @@ impl DiffDrivePlant {
     /// Writes the state, its derivative `rate` and the body velocity into the value array.
     fn store(&self, out: &mut Store, rate: &PlantState) {
         let s = self.kept.as_slice();
-        let (v, omega) = self.plant.body_velocity([s[3], s[4]]);
-        for k in 0..STATE.len() {
-            out[STATE[k]] = s[k];
-            out[RATE[k]] = rate[k];
-        }
-        out[const { real("v") }] = v;
-        out[const { real("omega") }] = omega;
+        each_value(&self.plant, s, rate.as_slice(), |k, x| out[k] = x);
     }
+}
+
+/// Every value the plant computes, by key, in scalars `T`: the state, its rate and the
+/// body velocity (eq. 5).
+#[inline(always)]
+fn each_value<T: Scalar>(plant: &Plant<T>, s: &[T], rate: &[T], mut put: impl FnMut(Real, T)) {
+    let (v, omega) = plant.body_velocity([s[3], s[4]]);
+    for k in 0..STATE.len() {
+        put(STATE[k], s[k]);
+        put(RATE[k], rate[k]);
+    }
+    put(const { real("v") }, v);
+    put(const { real("omega") }, omega);
 }
 
 impl Model for DiffDrivePlant {
@@ -132,6 +140,40 @@ impl Model for DiffDrivePlant {
 
     fn set_continuous_state(&mut self, x: &[f64]) -> Result<(), String> {
         self.kept.restore(x, "plant")
+    }
+
+    /// The plant (eq. 5, 12) in dual numbers: in Initialization Mode from the seeded
+    /// parameters and torques through the initial state, after it at the state seeded by
+    /// the states' directions.
+    fn directional(
+        &self,
+        v: &Store,
+        initial: bool,
+        seed: &[f64],
+        tangent: &mut [f64],
+    ) -> Result<(), String> {
+        let d = |k: Real| Dual::new(v[k], seed[k.vr()]);
+        let params = RobotParams {
+            m: d(const { real("m") }),
+            j: d(const { real("J") }),
+            b: d(const { real("b") }),
+            r: d(const { real("r") }),
+            c: d(const { real("c") }),
+        };
+        let plant = Plant::unchecked(params);
+        let s: [Dual; 5] = if initial {
+            let phi = params.wheel_speeds(d(const { real("v_0") }), d(const { real("omega_0") }));
+            let (x, y) = (d(const { real("x_0") }), d(const { real("y_0") }));
+            [x, y, d(const { real("theta_0") }), phi[0], phi[1]]
+        } else {
+            let s = self.kept.as_slice();
+            std::array::from_fn(|k| Dual::new(s[k], seed[STATE[k].vr()]))
+        };
+        let tau = [d(const { real("tau1") }), d(const { real("tau2") })];
+        let r = plant.rates(s[2].sin_cos(), [s[3], s[4]], tau);
+        let rate = [r.x_dot, r.y_dot, r.theta_dot, r.phi_ddot[0], r.phi_ddot[1]];
+        each_value(&plant, &s, &rate, |k, x| tangent[k.vr()] = x.du);
+        Ok(())
     }
 }
 

@@ -5,10 +5,10 @@
 use crate::shared::{check_internal_step, check_substeps, integrator, PathCache, StateAndStep};
 use crate::shared::ROBOT_INFO;
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
-use diffdrive_model::controller::{Controller, Gains};
+use diffdrive_model::controller::{Controller, Coupling, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
-use diffdrive_model::path::{PathParameters, LEAST_CLEARANCE};
-use diffdrive_model::{Invalid, Quantity, Rule};
+use diffdrive_model::path::{Path, PathParameters, LEAST_CLEARANCE};
+use diffdrive_model::{Dual, Invalid, Quantity, Real as Scalar, Rule};
 use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 
@@ -111,43 +111,87 @@ impl Robot {
         Ok(ClosedLoop { plant, path, controller })
     }
 
-    fn initial_errors(v: &Store) -> InitialErrors {
+    /// The initial errors, each value paired by `scalar` (f64 itself, or a dual number
+    /// with its seed).
+    fn initial_errors<T: Scalar>(scalar: impl Fn(Real) -> T) -> InitialErrors<T> {
         InitialErrors {
-            e_y: v[const { real("e_y_0") }],
-            e_theta: v[const { real("e_theta_0") }],
-            e_omega: v[const { real("e_omega_0") }],
-            v: v[const { real("v_ref") }],
-            a_hat: v[const { real("a_hat_0") }],
-            beta_hat: v[const { real("beta_hat_0") }],
-            mu_hat: v[const { real("mu_hat_0") }],
+            e_y: scalar(const { real("e_y_0") }),
+            e_theta: scalar(const { real("e_theta_0") }),
+            e_omega: scalar(const { real("e_omega_0") }),
+            v: scalar(const { real("v_ref") }),
+            a_hat: scalar(const { real("a_hat_0") }),
+            beta_hat: scalar(const { real("beta_hat_0") }),
+            mu_hat: scalar(const { real("mu_hat_0") }),
         }
     }
 
     /// Writes the outputs, the state (x, y, theta, rho_hat and s among them), its derivative
     /// and the event indicator into their slots of the value array.
     fn store(&self, v: &mut Store, o: &Outputs, rate: &LoopState) {
-        let c = &o.control;
         let state = self.kept.as_slice();
-        for k in 0..STATE.len() {
-            v[STATE[k]] = state[k];
-            v[RATE[k]] = rate[k];
-        }
-        v[const { real("clearance") }] = o.clearance;
-        v[const { real("clearance_left") }] = o.clearance - LEAST_CLEARANCE;
-        v[const { real("v") }] = o.v;
-        v[const { real("omega") }] = o.omega;
-        v[const { real("e_y") }] = o.e_y;
-        v[const { real("e_theta") }] = o.e_theta;
-        v[const { real("e_omega") }] = c.e_omega;
-        v[const { real("omega_d") }] = c.omega_d;
-        v[const { real("u1") }] = c.u1;
-        v[const { real("u2") }] = c.u2;
-        v[const { real("tau1") }] = c.tau1;
-        v[const { real("tau2") }] = c.tau2;
-        v[const { real("a_hat") }] = 1.0 / o.rho_hat;
-        v[const { real("omega_r") }] = c.omega_r;
+        each_value(state, o, rate.as_slice(), |k, x| v[k] = x);
         v[const { real("joint_switch") }] = self.closed_loop.path.joint_indicator(o.s);
     }
+
+    /// The closed loop in dual numbers: each parameter's value with its seed (the checks
+    /// are the f64 build's: the glue has updated first). A chain's geometry carries no
+    /// derivative: every built-in chain starts with a straight, so nothing at the start
+    /// depends on its sizes, which are fixed parameters, knowns in Initialization Mode
+    /// only.
+    fn dual_loop(&self, d: impl Fn(Real) -> Dual) -> ClosedLoop<Dual> {
+        let r = d(const { real("r") });
+        let params = RobotParams {
+            m: d(const { real("m") }),
+            j: d(const { real("J") }),
+            b: d(const { real("b") }),
+            r,
+            c: d(const { real("c") }),
+        };
+        let gains = Gains {
+            k1: d(const { real("k1") }),
+            k2: d(const { real("k2") }),
+            gamma_rho: d(const { real("gamma_rho") }),
+            k_v: d(const { real("k_v") }),
+        };
+        let coupling = self.closed_loop.controller.coupling.map(|_| Coupling {
+            gamma_beta: d(const { real("gamma_beta") }),
+            gamma_mu: d(const { real("gamma_mu") }),
+            radius: r,
+        });
+        let m_nom = d(const { real("m_nom") });
+        let m_nom = if m_nom.re == 0.0 { params.m } else { m_nom };
+        let path = match &self.closed_loop.path {
+            Path::Circle { .. } => Path::Circle { radius: d(const { real("path_radius") }) },
+            other => other.lift(),
+        };
+        let controller = Controller { gains, mass_times_radius: m_nom * r, coupling };
+        ClosedLoop { plant: Plant::unchecked(params), path, controller }
+    }
+}
+
+/// Every value the closed loop computes, by key, in scalars `T`: the state, its rate and
+/// the outputs (not the joint indicator, an event indicator of the path alone).
+#[inline(always)]
+fn each_value<T: Scalar>(state: &[T], o: &Outputs<T>, rate: &[T], mut put: impl FnMut(Real, T)) {
+    let c = &o.control;
+    for k in 0..STATE.len() {
+        put(STATE[k], state[k]);
+        put(RATE[k], rate[k]);
+    }
+    put(const { real("clearance") }, o.clearance);
+    put(const { real("clearance_left") }, o.clearance - LEAST_CLEARANCE);
+    put(const { real("v") }, o.v);
+    put(const { real("omega") }, o.omega);
+    put(const { real("e_y") }, o.e_y);
+    put(const { real("e_theta") }, o.e_theta);
+    put(const { real("e_omega") }, c.e_omega);
+    put(const { real("omega_d") }, c.omega_d);
+    put(const { real("u1") }, c.u1);
+    put(const { real("u2") }, c.u2);
+    put(const { real("tau1") }, c.tau1);
+    put(const { real("tau2") }, c.tau2);
+    put(const { real("a_hat") }, T::from(1.0) / o.rho_hat);
+    put(const { real("omega_r") }, c.omega_r);
 }
 
 impl Model for Robot {
@@ -173,7 +217,7 @@ impl Model for Robot {
         if phase == Phase::Start {
             let start = self
                 .closed_loop
-                .initial_state(&Self::initial_errors(v))
+                .initial_state(&Self::initial_errors(|k| v[k]))
                 .map_err(catalogue::named)?;
             self.kept.keep(&start, 0.0);
         }
@@ -233,6 +277,30 @@ impl Model for Robot {
 
     fn set_resources(&mut self, folder: Option<&std::path::Path>) {
         self.resources = folder.map(Into::into);
+    }
+
+    /// The closed loop in dual numbers (eq. 12-33 as evaluated by [`Model::update`]): in
+    /// Initialization Mode from the seeded parameters and inputs through the initial state,
+    /// after it at the state seeded by the states' directions.
+    fn directional(
+        &self,
+        v: &Store,
+        initial: bool,
+        seed: &[f64],
+        tangent: &mut [f64],
+    ) -> Result<(), String> {
+        let d = |k: Real| Dual::new(v[k], seed[k.vr()]);
+        let cl = self.dual_loop(d);
+        let state = if initial {
+            cl.initial_state_in(&Self::initial_errors(d)).map_err(catalogue::named)?
+        } else {
+            let s: LoopState = self.kept.state();
+            std::array::from_fn(|k| Dual::new(s[k], seed[STATE[k].vr()]))
+        };
+        let v_ref = d(const { real("v_ref") });
+        let (rate, out) = cl.evaluate_in(&state, v_ref, true).map_err(|e| e.to_string())?;
+        each_value(&state, &out, &rate, |k, x| tangent[k.vr()] = x.du);
+        Ok(())
     }
 }
 

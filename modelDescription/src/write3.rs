@@ -10,7 +10,7 @@ use std::io;
 use crate::write::{
     empty, flags, interface_attributes, real, type_attributes, variable_attributes,
 };
-use crate::{Fmi, ModelDescription, ScalarVariable, Type, Unit};
+use crate::{Causality, Fmi, ModelDescription, ScalarVariable, Type, Unit};
 
 /// The value reference of the independent variable `time` (section 2.4.7.4): the first
 /// after the model's.
@@ -75,7 +75,18 @@ fn references(
 ) -> io::Result<()> {
     for &vr in refs {
         let mut attributes = vec![("valueReference", vr.to_string())];
-        if let Some(deps) = initial.and_then(|initial| md.dependencies.of(vr, initial)) {
+        if let Some((deps, initial)) =
+            initial.and_then(|initial| md.dependencies.of(vr, initial).map(|d| (d, initial)))
+        {
+            // after Initialization Mode a fixed parameter is no known: it cannot change
+            // (FMI 3.0.2 section 2.2.11, "which can be changed by the importer")
+            let listed = |d: &&crate::Dependency| {
+                let v = &md.variables[d.known as usize];
+                initial
+                    || !(v.causality == Causality::Parameter
+                        && v.variability == crate::Variability::Fixed)
+            };
+            let deps: Vec<_> = deps.iter().filter(listed).collect();
             let known = deps.iter().map(|d| d.known.to_string()).collect::<Vec<_>>();
             attributes.push(("dependencies", known.join(" ")));
             if !deps.is_empty() {
@@ -117,7 +128,7 @@ fn write_all(w: &mut Writer<Vec<u8>>, md: &ModelDescription) -> io::Result<()> {
                     ("canGetAndSetFMUState", get_set),
                     ("canSerializeFMUState", serialize),
                     ("providesDirectionalDerivatives", directional),
-                    ("providesAdjointDerivatives", false),
+                    ("providesAdjointDerivatives", directional),
                     ("providesPerElementDependencies", false),
                 ]
             };

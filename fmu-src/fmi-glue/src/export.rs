@@ -240,18 +240,15 @@ macro_rules! export_fmi2 {
             $(#[$export])?
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: Component,
-                _u: *const u32,
-                _nu: usize,
-                _k: *const u32,
-                _nk: usize,
-                _dk: *const f64,
-                _du: *mut f64,
+                u: *const u32,
+                nu: usize,
+                k: *const u32,
+                nk: usize,
+                dk: *const f64,
+                du: *mut f64,
             ) -> c_int {
-                common::unsupported::<M>(
-                    c,
-                    Func::GetDirectionalDerivative,
-                    "providesDirectionalDerivative is false",
-                )
+                // SAFETY: the arrays hold nUnknown and nKnown elements (the function's contract)
+                unsafe { common::partial_derivative::<M>(c, false, (u, nu), (k, nk), (dk, nk), (du, nu)) }
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(

@@ -377,19 +377,19 @@ macro_rules! export_fmi3 {
                 "providesPerElementDependencies is false (this FMU has no array variables)";
             $(#[$export])?
             pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-                c: Component, _u: Vr, _nu: usize, _k: Vr, _nk: usize, _s: *const f64,
-                _ns: usize, _d: *mut f64, _nd: usize,
+                c: Component, u: Vr, nu: usize, k: Vr, nk: usize, s: *const f64,
+                ns: usize, d: *mut f64, nd: usize,
             ) -> fmi3Status {
-                let why = "providesDirectionalDerivatives is false";
-                common::unsupported::<M>(c, Func::GetDirectionalDerivative, why)
+                // SAFETY: each array holds its count of elements (the function's contract)
+                unsafe { common::partial_derivative::<M>(c, false, (u, nu), (k, nk), (s, ns), (d, nd)) }
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-                c: Component, _u: Vr, _nu: usize, _k: Vr, _nk: usize, _s: *const f64,
-                _ns: usize, _d: *mut f64, _nd: usize,
+                c: Component, u: Vr, nu: usize, k: Vr, nk: usize, s: *const f64,
+                ns: usize, d: *mut f64, nd: usize,
             ) -> fmi3Status {
-                let why = "providesAdjointDerivatives is false";
-                common::unsupported::<M>(c, Func::GetAdjointDerivative, why)
+                // SAFETY: each array holds its count of elements (the function's contract)
+                unsafe { common::partial_derivative::<M>(c, true, (u, nu), (k, nk), (s, ns), (d, nd)) }
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi3EnterConfigurationMode(c: Component) -> fmi3Status {

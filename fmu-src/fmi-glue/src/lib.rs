@@ -191,6 +191,23 @@ pub trait Model: Default + Clone + 'static {
         let _ = folder;
     }
 
+    /// Exact partial derivatives along one direction of the knowns (FMI 2.0.5 section
+    /// 2.1.9, FMI 3.0.2 section 2.2.11): `seed` and `tangent` are Real slots by value
+    /// reference; `seed` holds the direction (0 elsewhere), and the model writes into
+    /// `tangent` (zeroed) the derivative along it of every Real it computes (outputs,
+    /// derivatives, states), from the same equations as [`Model::update`], not by
+    /// differences. `initial` (Initialization Mode): the knowns are the inputs and
+    /// parameters, and the initial state follows from them; otherwise the knowns are the
+    /// continuous states, the inputs and the tunable parameters, the rest held. The glue
+    /// has checked the call; an error names what the model cannot differentiate.
+    fn directional(
+        &self,
+        values: &Self::Values,
+        initial: bool,
+        seed: &[f64],
+        tangent: &mut [f64],
+    ) -> Result<(), String>;
+
     /// Model Exchange: the importer accepted the current state (a completed integrator
     /// step, or an event that does not end the run); a model with memory beyond its state
     /// vector updates it here. The glue then calls [`Model::update`] before the next read.
@@ -218,7 +235,7 @@ pub const CAPABILITIES: CoSimulationCapabilities = CoSimulationCapabilities {
     can_not_use_memory_management_functions: true,
     can_get_and_set_fmu_state: true,
     can_serialize_fmu_state: true,
-    provides_directional_derivative: false,
+    provides_directional_derivative: true,
 };
 
 /// The `<ModelExchange>` flags of a model (section 3.3.1): those it shares with its

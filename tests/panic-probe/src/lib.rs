@@ -29,6 +29,17 @@ impl Model for PanicProbe {
         panic!("deliberate panic inside fmi2DoStep")
     }
 
+    /// x is never computed: it depends on nothing, its tangent stays 0.
+    fn directional(
+        &self,
+        _: &Self::Values,
+        _: bool,
+        _: &[f64],
+        _: &mut [f64],
+    ) -> Result<(), String> {
+        Ok(())
+    }
+
     fn continuous_state(&self) -> &[f64] {
         &[]
     }

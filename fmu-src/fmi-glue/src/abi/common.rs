@@ -140,3 +140,35 @@ pub unsafe fn get_vector<M: Model>(
     // SAFETY: the instance is not freed during the call (the function's contract)
     unsafe { call::<M>(c, func, f) }
 }
+
+/// fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative and (`adjoint`)
+/// fmi3GetAdjointDerivative: the arrays as slices, refused when NULL with a length > 0.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn partial_derivative<M: Model>(
+    c: Component,
+    adjoint: bool,
+    (unknowns, n_unknowns): (*const u32, usize),
+    (knowns, n_knowns): (*const u32, usize),
+    (seed, n_seed): (*const f64, usize),
+    (sensitivity, n_sensitivity): (*mut f64, usize),
+) -> c_int {
+    let func = if adjoint { Func::GetAdjointDerivative } else { Func::GetDirectionalDerivative };
+    let f = |inst: &mut Instance<M>| {
+        inst.require(func)?;
+        // SAFETY: each array holds its count of elements, or is NULL (the function's contract)
+        let unknowns = unsafe { array(unknowns, n_unknowns, "unknowns") }?;
+        // SAFETY: as above
+        let knowns = unsafe { array(knowns, n_knowns, "knowns") }?;
+        // SAFETY: as above
+        let seed = unsafe { array(seed, n_seed, "seed") }?;
+        // SAFETY: as above, and the sensitivity array is ours to write
+        let out = unsafe { array_mut(sensitivity, n_sensitivity, "sensitivity") }?;
+        if adjoint {
+            inst.adjoint_derivative(unknowns, knowns, seed, out)
+        } else {
+            inst.directional_derivative(unknowns, knowns, seed, out)
+        }
+    };
+    // SAFETY: the instance is not freed during the call (the function's contract)
+    unsafe { call::<M>(c, func, f) }
+}

@@ -12,9 +12,11 @@
 //! - `get_set.rs`: Get and Set of every type;
 //! - `co_simulation.rs`: the step and its status;
 //! - `model_exchange.rs`: events, time, continuous states, derivatives, indicators;
+//! - `derivatives.rs`: directional and adjoint derivatives;
 //! - `fmu_states.rs`: get, set, free and (de)serialize FMU states.
 
 mod co_simulation;
+mod derivatives;
 mod fmu_states;
 mod get_set;
 mod lifecycle;
@@ -142,6 +144,8 @@ pub struct Instance<M: Model> {
     indicators: Box<[u32]>,
     /// those of them that end the run where they reach 0 (the others mark joints)
     edges: Box<[u32]>,
+    /// what each variable may be in a partial derivative (`derivatives::role`)
+    roles: Box<[u8]>,
     /// the FMU states handed out and not yet freed: dropped with the instance
     states: StateStore<M>,
     /// the resources folder the importer named ([`Model::set_resources`])
@@ -230,6 +234,15 @@ impl<M: Model> Instance<M> {
             state_vrs: states.iter().map(|(x, _)| *x).collect(),
             indicators: event_indicators(M::VARIABLES).into_boxed_slice(),
             edges: crate::variables::domain_edges(M::VARIABLES).into_boxed_slice(),
+            roles: derivatives::roles(
+                M::VARIABLES,
+                &crate::bare_description::<M>()
+                    .initial_unknown_indices()
+                    .iter()
+                    .map(|i| i - 1)
+                    .collect::<Vec<_>>(),
+                &states.iter().map(|(x, _)| *x).collect::<Vec<_>>(),
+            ),
             states: StateStore::default(),
             resources: None,
             returned_strings: Vec::new(),

@@ -117,6 +117,29 @@ impl Model for Dahlquist {
         Ok(())
     }
 
+    /// By hand (the glue's tests have no dual numbers): dx = dx0 at the start, else the
+    /// state's seed; d(x') = -(dk x + k dx), 0 while held.
+    fn directional(
+        &self,
+        v: &Store,
+        initial: bool,
+        seed: &[f64],
+        tangent: &mut [f64],
+    ) -> Result<(), String> {
+        let at = |k: crate::values::Real| seed[k.vr()];
+        let x = if initial { v[const { real("x0") }] } else { self.x[0] };
+        let dx = if initial { at(const { real("x0") }) } else { at(const { real("x") }) };
+        let (k, dk) = match v[const { boolean("held") }] {
+            true => (0.0, 0.0),
+            false => (v[const { real("k") }], at(const { real("k") })),
+        };
+        tangent[const { real("x") }.vr()] = dx;
+        tangent[const { real("der(x)") }.vr()] = -(dk * x + k * dx);
+        tangent[const { real("above_end") }.vr()] = dx - at(const { real("x_end") });
+        tangent[const { real("past_half") }.vr()] = 0.5 * at(const { real("x0") }) - dx;
+        Ok(())
+    }
+
     fn continuous_state(&self) -> &[f64] {
         &self.x
     }

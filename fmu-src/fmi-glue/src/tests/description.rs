@@ -29,6 +29,15 @@ fn a_model_without_states_offers_co_simulation_only() {
         fn step(&mut self, _: &mut Self::Values, _: f64, _: f64) -> Result<(), StepFailure> {
             Ok(())
         }
+        fn directional(
+            &self,
+            _: &Self::Values,
+            _: bool,
+            _: &[f64],
+            _: &mut [f64],
+        ) -> Result<(), String> {
+            Ok(())
+        }
         fn continuous_state(&self) -> &[f64] {
             &[]
         }

@@ -4,6 +4,7 @@
 mod calling_sequence;
 mod co_simulation;
 mod dahlquist;
+mod derivatives;
 mod description;
 mod fmi3;
 mod fmu_states;
