@@ -101,6 +101,52 @@ def case_unknown_and_wrongly_typed_value_references(lib):
     s.free()
 
 
+def case_directional_derivatives_are_exact_and_bad_calls_change_nothing(lib):
+    """fmi2GetDirectionalDerivative (section 2.1.9). In Initialization Mode the start pose on
+    the circle is x = R - e_y(0), y = 0: dx/dR = 1, dx/de_y(0) = -1, dy/de_y(0) = 0. After it,
+    der(theta) = omega = r (phi1' - phi2') / b and v = r (phi1' + phi2') / 2 (eq. 5): their
+    derivatives on phi1_dot are r / b and r / 2, as f64 computes them. Bad calls are fmi2Error
+    with the reason, write nothing, and the instance goes on."""
+    d = lib.dll
+    v = lib.vr
+    s = Instance(lib)
+    out = (C.c_double * 2)(5.0, 5.0)
+    assert s.f("fmi2GetDirectionalDerivative", vrs(v["x"]), 1, vrs(v["e_y_0"]), 1,
+               reals(1.0), out) == ERROR
+    assert "not allowed in state" in lib.text()
+    assert s.f("fmi2SetupExperiment", 0, 0.0, 0.0, 1, 20.0) == OK
+    assert s.f("fmi2EnterInitializationMode") == OK
+    for known, want in (("path_radius", [1.0, 0.0]), ("e_y_0", [-1.0, 0.0])):
+        assert s.f("fmi2GetDirectionalDerivative", vrs(v["x"], v["y"]), 2, vrs(v[known]), 1,
+                   reals(1.0), out) == OK, lib.text()
+        assert list(out) == want, (known, list(out))
+    assert s.f("fmi2ExitInitializationMode") == OK
+    assert s.step(0.0, 0.01) == OK
+    assert s.f("fmi2GetDirectionalDerivative", vrs(v["der(theta)"], v["v"]), 2,
+               vrs(v["phi1_dot"]), 1, reals(1.0), out) == OK, lib.text()
+    assert list(out) == [0.1 / 0.5, 0.1 / 2], list(out)
+    one = vrs(v["der(theta)"])
+    for args, fragment in (
+        ((None, 1, vrs(v["phi1_dot"]), 1, reals(1.0)), "unknowns is NULL"),
+        ((one, 1, None, 1, reals(1.0)), "knowns is NULL"),
+        ((one, 1, vrs(v["phi1_dot"]), 1, None), "seed is NULL"),
+        ((one, 1, vrs(2**32 - 1), 1, reals(1.0)), "unknown value reference 4294967295"),
+        ((one, 1, vrs(v["m"]), 1, reals(1.0)), "m (value reference"),
+        ((one, 1, vrs(v["path_type"]), 1, reals(1.0)), "is Integer, not Real"),
+        ((vrs(v["k1"]), 1, vrs(v["x"]), 1, reals(1.0)), "neither an output nor a state"),
+    ):
+        mark = (C.c_double * 1)(5.0)
+        assert s.f("fmi2GetDirectionalDerivative", *args, mark) == ERROR, fragment
+        assert fragment in lib.messages[-1][4], (fragment, lib.messages[-1])
+        assert mark[0] == 5.0, "a refusal writes nothing"
+    assert s.f("fmi2GetDirectionalDerivative", one, 1, vrs(v["x"]), 1, reals(1.0), None) \
+        == ERROR
+    assert "sensitivity is NULL" in lib.text()
+    assert s.step(0.01, 0.01) == OK, "the instance goes on"
+    assert d.fmi2GetDirectionalDerivative(s.c, None, 0, None, 0, None, None) == OK
+    s.free()
+
+
 def case_non_finite_inputs_and_parameters_are_refused(lib):
     s = Instance(lib)
     for bad in (math.nan, math.inf, -math.inf):

@@ -3,7 +3,8 @@ Through fmpy's Model Exchange interface, each state and input is perturbed at op
 of several parameter sets, and before initialization each parameter and input: the unknowns
 that move are exactly the declared ones, never fewer (a master would miss a dependency) and
 never more (a master would see an algebraic loop the physics does not have). A declared
-constant or fixed factor is checked to be one. FMI 3.0 declares the same, plus parameters."""
+constant or fixed factor is checked to be one. FMI 3.0 declares the same, plus the tunable
+parameters."""
 import shutil
 import tempfile
 from ctypes import POINTER, c_double
@@ -229,10 +230,15 @@ def test_each_parameter_and_input_moves_exactly_the_declared_initial_unknowns(fm
     assert not wrong, f"(moved but not declared, declared but never moved): {wrong}"
 
 
-def test_fmi3_declares_the_fmi2_dependencies_and_its_parameters(fmu):
+def test_fmi3_declares_the_fmi2_dependencies_and_its_tunable_parameters(fmu):
+    """After initialization FMI 3.0 lists the tunable parameters among the knowns (they may
+    change at events and communication points), not the fixed ones (section 2.2.11: knowns
+    "can be changed by the importer in the current state"), as the Reference FMUs do."""
     name, _, md2 = fmu
     md3 = read_model_description(FMUS / "fmi3" / f"{name}.fmu")
     parameters = {v.name for v in md3.modelVariables if v.causality == "parameter"}
+    tunable = {v.name for v in md3.modelVariables
+               if v.causality == "parameter" and v.variability == "tunable"}
     for unknowns2, unknowns3 in ((md2.outputs, md3.outputs),
                                  (md2.derivatives, md3.derivatives),
                                  (md2.initialUnknowns, md3.initialUnknowns)):
@@ -242,4 +248,6 @@ def test_fmi3_declares_the_fmi2_dependencies_and_its_parameters(fmu):
             assert got == want
         else:
             assert {u: deps - parameters for u, deps in got.items()} == want
-    assert any(declared(md3.outputs)[u] & parameters for u in declared(md3.outputs))
+            assert all(deps & parameters <= tunable for deps in got.values()), got
+    running = {**declared(md3.outputs), **declared(md3.derivatives)}
+    assert not tunable or any(deps & tunable for deps in running.values())

@@ -61,7 +61,7 @@ def test_capability_flags_are_only_the_implemented_ones(model_description):
     assert cs.canHandleVariableCommunicationStepSize
     assert cs.canGetAndSetFMUstate
     assert cs.canSerializeFMUstate
-    assert not cs.providesDirectionalDerivative
+    assert cs.providesDirectionalDerivative, "exact, from dual numbers (test_directional_derivatives.py)"
     assert not cs.canInterpolateInputs
     assert not cs.canBeInstantiatedOnlyOncePerProcess
 

@@ -329,9 +329,7 @@ def case_logging_off_calls_no_logger_and_categories_filter(lib):
 
 
 def case_unsupported_functions_say_why(lib):
-    for name, fragment in (("fmi3GetDirectionalDerivative", "providesDirectionalDerivatives"),
-                           ("fmi3GetAdjointDerivative", "providesAdjointDerivatives"),
-                           ("fmi3GetOutputDerivatives", "maxOutputDerivativeOrder is 0"),
+    for name, fragment in (("fmi3GetOutputDerivatives", "maxOutputDerivativeOrder is 0"),
                            ("fmi3EnterConfigurationMode", "no structural parameters"),
                            ("fmi3GetNumberOfVariableDependencies", "PerElementDependencies")):
         t = Instance3(lib)
@@ -339,6 +337,73 @@ def case_unsupported_functions_say_why(lib):
         args = [_zero(a) for a in SIGNATURES3[name][1][1:]]
         expect_error(lib, getattr(lib.dll, name)(t.c, *args), "not supported", fragment)
         t.free()
+
+
+def _derivative(s, name, unknowns, knowns, seed, n_out=None):
+    """fmi3GetDirectionalDerivative or fmi3GetAdjointDerivative: (status, sensitivity)."""
+    n_out = (len(unknowns) if name.endswith("Directional") else len(knowns)) \
+        if n_out is None else n_out
+    out = doubles(*([7.0] * n_out))
+    status = s.f(f"fmi3Get{name}Derivative", vrs(*unknowns), len(unknowns), vrs(*knowns),
+                 len(knowns), doubles(*seed), len(seed), out, n_out)
+    return status, list(out)
+
+
+def case_partial_derivatives_are_checked_and_the_adjoint_is_the_transpose(lib):
+    """fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative (FMI 3.0.2 section 2.2.11)
+    in Model Exchange after initialization: the adjoint of a seed w is J^T w, so
+    w . (J v) = (J^T w) . v to rounding for random v and w; time is a known nothing depends
+    on; the lengths, NULL arrays, value references and the state are checked, each refusal
+    fmi3Error with the reason, and fmi3Reset recovers."""
+    import random
+    rng = random.Random(26)
+    unknowns = [u.variable.valueReference for u in lib.md.derivatives + lib.md.outputs]
+    knowns = [u.variable.derivative.valueReference for u in lib.md.derivatives]
+    knowns += [v.valueReference for v in lib.md.modelVariables if v.causality == "input"]
+    time = max(v.valueReference for v in lib.md.modelVariables)
+    s = Instance3(lib, "me")
+    expect_error(lib, _derivative(s, "Directional", unknowns, knowns, [1.0] * len(knowns))[0],
+                 "not allowed in state")
+    s.f("fmi3Reset")
+    s.initialize()
+    assert s.f("fmi3EnterContinuousTimeMode") == OK, lib.text()
+    for _ in range(3):
+        v = [rng.uniform(-1, 1) for _ in knowns]
+        w = [rng.uniform(-1, 1) for _ in unknowns]
+        status, jv = _derivative(s, "Directional", unknowns, knowns, v)
+        assert status == OK, lib.text()
+        status, jtw = _derivative(s, "Adjoint", unknowns, knowns, w)
+        assert status == OK, lib.text()
+        left = sum(a * b for a, b in zip(w, jv))
+        right = sum(a * b for a, b in zip(jtw, v))
+        scale = sum(abs(a * b) for a, b in zip(w, jv)) + sum(abs(a * b) for a, b in zip(jtw, v))
+        assert abs(left - right) <= 1e-13 * scale, (left, right)
+        assert any(x != 0.0 for x in jv), "a Jacobian of zeros"
+    status, column = _derivative(s, "Directional", unknowns, [time], [1.0])
+    assert status == OK and column == [0.0] * len(unknowns), "autonomous: no time dependency"
+    fixed = next(v.valueReference for v in lib.md.modelVariables
+                 if v.causality == "parameter" and v.variability == "fixed"
+                 and v.type == "Float64")
+    for call, fragments in (
+        (lambda: _derivative(s, "Directional", unknowns, knowns, [1.0]), ("nSeed = 1",)),
+        (lambda: _derivative(s, "Adjoint", unknowns, knowns, [1.0] * len(unknowns), 1),
+         ("nSensitivity = 1",)),
+        (lambda: _derivative(s, "Directional", [99999], knowns[:1], [1.0]),
+         ("unknown value reference 99999",)),
+        (lambda: _derivative(s, "Adjoint", unknowns[:1], [fixed], [1.0]),
+         ("is a fixed parameter", "Initialization Mode only")),
+        (lambda: (s.f("fmi3GetDirectionalDerivative", NULL, 1, vrs(knowns[0]), 1,
+                      doubles(1.0), 1, doubles(0.0), 1), None), ("unknowns is NULL",)),
+        (lambda: (s.f("fmi3GetAdjointDerivative", vrs(unknowns[0]), 1, vrs(knowns[0]), 1,
+                      doubles(1.0), 1, NULL, 1), None), ("sensitivity is NULL",)),
+    ):
+        status, out = call()
+        expect_error(lib, status, *fragments)
+        assert out is None or out == [7.0] * len(out), "a refusal writes nothing"
+        assert s.f("fmi3Reset") == OK
+        s.initialize()
+        assert s.f("fmi3EnterContinuousTimeMode") == OK
+    s.free()
 
 
 def case_evaluate_discrete_states_is_ignored_in_event_mode(lib):
