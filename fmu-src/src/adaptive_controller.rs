@@ -259,7 +259,9 @@ impl Model for AdaptivePathController {
     /// The control law (eq. 20, 22, 32, 33) in dual numbers at the measured inputs: in
     /// Initialization Mode with the estimates from the seeded initial parameters, after it
     /// at the estimates seeded by the states' directions. The tracked branch and arc length
-    /// (where a projection starts) carry no derivative.
+    /// (where a projection starts) carry no derivative; nor does a chain's geometry, so a
+    /// direction along a built-in chain's sizes (fixed parameters: knowns in Initialization
+    /// Mode only) is refused.
     fn directional(
         &self,
         v: &Store,
@@ -268,6 +270,20 @@ impl Model for AdaptivePathController {
         tangent: &mut [f64],
     ) -> Result<(), String> {
         let d = |k: Real| Dual::new(v[k], seed[k.vr()]);
+        let sizes = [const { real("path_radius") }, const { real("lane_width") }, const {
+            real("path_length")
+        }];
+        let sized = sizes.iter().find(|k| seed[k.vr()] != 0.0);
+        if let (Path::Chain(_), Some(k), true) = (&self.path, sized, (2..=4).contains(&v[const {
+            integer("path_type")
+        }])) {
+            let name = VARIABLES[k.vr()].name;
+            return Err(format!(
+                "the derivative on {name} is not provided for a built-in chain (path_type 2 to 4): \
+                 the measured pose projects where the chain's shape depends on its sizes, whose \
+                 derivatives are not computed"
+            ));
+        }
         let (controller, path) = self.dual_controller(d);
         let est = if initial {
             Estimates {

@@ -12,6 +12,7 @@ from ctypes import POINTER, c_double
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model
 
 from fmus import NAMES
@@ -51,6 +52,9 @@ def sets(name, md):
         drawn.append(one)
     return SETS[name] + drawn
 
+
+# the sizes of a built-in chain path
+SIZES = {"path_radius", "lane_width", "path_length"}
 
 # a dependency moves an unknown under a 1 % change of the known by more than this, relative and
 # absolute (in its unit): rounding moves one that does not by a few ulps
@@ -251,3 +255,86 @@ def test_fmi3_declares_the_fmi2_dependencies_and_its_tunable_parameters(fmu):
             assert all(deps & parameters <= tunable for deps in got.values()), got
     running = {**declared(md3.outputs), **declared(md3.derivatives)}
     assert not tunable or any(deps & tunable for deps in running.values())
+
+
+def test_the_directional_derivatives_are_nonzero_exactly_where_dependencies_are_declared(fmu):
+    """The structure derived again from the exact derivatives (the AD seeds): at the start and
+    two points about it of every parameter set, an unknown's derivative on a known is non-zero
+    (beyond rounding, 1e-12 of the row) for some point exactly when the known is declared:
+    never narrower (a master would miss a dependency), never wider (a declared dependency
+    the derivatives never see would be one the code cannot show)."""
+    name, folder, md = fmu
+    unknowns = md.outputs + md.derivatives
+    want = declared(unknowns)
+    names = list(want)
+    states = [u.variable.derivative.name for u in md.derivatives]
+    inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+    seen = {u: set() for u in want}
+    rng = np.random.default_rng(26)
+    for parameters in sets(name, md):
+        m = Model(name, folder, md, parameters)
+        x0 = m.states()
+        u0 = {i: m.get(i) for i in inputs}
+        vr = [m.var[n].valueReference for n in names]
+        for point in range(3):
+            x = x0 if point == 0 else x0 + 0.03 * (1 + abs(x0)) * rng.uniform(-1, 1, len(x0))
+            m.set_states(x)
+            for i in inputs:
+                m.set(i, u0[i] if point == 0 else u0[i] + 0.03 * (1 + abs(u0[i])) * rng.uniform(-1, 1))
+            m.fmu.completedIntegratorStep()
+            columns = {k: np.array(m.fmu.getDirectionalDerivative(vr, [m.var[k].valueReference],
+                                                                  [1.0]))
+                       for k in states + inputs}
+            row = np.max(np.abs(np.array(list(columns.values()))), axis=0)
+            for k, column in columns.items():
+                for j, n in enumerate(names):
+                    if n != k and abs(column[j]) > 1e-12 * row[j]:
+                        seen[n].add(k)
+        m.close()
+    wrong = {u: (seen[u] - want[u], want[u] - seen[u]) for u in want if seen[u] != want[u]}
+    assert not wrong, f"(non-zero but not declared, declared but always zero): {wrong}"
+
+
+def test_in_initialization_mode_the_derivatives_see_exactly_the_declared_real_knowns(fmu):
+    """The same for the initial unknowns, in Initialization Mode, on the Real parameters and
+    inputs (a Boolean, Integer or String parameter has no derivative: its dependencies are
+    the perturbations' alone)."""
+    name, folder, md = fmu
+    want = declared(md.initialUnknowns)
+    real = {v.name for v in md.modelVariables if v.type == "Real"}
+    names = [n for n in want if n in real]
+    knowns = [v.name for v in md.modelVariables
+              if v.causality in ("parameter", "input") and v.type == "Real"]
+    seen = {u: set() for u in names}
+    refused = set()
+    for parameters in sets(name, md):
+        fmu2 = FMU2Model(guid=md.guid, unzipDirectory=folder,
+                         modelIdentifier=md.modelExchange.modelIdentifier, instanceName="init")
+        fmu2.instantiate()
+        fmu2.setupExperiment(startTime=0.0)
+        var = {v.name: v for v in md.modelVariables}
+        for key, value in parameters.items():
+            v = var[key]
+            {"Real": fmu2.setReal, "Integer": fmu2.setInteger, "Boolean": fmu2.setBoolean,
+             "String": fmu2.setString}[v.type]([v.valueReference], [value])
+        fmu2.enterInitializationMode()
+        vr = [var[n].valueReference for n in names]
+        columns = {}
+        for k in knowns:
+            try:
+                columns[k] = np.array(fmu2.getDirectionalDerivative(vr, [var[k].valueReference],
+                                                                    [1.0]))
+            except FMICallException:
+                # AdaptivePathController on a built-in chain: a size's derivative is refused
+                # (the book: Derivatives); its dependencies are the perturbations' alone
+                assert k in SIZES and parameters.get("path_type") in (2, 3, 4), (k, parameters)
+                refused.add(k)
+        row = np.max(np.abs(np.array(list(columns.values()))), axis=0)
+        for k, column in columns.items():
+            for j, n in enumerate(names):
+                if abs(column[j]) > 1e-12 * row[j]:
+                    seen[n].add(k)
+        fmu2.freeInstance()
+    wrong = {u: (seen[u] - want[u], (want[u] & real) - seen[u] - refused) for u in names
+             if seen[u] != want[u] & real and (want[u] & real) - seen[u] - refused | seen[u] - want[u]}
+    assert not wrong, f"(non-zero but not declared, declared but always zero): {wrong}"

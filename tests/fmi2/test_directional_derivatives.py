@@ -9,6 +9,7 @@ import ctypes
 import numpy as np
 import pytest
 from fmpy import read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Real, fmi2ValueReference
 
 from fmi_helpers import Slave
@@ -110,6 +111,14 @@ def test_initial_unknowns_follow_the_parameters_as_their_differences(name, confi
             set_value(s, k, value)
         s.fmu.enterInitializationMode()
         start = dict(zip(knowns, s.fmu.getReal([s.vr[k] for k in knowns])))
+        if name == "AdaptivePathController" and parameters.get("path_type") in (2, 3, 4):
+            # the measured pose projects where the chain's shape depends on its sizes, whose
+            # derivatives are not computed: refused with the reason, not a wrong 0
+            for size in ("path_radius", "lane_width", "path_length"):
+                with pytest.raises(FMICallException):
+                    s.fmu.getDirectionalDerivative([s.vr[unknowns[0]]], [s.vr[size]], [1.0])
+                assert "is not provided for a built-in chain" in s.recorder.text()
+                knowns.remove(size)
         exact = np.array([s.fmu.getDirectionalDerivative([s.vr[u] for u in unknowns],
                                                          [s.vr[k]], [1.0]) for k in knowns]).T
     differences = np.array([

@@ -19,6 +19,9 @@
 //!   the 2001 points from the C limit's long-double RK4 at 10 us, which is written to
 //!   `reference.csv` (its distance to the one at 20 us is printed: the reference's error).
 //!
+//! - `bench <so> <xml> jacobian`: one directional derivative against one evaluation, and the
+//!   whole Jacobian against forward differences (Model Exchange).
+//!
 //! - `bench <so> <xml> fmi3`: ns per step of the same scenario through fmi3DoStep +
 //!   fmi3GetFloat64 of every output against fmi2DoStep + fmi2GetReal, the same library,
 //!   interleaved.
@@ -177,6 +180,129 @@ fn fmi3_against_fmi2(bench: &Bench) {
     }
 }
 
+/// The cost of exact derivatives through the C ABI, Model Exchange at the paper's start, in
+/// rounds interleaved: one evaluation (fmi2SetContinuousStates, fmi2GetDerivatives and
+/// fmi2GetReal of every output) against one directional derivative (fmi2GetDirectionalDerivative
+/// of every derivative and output along one known), and the whole Jacobian on the states and
+/// v_ref: one directional derivative per known against the known count + 1 evaluations of
+/// forward differences.
+unsafe fn jacobian_cost(bench: &Bench, vars: &[(String, u32)]) {
+    let f = &bench.lib.f;
+    let c = (f.fmi2Instantiate)(
+        c"jacobian".as_ptr(),
+        0,
+        bench.guid.as_ptr(),
+        null(),
+        &bench.callbacks,
+        0,
+        0,
+    );
+    assert!(!c.is_null());
+    (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0);
+    (f.fmi2EnterInitializationMode)(c);
+    (f.fmi2ExitInitializationMode)(c);
+    let mut info = fmu_importer::EventInfo::default();
+    (f.fmi2NewDiscreteStates)(c, &mut info);
+    (f.fmi2EnterContinuousTimeMode)(c);
+    let pairs = states_and_derivatives(Robot::VARIABLES);
+    let nx = pairs.len();
+    let v_ref = vars.iter().find(|(n, _)| n == "v_ref").expect("v_ref").1;
+    let knowns: Vec<u32> = pairs.iter().map(|(x, _)| *x).chain([v_ref]).collect();
+    let unknowns: Vec<u32> =
+        pairs.iter().map(|(_, d)| *d).chain(bench.outputs.iter().copied()).collect();
+    let mut x = vec![0.0; nx];
+    (f.fmi2GetContinuousStates)(c, x.as_mut_ptr(), nx);
+    let (mut dx, mut out) = (vec![0.0; nx], vec![0.0; bench.outputs.len()]);
+    let mut sens = vec![0.0; unknowns.len()];
+    let evaluate = |x: &[f64], dx: &mut [f64], out: &mut [f64]| {
+        (f.fmi2SetContinuousStates)(c, x.as_ptr(), nx);
+        assert_eq!((f.fmi2GetDerivatives)(c, dx.as_mut_ptr(), nx), OK);
+        (f.fmi2GetReal)(c, bench.outputs.as_ptr(), bench.outputs.len(), out.as_mut_ptr());
+    };
+    let n = 4000;
+    let (mut eval, mut dir, mut ad, mut fd) = (vec![], vec![], vec![], vec![]);
+    for _ in 0..31 {
+        let t = Instant::now();
+        for _ in 0..n {
+            evaluate(black_box(&x), &mut dx, &mut out);
+        }
+        eval.push(t.elapsed().as_secs_f64() / n as f64 * 1e9);
+        let t = Instant::now();
+        for k in 0..n {
+            let known = &knowns[k % knowns.len()..][..1];
+            let status = (f.fmi2GetDirectionalDerivative)(
+                c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                known.as_ptr(),
+                1,
+                [1.0].as_ptr(),
+                sens.as_mut_ptr(),
+            );
+            assert_eq!(status, OK);
+        }
+        dir.push(t.elapsed().as_secs_f64() / n as f64 * 1e9);
+        let jacobians = n / knowns.len();
+        let t = Instant::now();
+        for _ in 0..jacobians {
+            for known in &knowns {
+                (f.fmi2GetDirectionalDerivative)(
+                    c,
+                    unknowns.as_ptr(),
+                    unknowns.len(),
+                    known,
+                    1,
+                    [1.0].as_ptr(),
+                    sens.as_mut_ptr(),
+                );
+                black_box(&sens);
+            }
+        }
+        ad.push(t.elapsed().as_secs_f64() / jacobians as f64 * 1e9);
+        let t = Instant::now();
+        for _ in 0..jacobians {
+            evaluate(&x, &mut dx, &mut out);
+            for k in 0..nx {
+                let mut moved = x.clone();
+                moved[k] += 1e-7 * (1.0 + x[k].abs());
+                evaluate(&moved, &mut dx, &mut out);
+                black_box(&dx);
+            }
+            (f.fmi2SetReal)(c, &v_ref, 1, [1.0 + 1e-7].as_ptr());
+            evaluate(&x, &mut dx, &mut out);
+            (f.fmi2SetReal)(c, &v_ref, 1, [1.0].as_ptr());
+        }
+        fd.push(t.elapsed().as_secs_f64() / jacobians as f64 * 1e9);
+    }
+    (f.fmi2FreeInstance)(c);
+    let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let ratio = |a: &[f64], b: &[f64]| median(a.iter().zip(b).map(|(a, b)| a / b).collect());
+    let (e, d, a, fdm) = (min(&eval), min(&dir), min(&ad), min(&fd));
+    println!(
+        "derivatives (Model Exchange at the start, {} unknowns, {} knowns; fastest of 31 rounds, \
+         ratios the median of the rounds'):",
+        unknowns.len(),
+        knowns.len()
+    );
+    println!(
+        "  one evaluation {e:.0} ns, one directional derivative {d:.0} ns: {:.2}x",
+        ratio(&dir, &eval)
+    );
+    println!(
+        "  the Jacobian: {} directional derivatives {a:.0} ns, {} evaluations (forward \
+         differences) {fdm:.0} ns: {:.2}x",
+        knowns.len(),
+        knowns.len() + 1,
+        ratio(&ad, &fd)
+    );
+    println!(
+        "result derivatives eval_ns={e:.1} directional_ns={d:.1} ratio={:.3} jacobian_ad_ns={a:.1} \
+         jacobian_fd_ns={fdm:.1} jacobian_ratio={:.3}",
+        ratio(&dir, &eval),
+        ratio(&ad, &fd)
+    );
+}
+
 /// The same closed loop through the model's step function, outputs copied from the model.
 fn run_direct(h: f64, outputs: &[u32]) -> (f64, f64) {
     let (mut robot, mut values) = (Robot::default(), start_values::<Robot>());
@@ -260,6 +386,36 @@ unsafe fn model_exchange_allocations(guid: &CString) -> f64 {
     (after - before) as f64 / n as f64
 }
 
+/// Allocations per fmi2GetDirectionalDerivative of every derivative along each state in
+/// turn, Model Exchange, linked in-process.
+unsafe fn directional_allocations(guid: &CString) -> f64 {
+    let c = linked_instance(guid, 0);
+    let mut info = fmi_glue::abi::fmi2::EventInfo::default();
+    linked::fmi2NewDiscreteStates(c, &mut info);
+    linked::fmi2EnterContinuousTimeMode(c);
+    let pairs = states_and_derivatives(Robot::VARIABLES);
+    let derivatives: Vec<u32> = pairs.iter().map(|(_, d)| *d).collect();
+    let mut out = vec![0.0; derivatives.len()];
+    let n = 10_000;
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for k in 0..n {
+        let known = pairs[k % pairs.len()].0;
+        let status = linked::fmi2GetDirectionalDerivative(
+            c,
+            derivatives.as_ptr(),
+            derivatives.len(),
+            &known,
+            1,
+            [1.0].as_ptr(),
+            out.as_mut_ptr(),
+        );
+        assert_eq!(status, 0);
+    }
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    linked::fmi2FreeInstance(c);
+    (after - before) as f64 / n as f64
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -269,7 +425,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if !(3..=8).contains(&args.len()) {
         eprintln!(
-            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | paths | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
+            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | paths | jacobian | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
         );
         std::process::exit(2);
     }
@@ -301,10 +457,18 @@ fn main() {
         fmi3_against_fmi2(&bench);
         return;
     }
+    if args.len() == 4 && args[3] == "jacobian" {
+        unsafe { jacobian_cost(&bench, &vars) };
+        return;
+    }
     if args.len() == 4 && args[3] == "alloc" {
         let (per_step, per_get) = unsafe { allocations(&bench.guid, &bench.outputs) };
         let per_me = unsafe { model_exchange_allocations(&bench.guid) };
-        println!("result alloc_per_step={per_step} alloc_per_get={per_get} alloc_per_me={per_me}");
+        let per_dd = unsafe { directional_allocations(&bench.guid) };
+        println!(
+            "result alloc_per_step={per_step} alloc_per_get={per_get} alloc_per_me={per_me} \
+             alloc_per_directional={per_dd}"
+        );
         return;
     }
     if args.len() == 6 && args[3] == "precision" {
