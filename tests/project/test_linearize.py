@@ -81,3 +81,16 @@ def test_the_plant_about_a_straight_run_has_the_yaw_pole_and_eq5_gains():
     body = W @ p.B[3:5]
     want = np.array([[1 / (M * R_WHEEL)] * 2, [B / (2 * R_WHEEL * J), -B / (2 * R_WHEEL * J)]])
     assert np.allclose(body, want, rtol=1e-12, atol=1e-12)
+
+
+def test_the_example_prints_the_tables(tmp_path):
+    import subprocess
+    import sys
+
+    from paths import EXAMPLES
+    proc = subprocess.run([sys.executable, str(EXAMPLES / "linearize.py")], capture_output=True,
+                          text=True, timeout=300, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "eigenvalues of the error block" in proc.stdout
+    assert "the yaw pole -m c v / J = -0.9" in proc.stdout
+    assert list(tmp_path.iterdir()) == [], "it writes nothing"
