@@ -112,8 +112,8 @@ impl AdaptivePathController {
     }
 
     /// The controller in dual numbers: each parameter's value with its seed (the checks
-    /// are the f64 build's: the glue has updated first). A chain's geometry carries no
-    /// derivative (see [`crate::robot`]'s `dual_loop`).
+    /// are the f64 build's: the glue has updated first). A chain's geometry carries none
+    /// here ([`Model::directional`] builds it in dual numbers where that matters).
     fn dual_controller(&self, d: impl Fn(Real) -> Dual) -> (Controller<Dual>, Path<Dual>) {
         let gains = Gains {
             k1: d(const { real("k1") }),
@@ -259,9 +259,9 @@ impl Model for AdaptivePathController {
     /// The control law (eq. 20, 22, 32, 33) in dual numbers at the measured inputs: in
     /// Initialization Mode with the estimates from the seeded initial parameters, after it
     /// at the estimates seeded by the states' directions. The tracked branch and arc length
-    /// (where a projection starts) carry no derivative; nor does a chain's geometry, so a
-    /// direction along a built-in chain's sizes (fixed parameters: knowns in Initialization
-    /// Mode only) is refused.
+    /// (where a projection starts) carry no derivative. Along a built-in chain's sizes
+    /// (fixed parameters: knowns in Initialization Mode only) the chain is built in dual
+    /// numbers.
     fn directional(
         &self,
         v: &Store,
@@ -270,20 +270,6 @@ impl Model for AdaptivePathController {
         tangent: &mut [f64],
     ) -> Result<(), String> {
         let d = |k: Real| Dual::new(v[k], seed[k.vr()]);
-        let sizes = [const { real("path_radius") }, const { real("lane_width") }, const {
-            real("path_length")
-        }];
-        let sized = sizes.iter().find(|k| seed[k.vr()] != 0.0);
-        if let (Path::Chain(_), Some(k), true) = (&self.path, sized, (2..=4).contains(&v[const {
-            integer("path_type")
-        }])) {
-            let name = VARIABLES[k.vr()].name;
-            return Err(format!(
-                "the derivative on {name} is not provided for a built-in chain (path_type 2 to 4): \
-                 the measured pose projects where the chain's shape depends on its sizes, whose \
-                 derivatives are not computed"
-            ));
-        }
         let (controller, path) = self.dual_controller(d);
         let est = if initial {
             Estimates {
@@ -304,7 +290,21 @@ impl Model for AdaptivePathController {
         let track = Track { branch: (t.branch.0.into(), t.branch.1.into()), s: t.s.into() };
         let heading = Heading::new(d(const { real("theta") }));
         let (x, y) = (d(const { real("x") }), d(const { real("y") }));
-        let projection = path.project_continued(x, y, &heading, track);
+        let sizes = [const { real("path_radius") }, const { real("lane_width") }, const {
+            real("path_length")
+        }];
+        let path_type = v[const { integer("path_type") }];
+        let sized = (2..=4).contains(&path_type) && sizes.iter().any(|k| seed[k.vr()] != 0.0);
+        let projection = if let (Path::Chain(_), true) = (&self.path, sized) {
+            // along a built-in chain's sizes: its geometry in dual numbers (built here, as
+            // the f64 one was from the same values)
+            let [radius, width, length] = sizes.map(d);
+            let chain = diffdrive_model::path::shape(path_type, radius, width, length)
+                .map_err(|e| format!("the path's pieces: {e}"))?;
+            chain.project(x, y, &heading, track.s)
+        } else {
+            path.project_continued(x, y, &heading, track)
+        };
         let (v_meas, omega) = (d(const { real("v") }), d(const { real("omega") }));
         let meas = Measurement { projection, v: v_meas, omega };
         let c = controller.control(&meas, d(const { real("v_ref") }), &est);

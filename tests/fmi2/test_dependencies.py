@@ -12,7 +12,6 @@ from ctypes import POINTER, c_double
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description
-from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model
 
 from fmus import NAMES
@@ -52,9 +51,6 @@ def sets(name, md):
         drawn.append(one)
     return SETS[name] + drawn
 
-
-# the sizes of a built-in chain path
-SIZES = {"path_radius", "lane_width", "path_length"}
 
 # a dependency moves an unknown under a 1 % change of the known by more than this, relative and
 # absolute (in its unit): rounding moves one that does not by a few ulps
@@ -306,7 +302,6 @@ def test_in_initialization_mode_the_derivatives_see_exactly_the_declared_real_kn
     knowns = [v.name for v in md.modelVariables
               if v.causality in ("parameter", "input") and v.type == "Real"]
     seen = {u: set() for u in names}
-    refused = set()
     for parameters in sets(name, md):
         fmu2 = FMU2Model(guid=md.guid, unzipDirectory=folder,
                          modelIdentifier=md.modelExchange.modelIdentifier, instanceName="init")
@@ -319,22 +314,14 @@ def test_in_initialization_mode_the_derivatives_see_exactly_the_declared_real_kn
              "String": fmu2.setString}[v.type]([v.valueReference], [value])
         fmu2.enterInitializationMode()
         vr = [var[n].valueReference for n in names]
-        columns = {}
-        for k in knowns:
-            try:
-                columns[k] = np.array(fmu2.getDirectionalDerivative(vr, [var[k].valueReference],
-                                                                    [1.0]))
-            except FMICallException:
-                # AdaptivePathController on a built-in chain: a size's derivative is refused
-                # (the book: Derivatives); its dependencies are the perturbations' alone
-                assert k in SIZES and parameters.get("path_type") in (2, 3, 4), (k, parameters)
-                refused.add(k)
+        columns = {k: np.array(fmu2.getDirectionalDerivative(vr, [var[k].valueReference], [1.0]))
+                   for k in knowns}
         row = np.max(np.abs(np.array(list(columns.values()))), axis=0)
         for k, column in columns.items():
             for j, n in enumerate(names):
                 if abs(column[j]) > 1e-12 * row[j]:
                     seen[n].add(k)
         fmu2.freeInstance()
-    wrong = {u: (seen[u] - want[u], (want[u] & real) - seen[u] - refused) for u in names
-             if seen[u] != want[u] & real and (want[u] & real) - seen[u] - refused | seen[u] - want[u]}
+    wrong = {u: (seen[u] - want[u], (want[u] & real) - seen[u]) for u in names
+             if seen[u] != want[u] & real}
     assert not wrong, f"(non-zero but not declared, declared but always zero): {wrong}"

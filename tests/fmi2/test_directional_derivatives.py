@@ -9,7 +9,6 @@ import ctypes
 import numpy as np
 import pytest
 from fmpy import read_model_description
-from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Real, fmi2ValueReference
 
 from fmi_helpers import Slave
@@ -89,18 +88,26 @@ def set_value(s, name, value):
 
 
 @pytest.mark.parametrize("config", ["paper circle", "coupling, c = 0.05", "lane change",
-                                    "figure-eight", "rounded rectangle", "path file"])
+                                    "narrow lane change", "figure-eight", "rounded rectangle",
+                                    "path file"])
 @pytest.mark.parametrize("name", ["DiffDriveRobot", "DiffDrivePlant", "AdaptivePathController"])
 def test_initial_unknowns_follow_the_parameters_as_their_differences(name, config):
     """In Initialization Mode the knowns are the Real parameters and inputs: every one of
-    them, the sizes of a chain's path among them (its start is a straight: no initial unknown
-    depends on them, and the differences say so too)."""
+    them, the sizes of a chain's path among them (the robot starts on the chain's first
+    straight, so nothing of it depends on them; the controller's measured pose projects
+    anywhere on the chain, built then in dual numbers)."""
     parameters = {**CONFIGS, "figure-eight": {"path_type": 3},
-                  "rounded rectangle": {"path_type": 4}}[config]
+                  "rounded rectangle": {"path_type": 4},
+                  # narrow enough that the S's clothoid length is found by bisection
+                  "narrow lane change": {"path_type": 2, "lane_width": 0.3}}[config]
+    if "lane change" in config:
+        # the controller's measured pose in the S (the robot starts at s = 0)
+        parameters = {**parameters, "x": 12.0, "y": 0.1, "theta": 0.05}
     # 0 chooses a default there (m, the solver's own step): differences need both sides
     parameters = {**parameters, "m_nom": 9.5, "h_max": 1e-3}
     with Slave(FMUS / f"{name}.fmu") as s:
-        parameters = {k: v for k, v in parameters.items() if k in s.var}
+        parameters = {k: v for k, v in parameters.items()
+                      if k in s.var and s.var[k].causality in ("parameter", "input")}
         if name == "DiffDrivePlant" and config not in ("paper circle", "coupling, c = 0.05"):
             pytest.skip("the plant has no path")
         unknowns = [u.variable.name for u in s.md.initialUnknowns if u.variable.type == "Real"]
@@ -111,14 +118,6 @@ def test_initial_unknowns_follow_the_parameters_as_their_differences(name, confi
             set_value(s, k, value)
         s.fmu.enterInitializationMode()
         start = dict(zip(knowns, s.fmu.getReal([s.vr[k] for k in knowns])))
-        if name == "AdaptivePathController" and parameters.get("path_type") in (2, 3, 4):
-            # the measured pose projects where the chain's shape depends on its sizes, whose
-            # derivatives are not computed: refused with the reason, not a wrong 0
-            for size in ("path_radius", "lane_width", "path_length"):
-                with pytest.raises(FMICallException):
-                    s.fmu.getDirectionalDerivative([s.vr[unknowns[0]]], [s.vr[size]], [1.0])
-                assert "is not provided for a built-in chain" in s.recorder.text()
-                knowns.remove(size)
         exact = np.array([s.fmu.getDirectionalDerivative([s.vr[u] for u in unknowns],
                                                          [s.vr[k]], [1.0]) for k in knowns]).T
     differences = np.array([
@@ -127,6 +126,14 @@ def test_initial_unknowns_follow_the_parameters_as_their_differences(name, confi
         for k in knowns]).T
     assert disagreement(exact, differences) <= AGREE
     assert np.count_nonzero(exact) >= len(unknowns) // 2
+    if name == "AdaptivePathController" and "lane change" in config:
+        # the pose on the S's first clothoid: after the straight of path_length, of length
+        # R pi / 6 (the width sets the middle straight), or where the width is too narrow
+        # for that, of the length bisected for the width
+        e_y = unknowns.index("e_y")
+        sizes = ["path_length", "path_radius"] + (["lane_width"] if "narrow" in config else [])
+        for size in sizes:
+            assert exact[e_y, knowns.index(size)] != 0.0, size
 
 
 def test_co_simulation_outputs_follow_the_input_at_a_communication_point():

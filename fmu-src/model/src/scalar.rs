@@ -38,6 +38,12 @@ pub trait Real:
     fn abs(self) -> Self;
     /// Piecewise constant: its derivative is 0.
     fn floor(self) -> Self;
+    /// The value as an independent variable: derivative 1 (f64: itself).
+    fn seeded(self) -> Self;
+    /// The derivative (f64: 0).
+    fn tangent(self) -> f64;
+    /// The value `re` with this number's derivative (f64: `re`).
+    fn with_value(self, re: f64) -> Self;
 }
 
 impl Real for f64 {
@@ -64,6 +70,15 @@ impl Real for f64 {
     #[inline(always)]
     fn floor(self) -> f64 {
         f64::floor(self)
+    }
+    fn seeded(self) -> f64 {
+        self
+    }
+    fn tangent(self) -> f64 {
+        0.0
+    }
+    fn with_value(self, re: f64) -> f64 {
+        re
     }
 }
 
@@ -201,6 +216,15 @@ impl Real for Dual {
     #[inline(always)]
     fn floor(self) -> Dual {
         Dual { re: self.re.floor(), du: 0.0 }
+    }
+    fn seeded(self) -> Dual {
+        Dual { re: self.re, du: 1.0 }
+    }
+    fn tangent(self) -> f64 {
+        self.du
+    }
+    fn with_value(self, re: f64) -> Dual {
+        Dual { re, du: self.du }
     }
 }
 

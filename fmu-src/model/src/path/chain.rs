@@ -10,8 +10,23 @@
 
 use std::fmt;
 
+use std::ops::{Add, Mul, Sub};
+
 use super::{wrap_angle, Heading, Projection};
 use crate::{Num, Real};
+
+/// A query scalar `Self` against a chain of scalars `P`: f64 on f64 (the run), a dual number
+/// on an f64 chain (derivatives along the pose), or on a chain of dual numbers (along its
+/// sizes too).
+pub trait Mixed<P>:
+    Real + Add<P, Output = Self> + Sub<P, Output = Self> + Mul<P, Output = Self> + From<P>
+{
+}
+
+impl<P, Q> Mixed<P> for Q where
+    Q: Real + Add<P, Output = Q> + Sub<P, Output = Q> + Mul<P, Output = Q> + From<P>
+{
+}
 
 /// Position (1e-9 m) and heading (1e-9 rad) continuity demanded at a joint.
 pub const POSITION_TOLERANCE: f64 = 1e-9;
@@ -30,19 +45,19 @@ const TERMS: usize = 24;
 
 /// A pose in the plane: position [m] and heading [rad].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Pose {
-    pub x: f64,
-    pub y: f64,
-    pub heading: f64,
+pub struct Pose<T = f64> {
+    pub x: T,
+    pub y: T,
+    pub heading: T,
 }
 
 /// One segment: its length and the curvature at its start and end (equal for an arc,
 /// both 0 for a line; positive for a left turn), linear in between.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Segment {
-    pub length: f64,
-    pub curvature_start: f64,
-    pub curvature_end: f64,
+pub struct Segment<T = f64> {
+    pub length: T,
+    pub curvature_start: T,
+    pub curvature_end: T,
 }
 
 impl Segment {
@@ -59,6 +74,27 @@ impl Segment {
     /// The heading change over the segment.
     pub fn turn(&self) -> f64 {
         0.5 * (self.curvature_start + self.curvature_end) * self.length
+    }
+}
+
+impl<T: Real> Segment<T> {
+    /// A line, an arc and a clothoid of scalars `T`.
+    pub fn line_of(length: T) -> Self {
+        Segment { length, curvature_start: T::from(0.0), curvature_end: T::from(0.0) }
+    }
+    pub fn arc_of(length: T, curvature: T) -> Self {
+        Segment { length, curvature_start: curvature, curvature_end: curvature }
+    }
+    pub fn clothoid_of(length: T, curvature_start: T, curvature_end: T) -> Self {
+        Segment { length, curvature_start, curvature_end }
+    }
+
+    fn values(&self) -> Segment {
+        Segment {
+            length: self.length.re(),
+            curvature_start: self.curvature_start.re(),
+            curvature_end: self.curvature_end.re(),
+        }
     }
 }
 
@@ -138,10 +174,8 @@ pub struct Point<T = f64> {
     pub curvature_rate: T,
 }
 
-type C = [f64; 2];
-
 #[inline(always)]
-fn mul(a: C, b: C) -> C {
+fn mul<T: Real>(a: [T; 2], b: [T; 2]) -> [T; 2] {
     [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
 }
 
@@ -149,36 +183,37 @@ fn mul(a: C, b: C) -> C {
 /// the chain's one table: `[t_re, t_im, d_re, d_im]`, the unit tangent's `a_n` and the
 /// position's offset from the centre divided by w, `a_n / (n + 1)`.
 #[derive(Clone, Debug, PartialEq)]
-struct Piece {
+struct Piece<T = f64> {
     /// arc length at the piece's centre
-    centre: f64,
+    centre: T,
     /// position and heading at the centre
-    at: C,
-    heading: f64,
-    curvature: f64,
-    curvature_rate: f64,
+    at: [T; 2],
+    heading: T,
+    curvature: T,
+    curvature_rate: T,
     /// its rows of the coefficient table
     first: u32,
     count: u32,
 }
 
-impl Piece {
+impl<P: Real> Piece<P> {
     /// The piece about arc length `centre` (heading, curvature and rate there), its
     /// coefficients appended to `table` up to the last term above rounding (2^-56 of the
     /// unit tangent) over the half length: the series runs until two consecutive terms are
-    /// below it, then those are dropped.
+    /// below it, then those are dropped (the count decided on the values).
     fn new(
-        centre: f64,
-        half: f64,
-        heading: f64,
-        curvature: f64,
-        rate: f64,
-        table: &mut Vec<[f64; 4]>,
-    ) -> Piece {
+        centre: P,
+        half: P,
+        heading: P,
+        curvature: P,
+        rate: P,
+        table: &mut Vec<[P; 4]>,
+    ) -> Piece<P> {
         const ROUNDING: f64 = 1.0 / (1u64 << 56) as f64;
         let (sin, cos) = heading.sin_cos();
         let first = table.len();
-        let (mut an, mut before) = ([cos, sin], [0.0, 0.0]);
+        let zero = P::from(0.0);
+        let (mut an, mut before) = ([cos, sin], [zero, zero]);
         let (mut small, mut scale, mut n) = (0, 1.0, 0);
         loop {
             let k = 1.0 / (n as f64 + 1.0);
@@ -187,17 +222,18 @@ impl Piece {
                 break;
             }
             let sum = [curvature * an[0] + rate * before[0], curvature * an[1] + rate * before[1]];
-            let next = mul([0.0, k], sum);
+            let next = mul([zero, P::from(k)], sum);
             (before, an) = (an, next);
-            scale *= half;
-            small = if (next[0].abs() + next[1].abs()) * scale < ROUNDING { small + 1 } else { 0 };
+            scale *= half.re();
+            let size = (next[0].re().abs() + next[1].re().abs()) * scale;
+            small = if size < ROUNDING { small + 1 } else { 0 };
             n += 1;
         }
         table.truncate(table.len() - small);
         let count = (table.len() - first) as u32;
         Piece {
             centre,
-            at: [0.0, 0.0],
+            at: [zero, zero],
             heading,
             curvature,
             curvature_rate: rate,
@@ -209,7 +245,7 @@ impl Piece {
     /// The point `w` from the centre: both series at once, each split into its even and
     /// odd terms, `p(w) = E(w^2) + w O(w^2)`, two Horner chains of half the length.
     #[inline(always)]
-    fn point<T: Real>(&self, table: &[[f64; 4]], w: T) -> Point<T> {
+    fn point<T: Mixed<P>>(&self, table: &[[P; 4]], w: T) -> Point<T> {
         let rows = &table[self.first as usize..(self.first + self.count) as usize];
         let w2 = w * w;
         let (mut even, mut odd) = ([T::from(0.0); 4], [T::from(0.0); 4]);
@@ -228,7 +264,7 @@ impl Piece {
         Point {
             x: w * acc[2] + self.at[0],
             y: w * acc[3] + self.at[1],
-            heading: (w * (0.5 * self.curvature_rate) + self.curvature) * w + self.heading,
+            heading: (w * (self.curvature_rate * 0.5) + self.curvature) * w + self.heading,
             tangent: (acc[0], acc[1]),
             curvature: w * self.curvature_rate + self.curvature,
             curvature_rate: T::from(self.curvature_rate),
@@ -238,11 +274,11 @@ impl Piece {
 
 /// A chain of segments, ready to evaluate and project on.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Chain {
-    start: Pose,
-    start_tangent: (f64, f64),
-    end: Point,
-    length: f64,
+pub struct Chain<P = f64> {
+    start: Pose<P>,
+    start_tangent: (P, P),
+    end: Point<P>,
+    length: P,
     closed: bool,
     /// arc length at each joint between segments (not 0 nor the end)
     joints: Vec<f64>,
@@ -253,33 +289,41 @@ pub struct Chain {
     grid: Vec<u32>,
     /// cells per metre
     cells_per_metre: f64,
-    pieces: Vec<Piece>,
+    pieces: Vec<Piece<P>>,
     /// the pieces' Taylor coefficients
-    table: Vec<[f64; 4]>,
+    table: Vec<[P; 4]>,
 }
 
-impl Chain {
+impl<P: Real> Chain<P> {
     /// The chain of `segments` from `start`, each joint continuous by construction.
-    pub fn new(start: Pose, segments: &[Segment]) -> Result<Chain, ChainError> {
-        let legs: Vec<(Option<Pose>, Segment)> = segments.iter().map(|s| (None, *s)).collect();
+    pub fn new(start: Pose<P>, segments: &[Segment<P>]) -> Result<Chain<P>, ChainError> {
+        let legs: Vec<(Option<Pose<P>>, Segment<P>)> =
+            segments.iter().map(|s| (None, *s)).collect();
         Self::build(start, &legs)
     }
 
     /// The chain of segments that each carry their own start pose (as OpenDRIVE's
     /// `<geometry>` does): each must start where the previous one ends, to
     /// [`POSITION_TOLERANCE`] and [`HEADING_TOLERANCE`].
-    pub fn from_poses(legs: &[(Pose, Segment)]) -> Result<Chain, ChainError> {
+    pub fn from_poses(legs: &[(Pose<P>, Segment<P>)]) -> Result<Chain<P>, ChainError> {
         let first = legs.first().ok_or(ChainError::Empty)?.0;
-        let legs: Vec<(Option<Pose>, Segment)> = legs.iter().map(|(p, s)| (Some(*p), *s)).collect();
+        let legs: Vec<(Option<Pose<P>>, Segment<P>)> =
+            legs.iter().map(|(p, s)| (Some(*p), *s)).collect();
         Self::build(first, &legs)
     }
 
-    fn build(start: Pose, legs: &[(Option<Pose>, Segment)]) -> Result<Chain, ChainError> {
+    /// Every check looks at the values; the arithmetic is in `P`.
+    fn build(
+        start: Pose<P>,
+        legs: &[(Option<Pose<P>>, Segment<P>)],
+    ) -> Result<Chain<P>, ChainError> {
         if legs.is_empty() {
             return Err(ChainError::Empty);
         }
+        let values = |p: &Pose<P>| Pose { x: p.x.re(), y: p.y.re(), heading: p.heading.re() };
         let mut pieces_needed = 0usize;
         for (k, (pose, seg)) in legs.iter().enumerate() {
+            let (pose, seg) = (pose.as_ref().map(values), seg.values());
             if !(seg.length.is_finite() && seg.length > 0.0) {
                 return Err(ChainError::Length { segment: k, length: seg.length });
             }
@@ -288,11 +332,11 @@ impl Chain {
                     return Err(ChainError::Curvature { segment: k, curvature });
                 }
             }
-            let p = pose.unwrap_or(start);
+            let p = pose.unwrap_or(values(&start));
             if !(p.x.is_finite() && p.y.is_finite() && p.heading.is_finite()) {
                 return Err(ChainError::Start { segment: k });
             }
-            pieces_needed = pieces_needed.saturating_add(Self::pieces_of(seg));
+            pieces_needed = pieces_needed.saturating_add(Self::pieces_of(&seg));
         }
         if pieces_needed > MAX_PIECES {
             return Err(ChainError::TooLong { pieces: pieces_needed });
@@ -301,37 +345,39 @@ impl Chain {
         let mut starts = Vec::with_capacity(pieces_needed);
         let mut table = Vec::new();
         let mut joints = Vec::with_capacity(legs.len());
-        let (mut at, mut heading, mut s) = ([start.x, start.y], start.heading, 0.0);
+        let zero = P::from(0.0);
+        let (mut at, mut heading, mut s) = ([start.x, start.y], start.heading, zero);
         let mut end = None;
         for (k, (pose, seg)) in legs.iter().enumerate() {
             if let (Some(p), true) = (pose, k > 0) {
-                let distance = (p.x - at[0]).hypot(p.y - at[1]);
+                let distance = (p.x.re() - at[0].re()).hypot(p.y.re() - at[1].re());
                 if distance.is_nan() || distance > POSITION_TOLERANCE {
                     return Err(ChainError::Gap { segment: k, distance });
                 }
-                let angle = wrap_angle(p.heading - heading);
+                let angle = wrap_angle(p.heading.re() - heading.re());
                 if angle.is_nan() || angle.abs() > HEADING_TOLERANCE {
                     return Err(ChainError::Kink { segment: k, angle });
                 }
                 (at, heading) = ([p.x, p.y], p.heading);
             }
             if k > 0 {
-                joints.push(s);
+                joints.push(s.re());
             }
             // the segment must end past its start in f64, or its joints would coincide
-            let past = s + seg.length;
-            if !past.is_finite() || past - s < 0.5 * seg.length {
-                return Err(ChainError::Unresolved { segment: k, length: seg.length, at: s });
+            let past = s.re() + seg.length.re();
+            if !past.is_finite() || past - s.re() < 0.5 * seg.length.re() {
+                let (length, at) = (seg.length.re(), s.re());
+                return Err(ChainError::Unresolved { segment: k, length, at });
             }
-            let n = Self::pieces_of(seg);
-            let half = 0.5 * seg.length / n as f64;
+            let n = Self::pieces_of(&seg.values());
+            let half = seg.length * 0.5 / n as f64;
             let rate = (seg.curvature_end - seg.curvature_start) / seg.length;
             for j in 0..n {
                 // the centre's offset into the segment, its heading and curvature exactly
-                let u = (2 * j + 1) as f64 * half;
-                let centre_heading = heading + seg.curvature_start * u + 0.5 * rate * u * u;
+                let u = half * (2 * j + 1) as f64;
+                let centre_heading = heading + seg.curvature_start * u + rate * 0.5 * u * u;
                 let curvature = seg.curvature_start + rate * u;
-                let start = s + 2.0 * j as f64 * half;
+                let start = s + half * (2.0 * j as f64);
                 let mut piece =
                     Piece::new(start + half, half, centre_heading, curvature, rate, &mut table);
                 // the centre is the start plus the offset from -half to 0
@@ -340,24 +386,25 @@ impl Chain {
                 let ahead = piece.point(&table, half);
                 at = [ahead.x, ahead.y];
                 end = Some(ahead);
-                starts.push(start);
+                starts.push(start.re());
                 pieces.push(piece);
             }
-            heading += seg.curvature_start * seg.length + 0.5 * rate * seg.length * seg.length;
+            heading += seg.curvature_start * seg.length + rate * 0.5 * seg.length * seg.length;
             s += seg.length;
         }
         let mut end = end.ok_or(ChainError::Empty)?;
         let (hs, hc) = heading.sin_cos();
         (end.tangent, end.heading) = ((hc, hs), heading);
         let first = &legs[0].1;
-        let closed = (end.x - start.x).hypot(end.y - start.y) <= POSITION_TOLERANCE
-            && wrap_angle(heading - start.heading).abs() <= HEADING_TOLERANCE
-            && (end.curvature - first.curvature_start).abs() <= 1e-9;
+        let closed = (end.x.re() - start.x.re()).hypot(end.y.re() - start.y.re())
+            <= POSITION_TOLERANCE
+            && wrap_angle(heading.re() - start.heading.re()).abs() <= HEADING_TOLERANCE
+            && (end.curvature.re() - first.curvature_start.re()).abs() <= 1e-9;
         let (ss, sc) = start.heading.sin_cos();
         let start_tangent = (sc, ss);
         // two cells per piece: most lookups then compare one or two starts
         let cells = 2 * pieces.len();
-        let cells_per_metre = cells as f64 / s;
+        let cells_per_metre = cells as f64 / s.re();
         let grid = (0..=cells)
             .map(|k| {
                 (starts.partition_point(|&a| a <= k as f64 / cells_per_metre).max(1) - 1) as u32
@@ -392,7 +439,9 @@ impl Chain {
             MAX_PIECES + 1
         }
     }
+}
 
+impl Chain {
     pub fn length(&self) -> f64 {
         self.length
     }
@@ -477,9 +526,28 @@ impl Chain {
         self.point_within(s).0
     }
 
+    /// The heading at s.
+    pub fn heading(&self, s: f64) -> f64 {
+        self.point(s).heading
+    }
+}
+
+impl<P: Real> Chain<P> {
+    /// The point at arc length s in `P` (for a chain of dual numbers, with the derivatives
+    /// of its geometry along its sizes).
+    #[inline]
+    pub fn point_of(&self, s: P) -> Point<P> {
+        self.point_within(s).0
+    }
+
+    /// The length in `P`.
+    pub fn length_of(&self) -> P {
+        self.length
+    }
+
     /// The end point as a point of scalars `T`.
     #[inline(always)]
-    fn end_as<T: Real>(&self) -> Point<T> {
+    fn end_as<T: Mixed<P>>(&self) -> Point<T> {
         let e = &self.end;
         Point {
             x: T::from(e.x),
@@ -494,14 +562,15 @@ impl Chain {
     /// [`Chain::point`], and the interval of arc length around s over which the chain is
     /// one smooth piece (no joint inside).
     #[inline(always)]
-    fn point_within<T: Real>(&self, s: T) -> (Point<T>, f64, f64) {
-        let (s, turn) = if self.closed && !(0.0..self.length).contains(&s.re()) {
-            let turn = (s.re() / self.length).floor() * self.length;
+    fn point_within<T: Mixed<P>>(&self, s: T) -> (Point<T>, f64, f64) {
+        let length = self.length.re();
+        let (s, turn) = if self.closed && !(0.0..length).contains(&s.re()) {
+            let turn = (s.re() / length).floor() * length;
             // clamped into [0, length] as f64::clamp does (a NaN stays)
             let local = s - turn;
             let local = if local.re() < 0.0 {
                 T::from(0.0)
-            } else if local.re() > self.length {
+            } else if local.re() > length {
                 T::from(self.length)
             } else {
                 local
@@ -522,15 +591,15 @@ impl Chain {
             };
             return (point, f64::NEG_INFINITY, 0.0);
         }
-        if s.re() > self.length {
+        if s.re() > length {
             let e = self.end_as::<T>();
             let w = s - self.length;
             let point = Point { x: w * e.tangent.0 + e.x, y: w * e.tangent.1 + e.y, ..e };
-            return (point, self.length, f64::INFINITY);
+            return (point, length, f64::INFINITY);
         }
         let k = self.piece_at(s.re());
         let piece = &self.pieces[k];
-        let end = self.starts.get(k + 1).copied().unwrap_or(self.length);
+        let end = self.starts.get(k + 1).copied().unwrap_or(length);
         (piece.point(&self.table, s - piece.centre), turn + self.starts[k], turn + end)
     }
 
@@ -553,7 +622,13 @@ impl Chain {
     /// within one smooth piece) to be taken by the local expansion of the chain to second
     /// order, without evaluating it again: the guess of an integrated s needs one evaluation.
     #[inline(always)]
-    pub fn project<T: Real>(&self, x: T, y: T, heading: &Heading<T>, guess: T) -> Projection<T> {
+    pub fn project<T: Mixed<P>>(
+        &self,
+        x: T,
+        y: T,
+        heading: &Heading<T>,
+        guess: T,
+    ) -> Projection<T> {
         let mut s = guess;
         let mut iterations = 0;
         loop {
@@ -581,7 +656,7 @@ impl Chain {
     /// second order in w: the tangent turned by `c w + c' w^2 / 2`, the point moved by
     /// `w t + c w^2 / 2 n` (n the left normal).
     #[inline(always)]
-    fn expanded<T: Real>(
+    fn expanded<T: Mixed<P>>(
         r: &Point<T>,
         (x, y): (T, T),
         heading: &Heading<T>,
@@ -612,11 +687,6 @@ impl Chain {
             curvature_rate: r.curvature_rate,
             s: s + w,
         }
-    }
-
-    /// The heading at s.
-    pub fn heading(&self, s: f64) -> f64 {
-        self.point(s).heading
     }
 }
 

@@ -134,18 +134,14 @@ impl Path {
             2..=4 => {
                 positive(Quantity::PathRadius, p.radius)?;
                 positive(Quantity::PathLength, p.length)?;
-                match p.path_type {
-                    2 => {
-                        Invalid::check(Quantity::LaneWidth, p.lane_width, Rule::Finite)?;
-                        if p.lane_width == 0.0 {
-                            let rule = Rule::OneOf("non-zero (a lane change to the left if > 0)");
-                            return Err(Invalid::new(Quantity::LaneWidth, 0.0, rule));
-                        }
-                        chain(shapes::lane_change(p.radius, p.lane_width, p.length))?
+                if p.path_type == 2 {
+                    Invalid::check(Quantity::LaneWidth, p.lane_width, Rule::Finite)?;
+                    if p.lane_width == 0.0 {
+                        let rule = Rule::OneOf("non-zero (a lane change to the left if > 0)");
+                        return Err(Invalid::new(Quantity::LaneWidth, 0.0, rule));
                     }
-                    3 => chain(shapes::figure_eight(p.radius))?,
-                    _ => chain(shapes::rounded_rectangle(p.radius, p.length))?,
                 }
+                chain(shape(p.path_type, p.radius, p.lane_width, p.length))?
             }
             k => {
                 let rule = Rule::OneOf(
@@ -307,6 +303,23 @@ impl<T: Real> Path<T> {
             },
             Path::Chain(c) => c.project(x, y, heading, track.s),
         }
+    }
+}
+
+/// The built-in chain `path_type` 2 (lane change), 3 (figure-eight) or 4 (rounded rectangle)
+/// of the sizes [`PathParameters`] names, in any scalar (dual sizes: the geometry with its
+/// derivatives along them); any other type is a rounded rectangle. The checks are
+/// [`Path::from_parameters`]'.
+pub fn shape<T: Real>(
+    path_type: i32,
+    radius: T,
+    lane_width: T,
+    length: T,
+) -> Result<Chain<T>, ChainError> {
+    match path_type {
+        2 => shapes::lane_change(radius, lane_width, length),
+        3 => shapes::figure_eight(radius),
+        _ => shapes::rounded_rectangle(radius, length),
     }
 }
 

@@ -5,45 +5,60 @@
 use std::f64::consts::{FRAC_PI_4, FRAC_PI_6, PI};
 
 use super::chain::{Chain, ChainError, Pose, Segment};
+use crate::Real;
 
 /// A lane change: a straight of length L along +x from the origin, an S of four clothoids
 /// (0 to 1/R, back to 0, to -1/R, back to 0) with a straight between the pairs when the
 /// offset needs more than 30 degrees of heading, and a straight of length L, ending
 /// `width` to the left (right if negative). The S's heading peaks at 30 degrees at most.
-pub fn lane_change(radius: f64, width: f64, length: f64) -> Result<Chain, ChainError> {
-    let k = width.signum() / radius;
-    let pair = |lc: f64| {
-        let segs = [Segment::clothoid(lc, 0.0, k), Segment::clothoid(lc, k, 0.0)];
-        Chain::new(Pose::default(), &segs).map(|c| c.point(c.length()).y)
+/// In dual numbers the clothoids' length found by bisection carries the derivative of the
+/// equation it solves (the implicit function theorem, one Newton step on the derivative).
+pub fn lane_change<T: Real>(radius: T, width: T, length: T) -> Result<Chain<T>, ChainError> {
+    let sign = width.re().signum();
+    let k = T::from(sign) / radius;
+    let pair = |lc: T, k: T| {
+        let zero = T::from(0.0);
+        let segs = [Segment::clothoid_of(lc, zero, k), Segment::clothoid_of(lc, k, zero)];
+        Chain::new(Pose::default(), &segs).map(|c| c.point_of(c.length_of()).y)
     };
     // the pair's clothoids turn k lc / 2 each: a peak heading of 30 degrees at lc = R pi / 6
     let most = radius * FRAC_PI_6;
-    let offset_at_most = 2.0 * pair(most)?;
-    let (lc, middle) = if width.abs() >= offset_at_most.abs() {
-        (most, (width - offset_at_most) / FRAC_PI_6.sin() * width.signum())
+    let offset_at_most = pair(most, k)? * 2.0;
+    let (lc, middle) = if width.re().abs() >= offset_at_most.re().abs() {
+        (most, (width - offset_at_most) / FRAC_PI_6.sin() * sign)
     } else {
         // the pair's offset grows with lc: bisect for the half offset
-        let (mut lo, mut hi) = (0.0, most);
+        let (kr, w) = (k.re(), width.re());
+        let (mut lo, mut hi) = (0.0, most.re());
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
             if mid <= lo || mid >= hi {
                 break;
             }
-            if (2.0 * pair(mid)?).abs() < width.abs() {
+            if (2.0 * pair(T::from(mid), T::from(kr))?.re()).abs() < w.abs() {
                 lo = mid;
             } else {
                 hi = mid;
             }
         }
-        (0.5 * (lo + hi), 0.0)
+        let lc = 0.5 * (lo + hi);
+        // 2 pair(lc, k) = width: d lc = (d width - 2 d_k pair dk) / (2 d_lc pair), the
+        // value kept as bisected
+        let slope = pair(T::from(lc).seeded(), T::from(kr))?.tangent();
+        let moved = (width - pair(T::from(lc), k)? * 2.0) / (2.0 * slope);
+        (moved.with_value(lc), T::from(0.0))
     };
-    let mut segs =
-        vec![Segment::line(length), Segment::clothoid(lc, 0.0, k), Segment::clothoid(lc, k, 0.0)];
-    if middle > 0.0 {
-        segs.push(Segment::line(middle));
+    let zero = T::from(0.0);
+    let mut segs = vec![
+        Segment::line_of(length),
+        Segment::clothoid_of(lc, zero, k),
+        Segment::clothoid_of(lc, k, zero),
+    ];
+    if middle.re() > 0.0 {
+        segs.push(Segment::line_of(middle));
     }
-    segs.extend([Segment::clothoid(lc, 0.0, -k), Segment::clothoid(lc, -k, 0.0)]);
-    segs.push(Segment::line(length));
+    segs.extend([Segment::clothoid_of(lc, zero, -k), Segment::clothoid_of(lc, -k, zero)]);
+    segs.push(Segment::line_of(length));
     Chain::new(Pose::default(), &segs)
 }
 
@@ -51,23 +66,24 @@ pub fn lane_change(radius: f64, width: f64, length: f64) -> Result<Chain, ChainE
 /// the left above (a straight, a clothoid to 1/R turning half a radian, an arc, a clothoid
 /// back to 0) and the mirror loop to the right below. The straights make each loop close
 /// on the crossing (the first half-loop's x displacement vanishes).
-pub fn figure_eight(radius: f64) -> Result<Chain, ChainError> {
-    let k = 1.0 / radius;
+pub fn figure_eight<T: Real>(radius: T) -> Result<Chain<T>, ChainError> {
+    let (zero, k) = (T::from(0.0), T::from(1.0) / radius);
     let lc = radius;
     let la = radius * (1.5 * PI - 1.0);
-    let start = Pose { x: 0.0, y: 0.0, heading: FRAC_PI_4 };
-    let half = Chain::new(start, &[Segment::clothoid(lc, 0.0, k), Segment::arc(0.5 * la, k)])?;
-    let a = -std::f64::consts::SQRT_2 * half.point(half.length()).x;
+    let start = Pose { x: zero, y: zero, heading: T::from(FRAC_PI_4) };
+    let first = [Segment::clothoid_of(lc, zero, k), Segment::arc_of(la * 0.5, k)];
+    let half = Chain::new(start, &first)?;
+    let a = half.point_of(half.length_of()).x * -std::f64::consts::SQRT_2;
     let segs = [
-        Segment::line(a),
-        Segment::clothoid(lc, 0.0, k),
-        Segment::arc(la, k),
-        Segment::clothoid(lc, k, 0.0),
-        Segment::line(2.0 * a),
-        Segment::clothoid(lc, 0.0, -k),
-        Segment::arc(la, -k),
-        Segment::clothoid(lc, -k, 0.0),
-        Segment::line(a),
+        Segment::line_of(a),
+        Segment::clothoid_of(lc, zero, k),
+        Segment::arc_of(la, k),
+        Segment::clothoid_of(lc, k, zero),
+        Segment::line_of(a * 2.0),
+        Segment::clothoid_of(lc, zero, -k),
+        Segment::arc_of(la, -k),
+        Segment::clothoid_of(lc, -k, zero),
+        Segment::line_of(a),
     ];
     Chain::new(start, &segs)
 }
@@ -75,18 +91,18 @@ pub fn figure_eight(radius: f64) -> Result<Chain, ChainError> {
 /// A rounded rectangle, counter-clockwise and closed, from the middle of its lower side at
 /// the origin heading +x: straights of L (lower, upper) and L / 2 (sides), each corner a
 /// clothoid to 1/R, an arc and a clothoid back (pi / 8, pi / 4 and pi / 8 of turn).
-pub fn rounded_rectangle(radius: f64, length: f64) -> Result<Chain, ChainError> {
-    let k = 1.0 / radius;
+pub fn rounded_rectangle<T: Real>(radius: T, length: T) -> Result<Chain<T>, ChainError> {
+    let (zero, k) = (T::from(0.0), T::from(1.0) / radius);
     let lc = radius * FRAC_PI_4;
     let corner = [
-        Segment::clothoid(lc, 0.0, k),
-        Segment::arc(radius * FRAC_PI_4, k),
-        Segment::clothoid(lc, k, 0.0),
+        Segment::clothoid_of(lc, zero, k),
+        Segment::arc_of(radius * FRAC_PI_4, k),
+        Segment::clothoid_of(lc, k, zero),
     ];
-    let mut segs = vec![Segment::line(0.5 * length)];
-    for side in [0.5 * length, length, 0.5 * length, 0.5 * length] {
+    let mut segs = vec![Segment::line_of(length * 0.5)];
+    for side in [length * 0.5, length, length * 0.5, length * 0.5] {
         segs.extend(corner);
-        segs.push(Segment::line(side));
+        segs.push(Segment::line_of(side));
     }
     Chain::new(Pose::default(), &segs)
 }
@@ -94,6 +110,7 @@ pub fn rounded_rectangle(radius: f64, length: f64) -> Result<Chain, ChainError> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::path::chain::Point;
 
     #[test]
     fn the_lane_change_ends_the_lane_width_to_the_left_heading_as_it_started() {
@@ -102,6 +119,49 @@ mod tests {
             let end = chain.point(chain.length());
             assert!((end.y - width).abs() < 1e-12, "{width}: {end:?}");
             assert!(end.tangent.1.abs() < 1e-14 && !chain.is_closed());
+        }
+    }
+
+    /// Built in dual numbers seeded along one size, each shape's point at arc lengths along
+    /// it moves as the central difference of the f64 shapes says (the lane change also where
+    /// its clothoids' length is bisected), and its value is the f64 one.
+    #[test]
+    fn the_shapes_in_dual_numbers_carry_the_derivatives_along_their_sizes() {
+        use crate::Dual;
+        let sizes = [(2.0, 3.5, 10.0), (2.0, 0.3, 10.0), (1.5, -2.0, 6.0)];
+        let build = |kind: usize, (r, w, l): (Dual, Dual, Dual)| match kind {
+            0 => lane_change(r, w, l),
+            1 => figure_eight(r),
+            _ => rounded_rectangle(r, l),
+        };
+        for kind in 0..3 {
+            for (r, w, l) in sizes {
+                for k in 0..3 {
+                    let seed = |x: f64, i: usize| Dual::new(x, if i == k { 1.0 } else { 0.0 });
+                    let dual = build(kind, (seed(r, 0), seed(w, 1), seed(l, 2))).unwrap();
+                    let at = |h: f64| {
+                        let mut p = [r, w, l];
+                        p[k] += h;
+                        build(kind, (p[0].into(), p[1].into(), p[2].into())).unwrap()
+                    };
+                    let (plus, minus, base) = (at(1e-6), at(-1e-6), at(0.0));
+                    for s in [0.5, 11.0, 13.0, 16.0] {
+                        let p = dual.point_of(Dual::from(s));
+                        let f = base.point_of(Dual::from(s));
+                        assert_eq!((p.x.re, p.y.re), (f.x.re, f.y.re));
+                        let fd = |g: fn(&Point<Dual>) -> f64| {
+                            (g(&plus.point_of(Dual::from(s))) - g(&minus.point_of(Dual::from(s))))
+                                / 2e-6
+                        };
+                        let (dx, dy) = (fd(|p| p.x.re), fd(|p| p.y.re));
+                        let close = |a: f64, b: f64| (a - b).abs() <= 1e-7 * (1.0 + b.abs());
+                        assert!(
+                            close(p.x.du, dx) && close(p.y.du, dy),
+                            "{kind} {k} {s}: {p:?} {dx} {dy}"
+                        );
+                    }
+                }
+            }
         }
     }
 
