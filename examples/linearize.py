@@ -11,6 +11,7 @@ state moving as omega = theta' (the book: Derivatives and linearization).
 
 Run: .venv/bin/python examples/linearize.py
 """
+import argparse
 import pathlib
 import shutil
 import tempfile
@@ -155,4 +156,6 @@ def main():
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     main()
