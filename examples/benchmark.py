@@ -108,10 +108,12 @@ def report(tmp):
               f"FMU/direct {per['fmu'] / per['direct']:.4f}\n")
 
     # exact derivatives: a directional derivative against an evaluation, and the Jacobian
-    derivatives = subprocess.run([str(BENCH), so, xml, "jacobian"], capture_output=True,
-                                 text=True, check=True)
-    print("\n".join(line for line in derivatives.stdout.splitlines()
-                    if not line.startswith("result ")) + "\n")
+    for mode in ("jacobian", "dual"):
+        derivatives = subprocess.run([str(BENCH), so, xml, mode], capture_output=True,
+                                     text=True, check=True)
+        print("\n".join(line for line in derivatives.stdout.splitlines()
+                        if not line.startswith("result ")))
+    print()
 
     print("accuracy against the independent scipy solution (max |deviation| over 0..20 s):")
     print(f"{'step':>8} {'e_y':>10} {'e_theta':>10} {'e_omega':>10} {'rho_hat':>10}")

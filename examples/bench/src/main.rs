@@ -20,7 +20,8 @@
 //!   `reference.csv` (its distance to the one at 20 us is printed: the reference's error).
 //!
 //! - `bench <so> <xml> jacobian`: one directional derivative against one evaluation, and the
-//!   whole Jacobian against forward differences (Model Exchange).
+//!   whole Jacobian against forward differences (Model Exchange); `bench <so> <xml> dual`: the
+//!   model's dual numbers against num-dual's on the closed loop's right-hand side.
 //!
 //! - `bench <so> <xml> fmi3`: ns per step of the same scenario through fmi3DoStep +
 //!   fmi3GetFloat64 of every output against fmi2DoStep + fmi2GetReal, the same library,
@@ -35,6 +36,7 @@ use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
+mod dual;
 mod paths;
 
 use diffdrive_fmu::robot::Robot;
@@ -275,8 +277,57 @@ unsafe fn jacobian_cost(bench: &Bench, vars: &[(String, u32)]) {
         fd.push(t.elapsed().as_secs_f64() / jacobians as f64 * 1e9);
     }
     (f.fmi2FreeInstance)(c);
+    // FMI 3.0: one adjoint product J^T w (all unknowns, all knowns) against one direction
+    let f3 = bench.lib.fmi3().expect("the FMI 3.0 functions");
+    let c = f3.model_exchange(c"adjoint", &bench.guid, None);
+    assert!(!c.is_null());
+    (f3.fmi3EnterInitializationMode)(c, false, 0.0, 0.0, false, 0.0);
+    (f3.fmi3ExitInitializationMode)(c);
+    (f3.fmi3EnterContinuousTimeMode)(c);
+    let w = vec![1.0; unknowns.len()];
+    let mut jtw = vec![0.0; knowns.len()];
+    let (mut dir3, mut adj) = (vec![], vec![]);
+    for _ in 0..31 {
+        let t = Instant::now();
+        for k in 0..n {
+            let known = &knowns[k % knowns.len()..][..1];
+            let status = (f3.fmi3GetDirectionalDerivative)(
+                c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                known.as_ptr(),
+                1,
+                [1.0].as_ptr(),
+                1,
+                sens.as_mut_ptr(),
+                sens.len(),
+            );
+            assert_eq!(status, OK);
+        }
+        dir3.push(t.elapsed().as_secs_f64() / n as f64 * 1e9);
+        let products = n / knowns.len();
+        let t = Instant::now();
+        for _ in 0..products {
+            let status = (f3.fmi3GetAdjointDerivative)(
+                c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                w.as_ptr(),
+                w.len(),
+                jtw.as_mut_ptr(),
+                jtw.len(),
+            );
+            assert_eq!(status, OK);
+            black_box(&jtw);
+        }
+        adj.push(t.elapsed().as_secs_f64() / products as f64 * 1e9);
+    }
+    (f3.fmi3FreeInstance)(c);
     let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     let ratio = |a: &[f64], b: &[f64]| median(a.iter().zip(b).map(|(a, b)| a / b).collect());
+    let (d3, aj) = (min(&dir3), min(&adj));
     let (e, d, a, fdm) = (min(&eval), min(&dir), min(&ad), min(&fd));
     println!(
         "derivatives (Model Exchange at the start, {} unknowns, {} knowns; fastest of 31 rounds, \
@@ -296,10 +347,18 @@ unsafe fn jacobian_cost(bench: &Bench, vars: &[(String, u32)]) {
         ratio(&ad, &fd)
     );
     println!(
+        "  FMI 3.0: one directional derivative {d3:.0} ns, one adjoint product J^T w over the {} \
+         knowns {aj:.0} ns: {:.2}x (a forward pass per known)",
+        knowns.len(),
+        ratio(&adj, &dir3)
+    );
+    println!(
         "result derivatives eval_ns={e:.1} directional_ns={d:.1} ratio={:.3} jacobian_ad_ns={a:.1} \
-         jacobian_fd_ns={fdm:.1} jacobian_ratio={:.3}",
+         jacobian_fd_ns={fdm:.1} jacobian_ratio={:.3} fmi3_directional_ns={d3:.1} \
+         adjoint_ns={aj:.1} adjoint_ratio={:.3}",
         ratio(&dir, &eval),
-        ratio(&ad, &fd)
+        ratio(&ad, &fd),
+        ratio(&adj, &dir3)
     );
 }
 
@@ -425,7 +484,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if !(3..=8).contains(&args.len()) {
         eprintln!(
-            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | paths | jacobian | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
+            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | paths | jacobian | dual | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
         );
         std::process::exit(2);
     }
@@ -455,6 +514,10 @@ fn main() {
     }
     if args.len() == 4 && args[3] == "fmi3" {
         fmi3_against_fmi2(&bench);
+        return;
+    }
+    if args.len() == 4 && args[3] == "dual" {
+        dual::report();
         return;
     }
     if args.len() == 4 && args[3] == "jacobian" {

@@ -15,7 +15,7 @@ use diffdrive_model::path::{Heading, Path, PathParameters, Track};
 const PATHS: [(&str, i32); 4] =
     [("circle", 0), ("lane change", 2), ("figure-eight", 3), ("rounded rectangle", 4)];
 
-fn closed_loop(path_type: i32) -> ClosedLoop {
+pub fn closed_loop(path_type: i32) -> ClosedLoop {
     let p = PathParameters { path_type, radius: 2.0, lane_width: 3.5, length: 10.0 };
     ClosedLoop {
         plant: Plant::new(RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c: 0.0 }).expect("plant"),
@@ -29,7 +29,7 @@ fn closed_loop(path_type: i32) -> ClosedLoop {
 }
 
 /// The states of the paper's run on the path, every 10 ms.
-fn states(cl: &ClosedLoop) -> Vec<LoopState> {
+pub fn states(cl: &ClosedLoop) -> Vec<LoopState> {
     let init = InitialErrors {
         e_y: 0.5,
         e_theta: 0.2,

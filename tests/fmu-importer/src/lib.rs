@@ -137,6 +137,8 @@ functions! {
     fmi3ExitInitializationMode: fn(Component) -> Status;
     fmi3DoStep: fn(Component, f64, f64, bool, *mut bool, *mut bool, *mut bool, *mut f64) -> Status;
     fmi3GetFloat64: fn(Component, *const u32, usize, *mut f64, usize) -> Status;
+    fmi3GetDirectionalDerivative: fn(Component, *const u32, usize, *const u32, usize, *const f64, usize, *mut f64, usize) -> Status;
+    fmi3GetAdjointDerivative: fn(Component, *const u32, usize, *const u32, usize, *const f64, usize, *mut f64, usize) -> Status;
     fmi3Terminate: fn(Component) -> Status;
     fmi3FreeInstance: fn(Component);
 }
