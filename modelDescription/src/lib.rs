@@ -110,6 +110,17 @@ pub struct ScalarVariable {
 
 impl ScalarVariable {
     /// The effective `initial` (section 2.2.7, table of defaults).
+    /// Whether this variable is an initial unknown (section 2.2.8), given whether it is a
+    /// continuous state or a state derivative of a model with `<Derivatives>`.
+    pub fn is_initial_unknown(&self, state_or_derivative: bool) -> bool {
+        let calculated = self.effective_initial() != Some(Initial::Exact);
+        match self.causality {
+            Causality::Output => calculated,
+            Causality::CalculatedParameter => true,
+            _ => calculated && state_or_derivative,
+        }
+    }
+
     pub fn effective_initial(&self) -> Option<Initial> {
         self.initial.or(match self.causality {
             Causality::Parameter => Some(Initial::Exact),
@@ -300,13 +311,8 @@ impl ModelDescription {
         let derivatives = self.derivative_indices();
         (1..=self.variables.len())
             .filter(|i| {
-                let v = &self.variables[i - 1];
-                let calculated = v.effective_initial() != Some(Initial::Exact);
-                match v.causality {
-                    Causality::Output => calculated,
-                    Causality::CalculatedParameter => true,
-                    _ => calculated && (states.contains(i) || derivatives.contains(i)),
-                }
+                let state_or_derivative = states.contains(i) || derivatives.contains(i);
+                self.variables[i - 1].is_initial_unknown(state_or_derivative)
             })
             .collect()
     }

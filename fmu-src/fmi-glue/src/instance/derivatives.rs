@@ -25,21 +25,23 @@ pub(crate) mod role {
     pub const KNOWN: u8 = 8;
 }
 
-/// Each variable's roles, by value reference; `initial_unknowns` are the 0-based
-/// `<InitialUnknowns>`.
-pub(crate) fn roles(table: &[Variable], initial_unknowns: &[usize], states: &[u32]) -> Box<[u8]> {
+/// Each variable's roles, by value reference; `states` are the continuous states' and
+/// `derivatives` their derivatives' (the `<InitialUnknowns>` rule of the description's).
+pub(crate) fn roles(table: &[Variable], states: &[u32], derivatives: &[u32]) -> Box<[u8]> {
     (0..table.len())
         .map(|vr| {
             let v = &table[vr];
             if !v.is_real() {
                 return 0;
             }
+            let of_state = states.contains(&(vr as u32)) || derivatives.contains(&(vr as u32));
+            let initial_unknown = v.scalar_variable(vr as u32, table).is_initial_unknown(of_state);
             let input = v.causality == Causality::Input;
             let parameter = v.causality == Causality::Parameter;
             let tunable = parameter && v.variability == Variability::Tunable;
             let derivative = matches!(v.role, crate::variables::Role::Derivative(_));
             let mut r = 0;
-            if initial_unknowns.contains(&vr) {
+            if initial_unknown {
                 r |= role::INITIAL_UNKNOWN;
             }
             if input || parameter {
@@ -179,7 +181,9 @@ impl<M: Model> Instance<M> {
 
     #[inline]
     fn check_role(&self, vr: u32, wanted: u8, initial: bool, what: &str) -> Result<(), Fault> {
-        match self.roles.get(vr as usize) {
+        let roles =
+            self.roles.get_or_init(|| roles(M::VARIABLES, &self.state_vrs, &self.derivatives));
+        match roles.get(vr as usize) {
             Some(r) if r & wanted != 0 => Ok(()),
             _ => Err(self.role_refusal(vr, initial, what)),
         }

@@ -17,6 +17,8 @@
 
 mod co_simulation;
 mod derivatives;
+#[cfg(test)]
+pub(crate) use derivatives::{role::INITIAL_UNKNOWN, roles as derivatives_roles};
 mod fmu_states;
 mod get_set;
 mod lifecycle;
@@ -144,8 +146,9 @@ pub struct Instance<M: Model> {
     indicators: Box<[u32]>,
     /// those of them that end the run where they reach 0 (the others mark joints)
     edges: Box<[u32]>,
-    /// what each variable may be in a partial derivative (`derivatives::role`)
-    roles: Box<[u8]>,
+    /// what each variable may be in a partial derivative (`derivatives::role`), found at
+    /// the first partial derivative (an instance that never asks pays nothing)
+    roles: std::cell::OnceCell<Box<[u8]>>,
     /// the FMU states handed out and not yet freed: dropped with the instance
     states: StateStore<M>,
     /// the resources folder the importer named ([`Model::set_resources`])
@@ -234,15 +237,7 @@ impl<M: Model> Instance<M> {
             state_vrs: states.iter().map(|(x, _)| *x).collect(),
             indicators: event_indicators(M::VARIABLES).into_boxed_slice(),
             edges: crate::variables::domain_edges(M::VARIABLES).into_boxed_slice(),
-            roles: derivatives::roles(
-                M::VARIABLES,
-                &crate::bare_description::<M>()
-                    .initial_unknown_indices()
-                    .iter()
-                    .map(|i| i - 1)
-                    .collect::<Vec<_>>(),
-                &states.iter().map(|(x, _)| *x).collect::<Vec<_>>(),
-            ),
+            roles: std::cell::OnceCell::new(),
             states: StateStore::default(),
             resources: None,
             returned_strings: Vec::new(),

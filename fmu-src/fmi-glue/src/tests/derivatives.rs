@@ -105,3 +105,21 @@ fn fmi3_adjoint_is_the_transpose_and_lengths_are_checked() {
         matches!(r, Err(Fault::Refused(m)) if m.contains("nSensitivity = 3 must equal nUnknowns = 2"))
     );
 }
+
+/// The initial unknowns the instance accepts are the description's `<InitialUnknowns>`
+/// (one rule, `ScalarVariable::is_initial_unknown`).
+#[test]
+fn the_initial_unknowns_accepted_are_the_descriptions() {
+    let md = description::<Dahlquist>(None);
+    let want: Vec<usize> = md.initial_unknown_indices().iter().map(|i| i - 1).collect();
+    let states: Vec<u32> =
+        crate::variables::states_and_derivatives(VARIABLES).iter().map(|p| p.0).collect();
+    let derivatives: Vec<u32> =
+        crate::variables::states_and_derivatives(VARIABLES).iter().map(|p| p.1).collect();
+    let roles = crate::instance::derivatives_roles(VARIABLES, &states, &derivatives);
+    let got: Vec<usize> = (0..VARIABLES.len())
+        .filter(|&vr| roles[vr] & crate::instance::INITIAL_UNKNOWN != 0)
+        .collect();
+    assert_eq!(got, want);
+    assert_eq!(got, [vr("x") as usize, vr("der(x)") as usize]);
+}
