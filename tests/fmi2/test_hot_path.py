@@ -1,7 +1,8 @@
 """No heap allocation on the hot paths of DiffDriveRobot: fmi2DoStep, fmi2GetReal of every
 output, a Model Exchange evaluation (fmi2SetTime, fmi2SetContinuousStates,
 fmi2GetDerivatives, fmi2GetEventIndicators), and a directional derivative of the state
-derivatives (fmi2GetDirectionalDerivative, the columns of a solver's Jacobian), counted by the benchmark's counting allocator
+derivatives (fmi2GetDirectionalDerivative, the columns of a solver's Jacobian; after an
+instance's first, which finds the variables' roles once), counted by the benchmark's counting allocator
 around the same FMI functions linked into one process (examples/bench/src/main.rs)."""
 import re
 import subprocess

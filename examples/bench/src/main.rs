@@ -446,7 +446,8 @@ unsafe fn model_exchange_allocations(guid: &CString) -> f64 {
 }
 
 /// Allocations per fmi2GetDirectionalDerivative of every derivative along each state in
-/// turn, Model Exchange, linked in-process.
+/// turn, Model Exchange, linked in-process, after the instance's first one (which finds the
+/// variables' roles, once).
 unsafe fn directional_allocations(guid: &CString) -> f64 {
     let c = linked_instance(guid, 0);
     let mut info = fmi_glue::abi::fmi2::EventInfo::default();
@@ -455,6 +456,18 @@ unsafe fn directional_allocations(guid: &CString) -> f64 {
     let pairs = states_and_derivatives(Robot::VARIABLES);
     let derivatives: Vec<u32> = pairs.iter().map(|(_, d)| *d).collect();
     let mut out = vec![0.0; derivatives.len()];
+    let first = pairs[0].0;
+    let seed = [1.0];
+    let n = derivatives.len();
+    linked::fmi2GetDirectionalDerivative(
+        c,
+        derivatives.as_ptr(),
+        n,
+        &first,
+        1,
+        seed.as_ptr(),
+        out.as_mut_ptr(),
+    );
     let n = 10_000;
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     for k in 0..n {
