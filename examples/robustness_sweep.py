@@ -81,6 +81,24 @@ class RobotOnWorker(WorkerPlugin):
                                instanceName="sweep")
         self.slave.instantiate()
         self.fresh = True
+        # The stepping loop calls the library's functions directly, not through fmpy's
+        # wrapper, untyped (a second handle of the same library: ctypes then converts
+        # nothing), with every argument made once: the component, the communication points,
+        # the step, the value references and the output buffer. That halves what Python
+        # adds to the FMU's own time per run.
+        import ctypes
+        raw = ctypes.PyDLL(self.slave.dll._name)
+        self.do_step, self.get_real = raw.fmi2DoStep, raw.fmi2GetReal
+        self.component = ctypes.c_void_p(self.slave.component)
+        n = int(round(STOP / STEP))
+        self.times = [ctypes.c_double(k * STEP) for k in range(n)]
+        self.step, self.no_set_prior = ctypes.c_double(STEP), ctypes.c_int(1)
+        self.read = (ctypes.c_uint * len(RECORDED))(*[self.vr[n] for n in RECORDED])
+        self.count = ctypes.c_size_t(len(RECORDED))
+        # fmi2GetReal writes each step's outputs straight into their row of one table
+        self.rows = np.empty((n + 1, len(RECORDED)))
+        self.row = [ctypes.c_void_p(self.rows.ctypes.data + k * self.rows.strides[0])
+                    for k in range(n + 1)]
 
     def teardown(self, worker=None):
         if self.slave is not None:
@@ -101,17 +119,21 @@ class RobotOnWorker(WorkerPlugin):
         s.setReal([vr[n] for n in names],
                   [B / (2 * R * case["a"]), case["c"], case["e_y_0"], case["e_theta_0"]])
         s.setBoolean([vr["adapt_coupling"]], [case["law"] == "coupling"])
-        read = [vr[n] for n in RECORDED]
         n = int(round(STOP / STEP))
-        rows = np.full((n + 1, len(RECORDED)), np.nan)
+        rows = self.rows
+        rows.fill(np.nan)
         status = "ok"
+        c, read, row = self.component, self.read, self.row
+        do_step, get_real, m = self.do_step, self.get_real, self.count
+        times, step, flag = self.times, self.step, self.no_set_prior
         try:
             s.enterInitializationMode()
             s.exitInitializationMode()
-            rows[0] = s.getReal(read)
-            for k in range(n):
-                s.doStep(k * STEP, STEP)
-                rows[k + 1] = s.getReal(read)
+            for k in range(n + 1):
+                if k > 0 and (code := do_step(c, times[k - 1], step, flag)) > 1:
+                    raise FMICallException(function="fmi2DoStep", status=code)
+                if (code := get_real(c, read, m, row[k])) > 1:
+                    raise FMICallException(function="fmi2GetReal", status=code)
         except FMICallException as e:  # the robot reached the centre of curvature, say
             status = f"stopped: {e}"
         t = np.arange(n + 1) * STEP
@@ -121,7 +143,7 @@ class RobotOnWorker(WorkerPlugin):
                        steady_e_y=np.max(e_y[t >= STEADY]), final_e_y=e_y[-1],
                        max_e_y=np.max(e_y), beta_hat=last[1], mu_hat=last[2], a_hat=last[3],
                        peak_torque=np.max(np.abs(rows[:, 4:6])))
-        trace = rows[:, 1:4] if traced(case) else None
+        trace = rows[:, 1:4].copy() if traced(case) else None
         return summary, trace
 
 
@@ -133,11 +155,15 @@ def run_chunk(cases):
     return [robot.run(case) for case in cases]
 
 
-def sweep(cases, client, chunk=16, progress=True):
+def sweep(cases, client, chunk=None, progress=True):
     """Summaries (in the order of `cases`) and traces, run on `client`'s workers."""
     from distributed import as_completed
     from tqdm import tqdm
 
+    # four tasks per worker: few enough that the scheduler's round trips cost little, enough
+    # to even out the load (the runs cost about the same)
+    workers = max(1, len(client.scheduler_info()["workers"]))
+    chunk = chunk or max(1, -(-len(cases) // (4 * workers)))
     chunks = [cases[i:i + chunk] for i in range(0, len(cases), chunk)]
     futures = client.map(run_chunk, chunks, pure=False)
     index = {f.key: i for i, f in enumerate(futures)}
@@ -178,6 +204,27 @@ def connect(scheduler, workers, fmu):
             client.close()
             if cluster is not None:
                 cluster.close()
+
+
+def fmu_time_per_run(cases, fmu):
+    """The FMU's own time per run of these cases, through its C ABI with the sweep's calls
+    (the benchmark's `sweep` mode, examples/bench), in seconds; None if it is not built."""
+    import subprocess
+    import zipfile
+    bench = ROOT / "target" / "release" / "bench"
+    if not bench.exists():
+        return None
+    lines = [f"J={float(B / (2 * R * c['a']))!r} c={float(c['c'])!r} "
+             f"e_y_0={float(c['e_y_0'])!r} e_theta_0={float(c['e_theta_0'])!r} "
+             f"adapt_coupling={int(c['law'] == 'coupling')}" for c in cases]
+    with tempfile.TemporaryDirectory() as folder:
+        zipfile.ZipFile(fmu).extractall(folder)
+        so = pathlib.Path(folder) / "binaries" / "linux64" / "DiffDriveRobot.so"
+        proc = subprocess.run([str(bench), str(so), str(pathlib.Path(folder) / "modelDescription.xml"),
+                               "sweep", repr(STEP), repr(STOP), ",".join(RECORDED)],
+                              input="\n".join(lines), capture_output=True, text=True, check=True)
+    fields = dict(kv.split("=") for kv in proc.stdout.split()[2:])
+    return float(fields["fmu_us_per_run"]) * 1e-6
 
 
 def write_table(rows, path):
@@ -254,8 +301,16 @@ def main():
     for c in sorted({c for _, c in table}):
         print(f"{c:>6g} {table[('paper', c)]:>24.2e} {table[('coupling', c)]:>27.2e}")
     stopped = sum(r["status"] != "ok" for r in rows)
+    rate = len(rows) / seconds
     print(f"{len(rows)} runs ({stopped} stopped early) on {workers} workers in {seconds:.1f} s: "
-          f"{len(rows) / seconds:.1f} runs/s")
+          f"{rate:.1f} runs/s")
+    # every fourth run is enough for the FMU's own time per run
+    per_run = fmu_time_per_run(cases[::4], args.fmu) if not args.scheduler else None
+    if per_run:
+        bound = workers / per_run
+        print(f"the FMU alone: {per_run * 1e3:.3f} ms per run (the same runs through its C ABI, "
+              f"target/release/bench sweep); {workers} workers could do {bound:.0f} runs/s, "
+              f"the sweep is {bound / rate:.2f}x from that")
     print(f"wrote {out / 'robustness_sweep.csv'} and {out / 'robustness_sweep.png'}")
 
 

@@ -38,6 +38,7 @@ use std::time::Instant;
 
 mod dual;
 mod paths;
+mod sweep;
 
 use diffdrive_fmu::robot::Robot;
 use diffdrive_robot::fmi2_exports as linked;
@@ -77,7 +78,7 @@ extern "C" fn quiet(
 
 const STOP: f64 = 20.0;
 
-struct Bench {
+pub struct Bench {
     lib: Library,
     guid: CString,
     outputs: Vec<u32>,
@@ -497,7 +498,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if !(3..=8).contains(&args.len()) {
         eprintln!(
-            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | paths | jacobian | dual | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
+            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | paths | jacobian | dual | sweep STEP STOP OUTPUTS | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
         );
         std::process::exit(2);
     }
@@ -527,6 +528,10 @@ fn main() {
     }
     if args.len() == 4 && args[3] == "fmi3" {
         fmi3_against_fmi2(&bench);
+        return;
+    }
+    if args.len() == 7 && args[3] == "sweep" {
+        sweep::report(&bench, &vars, &args[4..]);
         return;
     }
     if args.len() == 4 && args[3] == "dual" {
