@@ -12,7 +12,8 @@ use std::time::Instant;
 use fmu_importer::OK;
 
 pub fn report(bench: &crate::Bench, vars: &[(String, u32)], args: &[String]) {
-    let vr = |name: &str| vars.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("{name}")).1;
+    let vr =
+        |name: &str| vars.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("{name}")).1;
     let step: f64 = args[0].parse().expect("STEP");
     let stop: f64 = args[1].parse().expect("STOP");
     let outputs: Vec<u32> = args[2].split(',').map(vr).collect();
@@ -35,7 +36,15 @@ pub fn report(bench: &crate::Bench, vars: &[(String, u32)], args: &[String]) {
     let f = &bench.lib.f;
     // SAFETY (of the calls below): the library's FMI 2.0 functions on one live instance
     let best = unsafe {
-        let c = (f.fmi2Instantiate)(c"sweep".as_ptr(), 1, bench.guid.as_ptr(), null(), &bench.callbacks, 0, 0);
+        let c = (f.fmi2Instantiate)(
+            c"sweep".as_ptr(),
+            1,
+            bench.guid.as_ptr(),
+            null(),
+            &bench.callbacks,
+            0,
+            0,
+        );
         assert!(!c.is_null());
         let mut out = vec![0.0; outputs.len()];
         let mut best = f64::INFINITY;
