@@ -310,8 +310,35 @@ impl Run<'_> {
         expect!((f.fmi2GetString)(c, &0, 1, &mut s), ERROR);
         expect!((f.fmi2DoStep)(c, 0.0, f64::NAN, 1), ERROR);
         expect!((f.fmi2DoStep)(c, 1.0, 0.1, 1), ERROR);
+        // partial derivatives: nothing asked is fine; every output along the first input
+        // (all three FMUs have one), then NULL arrays and a fixed parameter as a known
+        expect!((f.fmi2GetDirectionalDerivative)(c, null(), 0, null(), 0, null(), null_mut()), OK);
+        let outputs: Vec<u32> = self
+            .variables
+            .iter()
+            .filter(|v| v.causality == "output" && v.kind == "Real")
+            .map(|v| v.vr)
+            .collect();
+        let (input, seed) = (self.first("input"), [1.0]);
+        let mut sensitivity = vec![f64::NAN; outputs.len()];
+        let (n, out) = (outputs.len(), sensitivity.as_mut_ptr());
         expect!(
-            (f.fmi2GetDirectionalDerivative)(c, null(), 0, null(), 0, null(), null_mut()),
+            (f.fmi2GetDirectionalDerivative)(c, outputs.as_ptr(), n, &input, 1, seed.as_ptr(), out),
+            OK
+        );
+        assert!(sensitivity.iter().all(|x| x.is_finite()), "finite derivatives");
+        expect!(
+            (f.fmi2GetDirectionalDerivative)(c, null(), n, &input, 1, seed.as_ptr(), out),
+            ERROR
+        );
+        expect!(
+            (f.fmi2GetDirectionalDerivative)(c, outputs.as_ptr(), n, &input, 1, null(), out),
+            ERROR
+        );
+        // m is a fixed parameter of all three: no known after initialization
+        let fixed = self.vr("m");
+        expect!(
+            (f.fmi2GetDirectionalDerivative)(c, outputs.as_ptr(), n, &fixed, 1, seed.as_ptr(), out),
             ERROR
         );
 
@@ -560,6 +587,17 @@ unsafe fn fmi3(lib: &Library, xml: &str) {
     }
     assert!(x.iter().all(|v| v.is_finite()));
     expect!((f.fmi3Terminate)(me), OK);
+    // partial derivatives, allowed in Terminated: nothing asked is fine, a NULL seed not
+    let (none, sens) = (null(), null_mut());
+    expect!((f.fmi3GetDirectionalDerivative)(me, none, 0, none, 0, null(), 0, sens, 0), OK);
+    expect!((f.fmi3GetAdjointDerivative)(me, none, 0, none, 0, null(), 0, sens, 0), OK);
+    let one = [floats[0]];
+    let mut out = [0.0];
+    let p = out.as_mut_ptr();
+    expect!(
+        (f.fmi3GetAdjointDerivative)(me, one.as_ptr(), 1, one.as_ptr(), 1, null(), 1, p, 1),
+        ERROR
+    );
     (f.fmi3FreeInstance)(me);
 }
 
