@@ -394,11 +394,12 @@ impl<const N: usize> System<N> for Driven<'_> {
     type Error = Breakdown;
     type Read = Outputs;
     /// The rate alone: the outputs are left uncomputed (dead code once inlined here).
+    #[inline(always)]
     fn rate(&self, s: &LoopState<N>) -> Result<LoopState<N>, Breakdown> {
         let evaluated = self.closed_loop.evaluate_with::<false, N>(&s.data.0[0], self.v_ref);
         evaluated.map(|r| LoopState::from(r.0))
     }
-    #[inline]
+    #[inline(always)]
     fn evaluate(&self, s: &LoopState<N>) -> Result<(LoopState<N>, Outputs), Breakdown> {
         let evaluated = self.closed_loop.evaluate_with::<false, N>(&s.data.0[0], self.v_ref);
         evaluated.map(|(rate, outputs)| (LoopState::from(rate), outputs))

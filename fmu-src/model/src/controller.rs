@@ -153,10 +153,15 @@ impl<T: Real> Controller<T> {
         let e_theta_dot = omega - omega_r;
         // with c_r varying along s (c_r' = dc_r/ds, 0 on lines and arcs), c_r changes at
         // c_r' s' in time: d' = -(c_r e_y' + c_r' s' e_y) and omega_r' = c_r s'' + c_r' s'^2
+        // (on lines and arcs, c_r' = 0, the terms in c_r' are exact zeros and left out: each
+        // would add an addition to the chain of dependent operations that ends in u2)
         let c_r_rate = p.curvature_rate;
-        let d_dot = -(c_r * e_y_dot + c_r_rate * s_dot * p.e_y);
+        let varying = c_r_rate != T::from(0.0);
+        let d_dot =
+            if varying { -(c_r * e_y_dot + c_r_rate * s_dot * p.e_y) } else { -(c_r * e_y_dot) };
         let s_ddot = ((v_dot * cos_e - v * sin_e * e_theta_dot) * d - v * cos_e * d_dot) / (d * d);
-        let omega_r_dot = c_r * s_ddot + c_r_rate * s_dot * s_dot;
+        let omega_r_dot =
+            if varying { c_r * s_ddot + c_r_rate * s_dot * s_dot } else { c_r * s_ddot };
         let omega_d_dot = -(e_y_dot * v + p.e_y * v_dot) + omega_r_dot - e_theta_dot * k1;
 
         // eq. (32), (33)
