@@ -12,7 +12,7 @@ use nalgebra::SVector;
 use crate::controller::{Control, Controller, Estimates, Measurement};
 use crate::dynamics::{Plant, RobotParams};
 use crate::integrator::{self, Halt, Reached, Solver, Stopped, System};
-use crate::path::{Heading, Path, Singular, Track, LEAST_CLEARANCE};
+use crate::path::{Circle, Heading, Path, Projector, Singular, Straight, Track, LEAST_CLEARANCE};
 use crate::{Invalid, Num, Quantity, Real, Rule};
 
 /// The closed loop's state `[x, y, theta, phi1', phi2', rho_hat, s, b_x, b_y, beta_hat,
@@ -127,7 +127,8 @@ impl ClosedLoop {
     /// state at or past the centre of curvature is refused.
     #[inline]
     pub fn evaluate(&self, s: &LoopState, v_ref: f64) -> Result<(LoopState, Outputs), Breakdown> {
-        let (rate, outputs) = self.evaluate_with::<false, FULL>(&s.data.0[0], v_ref)?;
+        let (rate, outputs) =
+            self.evaluate_with::<false, FULL, _>(&self.path, &s.data.0[0], v_ref)?;
         Ok((LoopState::from(rate), outputs))
     }
 
@@ -138,7 +139,8 @@ impl ClosedLoop {
         s: &LoopState,
         v_ref: f64,
     ) -> Result<(LoopState, Outputs), Breakdown> {
-        let (rate, outputs) = self.evaluate_with::<true, FULL>(&s.data.0[0], v_ref)?;
+        let (rate, outputs) =
+            self.evaluate_with::<true, FULL, _>(&self.path, &s.data.0[0], v_ref)?;
         Ok((LoopState::from(rate), outputs))
     }
 
@@ -156,10 +158,12 @@ impl ClosedLoop {
 }
 
 impl<T: Real> ClosedLoop<T> {
-    /// `CONTINUED`: past the centre of curvature too ([`Path::project_continued`]).
+    /// `CONTINUED`: past the centre of curvature too ([`Path::project_continued`]); `path`
+    /// is this loop's path, or its kind ([`Projector`]).
     #[inline(always)]
-    fn measure<const CONTINUED: bool, const N: usize>(
+    fn measure<const CONTINUED: bool, const N: usize, G: Projector<T> + ?Sized>(
         &self,
+        path: &G,
         s: &[T; N],
     ) -> Result<Measured<T>, Breakdown> {
         // a state that is not finite fails the one finite test of the evaluation (below);
@@ -168,10 +172,11 @@ impl<T: Real> ClosedLoop<T> {
         let (v, omega) = self.plant.body_velocity(phi_dot);
         let heading = Heading::new(s[at::THETA]);
         let track = Track { branch: (s[at::B_X], s[at::B_Y]), s: s[at::S] };
+        let projection = path.project_continued(s[at::X], s[at::Y], &heading, track);
         let projection = if CONTINUED {
-            self.path.project_continued(s[at::X], s[at::Y], &heading, track)
+            projection
         } else {
-            self.path.project(s[at::X], s[at::Y], &heading, track).map_err(|singular| {
+            projection.checked().map_err(|singular| {
                 if singular.e_y.is_finite() && sum_of_values(s).is_finite() {
                     Breakdown::Singular(singular)
                 } else {
@@ -245,28 +250,34 @@ impl<T: Real> ClosedLoop<T> {
         continued: bool,
     ) -> Result<([T; FULL], Outputs<T>), Breakdown> {
         if continued {
-            self.evaluate_with::<true, FULL>(s, v_ref)
+            self.evaluate_with::<true, FULL, _>(&self.path, s, v_ref)
         } else {
-            self.evaluate_with::<false, FULL>(s, v_ref)
+            self.evaluate_with::<false, FULL, _>(&self.path, s, v_ref)
         }
     }
 
-    /// `N` = [`PAPER`] (the paper's law, no coupling estimates) or [`FULL`].
+    /// `N` = [`PAPER`] (the paper's law, no coupling estimates) or [`FULL`]; `path` as
+    /// [`ClosedLoop::measure`]'s.
     #[inline(always)]
-    fn evaluate_with<const CONTINUED: bool, const N: usize>(
+    fn evaluate_with<const CONTINUED: bool, const N: usize, G: Projector<T> + ?Sized>(
         &self,
+        path: &G,
         s: &[T; N],
         v_ref: T,
     ) -> Result<([T; N], Outputs<T>), Breakdown> {
         const { assert!(N == PAPER || N == FULL) };
-        let (meas, phi_dot, heading) = self.measure::<CONTINUED, N>(s)?;
+        let (meas, phi_dot, heading) = self.measure::<CONTINUED, N, G>(path, s)?;
         let coupled = |k| if N == FULL { s[k] } else { T::from(0.0) };
         let est = Estimates {
             rho_hat: s[at::RHO_HAT],
             beta_hat: coupled(at::BETA_HAT),
             mu_hat: coupled(at::MU_HAT),
         };
-        let control = self.controller.control(&meas, v_ref, &est);
+        let control = if N == PAPER {
+            self.controller.paper_law(&meas, v_ref, &est)
+        } else {
+            self.controller.control(&meas, v_ref, &est)
+        };
         let c = &control;
         let r = self.plant.rates((heading.sin, heading.cos), phi_dot, [c.tau1, c.tau2]);
         let full = [
@@ -358,11 +369,31 @@ impl ClosedLoop {
         span: f64,
         solver: Solver,
     ) -> Result<Reached<Outputs, N>, Stopped<Halt<Breakdown>, N>> {
-        let driven = Driven { closed_loop: self, v_ref };
+        match &self.path {
+            Path::Circle { radius } => {
+                self.advance_on(&Circle(*radius), s, rate, v_ref, span, solver)
+            }
+            Path::Line => self.advance_on(&Straight, s, rate, v_ref, span, solver),
+            Path::Chain(chain) => self.advance_on(&**chain, s, rate, v_ref, span, solver),
+        }
+    }
+
+    /// [`ClosedLoop::advance_with`] on this loop's path, of the kind `path`.
+    #[inline(always)]
+    fn advance_on<const N: usize, G: Projector<f64> + ?Sized>(
+        &self,
+        path: &G,
+        s: LoopState<N>,
+        rate: Option<LoopState<N>>,
+        v_ref: f64,
+        span: f64,
+        solver: Solver,
+    ) -> Result<Reached<Outputs, N>, Stopped<Halt<Breakdown>, N>> {
+        let driven = Driven { closed_loop: self, path, v_ref };
         integrator::advance(driven, s, rate, span, solver).map_err(|mut stop| {
             if let Halt::StepTooSmall { .. } = stop.error {
                 // steps that shrink towards the centre of curvature: say so
-                let p = self.measure::<true, N>(&stop.state.data.0[0]).ok();
+                let p = self.measure::<true, N, G>(path, &stop.state.data.0[0]).ok();
                 let p = p.map(|m| m.0.projection);
                 if let Some(p) = p.filter(|p| p.clearance() < LEAST_CLEARANCE) {
                     let at = Singular { e_y: p.e_y, curvature: p.curvature };
@@ -384,24 +415,28 @@ fn sum_of_values<T: Real>(x: &[T]) -> f64 {
     x.iter().fold(0.0, |sum, x| sum + x.re())
 }
 
-/// The closed loop with `v_ref` held, as the integrator sees it.
-struct Driven<'a> {
+/// The closed loop with `v_ref` held, as the integrator sees it, on its path of the kind
+/// `G`.
+struct Driven<'a, G: ?Sized> {
     closed_loop: &'a ClosedLoop,
+    path: &'a G,
     v_ref: f64,
 }
 
-impl<const N: usize> System<N> for Driven<'_> {
+impl<const N: usize, G: Projector<f64> + ?Sized> System<N> for Driven<'_, G> {
     type Error = Breakdown;
     type Read = Outputs;
     /// The rate alone: the outputs are left uncomputed (dead code once inlined here).
     #[inline(always)]
     fn rate(&self, s: &LoopState<N>) -> Result<LoopState<N>, Breakdown> {
-        let evaluated = self.closed_loop.evaluate_with::<false, N>(&s.data.0[0], self.v_ref);
+        let cl = self.closed_loop;
+        let evaluated = cl.evaluate_with::<false, N, G>(self.path, &s.data.0[0], self.v_ref);
         evaluated.map(|r| LoopState::from(r.0))
     }
     #[inline(always)]
     fn evaluate(&self, s: &LoopState<N>) -> Result<(LoopState<N>, Outputs), Breakdown> {
-        let evaluated = self.closed_loop.evaluate_with::<false, N>(&s.data.0[0], self.v_ref);
+        let cl = self.closed_loop;
+        let evaluated = cl.evaluate_with::<false, N, G>(self.path, &s.data.0[0], self.v_ref);
         evaluated.map(|(rate, outputs)| (LoopState::from(rate), outputs))
     }
     /// A chain's joint between the two states' arc lengths (the curvature or its rate

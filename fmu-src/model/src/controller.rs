@@ -134,6 +134,25 @@ impl<T: Real> Controller<T> {
     /// closed loop's rate, where the outputs it does not need are never computed.
     #[inline(always)]
     pub fn control(&self, meas: &Measurement<T>, v_ref: T, est: &Estimates<T>) -> Control<T> {
+        self.law(meas, v_ref, est, self.coupling)
+    }
+
+    /// [`Controller::control`] by the paper's law, whatever `coupling` says: for the
+    /// closed loop's integrators where it is `None`, whose copies of the law then hold no
+    /// code of the extension.
+    #[inline(always)]
+    pub fn paper_law(&self, meas: &Measurement<T>, v_ref: T, est: &Estimates<T>) -> Control<T> {
+        self.law(meas, v_ref, est, None)
+    }
+
+    #[inline(always)]
+    fn law(
+        &self,
+        meas: &Measurement<T>,
+        v_ref: T,
+        est: &Estimates<T>,
+        coupling: Option<Coupling<T>>,
+    ) -> Control<T> {
         let Gains { k1, k2, gamma_rho, k_v } = self.gains;
         let p = &meas.projection;
         let (v, omega) = (meas.v, meas.omega);
@@ -169,7 +188,7 @@ impl<T: Real> Controller<T> {
         let w = e_omega * -k2 + omega_d_dot;
         let rho_hat_dot = e_omega * -gamma_rho * w;
         let zero = T::from(0.0);
-        let (u1, u2, beta_hat_dot, mu_hat_dot) = match self.coupling {
+        let (u1, u2, beta_hat_dot, mu_hat_dot) = match coupling {
             None => (v_dot * self.mass_times_radius, est.rho_hat * w, zero, zero),
             Some(Coupling { gamma_beta, gamma_mu, radius }) => {
                 let (v_omega, omega2) = (v * omega, omega * omega);

@@ -72,6 +72,17 @@ impl<T: Real> Projection<T> {
     pub fn clearance(&self) -> T {
         T::from(1.0) - self.curvature * self.e_y
     }
+
+    /// This projection if P is before the centre of curvature (eq. 20 defined), else where
+    /// it is.
+    #[inline(always)]
+    pub fn checked(self) -> Result<Self, Singular> {
+        if self.clearance().re() > 0.0 {
+            Ok(self)
+        } else {
+            Err(Singular { e_y: self.e_y.re(), curvature: self.curvature.re() })
+        }
+    }
 }
 
 /// The clearance `1 - c_r e_y` below which a run with an ODE solver of the importer's
@@ -251,12 +262,7 @@ impl<T: Real> Path<T> {
         heading: &Heading<T>,
         track: Track<T>,
     ) -> Result<Projection<T>, Singular> {
-        let p = self.project_continued(x, y, heading, track);
-        if p.clearance().re() > 0.0 {
-            Ok(p)
-        } else {
-            Err(Singular { e_y: p.e_y.re(), curvature: p.curvature.re() })
-        }
+        self.project_continued(x, y, heading, track).checked()
     }
 
     /// [`Path::project`] continued past the centre of curvature: there the path frame keeps
@@ -273,36 +279,97 @@ impl<T: Real> Path<T> {
         track: Track<T>,
     ) -> Projection<T> {
         match self {
-            Path::Circle { radius } => {
-                let radius = *radius;
-                let rho = (x * x + y * y).sqrt();
-                let curvature = T::from(1.0) / radius;
-                // +1 on the branch's side of the centre, -1 past it (the side has no
-                // derivative: it changes only through the centre)
-                let (bx, by) = (track.branch.0.re(), track.branch.1.re());
-                let side = if x.re() * bx + y.re() * by > 0.0 { 1.0 } else { -1.0 };
-                let e_y = radius - rho * side;
-                // the tangent at the radial direction (cp, sp) is t = (-sp, cp); the heading
-                // h in the path frame: cos e_theta = t . h, sin e_theta = t x h (unit vectors)
-                let inv_rho = T::from(side) / rho;
-                let (cp, sp) = (x * inv_rho, y * inv_rho);
-                let cos_e = -sp * heading.cos + cp * heading.sin;
-                let sin_e = -sp * heading.sin - cp * heading.cos;
-                let e_theta = sin_e.atan2(cos_e);
-                let (curvature_rate, s) = (T::from(0.0), track.s);
-                Projection { e_y, e_theta, sin_e, cos_e, curvature, curvature_rate, s }
-            }
-            Path::Line => Projection {
-                e_y: y,
-                e_theta: wrap_angle(heading.angle),
-                sin_e: heading.sin,
-                cos_e: heading.cos,
-                curvature: T::from(0.0),
-                curvature_rate: T::from(0.0),
-                s: x,
-            },
+            Path::Circle { radius } => Circle(*radius).project_continued(x, y, heading, track),
+            Path::Line => Straight.project_continued(x, y, heading, track),
             Path::Chain(c) => c.project(x, y, heading, track.s),
         }
+    }
+}
+
+/// The projection of eq. (17) on one kind of path, past the centre of curvature too
+/// ([`Path::project_continued`]). [`Path`] chooses the kind at each call; the closed loop's
+/// integrators choose it once per communication step, so that each of their copies of the
+/// right-hand side holds one kind's projection only.
+pub trait Projector<T: Real> {
+    fn project_continued(&self, x: T, y: T, heading: &Heading<T>, track: Track<T>)
+        -> Projection<T>;
+}
+
+impl<T: Real> Projector<T> for Path<T> {
+    #[inline(always)]
+    fn project_continued(
+        &self,
+        x: T,
+        y: T,
+        heading: &Heading<T>,
+        track: Track<T>,
+    ) -> Projection<T> {
+        Path::project_continued(self, x, y, heading, track)
+    }
+}
+
+/// [`Path::Circle`] of this radius.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Circle<T>(pub T);
+
+/// [`Path::Line`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Straight;
+
+impl<T: Real> Projector<T> for Circle<T> {
+    #[inline(always)]
+    fn project_continued(
+        &self,
+        x: T,
+        y: T,
+        heading: &Heading<T>,
+        track: Track<T>,
+    ) -> Projection<T> {
+        let radius = self.0;
+        let rho = (x * x + y * y).sqrt();
+        let curvature = T::from(1.0) / radius;
+        // +1 on the branch's side of the centre, -1 past it (the side has no
+        // derivative: it changes only through the centre)
+        let (bx, by) = (track.branch.0.re(), track.branch.1.re());
+        let side = if x.re() * bx + y.re() * by > 0.0 { 1.0 } else { -1.0 };
+        let e_y = radius - rho * side;
+        // the tangent at the radial direction (cp, sp) is t = (-sp, cp); the heading
+        // h in the path frame: cos e_theta = t . h, sin e_theta = t x h (unit vectors)
+        let inv_rho = T::from(side) / rho;
+        let (cp, sp) = (x * inv_rho, y * inv_rho);
+        let cos_e = -sp * heading.cos + cp * heading.sin;
+        let sin_e = -sp * heading.sin - cp * heading.cos;
+        let e_theta = sin_e.atan2(cos_e);
+        let (curvature_rate, s) = (T::from(0.0), track.s);
+        Projection { e_y, e_theta, sin_e, cos_e, curvature, curvature_rate, s }
+    }
+}
+
+impl<T: Real> Projector<T> for Straight {
+    #[inline(always)]
+    fn project_continued(&self, x: T, y: T, heading: &Heading<T>, _: Track<T>) -> Projection<T> {
+        Projection {
+            e_y: y,
+            e_theta: wrap_angle(heading.angle),
+            sin_e: heading.sin,
+            cos_e: heading.cos,
+            curvature: T::from(0.0),
+            curvature_rate: T::from(0.0),
+            s: x,
+        }
+    }
+}
+
+impl<T: Real> Projector<T> for Chain {
+    #[inline(always)]
+    fn project_continued(
+        &self,
+        x: T,
+        y: T,
+        heading: &Heading<T>,
+        track: Track<T>,
+    ) -> Projection<T> {
+        self.project(x, y, heading, track.s)
     }
 }
 
