@@ -107,8 +107,9 @@ def report(tmp):
               f"FMU {per['fmu']:.0f}, direct {per['direct']:.0f}, "
               f"FMU/direct {per['fmu'] / per['direct']:.4f}\n")
 
-    # exact derivatives: a directional derivative against an evaluation, and the Jacobian
-    for mode in ("jacobian", "dual"):
+    # exact derivatives: a directional derivative against an evaluation, and the Jacobian;
+    # then the system's libm against the portable libm crate (issue 27)
+    for mode in ("jacobian", "dual", "libm"):
         derivatives = subprocess.run([str(BENCH), so, xml, mode], capture_output=True,
                                      text=True, check=True)
         print("\n".join(line for line in derivatives.stdout.splitlines()

@@ -37,6 +37,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 mod dual;
+mod libm;
 mod paths;
 mod sweep;
 
@@ -536,6 +537,10 @@ fn main() {
     }
     if args.len() == 4 && args[3] == "dual" {
         dual::report();
+        return;
+    }
+    if args.len() == 4 && args[3] == "libm" {
+        libm::report();
         return;
     }
     if args.len() == 4 && args[3] == "jacobian" {
