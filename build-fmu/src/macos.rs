@@ -91,10 +91,12 @@ fn library(root: &Path, mac: &Mac, package: &str, identifier: &str) -> Result<Ve
     let path = std::env::join_paths(std::iter::once(tools).chain(std::env::split_paths(&path)))
         .map_err(|e| e.to_string())?;
     let install_name = format!("@rpath/{identifier}.dylib");
+    // the FMU crate's example target, the cdylib with the FMI functions
+    let name = package.replace('-', "_");
     let started = Instant::now();
     let output = Command::new(DEBIAN_CARGO)
         .current_dir(root)
-        .args(["rustc", "--lib", "-p", package, "--release", "--quiet"])
+        .args(["rustc", "--example", &name, "-p", package, "--release", "--quiet"])
         .args(["--message-format=json-render-diagnostics", "--target", mac.triple])
         .args(["-Zbuild-std=std,panic_unwind", "--target-dir"])
         .arg(root.join("target").join("cross"))
@@ -120,12 +122,12 @@ fn library(root: &Path, mac: &Mac, package: &str, identifier: &str) -> Result<Ve
         ));
     }
     eprintln!(
-        "build-fmu: {} cargo rustc --lib -p {package} ({:.1} s)",
+        "build-fmu: {} cargo rustc --example {name} -p {package} ({:.1} s)",
         mac.triple,
         started.elapsed().as_secs_f64()
     );
     let built = parse_artifacts(&String::from_utf8_lossy(&output.stdout));
-    let file = built.file(&package.replace('-', "_"), ".dylib")?;
+    let file = built.file(&name, ".dylib")?;
     fs::read(file).map_err(|e| format!("{}: {e}", file.display()))
 }
 

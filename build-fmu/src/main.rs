@@ -30,12 +30,16 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use build_fmu::ssp;
-use diffdrive_fmu::registry::{Fmu, EXAMPLES, FMUS};
+use fmu_registry::{Fmu, EXAMPLES, FMUS};
 use model_description::{Causality, Fmi, ModelDescription};
 use platforms::{Platform, CROSS, HOST};
 use zip::write::SimpleFileOptions;
 
 type Result<T> = std::result::Result<T, String>;
+
+/// The crates besides the FMUs' whose unit tests the platform tests run on each platform.
+const UNIT_TESTED: [&str; 5] =
+    ["diffdrive-model", "fmi-glue", "model-description", "robot-common", "fmu-registry"];
 
 fn workspace_root() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
@@ -60,10 +64,12 @@ fn build_system(root: &Path) -> Result<PathBuf> {
     Ok(path)
 }
 
-/// Builds the library of the FMU crate `package` for `platform`; returns its bytes.
+/// Builds the library of the FMU crate `package` for `platform` (its example target, the
+/// cdylib with the FMI functions, named as the crate); returns its bytes.
 fn build_library(root: &Path, platform: &Platform, package: &str) -> Result<Vec<u8>> {
-    let built = platform.cargo(root, &["build", "--lib", "-p", package])?;
-    let library = built.file(&package.replace('-', "_"), &format!(".{}", platform.extension()))?;
+    let name = package.replace('-', "_");
+    let built = platform.cargo(root, &["build", "--example", &name, "-p", package])?;
+    let library = built.file(&name, &format!(".{}", platform.extension()))?;
     fs::read(library).map_err(|e| format!("{}: {e}", library.display()))
 }
 
@@ -137,17 +143,16 @@ fn build(
     fs::create_dir_all(&out3).map_err(|e| e.to_string())?;
     fs::write(out.join(format!("{identifier}.xml")), &xml).map_err(|e| e.to_string())?;
     let path = out.join(format!("{identifier}.fmu"));
-    let intro = pages(root, fmu)?;
-    let icon = match fmu.icon {
+    let intro = pages(fmu)?;
+    let icon = match fmu.info.icon {
         Some(file) => {
-            let path = root.join("modelDescription").join("assets").join(file);
+            let path = fmu.file(file);
             Some(fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?)
         }
         None => None,
     };
     let mut resources = Vec::new();
-    for file in fmu.resources {
-        let path = root.join("modelDescription").join("resources").join(file);
+    for (file, path) in fmu.resources() {
         let bytes = fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
         resources.push((format!("resources/{file}"), bytes));
     }
@@ -229,18 +234,12 @@ fn platform_tests(root: &Path, platform: &Platform) -> Result<()> {
         // only this build's test executables (their names carry a hash that changes)
         let _ = fs::remove_dir_all(&unit);
         fs::create_dir_all(&unit).map_err(|e| format!("{}: {e}", unit.display()))?;
-        let crates = [
-            "-p",
-            "diffdrive-model",
-            "-p",
-            "diffdrive-fmu",
-            "-p",
-            "fmi-glue",
-            "-p",
-            "model-description",
-        ];
-        // (the FMU crates have no tests of their own: each is one export line)
-        let tests = platform.cargo(root, &[&["test", "--no-run"][..], &crates].concat())?;
+        // the crates the FMUs are made of, and every FMU's own
+        let mut crates = vec!["test", "--no-run"];
+        for krate in UNIT_TESTED.iter().chain(FMUS.iter().chain(EXAMPLES).map(|f| &f.package)) {
+            crates.extend(["-p", krate]);
+        }
+        let tests = platform.cargo(root, &crates)?;
         for exe in &tests.executables {
             copy(exe, unit.join(exe.file_name().unwrap_or_default()))?;
         }
@@ -307,14 +306,13 @@ fn parse(args: &[String]) -> Option<Options> {
     Some(o)
 }
 
-/// The FMU's own documentation pages (the registry names them), in order.
-fn pages(root: &Path, fmu: &Fmu) -> Result<String> {
-    let docs = root.join("modelDescription").join("docs");
+/// The FMU's own documentation pages (its model names them), in order.
+fn pages(fmu: &Fmu) -> Result<String> {
     let read = |page: &&str| {
-        let path = docs.join(page);
+        let path = fmu.file(page);
         fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
     };
-    Ok(fmu.documentation.iter().map(read).collect::<Result<Vec<_>>>()?.concat())
+    Ok(fmu.info.documentation.iter().map(read).collect::<Result<Vec<_>>>()?.concat())
 }
 
 /// The calling-sequence tables of the glue's masks: `calling-sequence.json` for the tests of

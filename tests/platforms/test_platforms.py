@@ -256,11 +256,13 @@ def test_the_rust_unit_tests_pass_on(platform):
         result = re.search(r"test result: ok\. (\d+) passed; 0 failed", proc.stdout)
         assert result, proc.stdout[-2000:]
         passed += int(result.group(1))
-    # every test of the four crates ran: the count of the native run of the same tests
+    # every test of these crates ran: the count of the native run of the same tests
+    crates = ["diffdrive-model", "fmi-glue", "model-description", "robot-common", "fmu-registry"]
+    crates += [re.search(r'^name = "(.+)"', f.read_text(), re.M).group(1)
+               for f in sorted((ROOT / "fmu-src" / "fmus").glob("*/Cargo.toml"))]
     native = subprocess.run(["cargo", "test", "--quiet", "--lib", "--bins", "--tests",
-                             "-p", "diffdrive-model", "-p", "diffdrive-fmu", "-p", "fmi-glue",
-                             "-p", "model-description", "--", "--list"], capture_output=True,
-                            text=True, cwd=ROOT, timeout=600)
+                             *[a for c in crates for a in ("-p", c)], "--", "--list"],
+                            capture_output=True, text=True, cwd=ROOT, timeout=600)
     assert passed == native.stdout.count(": test\n"), native.stdout[-2000:]
 
 

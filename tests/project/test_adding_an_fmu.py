@@ -84,12 +84,11 @@ def test_shipped_documentation_stands_alone_shows_the_icon_and_writes_numbers_pl
 
 
 @pytest.mark.full
-def test_the_books_three_steps_add_a_fourth_fmu(tmp_path):
-    """The book's "Adding an FMU", done in a copy of the repository to a new FMU, Lag2 (the
-    example's binding renamed): (1) a binding file in fmu-src/src/ with its documentation page,
-    (2) a crate in fmu-src/fmus/ whose lib.rs is one line, (3) one registry line. Nothing
-    else is edited; build-fmu then builds, checks and packs it, and fmpy validates and runs
-    it."""
+def test_the_books_two_steps_add_a_fifth_fmu(tmp_path):
+    """The book's "Adding an FMU", done in a copy of the repository to a new FMU, Lag2: (1) a
+    copy of the example's folder, fmu-src/fmus/first-order-lag/, renamed inside (its crate,
+    its model, its page), (2) one registry line. Nothing outside the new folder but that line
+    is edited; build-fmu then builds, checks and packs it, and fmpy validates and runs it."""
     import shutil
     import subprocess
     from paths import ROOT
@@ -99,25 +98,24 @@ def test_the_books_three_steps_add_a_fourth_fmu(tmp_path):
     for f in files:
         (repo / f).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(ROOT / f, repo / f)
-    # (1) the binding and its page
-    src = (ROOT / "fmu-src/src/first_order_lag.rs").read_text()
-    (repo / "fmu-src/src/lag2.rs").write_text(
-        src.replace("FirstOrderLag", "Lag2").replace("first-order lag", "second lag"))
-    shutil.copy(ROOT / "modelDescription/docs/FirstOrderLag.html",
-                repo / "modelDescription/docs/Lag2.html")
-    # (2) the crate
-    crate = repo / "fmu-src/fmus/lag2"
-    (crate / "src").mkdir(parents=True)
-    (crate / "Cargo.toml").write_text(
-        (ROOT / "fmu-src/fmus/first-order-lag/Cargo.toml").read_text()
-        .replace('name = "first-order-lag"', 'name = "lag2"'))
-    (crate / "src/lib.rs").write_text("fmi_glue::export!(diffdrive_fmu::lag2::Lag2);\n")
-    # (3) the registry line
-    registry = repo / "fmu-src/src/registry.rs"
+    before = {f: (repo / f).read_bytes() for f in files}
+    # (1) the folder, renamed inside
+    folder = repo / "fmu-src/fmus/lag2"
+    shutil.copytree(repo / "fmu-src/fmus/first-order-lag", folder)
+    (folder / "docs/FirstOrderLag.html").rename(folder / "docs/Lag2.html")
+    for f in folder.rglob("*"):
+        if f.is_file() and f.suffix in (".rs", ".toml", ".html"):
+            f.write_text(f.read_text().replace("FirstOrderLag", "Lag2")
+                         .replace("first-order-lag", "lag2").replace("first_order_lag", "lag2")
+                         .replace("first-order lag", "second lag"))
+    # (2) the registry line
+    registry = repo / "fmu-src/registry/Cargo.toml"
     text = registry.read_text()
-    line = '            FirstOrderLag: first_order_lag::FirstOrderLag, "first-order-lag";\n'
+    line = 'first-order-lag = { path = "../fmus/first-order-lag" }\n'
     assert line in text
-    registry.write_text(text.replace(line, line + '            Lag2: lag2::Lag2, "lag2";\n'))
+    registry.write_text(text + 'lag2 = { path = "../fmus/lag2" }\n')
+    changed = [f for f in files if (repo / f).read_bytes() != before[f]]
+    assert changed == ["fmu-src/registry/Cargo.toml"], changed
     env = dict(os.environ, CARGO_TARGET_DIR=str(ROOT / "target" / "adding-an-fmu"))
     build = subprocess.run(["cargo", "run", "--quiet", "--release", "-p", "build-fmu"],
                            cwd=repo, env=env, capture_output=True, text=True, timeout=1800)

@@ -1,6 +1,6 @@
 """The fuzz target (fmu-src/fuzz, libFuzzer with AddressSanitizer) on each FMU of the
 registry (FUZZ_FMU names it) for a bounded time from the FMU's checked-in seed corpus
-(fmu-src/fuzz/seeds/<FMU>.tar.gz), through the FMI 2.0 and the FMI 3.0 functions: no crash,
+(fmu-src/fmus/<crate>/fuzz/<FMU>.tar.gz), through the FMI 2.0 and the FMI 3.0 functions: no crash,
 no fmi2Fatal or fmi3Fatal, no non-finite value after an OK status, no leak, no call over
 10 s; and the SSP checker's target (`build-fmu --check-ssp`) from its seeds
 (fmu-src/fuzz/seeds/ssp.tar.gz): every archive answered, no crash or panic; and the
@@ -19,6 +19,13 @@ from paths import ROOT
 
 SRC = ROOT / "fmu-src"
 SEEDS = SRC / "fuzz" / "seeds"
+
+
+def fmu_seeds(name):
+    """An FMU's seed corpus, in its folder: fmu-src/fmus/<crate>/fuzz/<FMU>.tar.gz."""
+    found = list(SRC.glob(f"fmus/*/fuzz/{name}.tar.gz"))
+    assert len(found) == 1, (name, found)
+    return found[0]
 SECONDS = int(os.environ.get("FUZZ_SECONDS", "60"))
 ENV = dict(os.environ, RUSTC_BOOTSTRAP="1")  # cargo-fuzz needs nightly flags
 
@@ -46,13 +53,13 @@ def test_every_fmu_has_a_fuzz_target_and_a_seed_corpus(fuzz_build, tmp_path):
     listed = re.search(r"names no FMU; these are: ([\w, ]+)", proc.stderr).group(1).split(", ")
     assert sorted(listed) == sorted(NAMES)
     for name in NAMES:
-        with tarfile.open(SEEDS / f"{name}.tar.gz") as seeds:
+        with tarfile.open(fmu_seeds(name)) as seeds:
             assert len(seeds.getnames()) > 100, name
 
 
 @pytest.mark.parametrize("name", NAMES)
 def test_fuzzing_finds_no_crash_fatal_or_non_finite_value_in(name, fuzz_build, tmp_path):
-    runs, seeded, cov = run_target("fmus", SEEDS / f"{name}.tar.gz", tmp_path,
+    runs, seeded, cov = run_target("fmus", fmu_seeds(name), tmp_path,
                                    dict(ENV, FUZZ_FMU=name))
     print(f"{name}: {runs} executions in {SECONDS} s from {seeded} seeds, "
           f"{cov[0]} coverage edges, {cov[1]} features")

@@ -51,9 +51,11 @@ pub struct System<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use diffdrive_fmu::adaptive_controller::AdaptivePathController;
-    use diffdrive_fmu::plant::DiffDrivePlant;
-    use diffdrive_fmu::registry::described as description;
+    use fmu_registry::find;
+
+    fn description(identifier: &str) -> ModelDescription {
+        (find(identifier).expect("a registered FMU").description)()
+    }
 
     const VARIANTS: [Variant; 2] = [
         Variant { file: "SystemStructure.ssd", set: "paper", description: "a", overrides: &[] },
@@ -72,8 +74,7 @@ mod tests {
     }
 
     fn archive(change: impl FnOnce(&mut Vec<(String, Vec<u8>)>)) -> Vec<u8> {
-        let (plant, ctrl) =
-            (description::<DiffDrivePlant>(), description::<AdaptivePathController>());
+        let (plant, ctrl) = (description("DiffDrivePlant"), description("AdaptivePathController"));
         let system = System {
             name: "S",
             description: "d",

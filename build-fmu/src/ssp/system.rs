@@ -2,7 +2,7 @@
 //! the FMU registry coupled at a fixed step, in two variants (the paper's Section 5 start and
 //! one robustness case).
 
-use diffdrive_fmu::registry::FMUS;
+use fmu_registry::FMUS;
 
 use super::{files, pack, Component, Result, System, Variant};
 

@@ -41,8 +41,14 @@ mod libm;
 mod paths;
 mod sweep;
 
-use diffdrive_fmu::robot::Robot;
-use diffdrive_robot::fmi2_exports as linked;
+use diffdrive_robot::Robot;
+use linked_fmu::fmi2_exports as linked;
+
+/// DiffDriveRobot's FMI 2.0 functions, linked into this process (the FMU's library has the
+/// same ones; the model's crate exports none).
+mod linked_fmu {
+    fmi_glue::export_fmi2!(diffdrive_robot::FmuModel, unmangled);
+}
 use fmi_glue::variables::{start_values, states_and_derivatives};
 use fmi_glue::ValueStore;
 use fmi_glue::{Model, Phase};

@@ -94,14 +94,16 @@ pub struct ModelInfo {
     /// The Co-Simulation flags (section 4.3.1); the Model Exchange ones (section 3.3.1) follow
     /// from them. A model may turn off what [`CAPABILITIES`] offers, not turn on more.
     pub capabilities: CoSimulationCapabilities,
-    /// The pages of `documentation/index.html` (section 2.4), files of
-    /// `modelDescription/docs/`, in order; the variable tables follow them.
+    /// The pages of `documentation/index.html` (section 2.4), in order, as paths relative
+    /// to the FMU's folder (its crate's); the variable tables follow them.
     pub documentation: &'static [&'static str],
-    /// `model.png` (section 2.4): a PNG file of `modelDescription/assets/`, or none.
+    /// `model.png` (section 2.4): a PNG file, relative to the FMU's folder, or none.
     pub icon: Option<&'static str>,
-    /// Files of `modelDescription/resources/` packed into the FMU's `resources/` (section
+    /// Files of [`ModelInfo::resources_folder`] packed into the FMU's `resources/` (section
     /// 2.4), where the model finds them ([`Model::set_resources`]).
     pub resources: &'static [&'static str],
+    /// Where [`ModelInfo::resources`] are, relative to the FMU's folder.
+    pub resources_folder: &'static str,
 }
 
 impl ModelInfo {
@@ -124,6 +126,7 @@ impl ModelInfo {
         documentation: &[],
         icon: None,
         resources: &[],
+        resources_folder: "resources",
     };
 }
 

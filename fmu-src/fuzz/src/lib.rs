@@ -16,7 +16,7 @@
 //! the third, the path-file parsers'.
 //!
 //! `FUZZ_FMU` names the FMU (its model identifier); the FMUs come from
-//! [`diffdrive_fmu::for_each_fmu!`], each with its functions exported unmangled into this
+//! [`fmu_registry::for_each_fmu!`], each with its functions exported unmangled into this
 //! program.
 
 pub mod fmi2;
@@ -29,45 +29,46 @@ pub mod ssp;
 
 use std::sync::OnceLock;
 
+/// The shipped FMUs of the registry, each model's functions exported unmangled into its
+/// module here (`fmu_registry::FMUS` lists the same crates).
 macro_rules! fmus {
-    ($($id:ident: $module:ident::$binding:ident, $package:literal;)*) => {
+    ($($krate:ident),*) => {
         $(
-            #[allow(non_snake_case)]
-            mod $id {
-                fmi_glue::export_fmi2!(diffdrive_fmu::$module::$binding, unmangled);
-                fmi_glue::export_fmi3!(diffdrive_fmu::$module::$binding, unmangled);
+            mod $krate {
+                fmi_glue::export_fmi2!(fmu_registry::$krate::FmuModel, unmangled);
+                fmi_glue::export_fmi3!(fmu_registry::$krate::FmuModel, unmangled);
             }
         )*
 
         /// The model identifiers of the FMUs this program can fuzz.
-        pub const NAMES: &[&str] = &[$(stringify!($id)),*];
+        fn names() -> Vec<&'static str> {
+            vec![$(<fmu_registry::$krate::FmuModel as fmi_glue::Model>::INFO.model_identifier),*]
+        }
 
         /// Runs the program `data` on the FMU `name`.
         fn run_on(name: &str, data: &[u8]) {
-            match name {
-                $(stringify!($id) => {
-                    let f2 = crate::fmi2_table!($id::fmi2_exports);
-                    let f3 = crate::fmi3_table!($id::fmi3_exports);
-                    if data.first().is_some_and(|b| b & 2 != 0) {
-                        fmi3::run::<diffdrive_fmu::$module::$binding>(&f2, &f3, data)
-                    } else {
-                        fmi2::run::<diffdrive_fmu::$module::$binding>(&f2, &f3, data)
-                    }
-                })*
-                _ => panic!("FUZZ_FMU={name:?} names no FMU; these are: {}", NAMES.join(", ")),
-            }
+            $(if name == <fmu_registry::$krate::FmuModel as fmi_glue::Model>::INFO.model_identifier {
+                let f2 = crate::fmi2_table!($krate::fmi2_exports);
+                let f3 = crate::fmi3_table!($krate::fmi3_exports);
+                return if data.first().is_some_and(|b| b & 2 != 0) {
+                    fmi3::run::<fmu_registry::$krate::FmuModel>(&f2, &f3, data)
+                } else {
+                    fmi2::run::<fmu_registry::$krate::FmuModel>(&f2, &f3, data)
+                };
+            })*
+            panic!("FUZZ_FMU={name:?} names no FMU; these are: {}", names().join(", "))
         }
     };
 }
 
-diffdrive_fmu::for_each_fmu!(fmus);
+fmu_registry::for_each_fmu!(fmus);
 
 /// Runs one input on the FMU named by `FUZZ_FMU`.
 pub fn run(data: &[u8]) {
     static NAME: OnceLock<String> = OnceLock::new();
     let name = NAME.get_or_init(|| {
         std::env::var("FUZZ_FMU").unwrap_or_else(|_| {
-            panic!("set FUZZ_FMU to the FMU to fuzz, one of: {}", NAMES.join(", "))
+            panic!("set FUZZ_FMU to the FMU to fuzz, one of: {}", names().join(", "))
         })
     });
     run_on(name, data)

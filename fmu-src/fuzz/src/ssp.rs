@@ -7,7 +7,7 @@
 use std::sync::OnceLock;
 
 use build_fmu::ssp;
-use diffdrive_fmu::registry::FMUS;
+use fmu_registry::FMUS;
 
 /// The archive's files, with stand-in FMUs.
 fn template() -> &'static [(String, Vec<u8>)] {

@@ -7,6 +7,7 @@
 //! - [`controller`]: the kinematic loop (22), the adaptive inner loop (32), (33).
 //! - [`closed_loop`]: all of it as one ODE.
 //! - [`integrator`]: RK4 and Dormand-Prince 5(4), steps that end on the communication points.
+//! - [`paper`]: the Section 5 scenario's numbers, written once.
 //! - [`scalar`]: the equations' scalar, `f64` or a [`Dual`] number for exact derivatives.
 #![forbid(unsafe_code)]
 
@@ -15,6 +16,7 @@ pub mod controller;
 pub mod dynamics;
 pub mod integrator;
 mod invalid;
+pub mod paper;
 pub mod path;
 pub mod scalar;
 

@@ -1,2 +1,9 @@
 //! The AdaptivePathController FMU: the controller alone, measurements in, torques out.
-fmi_glue::export!(diffdrive_fmu::adaptive_controller::AdaptivePathController);
+#![deny(unsafe_code)]
+
+mod binding;
+
+pub use binding::AdaptivePathController;
+
+/// The model this folder's FMU exports (`src/fmu.rs`); the registry reads it here.
+pub type FmuModel = AdaptivePathController;

@@ -1,2 +1,9 @@
 //! The DiffDrivePlant FMU: the robot's dynamics alone, wheel torques in.
-fmi_glue::export!(diffdrive_fmu::plant::DiffDrivePlant);
+#![deny(unsafe_code)]
+
+mod binding;
+
+pub use binding::DiffDrivePlant;
+
+/// The model this folder's FMU exports (`src/fmu.rs`); the registry reads it here.
+pub type FmuModel = DiffDrivePlant;

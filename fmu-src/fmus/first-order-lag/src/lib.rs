@@ -1,2 +1,9 @@
 //! The FirstOrderLag example FMU (the book's "Adding an FMU").
-fmi_glue::export!(diffdrive_fmu::first_order_lag::FirstOrderLag);
+#![deny(unsafe_code)]
+
+mod binding;
+
+pub use binding::FirstOrderLag;
+
+/// The model this folder's FMU exports (`src/fmu.rs`); the registry reads it here.
+pub type FmuModel = FirstOrderLag;

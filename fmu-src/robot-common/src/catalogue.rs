@@ -1,37 +1,35 @@
 //! The one catalogue of the variables the FMUs share: each row (name, unit, start,
 //! description) is written once here, and the FMUs' tables list the rows they have. A start
 //! value that follows from the paper's Section 5 start (the robot's initial pose and
-//! velocities) is computed from DiffDriveRobot's own initial state, never typed in.
+//! velocities) is computed from it ([`paper::start_pose`]), never typed in.
 
-use std::sync::OnceLock;
-
-use diffdrive_model::{Invalid, Quantity};
-
-use crate::robot::Robot;
-use fmi_glue::variables::start_values;
-use fmi_glue::ValueStore;
-use fmi_glue::{Model, Phase, Variable};
+use diffdrive_model::{paper, Invalid, Quantity};
+use fmi_glue::Variable;
 
 // robot parameters (Pioneer 3-DX, Section 5)
 pub const M: Variable = Variable::parameter(
     "m",
     Some("kg"),
-    9.0,
+    paper::M,
     "Total mass of the robot (body and wheels), Pioneer 3-DX",
 );
 pub const J: Variable = Variable::parameter(
     "J",
     Some("kg.m2"),
-    0.5,
+    paper::J,
     "Moment of inertia about the vertical axis through P",
 );
-pub const B: Variable =
-    Variable::parameter("b", Some("m"), 0.5, "Wheel base: distance between the driving wheels");
-pub const R: Variable = Variable::parameter("r", Some("m"), 0.1, "Wheel radius");
+pub const B: Variable = Variable::parameter(
+    "b",
+    Some("m"),
+    paper::B,
+    "Wheel base: distance between the driving wheels",
+);
+pub const R: Variable = Variable::parameter("r", Some("m"), paper::R, "Wheel radius");
 pub const C: Variable = Variable::parameter(
     "c",
     Some("m"),
-    0.0,
+    paper::C,
     "Distance of the centre of mass ahead of P (0: the paper's linearized case)",
 );
 pub const M_NOM: Variable = Variable::parameter(
@@ -49,23 +47,29 @@ pub const SOLVER: Variable = Variable::integer_parameter(
 
 // controller parameters
 pub const K1: Variable =
-    Variable::parameter("k1", Some("1/s"), 2.0, "Outer-loop gain k1 of eq. (22)").tunable();
+    Variable::parameter("k1", Some("1/s"), paper::GAINS.k1, "Outer-loop gain k1 of eq. (22)")
+        .tunable();
 pub const K2: Variable =
-    Variable::parameter("k2", Some("1/s"), 2.0, "Inner-loop gain k2 of eq. (32)").tunable();
+    Variable::parameter("k2", Some("1/s"), paper::GAINS.k2, "Inner-loop gain k2 of eq. (32)")
+        .tunable();
 pub const GAMMA_RHO: Variable = Variable::parameter(
     "gamma_rho",
     Some("kg.m2.s2"),
-    2.0,
+    paper::GAINS.gamma_rho,
     "Adaptation gain gamma_rho of eq. (33)",
 )
 .tunable();
-pub const K_V: Variable =
-    Variable::parameter("k_v", Some("1/s"), 5.0, "Gain of the speed loop u1 = m r k_v (v_ref - v)")
-        .tunable();
+pub const K_V: Variable = Variable::parameter(
+    "k_v",
+    Some("1/s"),
+    paper::GAINS.k_v,
+    "Gain of the speed loop u1 = m r k_v (v_ref - v)",
+)
+.tunable();
 pub const A_HAT_0: Variable = Variable::parameter(
     "a_hat_0",
     Some("1/(kg.m2)"),
-    1.0,
+    paper::START.a_hat,
     "Initial estimate a_hat(0) = 1/rho_hat(0) of a = b/(2 r J)",
 );
 
@@ -92,11 +96,15 @@ pub const GAMMA_MU: Variable = Variable::parameter(
 pub const BETA_HAT_0: Variable = Variable::parameter(
     "beta_hat_0",
     Some("kg.m"),
-    0.0,
+    paper::START.beta_hat,
     "Initial estimate beta_hat(0) of beta = 2 r m c / b",
 );
-pub const MU_HAT_0: Variable =
-    Variable::parameter("mu_hat_0", Some("kg.m"), 0.0, "Initial estimate mu_hat(0) of mu = m c");
+pub const MU_HAT_0: Variable = Variable::parameter(
+    "mu_hat_0",
+    Some("kg.m"),
+    paper::START.mu_hat,
+    "Initial estimate mu_hat(0) of mu = m c",
+);
 pub const BETA_HAT: Variable = Variable::output(
     "beta_hat",
     Some("kg.m"),
@@ -123,7 +131,7 @@ pub const DER_MU_HAT: Variable = Variable::derivative(
 pub const PATH_RADIUS: Variable = Variable::parameter(
     "path_radius",
     Some("m"),
-    2.0,
+    paper::RADIUS,
     "Radius of the counter-clockwise circular path centred at the origin (path_type 0); the least radius of the other built-in paths' curves (2 to 4)",
 );
 pub const PATH_TYPE: Variable = Variable::integer_parameter(
@@ -139,31 +147,39 @@ pub const PATH_FILE: Variable = Variable::string_parameter(
 pub const LANE_WIDTH: Variable = Variable::parameter(
     "lane_width",
     Some("m"),
-    3.5,
+    paper::LANE_WIDTH,
     "Lateral offset of the lane change (path_type 2), to the left if > 0",
 );
 pub const PATH_LENGTH: Variable = Variable::parameter(
     "path_length",
     Some("m"),
-    10.0,
+    paper::PATH_LENGTH,
     "Straights of the built-in paths: the lane change's lead-in and lead-out, the rounded rectangle's long sides (its short sides are half)",
 );
 pub const E_Y_0: Variable = Variable::parameter(
     "e_y_0",
     Some("m"),
-    0.5,
+    paper::START.e_y,
     "Initial lateral error e_y(0) at s = 0, positive to the left of the path (towards the circle's centre)",
 );
-pub const E_THETA_0: Variable =
-    Variable::parameter("e_theta_0", Some("rad"), 0.2, "Initial heading error e_theta(0)");
+pub const E_THETA_0: Variable = Variable::parameter(
+    "e_theta_0",
+    Some("rad"),
+    paper::START.e_theta,
+    "Initial heading error e_theta(0)",
+);
 pub const E_OMEGA_0: Variable = Variable::parameter(
     "e_omega_0",
     Some("rad/s"),
-    0.1,
+    paper::START.e_omega,
     "Initial angular-velocity error e_omega(0) = omega(0) - omega_d(0)",
 );
-pub const V_REF: Variable =
-    Variable::input("v_ref", Some("m/s"), 1.0, "Reference forward speed held by the speed loop");
+pub const V_REF: Variable = Variable::input(
+    "v_ref",
+    Some("m/s"),
+    paper::START.v,
+    "Reference forward speed held by the speed loop",
+);
 
 // the robot's pose and velocities (eq. 5)
 pub const X: Variable = Variable::output("x", Some("m"), "x position of P");
@@ -267,56 +283,30 @@ pub fn named(e: Invalid) -> String {
     e.message(variable_of(e.quantity))
 }
 
-/// The value of `name` in DiffDriveRobot initialized at its start values (computed once per
-/// process: instantiation and reset only read it). An array, not a heap block: a static's
-/// heap memory would be lost each time an importer unloads the library.
-fn robot_start(name: &str) -> f64 {
-    const N: usize = Robot::VARIABLES.len();
-    static START: OnceLock<[f64; N]> = OnceLock::new();
-    let values = START.get_or_init(|| {
-        let mut values = start_values::<Robot>();
-        // the start values are valid: the catalogue's tests initialize this robot
-        Robot::default().update(&mut values, Phase::Start).expect("valid start values");
-        std::array::from_fn(|i| values.reals()[i])
-    });
-    let vr = Robot::VARIABLES.iter().position(|v| v.name == name).expect("a robot variable");
-    values[vr]
-}
-
-/// The paper's start pose and velocities, as DiffDriveRobot computes them.
+/// The paper's start pose and velocities ([`paper::start_pose`]), the start values of the
+/// plant's initial state and of the controller's measurements; computed once per process
+/// (instantiation and reset only read them).
 pub mod paper_start {
+    use diffdrive_model::paper::{start_pose, StartPose};
+    use std::sync::OnceLock;
+
+    fn pose() -> &'static StartPose {
+        static POSE: OnceLock<StartPose> = OnceLock::new();
+        POSE.get_or_init(start_pose)
+    }
     pub fn x() -> f64 {
-        super::robot_start("x")
+        pose().x
     }
     pub fn y() -> f64 {
-        super::robot_start("y")
+        pose().y
     }
     pub fn theta() -> f64 {
-        super::robot_start("theta")
+        pose().theta
     }
     pub fn v() -> f64 {
-        super::robot_start("v")
+        pose().v
     }
     pub fn omega() -> f64 {
-        super::robot_start("omega")
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Section 5: P starts 0.5 m inside the circle of radius 2 at s = 0, heading 0.2 rad
-    /// off the tangent, at v = 1 m/s and omega = omega_d(0) + 0.1 with eq. (22):
-    /// omega_d = -e_y v + c_r v cos(e_theta) / (1 - c_r e_y) - k1 e_theta.
-    #[test]
-    fn the_paper_start_follows_from_section_5_and_eq_22() {
-        let (e_y, e_theta, v, c_r, k1) = (0.5, 0.2f64, 1.0, 0.5, 2.0);
-        let omega_d = -e_y * v + c_r * v * e_theta.cos() / (1.0 - c_r * e_y) - k1 * e_theta;
-        assert!((paper_start::x() - 1.5).abs() < 1e-15);
-        assert!(paper_start::y().abs() < 1e-15);
-        assert!((paper_start::theta() - (std::f64::consts::FRAC_PI_2 + 0.2)).abs() < 1e-15);
-        assert!((paper_start::v() - 1.0).abs() < 1e-15);
-        assert!((paper_start::omega() - (omega_d + 0.1)).abs() < 1e-14);
+        pose().omega
     }
 }

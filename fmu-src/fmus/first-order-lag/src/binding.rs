@@ -56,7 +56,7 @@ impl Model for FirstOrderLag {
             step_size: 0.01,
             tolerance: 1e-8,
         },
-        documentation: &["FirstOrderLag.html"],
+        documentation: &["docs/FirstOrderLag.html"],
         ..ModelInfo::DEFAULT
     };
     const VARIABLES: &'static [Variable] = &VARIABLES;

@@ -1,13 +1,13 @@
 //! DiffDrivePlant: the robot's dynamics alone (eq. 5, 12-16) as an FMU, driven by the wheel
 //! torques as inputs; `VARIABLES` is the one declaration of its variables.
 
-use crate::shared::{check_internal_step, check_substeps, integrator, StateAndStep};
-use crate::shared::ROBOT_INFO;
 use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
 use diffdrive_model::integrator;
 use diffdrive_model::{Dual, Real as Scalar};
 use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
+use robot_common::ROBOT_INFO;
+use robot_common::{check_internal_step, check_substeps, integrator, StateAndStep};
 
 /// Where the values live; `real("x")` and friends are their typed keys.
 type Store = Values<{ VARIABLES.len() }>;
@@ -75,7 +75,10 @@ impl Model for DiffDrivePlant {
         model_identifier: "DiffDrivePlant",
         description: "Differential-drive mobile robot dynamics (Boltzmann-Hamel, eq. 12-16 \
                       with the corrected H), driven by the two wheel torques",
-        documentation: &["DiffDrivePlant.html", "paper-corrections.html"],
+        documentation: &[
+            "docs/DiffDrivePlant.html",
+            "../../robot-common/docs/paper-corrections.html",
+        ],
         ..ROBOT_INFO
     };
 
@@ -177,8 +180,8 @@ impl Model for DiffDrivePlant {
     }
 }
 
-use crate::catalogue::{self, paper_start};
 use fmi_glue::variables::Start::Value;
+use robot_common::catalogue::{self, paper_start};
 /// The plant's variables; a value reference is the index here (append only). The initial
 /// state defaults to the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
@@ -204,13 +207,13 @@ mod tests {
 
     #[test]
     fn model_description_written_from_the_table_has_no_problems() {
-        crate::shared::testing::check_description::<DiffDrivePlant>();
+        robot_common::testing::check_description::<DiffDrivePlant>(env!("CARGO_MANIFEST_DIR"));
     }
 
     /// The plant's default start is DiffDriveRobot's initial state, wheel speeds included.
     #[test]
     fn the_plant_starts_where_the_robot_starts() {
-        use crate::robot::Robot;
+        use diffdrive_robot::Robot;
         use fmi_glue::variables::start_values;
         let mut plant = start_values::<DiffDrivePlant>();
         DiffDrivePlant::default().update(&mut plant, Phase::Start).unwrap();
@@ -225,6 +228,6 @@ mod tests {
 
     #[test]
     fn model_exchange_state_and_derivatives_agree_with_a_short_co_simulation_step() {
-        crate::shared::testing::check_model_exchange::<DiffDrivePlant>();
+        robot_common::testing::check_model_exchange::<DiffDrivePlant>();
     }
 }

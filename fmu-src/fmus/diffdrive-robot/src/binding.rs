@@ -2,8 +2,6 @@
 //! `VARIABLES` is the one declaration of the FMU's variables; the model description is
 //! written from it, and the glue keeps the values, which the model reads by typed keys.
 
-use crate::shared::{check_internal_step, check_substeps, integrator, PathCache, StateAndStep};
-use crate::shared::ROBOT_INFO;
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
 use diffdrive_model::controller::{Controller, Coupling, Gains};
 use diffdrive_model::dynamics::{Plant, RobotParams};
@@ -11,6 +9,8 @@ use diffdrive_model::path::{Path, PathParameters, LEAST_CLEARANCE};
 use diffdrive_model::{Dual, Invalid, Quantity, Real as Scalar, Rule};
 use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
+use robot_common::ROBOT_INFO;
+use robot_common::{check_internal_step, check_substeps, integrator, PathCache, StateAndStep};
 
 /// The value references of the state vector's variables and of their derivatives, in the
 /// order of [`LoopState`].
@@ -65,12 +65,16 @@ impl Robot {
         paths: &mut PathCache,
         resources: Option<&std::path::Path>,
     ) -> Result<ClosedLoop, String> {
-        let path = paths.path(PathParameters {
-            path_type: v[const { integer("path_type") }],
-            radius: v[const { real("path_radius") }],
-            lane_width: v[const { real("lane_width") }],
-            length: v[const { real("path_length") }],
-        }, &v[const { string("path_file") }], resources)?;
+        let path = paths.path(
+            PathParameters {
+                path_type: v[const { integer("path_type") }],
+                radius: v[const { real("path_radius") }],
+                lane_width: v[const { real("lane_width") }],
+                length: v[const { real("path_length") }],
+            },
+            &v[const { string("path_file") }],
+            resources,
+        )?;
         let path = path.clone();
         let gains = Gains {
             k1: v[const { real("k1") }],
@@ -88,7 +92,7 @@ impl Robot {
             c: v[const { real("c") }],
         };
         let plant = Plant::new(robot).map_err(catalogue::named)?;
-        let coupling = crate::shared::coupling(
+        let coupling = robot_common::coupling(
             v[const { boolean("adapt_coupling") }],
             v[const { real("gamma_beta") }],
             v[const { real("gamma_mu") }],
@@ -200,8 +204,12 @@ impl Model for Robot {
         model_identifier: "DiffDriveRobot",
         description: "Differential-drive mobile robot (Boltzmann-Hamel dynamics) following a \
                       path under a two-layer adaptive controller that estimates its inertia",
-        documentation: &["DiffDriveRobot.html", "coupling-adaptive.html", "paper-corrections.html"],
-        resources: crate::shared::PATH_FILES,
+        documentation: &[
+            "docs/DiffDriveRobot.html",
+            "../../robot-common/docs/coupling-adaptive.html",
+            "../../robot-common/docs/paper-corrections.html",
+        ],
+        resources: robot_common::PATH_FILES,
         ..ROBOT_INFO
     };
 
@@ -304,7 +312,7 @@ impl Model for Robot {
     }
 }
 
-use crate::catalogue;
+use robot_common::catalogue;
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
 const VARIABLES: [Variable; 64] = [
@@ -392,7 +400,7 @@ mod tests {
 
     #[test]
     fn model_description_written_from_the_table_has_no_problems() {
-        let md = crate::shared::testing::check_description::<Robot>();
+        let md = robot_common::testing::check_description::<Robot>(env!("CARGO_MANIFEST_DIR"));
         assert_eq!(md.output_indices().len(), 21);
     }
 
@@ -518,8 +526,8 @@ mod tests {
     /// against the co-simulation step and the closed loop's own initial state.
     #[test]
     fn model_exchange_state_and_derivatives_agree_with_a_short_co_simulation_step() {
-        crate::shared::testing::check_model_exchange::<Robot>();
-        let mut i = crate::shared::testing::continuous_time_instance::<Robot>();
+        robot_common::testing::check_model_exchange::<Robot>();
+        let mut i = robot_common::testing::continuous_time_instance::<Robot>();
         let mut z = [0.0; 2];
         i.get_event_indicators(&mut z).unwrap();
         // the paper's start: e_y = 0.5 m on a circle of radius 2 m, which has no joints
@@ -533,7 +541,7 @@ mod tests {
     #[test]
     fn the_centre_of_curvature_is_a_state_event_that_terminates_the_run() {
         use fmi_glue::instance::EventInfo;
-        let mut i = crate::shared::testing::continuous_time_instance::<Robot>();
+        let mut i = robot_common::testing::continuous_time_instance::<Robot>();
         let mut x = [0.0; 11];
         i.get_continuous_states(&mut x).unwrap();
         let mut z = [0.0; 2];

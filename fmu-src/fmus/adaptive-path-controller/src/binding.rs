@@ -7,13 +7,13 @@
 //! it between two samples is refused (eq. 20 singular) rather than projected on the far side.
 //! The control law is the one of [`diffdrive_model::controller`].
 
-use crate::shared::ROBOT_INFO;
 use diffdrive_model::controller::{Control, Controller, Coupling, Estimates, Gains, Measurement};
 use diffdrive_model::path::{Heading, Path, PathParameters, Projection, Track, LEAST_CLEARANCE};
-use crate::shared::PathCache;
 use diffdrive_model::{Dual, Invalid, Quantity, Real as Scalar, Rule};
 use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
+use robot_common::PathCache;
+use robot_common::ROBOT_INFO;
 
 /// Where the values live; `real("x")` and friends are their typed keys.
 type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(&VARIABLES) }>;
@@ -48,12 +48,16 @@ pub struct AdaptivePathController {
 impl AdaptivePathController {
     fn build(&mut self, v: &Store) -> Result<(), String> {
         let resources = self.resources.as_deref();
-        let path = self.paths.path(PathParameters {
-            path_type: v[const { integer("path_type") }],
-            radius: v[const { real("path_radius") }],
-            lane_width: v[const { real("lane_width") }],
-            length: v[const { real("path_length") }],
-        }, &v[const { string("path_file") }], resources)?;
+        let path = self.paths.path(
+            PathParameters {
+                path_type: v[const { integer("path_type") }],
+                radius: v[const { real("path_radius") }],
+                lane_width: v[const { real("lane_width") }],
+                length: v[const { real("path_length") }],
+            },
+            &v[const { string("path_file") }],
+            resources,
+        )?;
         if *path != self.path {
             self.path = path.clone();
         }
@@ -68,7 +72,7 @@ impl AdaptivePathController {
         for (q, x) in [(Quantity::Mass, m), (Quantity::WheelRadius, r)] {
             Invalid::check(q, x, Rule::FiniteAndPositive).map_err(catalogue::named)?;
         }
-        let coupling = crate::shared::coupling(
+        let coupling = robot_common::coupling(
             v[const { boolean("adapt_coupling") }],
             v[const { real("gamma_beta") }],
             v[const { real("gamma_mu") }],
@@ -188,8 +192,12 @@ impl Model for AdaptivePathController {
         model_identifier: "AdaptivePathController",
         description: "Two-layer adaptive path-following controller of a differential-drive \
                       robot (kinematic loop eq. 22, adaptive velocity loop eq. 32-33), digital",
-        documentation: &["AdaptivePathController.html", "coupling-adaptive.html", "paper-corrections.html"],
-        resources: crate::shared::PATH_FILES,
+        documentation: &[
+            "docs/AdaptivePathController.html",
+            "../../robot-common/docs/coupling-adaptive.html",
+            "../../robot-common/docs/paper-corrections.html",
+        ],
+        resources: robot_common::PATH_FILES,
         ..ROBOT_INFO
     };
 
@@ -290,9 +298,11 @@ impl Model for AdaptivePathController {
         let track = Track { branch: (t.branch.0.into(), t.branch.1.into()), s: t.s.into() };
         let heading = Heading::new(d(const { real("theta") }));
         let (x, y) = (d(const { real("x") }), d(const { real("y") }));
-        let sizes = [const { real("path_radius") }, const { real("lane_width") }, const {
-            real("path_length")
-        }];
+        let sizes = [
+            const { real("path_radius") },
+            const { real("lane_width") },
+            const { real("path_length") },
+        ];
         let path_type = v[const { integer("path_type") }];
         let sized = (2..=4).contains(&path_type) && sizes.iter().any(|k| seed[k.vr()] != 0.0);
         let projection = if let (Path::Chain(_), true) = (&self.path, sized) {
@@ -319,13 +329,14 @@ impl Model for AdaptivePathController {
     fn accept(&mut self, v: &Store) {
         let projection_ok = v[const { real("clearance") }] > 0.0;
         if let (true, Some(t)) = (projection_ok, self.track_at(v)) {
-            (self.internal[B_X], self.internal[B_Y], self.internal[S]) = (t.branch.0, t.branch.1, t.s);
+            (self.internal[B_X], self.internal[B_Y], self.internal[S]) =
+                (t.branch.0, t.branch.1, t.s);
         }
     }
 }
 
-use crate::catalogue::{self, paper_start};
 use fmi_glue::variables::Start::Computed;
+use robot_common::catalogue::{self, paper_start};
 
 /// The controller's variables; a value reference is the index here (append only). The
 /// measurement inputs start at the paper's Section 5 start, computed by DiffDriveRobot.
@@ -356,7 +367,9 @@ mod tests {
 
     #[test]
     fn model_description_written_from_the_table_has_no_problems() {
-        crate::shared::testing::check_description::<AdaptivePathController>();
+        robot_common::testing::check_description::<AdaptivePathController>(env!(
+            "CARGO_MANIFEST_DIR"
+        ));
     }
 
     /// Model Exchange keeps the side of the centre of curvature of the last accepted
@@ -366,7 +379,7 @@ mod tests {
     fn a_measurement_past_the_centre_since_the_last_accepted_step_terminates_the_run() {
         use fmi_glue::instance::EventInfo;
         use fmi_glue::Fault;
-        let mut i = crate::shared::testing::continuous_time_instance::<AdaptivePathController>();
+        let mut i = robot_common::testing::continuous_time_instance::<AdaptivePathController>();
         let (x, y) = (real("x").vr() as u32, real("y").vr() as u32);
         let mut z = [0.0];
         for px in [0.5, 1e-3] {
@@ -387,6 +400,6 @@ mod tests {
 
     #[test]
     fn model_exchange_state_and_derivatives_agree_with_a_short_co_simulation_step() {
-        crate::shared::testing::check_model_exchange::<AdaptivePathController>();
+        robot_common::testing::check_model_exchange::<AdaptivePathController>();
     }
 }

@@ -1,0 +1,3 @@
+//! The AdaptivePathController FMU's library: the 44 FMI 2.0 and 75 FMI 3.0 functions of its model
+//! (build-fmu builds this example target, a cdylib, and packs it).
+fmi_glue::export!(adaptive_path_controller::FmuModel);

@@ -1,0 +1,27 @@
+//! What the robot FMUs share (each FMU is a folder of `fmu-src/fmus/`): the variable rows
+//! they have in common, their description's units and experiment, the path they follow,
+//! the integrator's choice and its rules. Nothing here names an FMU.
+//!
+//! - [`catalogue`]: the shared variable rows, each written once, and the paper's start pose;
+//! - [`info`]: units, author, icon and experiment ([`ROBOT_INFO`]);
+//! - [`paths`]: the path the parameters choose, built again only when they change;
+//! - [`coupling`]: the coupling extension's parameters;
+//! - [`solver`]: the integrator `solver` and `h_max` choose, and the step rules;
+//! - [`state_and_step`]: the state vector and the carried step in one array;
+//! - `testing` (feature `testing`): the checks every binding's tests run.
+#![deny(unsafe_code)]
+
+pub mod catalogue;
+pub mod coupling;
+pub mod info;
+pub mod paths;
+pub mod solver;
+pub mod state_and_step;
+#[cfg(feature = "testing")]
+pub mod testing;
+
+pub use coupling::coupling;
+pub use info::{PAPER_EXPERIMENT, ROBOT_INFO, UNITS};
+pub use paths::{PathCache, PATH_FILES, PATH_FROM_FILE};
+pub use solver::{check_internal_step, check_substeps, integrator};
+pub use state_and_step::StateAndStep;

@@ -1,0 +1,65 @@
+//! The path the parameters choose, kept between evaluations, and the example path files.
+
+use diffdrive_model::path::{Path, PathParameters};
+
+/// The path the parameters choose, built again only when they change: a chain of
+/// segments is computed (or read from its file) and allocated once, not on each evaluation.
+#[derive(Clone, Debug, Default)]
+pub struct PathCache {
+    built: Option<(PathKey, Path)>,
+}
+
+/// What a path is built from: the parameters, and for `path_type` 5 the file's name and
+/// the resources folder it resolves against.
+#[derive(Clone, Debug, PartialEq)]
+struct PathKey {
+    parameters: PathParameters,
+    file: String,
+    resources: Option<std::path::PathBuf>,
+}
+
+/// The example path files in the FMUs' `resources/` (`robot-common/resources/`), each
+/// a name `path_file` can take as it is.
+pub const PATH_FILES: &[&str] = &["s-bend.xodr", "warehouse-loop.csv", "chicane.xodr"];
+
+/// `path_type` of a path read from the file `path_file` names.
+pub const PATH_FROM_FILE: i32 = 5;
+
+impl PathCache {
+    /// The path of `p`; `file` (`path_file`) is read only when `path_type` is 5, relative
+    /// to the FMU's `resources` folder unless absolute.
+    pub fn path(
+        &mut self,
+        p: PathParameters,
+        file: &str,
+        resources: Option<&std::path::Path>,
+    ) -> Result<&Path, String> {
+        let from_file = p.path_type == PATH_FROM_FILE;
+        let file = if from_file { file } else { "" };
+        let same = |k: &PathKey| {
+            k.parameters == p
+                && k.file == file
+                && (!from_file || k.resources.as_deref() == resources)
+        };
+        if !self.built.as_ref().is_some_and(|(key, _)| same(key)) {
+            let path = if from_file {
+                if file.is_empty() {
+                    return Err(
+                        "path_type = 5 follows the file path_file names, and path_file is empty"
+                            .into(),
+                    );
+                }
+                let chain = diffdrive_model::path::file::load(file, resources)
+                    .map_err(|e| format!("path_file: {e}"))?;
+                Path::Chain(std::sync::Arc::new(chain))
+            } else {
+                Path::from_parameters(&p).map_err(crate::catalogue::named)?
+            };
+            let key =
+                PathKey { parameters: p, file: file.into(), resources: resources.map(Into::into) };
+            self.built = Some((key, path));
+        }
+        // just built or kept
+        Ok(&self.built.as_ref().unwrap_or_else(|| unreachable!()).1)
+    }
+}
