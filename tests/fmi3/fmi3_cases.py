@@ -18,6 +18,15 @@ NULL = None
 TABLES = FMUS_DIR / "calling-sequence.json"
 
 
+def needs(*names):
+    """The case is about these variables (or, by a type's name, a variable of that type):
+    test_fmi3_cases.py skips it, saying so, on an FMU that has not all of them."""
+    def mark(case):
+        case.needs = names
+        return case
+    return mark
+
+
 def expect_error(lib, status, *fragments):
     assert status == ERROR, (status, lib.text())
     text = lib.messages[-1][3]
@@ -163,10 +172,9 @@ def case_non_finite_and_forbidden_values_are_refused(lib):
     s.free()
 
 
+@needs("Boolean")  # a variable of that type
 def case_booleans_are_bytes_and_any_nonzero_byte_is_true(lib):
     flags = [v.name for v in lib.md.modelVariables if v.type == "Boolean"]
-    if not flags:
-        return
     vr = lib.vr[flags[0]]
     s = Instance3(lib)
     forged = (C.c_uint8 * 1)(7)
@@ -200,9 +208,8 @@ def aim_at_the_centre(s):
     s.initialize(J=1e6, k1=1e-9, e_y_0=1.5, e_theta_0=math.pi / 2, e_omega_0=1.5)
 
 
+@needs("e_y_0")
 def case_singularity_ends_the_step_with_terminate_simulation_at_the_time_reached(lib):
-    if "e_y_0" not in lib.vr:
-        return
     for early in (False, True):
         s = Instance3(lib, early_return=early)
         aim_at_the_centre(s)
@@ -218,9 +225,8 @@ def case_singularity_ends_the_step_with_terminate_simulation_at_the_time_reached
         s.free()
 
 
+@needs("h_max")
 def case_a_step_too_long_for_h_max_is_discard_and_changes_nothing(lib):
-    if "h_max" not in lib.vr:
-        return
     s = Instance3(lib)
     s.initialize(h_max=1e-9)
     before = s.get("x", "y")
@@ -662,12 +668,11 @@ def case_a_call_from_the_logger_callback_is_refused_and_the_running_call_complet
     lib.dll.fmi3FreeInstance(c)
 
 
+@needs("path_file")  # DiffDrivePlant has no String (its refusals: value_references...)
 def case_strings_are_copied_checked_and_stay_valid_until_the_next_get(lib):
     """fmi3SetString copies; fmi3GetString's pointers stay valid until the next GetString;
     NULL and invalid UTF-8 are refused by index, nValues must match; a megabyte string is
     kept; the fixed path_file cannot be set once initialized; FMU states carry it."""
-    if "path_file" not in lib.vr:
-        return  # DiffDrivePlant has no String variable (its refusals: value_references...)
     s = Instance3(lib)
     vr = vrs(lib.vr["path_file"])
     out = (C.c_char_p * 1)()
