@@ -24,14 +24,21 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// An instance, behind its fmi2Component.
+/// What every model's entry starts with, read before the entry is taken for one of this
+/// model's: one process may link several models' glue, and their entries share the table.
 #[repr(C)]
-struct Entry<M: Model> {
+struct Header {
     /// the fmi2Component value this instance was handed out as (see [`components`]); set
     /// once, right after the slot is taken
     handle: AtomicUsize,
-    /// the model type's tag: one process may link several models' glue
+    /// the model type's tag
     kind: u64,
+}
+
+/// An instance, behind its fmi2Component: a [`Header`] first (`repr(C)`), whatever `M`.
+#[repr(C)]
+struct Entry<M: Model> {
+    header: Header,
     /// 1 + the [`Func`] running on the instance (as u8), 0 when idle
     running: AtomicU8,
     /// the instance's logger and standard, for refusing an overlapping call (the instance
@@ -102,13 +109,15 @@ mod components {
 /// but this library's own table and the shells in it.
 #[inline]
 unsafe fn entry<'a, M: Model>(c: Component) -> Option<&'a Entry<M>> {
-    let p = components::get(c.addr()) as *const Entry<M>;
-    // SAFETY: the table holds only live shells made by instantiate (of some model linked
-    // in this library); handle and kind, the first fields of every Entry<_> (repr(C)), say
-    // whether it is this one and of this model
-    let entry = unsafe { p.as_ref() }?;
-    (entry.handle.load(Ordering::Relaxed) == c.addr() && entry.kind == const { kind::<M>() })
-        .then_some(entry)
+    let p = components::get(c.addr());
+    // SAFETY: the table holds only live entries made by `register` (of some model linked
+    // in this library), each an `Entry<_>` whose first field is its `Header` (repr(C)), so
+    // the pointer is a valid `Header` whatever the model
+    let header = unsafe { (p as *const Header).as_ref() }?;
+    let ours = header.handle.load(Ordering::Relaxed) == c.addr()
+        && header.kind == const { kind::<M>() };
+    // SAFETY: the header says the entry is this model's, so it is an `Entry<M>`
+    ours.then(|| unsafe { &*(p as *const Entry<M>) })
 }
 
 /// Runs `f` on the instance behind `c`: NULL, freed or another FMU's instance gives
@@ -185,8 +194,7 @@ pub fn register<M: Model>(
     match new(Box::new(log.clone())) {
         Ok(inst) => {
             let entry = Box::into_raw(Box::new(Entry {
-                handle: AtomicUsize::new(0),
-                kind: const { kind::<M>() },
+                header: Header { handle: AtomicUsize::new(0), kind: const { kind::<M>() } },
                 running: AtomicU8::new(0),
                 log,
                 standard,
@@ -195,7 +203,7 @@ pub fn register<M: Model>(
             match components::insert(entry as *mut c_void) {
                 Some((_, handle)) => {
                     // SAFETY: the entry was just allocated and is in the table
-                    unsafe { (*entry).handle.store(handle, Ordering::Relaxed) };
+                    unsafe { (*entry).header.handle.store(handle, Ordering::Relaxed) };
                     Some(std::ptr::without_provenance_mut(handle))
                 }
                 None => {
@@ -232,7 +240,7 @@ pub unsafe fn free_instance<M: Model>(c: Component) {
         return;
     }
     let p = entry as *const Entry<M> as *mut Entry<M>;
-    if components::remove(entry.handle.load(Ordering::Relaxed), p as *mut c_void) {
+    if components::remove(entry.header.handle.load(Ordering::Relaxed), p as *mut c_void) {
         // SAFETY: p came from Box::into_raw in instantiate; removing it from the table
         // succeeded once, so this is the one free
         let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(p) })));
@@ -278,6 +286,27 @@ mod tests {
             assert_eq!(status, Status::Fatal as c_int);
             assert_eq!(do_step::<Dahlquist>(c, 0.0, 0.1), Status::Error as c_int);
             assert_eq!(simple::<Dahlquist>(c, Func::Reset, |i| i.reset()), Status::Error as c_int);
+            free_instance::<Dahlquist>(c);
+        }
+    }
+
+    /// In a library that links two models, one model's component is refused by the other's
+    /// functions (fmi2Error), its entry never taken for the other's; it stays usable.
+    #[test]
+    fn another_models_component_is_refused_and_stays_usable() {
+        use crate::tests::description::Constant;
+        let c = co_simulation_instance();
+        // SAFETY: the component is used until freed below
+        unsafe {
+            let r = simple::<Constant>(c, Func::EnterInitializationMode, |i| {
+                i.enter_initialization_mode()
+            });
+            assert_eq!(r, Status::Error as c_int);
+            free_instance::<Constant>(c); // not its component: ignored
+            let r = simple::<Dahlquist>(c, Func::EnterInitializationMode, |i| {
+                i.enter_initialization_mode()
+            });
+            assert_eq!(r, Status::Ok as c_int);
             free_instance::<Dahlquist>(c);
         }
     }

@@ -13,38 +13,40 @@ fn model_description_offers_both_interfaces_and_has_no_problems() {
     assert_eq!(md.derivative_indices(), [vr("der(x)") as usize + 1]);
 }
 
+/// A model without states: y = 0 (also the second model of a library, for the handle tests).
+#[derive(Clone, Default)]
+pub(crate) struct Constant;
+impl Model for Constant {
+    const INFO: ModelInfo = Dahlquist::INFO;
+    const VARIABLES: &'static [Variable] = &[Variable::output("y", None, "always 0")];
+    type Values = crate::Values<1>;
+    fn update(&mut self, _: &mut Self::Values, _: Phase) -> Result<(), String> {
+        Ok(())
+    }
+    fn step(&mut self, _: &mut Self::Values, _: f64, _: f64) -> Result<(), StepFailure> {
+        Ok(())
+    }
+    fn directional(
+        &self,
+        _: &Self::Values,
+        _: bool,
+        _: &[f64],
+        _: &mut [f64],
+    ) -> Result<(), String> {
+        Ok(())
+    }
+    fn continuous_state(&self) -> &[f64] {
+        &[]
+    }
+    fn set_continuous_state(&mut self, _: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
 /// A model without continuous states has no `<ModelExchange>` in its description, and
 /// fmi2Instantiate for Model Exchange refuses it.
 #[test]
 fn a_model_without_states_offers_co_simulation_only() {
-    #[derive(Clone, Default)]
-    struct Constant;
-    impl Model for Constant {
-        const INFO: ModelInfo = Dahlquist::INFO;
-        const VARIABLES: &'static [Variable] = &[Variable::output("y", None, "always 0")];
-        type Values = crate::Values<1>;
-        fn update(&mut self, _: &mut Self::Values, _: Phase) -> Result<(), String> {
-            Ok(())
-        }
-        fn step(&mut self, _: &mut Self::Values, _: f64, _: f64) -> Result<(), StepFailure> {
-            Ok(())
-        }
-        fn directional(
-            &self,
-            _: &Self::Values,
-            _: bool,
-            _: &[f64],
-            _: &mut [f64],
-        ) -> Result<(), String> {
-            Ok(())
-        }
-        fn continuous_state(&self) -> &[f64] {
-            &[]
-        }
-        fn set_continuous_state(&mut self, _: &[f64]) -> Result<(), String> {
-            Ok(())
-        }
-    }
     assert!(description::<Constant>(None).model_exchange.is_none());
     let guid = Some(crate::token::token::<Constant>());
     let me = Instance::<Constant>::new(Box::new(Silent), 0, guid, false);

@@ -5,7 +5,7 @@ mod calling_sequence;
 mod co_simulation;
 mod dahlquist;
 mod derivatives;
-mod description;
+pub(crate) mod description;
 mod fmi3;
 mod fmu_states;
 mod model_exchange;
