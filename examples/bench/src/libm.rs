@@ -9,7 +9,7 @@ use std::hint::black_box;
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 use std::time::Instant;
 
-use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, FULL};
+use diffdrive_model::closed_loop::{ClosedLoop, FULL};
 use diffdrive_model::Real;
 
 /// f64 with the `libm` crate's sin_cos and atan2.
@@ -143,15 +143,7 @@ fn per_call(n: usize) -> [f64; 4] {
 
 pub fn report() {
     let cl = crate::paths::closed_loop(0);
-    let init = InitialErrors {
-        e_y: 0.5,
-        e_theta: 0.2,
-        e_omega: 0.1,
-        v: 1.0,
-        a_hat: 1.0,
-        beta_hat: 0.0,
-        mu_hat: 0.0,
-    };
+    let init = diffdrive_model::paper::START;
     let s0: [f64; FULL] = cl.initial_state_in(&init).expect("the paper's start");
     let lifted = cl.lift::<Lm>();
     let s0_lm = s0.map(Lm);

@@ -6,39 +6,21 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use diffdrive_model::closed_loop::at;
-use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState};
-use diffdrive_model::controller::{Controller, Gains};
-use diffdrive_model::dynamics::{Plant, RobotParams};
+use diffdrive_model::closed_loop::{ClosedLoop, LoopState};
 use diffdrive_model::integrator::Solver;
-use diffdrive_model::path::{Heading, Path, PathParameters, Track};
+use diffdrive_model::paper;
+use diffdrive_model::path::{Heading, Track};
 
 const PATHS: [(&str, i32); 4] =
     [("circle", 0), ("lane change", 2), ("figure-eight", 3), ("rounded rectangle", 4)];
 
 pub fn closed_loop(path_type: i32) -> ClosedLoop {
-    let p = PathParameters { path_type, radius: 2.0, lane_width: 3.5, length: 10.0 };
-    ClosedLoop {
-        plant: Plant::new(RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c: 0.0 }).expect("plant"),
-        path: Path::from_parameters(&p).expect("a built-in path"),
-        controller: Controller {
-            gains: Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 },
-            mass_times_radius: 0.9,
-            coupling: None,
-        },
-    }
+    paper::closed_loop(path_type)
 }
 
 /// The states of the paper's run on the path, every 10 ms.
 pub fn states(cl: &ClosedLoop) -> Vec<LoopState> {
-    let init = InitialErrors {
-        e_y: 0.5,
-        e_theta: 0.2,
-        e_omega: 0.1,
-        v: 1.0,
-        a_hat: 1.0,
-        beta_hat: 0.0,
-        mu_hat: 0.0,
-    };
+    let init = paper::START;
     let mut s = cl.initial_state(&init).expect("the paper's start");
     let mut out = vec![s];
     for _ in 0..2000 {

@@ -101,6 +101,23 @@ impl Real {
     pub const fn vr(self) -> usize {
         self.0
     }
+
+    /// The keys of the Real variables called `names` in `table`, `None` where it has none
+    /// (a model's struct of parameters read field by field, found at compile time); a
+    /// variable of that name that is not Real fails to compile in a `const`.
+    pub const fn named<const N: usize>(table: &[Variable], names: &[&str]) -> [Option<Real>; N] {
+        assert!(names.len() == N, "one key per name");
+        let mut keys = [None; N];
+        let mut k = 0;
+        while k < N {
+            if let Some(vr) = crate::variables::find(table, names[k]) {
+                assert!(matches!(table[vr].kind, VariableKind::Real { .. }), "not a Real variable");
+                keys[k] = Some(Real(vr));
+            }
+            k += 1;
+        }
+        keys
+    }
 }
 
 impl Integer {

@@ -349,6 +349,14 @@ pub fn domain_edges(table: &[Variable]) -> Vec<u32> {
 /// The index of the variable called `name` in `table`. Meant for `const { }` blocks, where
 /// a misspelt name fails to compile rather than panicking at run time.
 pub const fn index_of(table: &[Variable], name: &str) -> usize {
+    match find(table, name) {
+        Some(i) => i,
+        None => panic!("no variable of that name in the table"),
+    }
+}
+
+/// The value reference of the variable `name` in `table`, if it has one (a `const fn`).
+pub const fn find(table: &[Variable], name: &str) -> Option<usize> {
     let mut i = 0;
     while i < table.len() {
         let (a, b) = (table[i].name.as_bytes(), name.as_bytes());
@@ -358,12 +366,12 @@ pub const fn index_of(table: &[Variable], name: &str) -> usize {
                 k += 1;
             }
             if k == a.len() {
-                return i;
+                return Some(i);
             }
         }
         i += 1;
     }
-    panic!("no variable of that name in the table")
+    None
 }
 
 /// A model's values with every start value applied (instantiation and fmi2Reset).

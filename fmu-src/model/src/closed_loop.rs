@@ -454,30 +454,17 @@ mod tests {
     use super::*;
     use crate::controller::Gains;
     use crate::dynamics::RobotParams;
+    use crate::paper;
     use crate::path::PathParameters;
 
+    /// The paper's closed loop (`crate::paper`) with the centre of mass `c` ahead of P.
     fn paper_loop(c: f64) -> ClosedLoop {
-        let params = RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c };
-        ClosedLoop {
-            plant: Plant::new(params).unwrap(),
-            path: Path::Circle { radius: 2.0 },
-            controller: Controller {
-                gains: Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 },
-                mass_times_radius: 0.9,
-                coupling: None,
-            },
-        }
+        let mut cl = paper::closed_loop(0);
+        cl.plant = Plant::new(RobotParams { c, ..paper::ROBOT }).unwrap();
+        cl
     }
 
-    const START: InitialErrors = InitialErrors {
-        e_y: 0.5,
-        e_theta: 0.2,
-        e_omega: 0.1,
-        v: 1.0,
-        a_hat: 1.0,
-        beta_hat: 0.0,
-        mu_hat: 0.0,
-    };
+    const START: InitialErrors = paper::START;
 
     #[test]
     fn initial_state_reproduces_the_requested_errors() {
@@ -668,7 +655,9 @@ mod tests {
         ];
         fn run<T: Real>(p: [T; 20], coupled: bool) -> Vec<T> {
             let params = RobotParams { m: p[0], j: p[1], b: p[2], r: p[3], c: p[4] };
-            let gains = Gains { k1: p[5], k2: p[6], gamma_rho: p[7], k_v: p[8] };
+            // (a field added to Gains keeps its paper value here)
+            let mut gains = Gains::PAPER.map(T::from);
+            (gains.k1, gains.k2, gains.gamma_rho, gains.k_v) = (p[5], p[6], p[7], p[8]);
             let coupling =
                 coupled.then_some(Coupling { gamma_beta: p[18], gamma_mu: p[19], radius: p[3] });
             let cl = ClosedLoop {

@@ -26,23 +26,17 @@
 use crate::path::Projection;
 use crate::{Invalid, Quantity, Real, Rule};
 
-/// Controller gains (Section 4) and the speed-loop gain.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Gains<T = f64> {
-    pub k1: T,
-    pub k2: T,
-    pub gamma_rho: T,
-    /// speed-loop gain k_v [1/s]
-    pub k_v: T,
-}
-
-impl Gains {
-    pub fn validate(&self) -> Result<(), Invalid> {
-        use Quantity::*;
-        for (q, value) in [(K1, self.k1), (K2, self.k2), (KV, self.k_v)] {
-            Invalid::check(q, value, Rule::FiniteAndPositive)?;
-        }
-        Invalid::check(GammaRho, self.gamma_rho, Rule::FiniteAndNonNegative)
+crate::parameters! {
+    /// Controller gains (Section 4) and the speed-loop gain, with the paper's values.
+    pub struct Gains {
+        /// outer-loop gain k1 of eq. (22) [1/s]
+        k1 = 2.0, FiniteAndPositive;
+        /// inner-loop gain k2 of eq. (32) [1/s]
+        k2 = 2.0, FiniteAndPositive;
+        /// adaptation gain gamma_rho of eq. (33) [kg.m2.s2]
+        gamma_rho = 2.0, FiniteAndNonNegative;
+        /// speed-loop gain k_v [1/s]
+        k_v = 5.0, FiniteAndPositive;
     }
 }
 
@@ -117,9 +111,7 @@ pub struct Controller<T = f64> {
 impl Controller {
     /// This controller in scalars `T` (constants: no derivative).
     pub fn lift<T: Real>(&self) -> Controller<T> {
-        let Gains { k1, k2, gamma_rho, k_v } = self.gains;
-        let gains =
-            Gains { k1: k1.into(), k2: k2.into(), gamma_rho: gamma_rho.into(), k_v: k_v.into() };
+        let gains = self.gains.map(T::from);
         let coupling = self.coupling.map(|c| Coupling {
             gamma_beta: c.gamma_beta.into(),
             gamma_mu: c.gamma_mu.into(),
@@ -226,11 +218,7 @@ mod tests {
     use super::*;
 
     fn controller() -> Controller {
-        Controller {
-            gains: Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 },
-            mass_times_radius: 0.9,
-            coupling: None,
-        }
+        Controller { gains: Gains::PAPER, mass_times_radius: 0.9, coupling: None }
     }
 
     fn rho(rho_hat: f64) -> Estimates {

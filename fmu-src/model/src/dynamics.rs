@@ -189,7 +189,7 @@ mod tests {
     use super::*;
 
     fn robot(c: f64) -> RobotParams {
-        RobotParams { m: 9.0, j: 0.5, b: 0.5, r: 0.1, c }
+        RobotParams { c, ..crate::paper::ROBOT }
     }
 
     /// The wheel equations reproduce the body-frame equations of the module doc.

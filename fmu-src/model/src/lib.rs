@@ -17,6 +17,7 @@ pub mod dynamics;
 pub mod integrator;
 mod invalid;
 pub mod paper;
+mod parameters;
 pub mod path;
 pub mod scalar;
 

@@ -20,7 +20,7 @@ pub const C: f64 = 0.0;
 /// The robot of Section 5.
 pub const ROBOT: RobotParams = RobotParams { m: M, j: J, b: B, r: R, c: C };
 /// The gains k1 (eq. 22), k2 (eq. 32), gamma_rho (eq. 33) and the speed loop's k_v.
-pub const GAINS: Gains = Gains { k1: 2.0, k2: 2.0, gamma_rho: 2.0, k_v: 5.0 };
+pub const GAINS: Gains = Gains::PAPER;
 /// The circle's radius, m.
 pub const RADIUS: f64 = 2.0;
 /// The lane change's width and the built-in paths' straights, m (not the paper's: the

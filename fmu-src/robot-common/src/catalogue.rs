@@ -256,10 +256,8 @@ pub fn variable_of(q: Quantity) -> &'static str {
         WheelBase => B,
         WheelRadius => R,
         CentreOfMassOffset => C,
-        K1 => self::K1,
-        K2 => self::K2,
-        GammaRho => GAMMA_RHO,
-        KV => K_V,
+        // a parameter struct's field: the variable of its name
+        Parameter(name) => return name,
         PathRadius => PATH_RADIUS,
         PathType => PATH_TYPE,
         LaneWidth => LANE_WIDTH,

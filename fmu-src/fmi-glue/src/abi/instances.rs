@@ -114,8 +114,8 @@ unsafe fn entry<'a, M: Model>(c: Component) -> Option<&'a Entry<M>> {
     // in this library), each an `Entry<_>` whose first field is its `Header` (repr(C)), so
     // the pointer is a valid `Header` whatever the model
     let header = unsafe { (p as *const Header).as_ref() }?;
-    let ours = header.handle.load(Ordering::Relaxed) == c.addr()
-        && header.kind == const { kind::<M>() };
+    let ours =
+        header.handle.load(Ordering::Relaxed) == c.addr() && header.kind == const { kind::<M>() };
     // SAFETY: the header says the entry is this model's, so it is an `Entry<M>`
     ours.then(|| unsafe { &*(p as *const Entry<M>) })
 }

@@ -18,6 +18,8 @@ use robot_common::ROBOT_INFO;
 /// Where the values live; `real("x")` and friends are their typed keys.
 type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(&VARIABLES) }>;
 fmi_glue::lookup!(VARIABLES);
+/// The keys of the gains' fields in the table.
+const GAINS: [Option<Real>; Gains::N] = robot_common::gain_keys(&VARIABLES);
 
 /// The controller's own state `[rho_hat, beta_hat, mu_hat, b_x, b_y]`: the estimates (eq. 33
 /// and the coupling extension's; the Model Exchange state vector) and the branch vector of
@@ -61,12 +63,7 @@ impl AdaptivePathController {
         if *path != self.path {
             self.path = path.clone();
         }
-        let gains = Gains {
-            k1: v[const { real("k1") }],
-            k2: v[const { real("k2") }],
-            gamma_rho: v[const { real("gamma_rho") }],
-            k_v: v[const { real("k_v") }],
-        };
+        let gains = robot_common::gains(&GAINS, |k| v[k]);
         gains.validate().map_err(catalogue::named)?;
         let (m, r) = (v[const { real("m") }], v[const { real("r") }]);
         for (q, x) in [(Quantity::Mass, m), (Quantity::WheelRadius, r)] {
@@ -119,12 +116,7 @@ impl AdaptivePathController {
     /// are the f64 build's: the glue has updated first). A chain's geometry carries none
     /// here ([`Model::directional`] builds it in dual numbers where that matters).
     fn dual_controller(&self, d: impl Fn(Real) -> Dual) -> (Controller<Dual>, Path<Dual>) {
-        let gains = Gains {
-            k1: d(const { real("k1") }),
-            k2: d(const { real("k2") }),
-            gamma_rho: d(const { real("gamma_rho") }),
-            k_v: d(const { real("k_v") }),
-        };
+        let gains = robot_common::gains(&GAINS, &d);
         let (m, r) = (d(const { real("m") }), d(const { real("r") }));
         let coupling = self.controller.coupling.map(|_| Coupling {
             gamma_beta: d(const { real("gamma_beta") }),

@@ -58,6 +58,8 @@ pub struct Robot {
 /// Where the values live; `real("x")` and friends are their typed keys.
 type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(&VARIABLES) }>;
 fmi_glue::lookup!(VARIABLES);
+/// The keys of the gains' fields in the table.
+const GAINS: [Option<Real>; Gains::N] = robot_common::gain_keys(&VARIABLES);
 
 impl Robot {
     fn build(
@@ -76,12 +78,7 @@ impl Robot {
             resources,
         )?;
         let path = path.clone();
-        let gains = Gains {
-            k1: v[const { real("k1") }],
-            k2: v[const { real("k2") }],
-            gamma_rho: v[const { real("gamma_rho") }],
-            k_v: v[const { real("k_v") }],
-        };
+        let gains = robot_common::gains(&GAINS, |k| v[k]);
         gains.validate().map_err(catalogue::named)?;
         check_internal_step(v[const { real("h_max") }])?;
         let robot = RobotParams {
@@ -151,12 +148,7 @@ impl Robot {
             r,
             c: d(const { real("c") }),
         };
-        let gains = Gains {
-            k1: d(const { real("k1") }),
-            k2: d(const { real("k2") }),
-            gamma_rho: d(const { real("gamma_rho") }),
-            k_v: d(const { real("k_v") }),
-        };
+        let gains = robot_common::gains(&GAINS, &d);
         let coupling = self.closed_loop.controller.coupling.map(|_| Coupling {
             gamma_beta: d(const { real("gamma_beta") }),
             gamma_mu: d(const { real("gamma_mu") }),
