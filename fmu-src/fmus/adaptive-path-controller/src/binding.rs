@@ -19,7 +19,7 @@ use robot_common::ROBOT_INFO;
 type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(&VARIABLES) }>;
 fmi_glue::lookup!(VARIABLES);
 /// The keys of the gains' fields in the table.
-const GAINS: [Option<Real>; Gains::N] = robot_common::gain_keys(&VARIABLES);
+const GAINS: [Option<Real>; Gains::N] = robot_common::gain_keys(VARIABLES);
 
 /// The controller's own state `[rho_hat, beta_hat, mu_hat, b_x, b_y]`: the estimates (eq. 33
 /// and the coupling extension's; the Model Exchange state vector) and the branch vector of
@@ -193,7 +193,7 @@ impl Model for AdaptivePathController {
         ..ROBOT_INFO
     };
 
-    const VARIABLES: &'static [Variable] = &VARIABLES;
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
     type Values = Store;
 
@@ -333,7 +333,7 @@ use robot_common::catalogue::{self, paper_start};
 /// The controller's variables; a value reference is the index here (append only). The
 /// measurement inputs start at the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
-const VARIABLES: [Variable; 40] = [
+const VARIABLES: &[Variable] = &[
     catalogue::K1, catalogue::K2, catalogue::GAMMA_RHO, catalogue::K_V, catalogue::A_HAT_0, catalogue::PATH_RADIUS, catalogue::PATH_TYPE,
     catalogue::M.described("Nominal mass of the robot for the speed loop"),
     catalogue::R.described("Wheel radius for the speed loop"),

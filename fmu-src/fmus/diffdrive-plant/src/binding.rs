@@ -82,7 +82,7 @@ impl Model for DiffDrivePlant {
         ..ROBOT_INFO
     };
 
-    const VARIABLES: &'static [Variable] = &VARIABLES;
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
     type Values = Store;
 
@@ -185,7 +185,7 @@ use robot_common::catalogue::{self, paper_start};
 /// The plant's variables; a value reference is the index here (append only). The initial
 /// state defaults to the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
-const VARIABLES: [Variable; 26] = [
+const VARIABLES: &[Variable] = &[
     catalogue::M, catalogue::J, catalogue::B, catalogue::R, catalogue::C,
     Variable::computed_parameter("x_0", Some("m"), paper_start::x, "Initial x position of P"),
     Variable::computed_parameter("y_0", Some("m"), paper_start::y, "Initial y position of P"),

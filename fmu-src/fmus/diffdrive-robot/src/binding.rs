@@ -59,7 +59,7 @@ pub struct Robot {
 type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(&VARIABLES) }>;
 fmi_glue::lookup!(VARIABLES);
 /// The keys of the gains' fields in the table.
-const GAINS: [Option<Real>; Gains::N] = robot_common::gain_keys(&VARIABLES);
+const GAINS: [Option<Real>; Gains::N] = robot_common::gain_keys(VARIABLES);
 
 impl Robot {
     fn build(
@@ -205,7 +205,7 @@ impl Model for Robot {
         ..ROBOT_INFO
     };
 
-    const VARIABLES: &'static [Variable] = &VARIABLES;
+    const VARIABLES: &'static [Variable] = VARIABLES;
 
     type Values = Store;
 
@@ -307,7 +307,7 @@ impl Model for Robot {
 use robot_common::catalogue;
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
-const VARIABLES: [Variable; 64] = [
+const VARIABLES: &[Variable] = &[
     catalogue::M, catalogue::J, catalogue::B, catalogue::R, catalogue::C,
     catalogue::K1, catalogue::K2, catalogue::GAMMA_RHO, catalogue::K_V, catalogue::A_HAT_0, catalogue::PATH_RADIUS,
     catalogue::E_Y_0, catalogue::E_THETA_0, catalogue::E_OMEGA_0,
@@ -371,14 +371,14 @@ mod tests {
     #[test]
     fn the_model_writes_every_output_of_the_table() {
         let (mut robot, mut values) = (Robot::default(), start_values::<Robot>());
-        for (slot, v) in values.reals_mut().iter_mut().zip(&VARIABLES) {
+        for (slot, v) in values.reals_mut().iter_mut().zip(VARIABLES) {
             if v.causality == model_description::Causality::Output {
                 *slot = f64::NAN;
             }
         }
         robot.update(&mut values, Phase::Start).unwrap();
         assert!(values.reals().iter().all(|x| x.is_finite()), "{:?}", values.reals());
-        let computed = values.reals_mut().iter_mut().zip(&VARIABLES).skip(vr("x") as usize);
+        let computed = values.reals_mut().iter_mut().zip(VARIABLES).skip(vr("x") as usize);
         let computed = computed.filter(|(_, v)| v.is_real() && !v.is_settable());
         computed.for_each(|(x, _)| *x = f64::NAN);
         robot.step(&mut values, 0.01, 1e-9).unwrap();

@@ -8,7 +8,7 @@ use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
 /// The variable table: value references are the positions.
-pub const VARIABLES: [Variable; 6] = [
+pub const VARIABLES: &[Variable] = &[
     Variable::parameter("T", Some("s"), 1.0, "Time constant"),
     Variable::parameter("K", None, 1.0, "Static gain"),
     Variable::parameter("y_0", None, 0.0, "Initial output y(0)"),
@@ -59,7 +59,7 @@ impl Model for FirstOrderLag {
         documentation: &["docs/FirstOrderLag.html"],
         ..ModelInfo::DEFAULT
     };
-    const VARIABLES: &'static [Variable] = &VARIABLES;
+    const VARIABLES: &'static [Variable] = VARIABLES;
     type Values = Store;
 
     fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
