@@ -2,7 +2,6 @@
 target/fmu/examples/): it carries nothing of the robot, it is exact against its closed-form
 solution in both interfaces and both standards, the generic hostile cases leave it standing;
 and the shipped FMUs' documentation pages stand alone."""
-import os
 import re
 import zipfile
 
@@ -90,15 +89,9 @@ def test_the_books_two_steps_add_a_fifth_fmu(tmp_path):
     its model, its page), (2) one registry line. Nothing outside the new folder but that line
     is edited; build-fmu then builds, checks and packs it, and fmpy validates and runs it."""
     import shutil
-    import subprocess
-    from paths import ROOT
-    files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True,
-                           check=True).stdout.split()
+    from repo_copy import build_fmus, copy_repository, edited
     repo = tmp_path / "repo"
-    for f in files:
-        (repo / f).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(ROOT / f, repo / f)
-    before = {f: (repo / f).read_bytes() for f in files}
+    before = copy_repository(repo)
     # (1) the folder, renamed inside
     folder = repo / "fmu-src/fmus/lag2"
     shutil.copytree(repo / "fmu-src/fmus/first-order-lag", folder)
@@ -114,12 +107,8 @@ def test_the_books_two_steps_add_a_fifth_fmu(tmp_path):
     line = 'first-order-lag = { path = "../fmus/first-order-lag" }\n'
     assert line in text
     registry.write_text(text + 'lag2 = { path = "../fmus/lag2" }\n')
-    changed = [f for f in files if (repo / f).read_bytes() != before[f]]
-    assert changed == ["fmu-src/registry/Cargo.toml"], changed
-    env = dict(os.environ, CARGO_TARGET_DIR=str(ROOT / "target" / "adding-an-fmu"))
-    build = subprocess.run(["cargo", "run", "--quiet", "--release", "-p", "build-fmu"],
-                           cwd=repo, env=env, capture_output=True, text=True, timeout=1800)
-    assert build.returncode == 0, build.stderr[-3000:]
+    assert edited(repo, before) == ["fmu-src/registry/Cargo.toml"]
+    build_fmus(repo)
     examples = repo / "target" / "fmu" / "examples"
     assert (examples / "fmus.txt").read_text().split() == ["FirstOrderLag", "Lag2"]
     for fmu in (examples / "Lag2.fmu", examples / "fmi3" / "Lag2.fmu"):
