@@ -16,7 +16,7 @@ use robot_common::PathCache;
 use robot_common::ROBOT_INFO;
 
 /// Where the values live; `real("x")` and friends are their typed keys.
-type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(&VARIABLES) }>;
+type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(VARIABLES) }>;
 fmi_glue::lookup!(VARIABLES);
 /// The keys of the gains' fields in the table.
 const GAINS: [Option<Real>; Gains::N] = robot_common::gain_keys(VARIABLES);
