@@ -134,7 +134,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut f64,
             ) -> c_int {
-                fmi2::get_real::<M>(c, vr, n, v)
+                fmi2::get::<M, _>(c, Func::GetReal, (vr, n), v, $crate::Instance::get_real)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2GetInteger(
@@ -143,7 +143,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut c_int,
             ) -> c_int {
-                fmi2::get_integer::<M>(c, vr, n, v)
+                fmi2::get::<M, _>(c, Func::GetInteger, (vr, n), v, $crate::Instance::get_integer)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2GetBoolean(
@@ -152,7 +152,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut c_int,
             ) -> c_int {
-                fmi2::get_boolean::<M>(c, vr, n, v)
+                fmi2::get::<M, _>(c, Func::GetBoolean, (vr, n), v, $crate::Instance::get_boolean)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2GetString(
@@ -170,7 +170,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const f64,
             ) -> c_int {
-                fmi2::set_real::<M>(c, vr, n, v)
+                fmi2::set::<M, _>(c, Func::SetReal, (vr, n), v, $crate::Instance::set_real)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2SetInteger(
@@ -179,7 +179,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const c_int,
             ) -> c_int {
-                fmi2::set_integer::<M>(c, vr, n, v)
+                fmi2::set::<M, _>(c, Func::SetInteger, (vr, n), v, $crate::Instance::set_integer)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2SetBoolean(
@@ -188,7 +188,7 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const c_int,
             ) -> c_int {
-                fmi2::set_boolean::<M>(c, vr, n, v)
+                fmi2::set::<M, _>(c, Func::SetBoolean, (vr, n), v, $crate::Instance::set_boolean)
             }
             $(#[$export])?
             pub unsafe extern "C" fn fmi2SetString(

@@ -172,3 +172,8 @@ pub unsafe fn partial_derivative<M: Model>(
     // SAFETY: the instance is not freed during the call (the function's contract)
     unsafe { call::<M>(c, func, f) }
 }
+
+/// The safe Get of a type (both standards): the value references, then the values to fill.
+pub type SafeGet<M, T> = fn(&mut Instance<M>, &[u32], &mut [T]) -> Result<(), Fault>;
+/// The safe Set of a type (both standards).
+pub type SafeSet<M, T> = fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Fault>;

@@ -5,6 +5,7 @@
 use std::ffi::{c_char, c_int, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use super::common::{SafeGet, SafeSet};
 use super::instances::{call, register, Component};
 use super::logger::{LogSink, LoggerFn};
 use super::pointers::{array, array_mut, c_string, null, out_arg, str_arg, str_elements};
@@ -113,96 +114,42 @@ pub unsafe fn setup_experiment<M: Model>(
     unsafe { call::<M>(c, Func::SetupExperiment, f) }
 }
 
-pub unsafe fn get_real<M: Model>(c: Component, vr: *const u32, n: usize, v: *mut f64) -> c_int {
-    let f = |inst: &mut Instance<M>| {
-        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
-        let vr = unsafe { array(vr, n, "vr[]") }?;
-        // SAFETY: value[] holds n elements of ours to write, or is NULL (the function's contract)
-        let v = unsafe { array_mut(v, n, "value[]") }?;
-        inst.get_real(vr, v)
-    };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::GetReal, f) }
-}
-
-pub unsafe fn set_real<M: Model>(c: Component, vr: *const u32, n: usize, v: *const f64) -> c_int {
-    let f = |inst: &mut Instance<M>| {
-        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
-        let vr = unsafe { array(vr, n, "vr[]") }?;
-        // SAFETY: value[] holds n elements, or is NULL (the function's contract)
-        let v = unsafe { array(v, n, "value[]") }?;
-        inst.set_real(vr, v)
-    };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetReal, f) }
-}
-
-pub unsafe fn get_integer<M: Model>(
+/// fmi2Get{Real, Integer, Boolean}: `get` is the instance's getter of that type.
+pub unsafe fn get<M: Model, T>(
     c: Component,
-    vr: *const u32,
-    n: usize,
-    v: *mut c_int,
+    func: Func,
+    (vr, n): (*const u32, usize),
+    v: *mut T,
+    get: SafeGet<M, T>,
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
         let vr = unsafe { array(vr, n, "vr[]") }?;
         // SAFETY: value[] holds n elements of ours to write, or is NULL (the function's contract)
         let v = unsafe { array_mut(v, n, "value[]") }?;
-        inst.get_integer(vr, v)
+        get(inst, vr, v)
     };
     // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::GetInteger, f) }
+    unsafe { call::<M>(c, func, f) }
 }
 
-pub unsafe fn set_integer<M: Model>(
+/// fmi2Set{Real, Integer, Boolean}: `set` is the instance's setter of that type.
+pub unsafe fn set<M: Model, T>(
     c: Component,
-    vr: *const u32,
-    n: usize,
-    v: *const c_int,
+    func: Func,
+    (vr, n): (*const u32, usize),
+    v: *const T,
+    set: SafeSet<M, T>,
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
         let vr = unsafe { array(vr, n, "vr[]") }?;
         // SAFETY: value[] holds n elements, or is NULL (the function's contract)
         let v = unsafe { array(v, n, "value[]") }?;
-        inst.set_integer(vr, v)
+        set(inst, vr, v)
     };
     // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetInteger, f) }
-}
-
-pub unsafe fn get_boolean<M: Model>(
-    c: Component,
-    vr: *const u32,
-    n: usize,
-    v: *mut c_int,
-) -> c_int {
-    let f = |inst: &mut Instance<M>| {
-        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
-        let vr = unsafe { array(vr, n, "vr[]") }?;
-        // SAFETY: value[] holds n elements of ours to write, or is NULL (the function's contract)
-        let v = unsafe { array_mut(v, n, "value[]") }?;
-        inst.get_boolean(vr, v)
-    };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::GetBoolean, f) }
-}
-
-pub unsafe fn set_boolean<M: Model>(
-    c: Component,
-    vr: *const u32,
-    n: usize,
-    v: *const c_int,
-) -> c_int {
-    let f = |inst: &mut Instance<M>| {
-        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
-        let vr = unsafe { array(vr, n, "vr[]") }?;
-        // SAFETY: value[] holds n elements, or is NULL (the function's contract)
-        let v = unsafe { array(v, n, "value[]") }?;
-        inst.set_boolean(vr, v)
-    };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetBoolean, f) }
+    unsafe { call::<M>(c, func, f) }
 }
 
 /// fmi2GetString: pointers to strings the instance keeps until the next GetString.

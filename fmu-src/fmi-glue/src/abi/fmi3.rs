@@ -93,10 +93,7 @@ fn scalars(nvr: usize, n_values: usize) -> Result<(), Fault> {
     }
 }
 
-/// The safe Get of a type: the value references, then the values to fill.
-pub type SafeGet<M, T> = fn(&mut Instance<M>, &[u32], &mut [T]) -> Result<(), Fault>;
-/// The safe Set of a type.
-pub type SafeSet<M, T> = fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Fault>;
+pub use super::common::{SafeGet, SafeSet};
 
 /// fmi3Get{Float64, Int32, Boolean}: `get` (which checks the state) fills the values of
 /// the checked arrays.

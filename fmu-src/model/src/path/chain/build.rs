@@ -1,0 +1,251 @@
+//! A chain built from its segments: each cut into pieces, the joints checked (G1), the
+//! sizes bounded; [`ChainError`] says what was refused, and where.
+
+use super::*;
+
+/// Why a chain cannot be built. `segment` counts from 0.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ChainError {
+    /// no segment at all
+    Empty,
+    /// a length that is not finite and > 0
+    Length { segment: usize, length: f64 },
+    /// a curvature that is not finite
+    Curvature { segment: usize, curvature: f64 },
+    /// a start pose that is not finite
+    Start { segment: usize },
+    /// the segment does not start where the previous one ends
+    Gap { segment: usize, distance: f64 },
+    /// the segment does not start in the previous one's end heading
+    Kink { segment: usize, angle: f64 },
+    /// the chain turns so much that it needs more than [`MAX_PIECES`] pieces
+    TooLong { pieces: usize },
+    /// the segment is shorter than the rounding of the arc length where it starts
+    Unresolved { segment: usize, length: f64, at: f64 },
+}
+
+impl fmt::Display for ChainError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            ChainError::Empty => write!(f, "the path has no segment"),
+            ChainError::Length { segment, length } => {
+                write!(f, "segment {segment}: length {} must be finite and > 0", Num(length))
+            }
+            ChainError::Curvature { segment, curvature } => {
+                write!(f, "segment {segment}: curvature {} must be finite", Num(curvature))
+            }
+            ChainError::Start { segment } => {
+                write!(f, "segment {segment}: its start pose must be finite")
+            }
+            ChainError::Gap { segment, distance } => write!(
+                f,
+                "segment {segment} starts {distance:.3e} m from where segment {} ends: more \
+                 than the {} m a joint may leave",
+                segment - 1,
+                Num(POSITION_TOLERANCE)
+            ),
+            ChainError::Kink { segment, angle } => write!(
+                f,
+                "segment {segment} starts {angle:.3e} rad off the heading segment {} ends \
+                 in: more than the {} rad a joint may turn",
+                segment - 1,
+                Num(HEADING_TOLERANCE)
+            ),
+            ChainError::Unresolved { segment, length, at } => write!(
+                f,
+                "segment {segment}: length {} is below the rounding of the arc length {} where \
+                 it starts",
+                Num(length),
+                Num(at)
+            ),
+            ChainError::TooLong { pieces } => write!(
+                f,
+                "the path turns too often: it needs {pieces} pieces of about a radian each, \
+                 at most {MAX_PIECES}"
+            ),
+        }
+    }
+}
+
+impl<P: Real> Chain<P> {
+    /// The chain of `segments` from `start`, each joint continuous by construction.
+    pub fn new(start: Pose<P>, segments: &[Segment<P>]) -> Result<Chain<P>, ChainError> {
+        let legs: Vec<(Option<Pose<P>>, Segment<P>)> =
+            segments.iter().map(|s| (None, *s)).collect();
+        Self::build(start, &legs)
+    }
+
+    /// The chain of segments that each carry their own start pose (as OpenDRIVE's
+    /// `<geometry>` does): each must start where the previous one ends, to
+    /// [`POSITION_TOLERANCE`] and [`HEADING_TOLERANCE`].
+    pub fn from_poses(legs: &[(Pose<P>, Segment<P>)]) -> Result<Chain<P>, ChainError> {
+        let first = legs.first().ok_or(ChainError::Empty)?.0;
+        let legs: Vec<(Option<Pose<P>>, Segment<P>)> =
+            legs.iter().map(|(p, s)| (Some(*p), *s)).collect();
+        Self::build(first, &legs)
+    }
+
+    /// Every check looks at the values; the arithmetic is in `P`.
+    fn build(
+        start: Pose<P>,
+        legs: &[(Option<Pose<P>>, Segment<P>)],
+    ) -> Result<Chain<P>, ChainError> {
+        if legs.is_empty() {
+            return Err(ChainError::Empty);
+        }
+        let values = |p: &Pose<P>| Pose { x: p.x.re(), y: p.y.re(), heading: p.heading.re() };
+        let mut pieces_needed = 0usize;
+        for (k, (pose, seg)) in legs.iter().enumerate() {
+            let (pose, seg) = (pose.as_ref().map(values), seg.values());
+            if !(seg.length.is_finite() && seg.length > 0.0) {
+                return Err(ChainError::Length { segment: k, length: seg.length });
+            }
+            for curvature in [seg.curvature_start, seg.curvature_end] {
+                if !curvature.is_finite() {
+                    return Err(ChainError::Curvature { segment: k, curvature });
+                }
+            }
+            let p = pose.unwrap_or(values(&start));
+            if !(p.x.is_finite() && p.y.is_finite() && p.heading.is_finite()) {
+                return Err(ChainError::Start { segment: k });
+            }
+            pieces_needed = pieces_needed.saturating_add(Self::pieces_of(&seg));
+        }
+        if pieces_needed > MAX_PIECES {
+            return Err(ChainError::TooLong { pieces: pieces_needed });
+        }
+        let mut pieces = Vec::with_capacity(pieces_needed);
+        let mut starts = Vec::with_capacity(pieces_needed);
+        let mut table = Vec::new();
+        let mut joints = Vec::with_capacity(legs.len());
+        let zero = P::from(0.0);
+        let (mut at, mut heading, mut s) = ([start.x, start.y], start.heading, zero);
+        let mut end = None;
+        for (k, (pose, seg)) in legs.iter().enumerate() {
+            if let (Some(p), true) = (pose, k > 0) {
+                let distance = (p.x.re() - at[0].re()).hypot(p.y.re() - at[1].re());
+                if distance.is_nan() || distance > POSITION_TOLERANCE {
+                    return Err(ChainError::Gap { segment: k, distance });
+                }
+                let angle = wrap_angle(p.heading.re() - heading.re());
+                if angle.is_nan() || angle.abs() > HEADING_TOLERANCE {
+                    return Err(ChainError::Kink { segment: k, angle });
+                }
+                (at, heading) = ([p.x, p.y], p.heading);
+            }
+            if k > 0 {
+                joints.push(s.re());
+            }
+            // the segment must end past its start in f64, or its joints would coincide
+            let past = s.re() + seg.length.re();
+            if !past.is_finite() || past - s.re() < 0.5 * seg.length.re() {
+                let (length, at) = (seg.length.re(), s.re());
+                return Err(ChainError::Unresolved { segment: k, length, at });
+            }
+            let n = Self::pieces_of(&seg.values());
+            let half = seg.length * 0.5 / n as f64;
+            let rate = (seg.curvature_end - seg.curvature_start) / seg.length;
+            for j in 0..n {
+                // the centre's offset into the segment, its heading and curvature exactly
+                let u = half * (2 * j + 1) as f64;
+                let centre_heading = heading + seg.curvature_start * u + rate * 0.5 * u * u;
+                let curvature = seg.curvature_start + rate * u;
+                let start = s + half * (2.0 * j as f64);
+                let mut piece =
+                    Piece::new(start + half, half, centre_heading, curvature, rate, &mut table);
+                // the centre is the start plus the offset from -half to 0
+                let back = piece.point(&table, -half);
+                piece.at = [at[0] - back.x, at[1] - back.y];
+                let ahead = piece.point(&table, half);
+                at = [ahead.x, ahead.y];
+                end = Some(ahead);
+                starts.push(start.re());
+                pieces.push(piece);
+            }
+            heading += seg.curvature_start * seg.length + rate * 0.5 * seg.length * seg.length;
+            s += seg.length;
+        }
+        let mut end = end.ok_or(ChainError::Empty)?;
+        let (hs, hc) = heading.sin_cos();
+        (end.tangent, end.heading) = ((hc, hs), heading);
+        let first = &legs[0].1;
+        let closed = (end.x.re() - start.x.re()).hypot(end.y.re() - start.y.re())
+            <= POSITION_TOLERANCE
+            && wrap_angle(heading.re() - start.heading.re()).abs() <= HEADING_TOLERANCE
+            && (end.curvature.re() - first.curvature_start.re()).abs() <= 1e-9;
+        let (ss, sc) = start.heading.sin_cos();
+        let start_tangent = (sc, ss);
+        // two cells per piece: most lookups then compare one or two starts
+        let cells = 2 * pieces.len();
+        let cells_per_metre = cells as f64 / s.re();
+        let grid = (0..=cells)
+            .map(|k| {
+                (starts.partition_point(|&a| a <= k as f64 / cells_per_metre).max(1) - 1) as u32
+            })
+            .collect();
+        Ok(Chain {
+            start,
+            start_tangent,
+            end,
+            length: s,
+            closed,
+            joints,
+            starts,
+            grid,
+            cells_per_metre,
+            pieces,
+            table,
+        })
+    }
+
+    /// Pieces for a segment: the half length h keeps |c| h and |c'|^(1/2) h at most [`REACH`].
+    fn pieces_of(seg: &Segment) -> usize {
+        let c = seg.curvature_start.abs().max(seg.curvature_end.abs());
+        let rate = (seg.curvature_end - seg.curvature_start).abs() / seg.length;
+        let n = (c * seg.length).max(seg.length * rate.sqrt()) / (2.0 * REACH);
+        let n = n.ceil();
+        if n.is_finite() && n >= 1.0 {
+            n.min(MAX_PIECES as f64 + 1.0) as usize
+        } else if n.is_finite() {
+            1
+        } else {
+            MAX_PIECES + 1
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_gap_or_kink_between_posed_segments_is_refused_with_where() {
+        let a = (Pose::default(), Segment::line(1.0));
+        let b = (Pose { x: 1.0 + 1e-6, y: 0.0, heading: 0.0 }, Segment::line(1.0));
+        let err = Chain::from_poses(&[a, b]).unwrap_err();
+        assert!(matches!(err, ChainError::Gap { segment: 1, .. }), "{err}");
+        assert!(err.to_string().contains("segment 1 starts 1.000e-6 m"), "{err}");
+        let c = (Pose { x: 1.0, y: 0.0, heading: 1e-6 }, Segment::line(1.0));
+        let err = Chain::from_poses(&[a, c]).unwrap_err();
+        assert!(matches!(err, ChainError::Kink { segment: 1, .. }), "{err}");
+    }
+
+    #[test]
+    fn bad_lengths_and_curvatures_are_refused() {
+        for length in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let err = Chain::new(Pose::default(), &[Segment::line(length)]).unwrap_err();
+            assert!(matches!(err, ChainError::Length { segment: 0, .. }), "{err}");
+        }
+        for k in [f64::NAN, f64::INFINITY] {
+            let err = Chain::new(Pose::default(), &[Segment::line(1.0), Segment::arc(1.0, k)]);
+            assert!(matches!(err.unwrap_err(), ChainError::Curvature { segment: 1, .. }));
+        }
+        let err = Chain::new(Pose::default(), &[Segment::arc(1e9, 1e3)]).unwrap_err();
+        assert!(matches!(err, ChainError::TooLong { .. }), "{err}");
+        // a segment below the rounding of where it starts (found by the fuzz target)
+        let err = Chain::new(Pose::default(), &[Segment::line(1.7e20), Segment::arc(1.2, 0.6)]);
+        let err = err.unwrap_err();
+        assert!(matches!(err, ChainError::Unresolved { segment: 1, .. }), "{err}");
+        assert!(err.to_string().contains("below the rounding of the arc length 1.7e20"), "{err}");
+    }
+}
