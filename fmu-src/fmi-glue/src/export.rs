@@ -1,6 +1,6 @@
-//! [`export_fmi2!`](crate::export_fmi2): the 44 `extern "C"` functions of an FMU, each a
-//! trampoline into [`crate::abi`] and each assigned to its type of [`crate::fmi2_types`],
-//! so that the compiler checks every signature against the standard's header.
+//! [`export_fmi2!`](crate::export_fmi2): the table of the 44 FMI 2.0 functions of an FMU,
+//! one row each: its name, its type in [`crate::fmi2_types`] and the call into
+//! [`crate::abi`]; [`trampolines!`](crate::trampolines) makes the functions.
 
 /// Exports the 44 FMI 2.0 functions (Co-Simulation and Model Exchange, unprefixed) for a
 /// [`Model`](crate::Model) type.
@@ -12,251 +12,128 @@ macro_rules! export_fmi2 {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use std::ffi::{c_char, c_int, c_void};
             use $crate::abi::fmi2::{self, CallbackFunctions};
-            use $crate::abi::{common, instances, Component, RawFmuState};
+            use $crate::abi::instances::{call, free_instance};
+            use $crate::abi::{common, Component, RawFmuState};
+            use $crate::fmi2_types as T;
             use $crate::state::Func;
+            use $crate::Instance as I;
             type M = $model;
 
-            // Each export has the type of fmi2FunctionTypes.h: checked by the compiler.
-            use $crate::fmi2_types as T;
-            const _: T::fmi2GetTypesPlatformTYPE = fmi2GetTypesPlatform;
-            const _: T::fmi2GetVersionTYPE = fmi2GetVersion;
-            const _: T::fmi2SetDebugLoggingTYPE = fmi2SetDebugLogging;
-            const _: T::fmi2InstantiateTYPE = fmi2Instantiate;
-            const _: T::fmi2FreeInstanceTYPE = fmi2FreeInstance;
-            const _: T::fmi2SetupExperimentTYPE = fmi2SetupExperiment;
-            const _: T::fmi2EnterInitializationModeTYPE = fmi2EnterInitializationMode;
-            const _: T::fmi2ExitInitializationModeTYPE = fmi2ExitInitializationMode;
-            const _: T::fmi2TerminateTYPE = fmi2Terminate;
-            const _: T::fmi2ResetTYPE = fmi2Reset;
-            const _: T::fmi2GetRealTYPE = fmi2GetReal;
-            const _: T::fmi2GetIntegerTYPE = fmi2GetInteger;
-            const _: T::fmi2GetBooleanTYPE = fmi2GetBoolean;
-            const _: T::fmi2GetStringTYPE = fmi2GetString;
-            const _: T::fmi2SetRealTYPE = fmi2SetReal;
-            const _: T::fmi2SetIntegerTYPE = fmi2SetInteger;
-            const _: T::fmi2SetBooleanTYPE = fmi2SetBoolean;
-            const _: T::fmi2SetStringTYPE = fmi2SetString;
-            const _: T::fmi2GetFMUstateTYPE = fmi2GetFMUstate;
-            const _: T::fmi2SetFMUstateTYPE = fmi2SetFMUstate;
-            const _: T::fmi2FreeFMUstateTYPE = fmi2FreeFMUstate;
-            const _: T::fmi2SerializedFMUstateSizeTYPE = fmi2SerializedFMUstateSize;
-            const _: T::fmi2SerializeFMUstateTYPE = fmi2SerializeFMUstate;
-            const _: T::fmi2DeSerializeFMUstateTYPE = fmi2DeSerializeFMUstate;
-            const _: T::fmi2GetDirectionalDerivativeTYPE = fmi2GetDirectionalDerivative;
-            const _: T::fmi2SetRealInputDerivativesTYPE = fmi2SetRealInputDerivatives;
-            const _: T::fmi2GetRealOutputDerivativesTYPE = fmi2GetRealOutputDerivatives;
-            const _: T::fmi2DoStepTYPE = fmi2DoStep;
-            const _: T::fmi2CancelStepTYPE = fmi2CancelStep;
-            const _: T::fmi2GetStatusTYPE = fmi2GetStatus;
-            const _: T::fmi2GetRealStatusTYPE = fmi2GetRealStatus;
-            const _: T::fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus;
-            const _: T::fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus;
-            const _: T::fmi2GetStringStatusTYPE = fmi2GetStringStatus;
-            const _: T::fmi2EnterEventModeTYPE = fmi2EnterEventMode;
-            const _: T::fmi2NewDiscreteStatesTYPE = fmi2NewDiscreteStates;
-            const _: T::fmi2EnterContinuousTimeModeTYPE = fmi2EnterContinuousTimeMode;
-            const _: T::fmi2CompletedIntegratorStepTYPE = fmi2CompletedIntegratorStep;
-            const _: T::fmi2SetTimeTYPE = fmi2SetTime;
-            const _: T::fmi2SetContinuousStatesTYPE = fmi2SetContinuousStates;
-            const _: T::fmi2GetDerivativesTYPE = fmi2GetDerivatives;
-            const _: T::fmi2GetEventIndicatorsTYPE = fmi2GetEventIndicators;
-            const _: T::fmi2GetContinuousStatesTYPE = fmi2GetContinuousStates;
-            const _: T::fmi2GetNominalsOfContinuousStatesTYPE = fmi2GetNominalsOfContinuousStates;
+            $crate::trampolines! { [$($export)?] T;
 
-            $(#[$export])?
-            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+            fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE() -> *const c_char {
                 c"default".as_ptr()
             }
-            $(#[$export])?
-            pub extern "C" fn fmi2GetVersion() -> *const c_char {
-                c"2.0".as_ptr()
-            }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: Component,
-                on: c_int,
-                n: usize,
-                cats: *const *const c_char,
+            fmi2GetVersion: fmi2GetVersionTYPE() -> *const c_char { c"2.0".as_ptr() }
+            fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE(
+                c: Component, on: c_int, n: usize, cats: *const *const c_char,
             ) -> c_int {
                 fmi2::set_debug_logging::<M>(c, on, n, cats)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2Instantiate(
-                name: *const c_char,
-                fmu_type: c_int,
-                guid: *const c_char,
-                resources: *const c_char,
-                cb: *const CallbackFunctions,
-                _visible: c_int,
+            fmi2Instantiate: fmi2InstantiateTYPE(
+                name: *const c_char, fmu_type: c_int, guid: *const c_char,
+                resources: *const c_char, cb: *const CallbackFunctions, _visible: c_int,
                 logging_on: c_int,
             ) -> Component {
                 fmi2::instantiate::<M>(name, fmu_type, guid, resources, cb, logging_on)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
-                instances::free_instance::<M>(c)
+            fmi2FreeInstance: fmi2FreeInstanceTYPE(c: Component) -> () {
+                free_instance::<M>(c)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: Component,
-                tol_defined: c_int,
-                tol: f64,
-                start: f64,
-                stop_defined: c_int,
+            fmi2SetupExperiment: fmi2SetupExperimentTYPE(
+                c: Component, tol_defined: c_int, tol: f64, start: f64, stop_defined: c_int,
                 stop: f64,
             ) -> c_int {
                 fmi2::setup_experiment::<M>(c, (tol_defined, tol), start, (stop_defined, stop))
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> c_int {
+            fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE(c: Component) -> c_int {
                 common::simple::<M>(c, Func::EnterInitializationMode, |i| {
                     i.enter_initialization_mode()
                 })
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> c_int {
+            fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE(c: Component) -> c_int {
                 common::simple::<M>(c, Func::ExitInitializationMode, |i| {
                     i.exit_initialization_mode()
                 })
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2Terminate(c: Component) -> c_int {
+            fmi2Terminate: fmi2TerminateTYPE(c: Component) -> c_int {
                 common::simple::<M>(c, Func::Terminate, |i| i.terminate())
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2Reset(c: Component) -> c_int {
+            fmi2Reset: fmi2ResetTYPE(c: Component) -> c_int {
                 common::simple::<M>(c, Func::Reset, |i| i.reset())
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetReal(
-                c: Component,
-                vr: *const u32,
-                n: usize,
-                v: *mut f64,
+            fmi2GetReal: fmi2GetRealTYPE(
+                c: Component, vr: *const u32, n: usize, v: *mut f64,
             ) -> c_int {
-                fmi2::get::<M, _>(c, Func::GetReal, (vr, n), v, $crate::Instance::get_real)
+                fmi2::get::<M, _>(c, Func::GetReal, (vr, n), v, I::get_real)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetInteger(
-                c: Component,
-                vr: *const u32,
-                n: usize,
-                v: *mut c_int,
+            fmi2GetInteger: fmi2GetIntegerTYPE(
+                c: Component, vr: *const u32, n: usize, v: *mut c_int,
             ) -> c_int {
-                fmi2::get::<M, _>(c, Func::GetInteger, (vr, n), v, $crate::Instance::get_integer)
+                fmi2::get::<M, _>(c, Func::GetInteger, (vr, n), v, I::get_integer)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetBoolean(
-                c: Component,
-                vr: *const u32,
-                n: usize,
-                v: *mut c_int,
+            fmi2GetBoolean: fmi2GetBooleanTYPE(
+                c: Component, vr: *const u32, n: usize, v: *mut c_int,
             ) -> c_int {
-                fmi2::get::<M, _>(c, Func::GetBoolean, (vr, n), v, $crate::Instance::get_boolean)
+                fmi2::get::<M, _>(c, Func::GetBoolean, (vr, n), v, I::get_boolean)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetString(
-                c: Component,
-                vr: *const u32,
-                n: usize,
-                v: *mut *const c_char,
+            fmi2GetString: fmi2GetStringTYPE(
+                c: Component, vr: *const u32, n: usize, v: *mut *const c_char,
             ) -> c_int {
                 fmi2::get_string::<M>(c, vr, n, v)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetReal(
-                c: Component,
-                vr: *const u32,
-                n: usize,
-                v: *const f64,
+            fmi2SetReal: fmi2SetRealTYPE(
+                c: Component, vr: *const u32, n: usize, v: *const f64,
             ) -> c_int {
-                fmi2::set::<M, _>(c, Func::SetReal, (vr, n), v, $crate::Instance::set_real)
+                fmi2::set::<M, _>(c, Func::SetReal, (vr, n), v, I::set_real)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetInteger(
-                c: Component,
-                vr: *const u32,
-                n: usize,
-                v: *const c_int,
+            fmi2SetInteger: fmi2SetIntegerTYPE(
+                c: Component, vr: *const u32, n: usize, v: *const c_int,
             ) -> c_int {
-                fmi2::set::<M, _>(c, Func::SetInteger, (vr, n), v, $crate::Instance::set_integer)
+                fmi2::set::<M, _>(c, Func::SetInteger, (vr, n), v, I::set_integer)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetBoolean(
-                c: Component,
-                vr: *const u32,
-                n: usize,
-                v: *const c_int,
+            fmi2SetBoolean: fmi2SetBooleanTYPE(
+                c: Component, vr: *const u32, n: usize, v: *const c_int,
             ) -> c_int {
-                fmi2::set::<M, _>(c, Func::SetBoolean, (vr, n), v, $crate::Instance::set_boolean)
+                fmi2::set::<M, _>(c, Func::SetBoolean, (vr, n), v, I::set_boolean)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetString(
-                c: Component,
-                vr: *const u32,
-                n: usize,
-                v: *const *const c_char,
+            fmi2SetString: fmi2SetStringTYPE(
+                c: Component, vr: *const u32, n: usize, v: *const *const c_char,
             ) -> c_int {
                 fmi2::set_string::<M>(c, vr, n, v)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut RawFmuState) -> c_int {
+            fmi2GetFMUstate: fmi2GetFMUstateTYPE(c: Component, s: *mut RawFmuState) -> c_int {
                 common::get_fmu_state::<M>(c, s)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: RawFmuState) -> c_int {
+            fmi2SetFMUstate: fmi2SetFMUstateTYPE(c: Component, s: RawFmuState) -> c_int {
                 common::set_fmu_state::<M>(c, s)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut RawFmuState) -> c_int {
+            fmi2FreeFMUstate: fmi2FreeFMUstateTYPE(c: Component, s: *mut RawFmuState) -> c_int {
                 common::free_fmu_state::<M>(c, s)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: Component,
-                s: RawFmuState,
-                size: *mut usize,
+            fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE(
+                c: Component, s: RawFmuState, size: *mut usize,
             ) -> c_int {
                 common::serialized_size::<M>(c, s, size)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: Component,
-                s: RawFmuState,
-                bytes: *mut c_char,
-                size: usize,
+            fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE(
+                c: Component, s: RawFmuState, bytes: *mut c_char, size: usize,
             ) -> c_int {
                 common::serialize::<M>(c, s, bytes, size)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: Component,
-                bytes: *const c_char,
-                size: usize,
-                s: *mut RawFmuState,
+            fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE(
+                c: Component, bytes: *const c_char, size: usize, s: *mut RawFmuState,
             ) -> c_int {
                 common::deserialize::<M>(c, bytes, size, s)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: Component,
-                u: *const u32,
-                nu: usize,
-                k: *const u32,
-                nk: usize,
-                dk: *const f64,
+            fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE(
+                c: Component, u: *const u32, nu: usize, k: *const u32, nk: usize, dk: *const f64,
                 du: *mut f64,
             ) -> c_int {
-                // SAFETY: the arrays hold nUnknown and nKnown elements (the function's contract)
-                unsafe { common::partial_derivative::<M>(c, false, (u, nu), (k, nk), (dk, nk), (du, nu)) }
+                common::partial_derivative::<M>(c, false, (u, nu), (k, nk), (dk, nk), (du, nu))
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: Component,
-                _vr: *const u32,
-                _n: usize,
-                _order: *const c_int,
-                _v: *const f64,
+            fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE(
+                c: Component, _vr: *const u32, _n: usize, _order: *const c_int, _v: *const f64,
             ) -> c_int {
                 common::unsupported::<M>(
                     c,
@@ -264,13 +141,8 @@ macro_rules! export_fmi2 {
                     "canInterpolateInputs is false",
                 )
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: Component,
-                _vr: *const u32,
-                _n: usize,
-                _order: *const c_int,
-                _v: *mut f64,
+            fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE(
+                c: Component, _vr: *const u32, _n: usize, _order: *const c_int, _v: *mut f64,
             ) -> c_int {
                 common::unsupported::<M>(
                     c,
@@ -278,140 +150,94 @@ macro_rules! export_fmi2 {
                     "maxOutputDerivativeOrder is 0",
                 )
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2DoStep(
-                c: Component,
-                t: f64,
-                h: f64,
-                _no_prior: c_int,
-            ) -> c_int {
-                fmi2::do_step::<M>(c, t, h)
+            fmi2DoStep: fmi2DoStepTYPE(c: Component, t: f64, h: f64, _no_prior: c_int) -> c_int {
+                call::<M>(c, Func::Fmi2DoStep, |i| i.do_step(t, h))
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> c_int {
+            fmi2CancelStep: fmi2CancelStepTYPE(c: Component) -> c_int {
                 common::unsupported::<M>(
                     c,
                     Func::CancelStep,
                     "fmi2DoStep never returns fmi2Pending",
                 )
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetStatus(
-                c: Component,
-                kind: c_int,
-                v: *mut c_int,
-            ) -> c_int {
+            fmi2GetStatus: fmi2GetStatusTYPE(c: Component, kind: c_int, v: *mut c_int) -> c_int {
                 fmi2::get_status::<M>(c, Func::GetStatus, kind, v as *mut c_void)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: Component,
-                kind: c_int,
-                v: *mut f64,
+            fmi2GetRealStatus: fmi2GetRealStatusTYPE(
+                c: Component, kind: c_int, v: *mut f64,
             ) -> c_int {
                 fmi2::get_real_status::<M>(c, kind, v)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: Component,
-                kind: c_int,
-                v: *mut c_int,
+            fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE(
+                c: Component, kind: c_int, v: *mut c_int,
             ) -> c_int {
                 fmi2::get_status::<M>(c, Func::GetIntegerStatus, kind, v as *mut c_void)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: Component,
-                kind: c_int,
-                v: *mut c_int,
+            fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE(
+                c: Component, kind: c_int, v: *mut c_int,
             ) -> c_int {
                 fmi2::get_boolean_status::<M>(c, kind, v)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: Component,
-                kind: c_int,
-                v: *mut *const c_char,
+            fmi2GetStringStatus: fmi2GetStringStatusTYPE(
+                c: Component, kind: c_int, v: *mut *const c_char,
             ) -> c_int {
                 fmi2::get_status::<M>(c, Func::GetStringStatus, kind, v as *mut c_void)
             }
 
             // Model Exchange (section 3.2)
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> c_int {
+            fmi2EnterEventMode: fmi2EnterEventModeTYPE(c: Component) -> c_int {
                 common::simple::<M>(c, Func::EnterEventMode, |i| i.enter_event_mode())
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2NewDiscreteStates(
-                c: Component,
-                info: *mut fmi2::EventInfo,
+            fmi2NewDiscreteStates: fmi2NewDiscreteStatesTYPE(
+                c: Component, info: *mut fmi2::EventInfo,
             ) -> c_int {
                 fmi2::new_discrete_states::<M>(c, info)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> c_int {
+            fmi2EnterContinuousTimeMode: fmi2EnterContinuousTimeModeTYPE(c: Component) -> c_int {
                 common::simple::<M>(c, Func::EnterContinuousTimeMode, |i| {
                     i.enter_continuous_time_mode()
                 })
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
-                c: Component,
-                _no_prior: c_int,
-                enter_event_mode: *mut c_int,
+            fmi2CompletedIntegratorStep: fmi2CompletedIntegratorStepTYPE(
+                c: Component, _no_prior: c_int, enter_event_mode: *mut c_int,
                 terminate: *mut c_int,
             ) -> c_int {
                 fmi2::completed_integrator_step::<M>(c, enter_event_mode, terminate)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetTime(c: Component, t: f64) -> c_int {
+            fmi2SetTime: fmi2SetTimeTYPE(c: Component, t: f64) -> c_int {
                 common::set_time::<M>(c, t)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2SetContinuousStates(
-                c: Component,
-                x: *const f64,
-                n: usize,
+            fmi2SetContinuousStates: fmi2SetContinuousStatesTYPE(
+                c: Component, x: *const f64, n: usize,
             ) -> c_int {
                 common::set_continuous_states::<M>(c, x, n)
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetDerivatives(
-                c: Component,
-                dx: *mut f64,
-                n: usize,
+            fmi2GetDerivatives: fmi2GetDerivativesTYPE(
+                c: Component, dx: *mut f64, n: usize,
             ) -> c_int {
                 common::get_vector::<M>(c, Func::GetDerivatives, dx, n, |i, v| i.get_derivatives(v))
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetEventIndicators(
-                c: Component,
-                z: *mut f64,
-                n: usize,
+            fmi2GetEventIndicators: fmi2GetEventIndicatorsTYPE(
+                c: Component, z: *mut f64, n: usize,
             ) -> c_int {
                 common::get_vector::<M>(c, Func::GetEventIndicators, z, n, |i, v| {
                     i.get_event_indicators(v)
                 })
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetContinuousStates(
-                c: Component,
-                x: *mut f64,
-                n: usize,
+            fmi2GetContinuousStates: fmi2GetContinuousStatesTYPE(
+                c: Component, x: *mut f64, n: usize,
             ) -> c_int {
                 common::get_vector::<M>(c, Func::GetContinuousStates, x, n, |i, v| {
                     i.get_continuous_states(v)
                 })
             }
-            $(#[$export])?
-            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
-                c: Component,
-                x: *mut f64,
-                n: usize,
+            fmi2GetNominalsOfContinuousStates: fmi2GetNominalsOfContinuousStatesTYPE(
+                c: Component, x: *mut f64, n: usize,
             ) -> c_int {
                 common::get_vector::<M>(c, Func::GetNominalsOfContinuousStates, x, n, |i, v| {
                     i.get_nominals(v)
                 })
+            }
             }
         }
     };

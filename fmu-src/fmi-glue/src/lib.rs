@@ -27,6 +27,7 @@
 pub mod abi;
 mod export;
 mod export3;
+mod trampolines;
 
 /// An FMU's library: exports the FMI 2.0 ([`export_fmi2!`]) and FMI 3.0 ([`export_fmi3!`])
 /// functions of a [`Model`] type, the whole of an FMU crate's `lib.rs`.

@@ -3,27 +3,25 @@
 
 use std::ffi::{c_char, c_int};
 
-use super::instances::{call, Component};
+use super::instances::{call, Live};
 use super::pointers::{array, array_mut, handle, null, out_arg, state_value, RawFmuState};
 use crate::state::Func;
 use crate::status::Fault;
 use crate::{Instance, Model};
 
-pub unsafe fn simple<M: Model>(
-    c: Component,
+pub fn simple<M: Model>(
+    c: Live,
     func: Func,
     f: fn(&mut Instance<M>) -> Result<(), Fault>,
 ) -> c_int {
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
-pub unsafe fn unsupported<M: Model>(c: Component, func: Func, why: &'static str) -> c_int {
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, |inst| inst.unsupported(func, why)) }
+pub fn unsupported<M: Model>(c: Live, func: Func, why: &'static str) -> c_int {
+    call::<M>(c, func, |inst| inst.unsupported(func, why))
 }
 
-pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut RawFmuState) -> c_int {
+pub unsafe fn get_fmu_state<M: Model>(c: Live, state: *mut RawFmuState) -> c_int {
     let f = |inst: &mut Instance<M>| {
         inst.require(Func::GetFMUstate)?;
         // SAFETY: FMUstate* is NULL or a value of ours to write (the function's contract)
@@ -31,20 +29,18 @@ pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut RawFmuState) -> 
         *slot = state_value(inst.get_fmu_state(handle(*slot))?);
         Ok(())
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::GetFMUstate, f) }
+    call::<M>(c, Func::GetFMUstate, f)
 }
 
-pub unsafe fn set_fmu_state<M: Model>(c: Component, state: RawFmuState) -> c_int {
+pub fn set_fmu_state<M: Model>(c: Live, state: RawFmuState) -> c_int {
     let f = |inst: &mut Instance<M>| {
         inst.require(Func::SetFMUstate)?;
         inst.set_fmu_state(handle(state).ok_or_else(|| null("FMUstate"))?)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetFMUstate, f) }
+    call::<M>(c, Func::SetFMUstate, f)
 }
 
-pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut RawFmuState) -> c_int {
+pub unsafe fn free_fmu_state<M: Model>(c: Live, state: *mut RawFmuState) -> c_int {
     let f = |inst: &mut Instance<M>| {
         inst.require(Func::FreeFMUstate)?;
         // SAFETY: FMUstate* is NULL or a value of ours to write (the function's contract)
@@ -55,15 +51,10 @@ pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut RawFmuState) ->
         }
         Ok(())
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::FreeFMUstate, f) }
+    call::<M>(c, Func::FreeFMUstate, f)
 }
 
-pub unsafe fn serialized_size<M: Model>(
-    c: Component,
-    state: RawFmuState,
-    size: *mut usize,
-) -> c_int {
+pub unsafe fn serialized_size<M: Model>(c: Live, state: RawFmuState, size: *mut usize) -> c_int {
     let f = |inst: &mut Instance<M>| {
         inst.require(Func::SerializedFMUstateSize)?;
         let h = handle(state).ok_or_else(|| null("FMUstate"))?;
@@ -72,12 +63,11 @@ pub unsafe fn serialized_size<M: Model>(
         *out = inst.serialized_size(h)?;
         Ok(())
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SerializedFMUstateSize, f) }
+    call::<M>(c, Func::SerializedFMUstateSize, f)
 }
 
 pub unsafe fn serialize<M: Model>(
-    c: Component,
+    c: Live,
     state: RawFmuState,
     bytes: *mut c_char,
     size: usize,
@@ -89,12 +79,11 @@ pub unsafe fn serialize<M: Model>(
         let out = unsafe { array_mut(bytes as *mut u8, size, "serializedState") }?;
         inst.serialize(h, out)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SerializeFMUstate, f) }
+    call::<M>(c, Func::SerializeFMUstate, f)
 }
 
 pub unsafe fn deserialize<M: Model>(
-    c: Component,
+    c: Live,
     bytes: *const c_char,
     size: usize,
     state: *mut RawFmuState,
@@ -108,25 +97,22 @@ pub unsafe fn deserialize<M: Model>(
         *slot = state_value(inst.deserialize(bytes, handle(*slot))?);
         Ok(())
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::DeSerializeFMUstate, f) }
+    call::<M>(c, Func::DeSerializeFMUstate, f)
 }
 
-pub unsafe fn set_time<M: Model>(c: Component, t: f64) -> c_int {
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetTime, |inst| inst.set_time(t)) }
+pub fn set_time<M: Model>(c: Live, t: f64) -> c_int {
+    call::<M>(c, Func::SetTime, |inst| inst.set_time(t))
 }
 
-pub unsafe fn set_continuous_states<M: Model>(c: Component, x: *const f64, n: usize) -> c_int {
+pub unsafe fn set_continuous_states<M: Model>(c: Live, x: *const f64, n: usize) -> c_int {
     // SAFETY: x[] holds n elements, or is NULL (the function's contract)
     let f = |inst: &mut Instance<M>| inst.set_continuous_states(unsafe { array(x, n, "x[]") }?);
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetContinuousStates, f) }
+    call::<M>(c, Func::SetContinuousStates, f)
 }
 
 /// The four ME getters of a vector: `f` fills `n` values at `out`.
 pub unsafe fn get_vector<M: Model>(
-    c: Component,
+    c: Live,
     func: Func,
     out: *mut f64,
     n: usize,
@@ -137,15 +123,14 @@ pub unsafe fn get_vector<M: Model>(
         // SAFETY: the output array holds n elements of ours to write, or is NULL (the function's contract)
         f(inst, unsafe { array_mut(out, n, "the output array") }?)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
 /// fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative and (`adjoint`)
 /// fmi3GetAdjointDerivative: the arrays as slices, refused when NULL with a length > 0.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn partial_derivative<M: Model>(
-    c: Component,
+    c: Live,
     adjoint: bool,
     (unknowns, n_unknowns): (*const u32, usize),
     (knowns, n_knowns): (*const u32, usize),
@@ -169,8 +154,7 @@ pub unsafe fn partial_derivative<M: Model>(
             inst.directional_derivative(unknowns, knowns, seed, out)
         }
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
 /// The safe Get of a type (both standards): the value references, then the values to fill.

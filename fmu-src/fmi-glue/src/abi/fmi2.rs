@@ -6,7 +6,7 @@ use std::ffi::{c_char, c_int, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::common::{SafeGet, SafeSet};
-use super::instances::{call, register, Component};
+use super::instances::{call, register, Component, Live};
 use super::logger::{LogSink, LoggerFn};
 use super::pointers::{array, array_mut, c_string, null, out_arg, str_arg, str_elements};
 use crate::instance;
@@ -84,7 +84,7 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 pub unsafe fn set_debug_logging<M: Model>(
-    c: Component,
+    c: Live,
     on: c_int,
     n: usize,
     categories: *const *const c_char,
@@ -96,13 +96,12 @@ pub unsafe fn set_debug_logging<M: Model>(
         let names: Vec<Option<&str>> = cats.iter().map(|p| unsafe { str_arg(*p) }).collect();
         inst.set_debug_logging(on != 0, &names)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetDebugLogging, f) }
+    call::<M>(c, Func::SetDebugLogging, f)
 }
 
 /// `tolerance` and `stop` are (defined, value) pairs.
-pub unsafe fn setup_experiment<M: Model>(
-    c: Component,
+pub fn setup_experiment<M: Model>(
+    c: Live,
     tolerance: (c_int, f64),
     start: f64,
     stop: (c_int, f64),
@@ -110,13 +109,12 @@ pub unsafe fn setup_experiment<M: Model>(
     let defined = |(flag, value): (c_int, f64)| (flag != 0).then_some(value);
     let f =
         |inst: &mut Instance<M>| inst.setup_experiment(defined(tolerance), start, defined(stop));
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetupExperiment, f) }
+    call::<M>(c, Func::SetupExperiment, f)
 }
 
 /// fmi2Get{Real, Integer, Boolean}: `get` is the instance's getter of that type.
 pub unsafe fn get<M: Model, T>(
-    c: Component,
+    c: Live,
     func: Func,
     (vr, n): (*const u32, usize),
     v: *mut T,
@@ -129,13 +127,12 @@ pub unsafe fn get<M: Model, T>(
         let v = unsafe { array_mut(v, n, "value[]") }?;
         get(inst, vr, v)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
 /// fmi2Set{Real, Integer, Boolean}: `set` is the instance's setter of that type.
 pub unsafe fn set<M: Model, T>(
-    c: Component,
+    c: Live,
     func: Func,
     (vr, n): (*const u32, usize),
     v: *const T,
@@ -148,13 +145,12 @@ pub unsafe fn set<M: Model, T>(
         let v = unsafe { array(v, n, "value[]") }?;
         set(inst, vr, v)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
 /// fmi2GetString: pointers to strings the instance keeps until the next GetString.
 pub unsafe fn get_string<M: Model>(
-    c: Component,
+    c: Live,
     vr: *const u32,
     n: usize,
     v: *mut *const c_char,
@@ -166,14 +162,13 @@ pub unsafe fn get_string<M: Model>(
         let v = unsafe { array_mut(v, n, "value[]") }?;
         inst.get_string_pointers(vr, v)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::GetString, f) }
+    call::<M>(c, Func::GetString, f)
 }
 
 /// fmi2SetString: the FMU copies the strings (section 2.1.7); a NULL or non-UTF-8 element
 /// is refused.
 pub unsafe fn set_string<M: Model>(
-    c: Component,
+    c: Live,
     vr: *const u32,
     n: usize,
     v: *const *const c_char,
@@ -187,56 +182,42 @@ pub unsafe fn set_string<M: Model>(
         let strings = unsafe { str_elements(v, "value") }?;
         inst.set_string(vr, &strings)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetString, f) }
+    call::<M>(c, Func::SetString, f)
 }
 
-pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64) -> c_int {
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::Fmi2DoStep, |inst| inst.do_step(t, h)) }
-}
-
-pub unsafe fn get_status<M: Model>(
-    c: Component,
-    func: Func,
-    kind: c_int,
-    value: *mut c_void,
-) -> c_int {
+pub fn get_status<M: Model>(c: Live, func: Func, kind: c_int, value: *mut c_void) -> c_int {
     let f = |inst: &mut Instance<M>| {
         if value.is_null() {
             return Err(null("value"));
         }
         inst.status_kind_unavailable(func, kind)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
-pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> c_int {
+pub unsafe fn get_real_status<M: Model>(c: Live, kind: c_int, value: *mut f64) -> c_int {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: value is NULL or a value of ours to write (the function's contract)
         let out = unsafe { out_arg(value, "value") }?;
         *out = inst.real_status(kind)?;
         Ok(())
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::GetRealStatus, f) }
+    call::<M>(c, Func::GetRealStatus, f)
 }
 
-pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> c_int {
+pub unsafe fn get_boolean_status<M: Model>(c: Live, kind: c_int, value: *mut c_int) -> c_int {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: value is NULL or a value of ours to write (the function's contract)
         let out = unsafe { out_arg(value, "value") }?;
         *out = inst.boolean_status(kind)? as c_int;
         Ok(())
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::GetBooleanStatus, f) }
+    call::<M>(c, Func::GetBooleanStatus, f)
 }
 
 /// fmi2NewDiscreteStates: the event info is written also when the call warns (it carries
 /// terminateSimulation then).
-pub unsafe fn new_discrete_states<M: Model>(c: Component, info: *mut EventInfo) -> c_int {
+pub unsafe fn new_discrete_states<M: Model>(c: Live, info: *mut EventInfo) -> c_int {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: fmi2EventInfo* is NULL or a value of ours to write (the function's contract)
         let out = unsafe { out_arg(info, "fmi2EventInfo*") }?;
@@ -247,12 +228,11 @@ pub unsafe fn new_discrete_states<M: Model>(c: Component, info: *mut EventInfo) 
         }
         r
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::NewDiscreteStates, f) }
+    call::<M>(c, Func::NewDiscreteStates, f)
 }
 
 pub unsafe fn completed_integrator_step<M: Model>(
-    c: Component,
+    c: Live,
     enter_event_mode: *mut c_int,
     terminate: *mut c_int,
 ) -> c_int {
@@ -265,6 +245,5 @@ pub unsafe fn completed_integrator_step<M: Model>(
         (*event, *stop) = (e as c_int, t as c_int);
         Ok(())
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::CompletedIntegratorStep, f) }
+    call::<M>(c, Func::CompletedIntegratorStep, f)
 }

@@ -5,7 +5,7 @@ use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::fmi2;
-use super::instances::{call, register, Component};
+use super::instances::{call, register, Component, Live};
 use super::logger::{LogMessageFn, LogSink};
 use super::pointers::{array, array_mut, c_string, out_arg, str_arg, str_elements};
 use crate::instance::{EventInfo, StepEnd};
@@ -67,8 +67,8 @@ pub unsafe fn instantiate_scheduled_execution(
 }
 
 /// `tolerance` and `stop` are (defined, value) pairs.
-pub unsafe fn enter_initialization_mode<M: Model>(
-    c: Component,
+pub fn enter_initialization_mode<M: Model>(
+    c: Live,
     tolerance: (u8, f64),
     start: f64,
     stop: (u8, f64),
@@ -77,8 +77,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     let f = |inst: &mut Instance<M>| {
         inst.enter_initialization_mode_with(defined(tolerance), start, defined(stop))
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::EnterInitializationMode, f) }
+    call::<M>(c, Func::EnterInitializationMode, f)
 }
 
 /// nValues must be nValueReferences: every variable of this FMU is a scalar (section
@@ -98,7 +97,7 @@ pub use super::common::{SafeGet, SafeSet};
 /// fmi3Get{Float64, Int32, Boolean}: `get` (which checks the state) fills the values of
 /// the checked arrays.
 pub unsafe fn get<M: Model, T>(
-    c: Component,
+    c: Live,
     func: Func,
     (vr, nvr): (*const u32, usize),
     (v, n_values): (*mut T, usize),
@@ -112,13 +111,12 @@ pub unsafe fn get<M: Model, T>(
         let v = unsafe { array_mut(v, n_values, "values[]") }?;
         get(inst, vr, v)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
 /// fmi3Set{Float64, Int32, Boolean}.
 pub unsafe fn set<M: Model, T>(
-    c: Component,
+    c: Live,
     func: Func,
     (vr, nvr): (*const u32, usize),
     (v, n_values): (*const T, usize),
@@ -132,14 +130,13 @@ pub unsafe fn set<M: Model, T>(
         let v = unsafe { array(v, n_values, "values[]") }?;
         set(inst, vr, v)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
 /// fmi3SetString: the FMU copies the strings (section 2.2.6.2); a NULL or non-UTF-8 element
 /// is refused.
 pub unsafe fn set_string<M: Model>(
-    c: Component,
+    c: Live,
     (vr, nvr): (*const u32, usize),
     (v, n_values): (*const *const c_char, usize),
 ) -> c_int {
@@ -153,15 +150,14 @@ pub unsafe fn set_string<M: Model>(
         let strings = unsafe { str_elements(v, "values") }?;
         inst.set_string(vr, &strings)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::SetString, f) }
+    call::<M>(c, Func::SetString, f)
 }
 
 /// Get/Set of a type this FMU has no variables of (Float32, the other integers,
 /// Binary, Clock and the clocks' intervals and shifts): any value reference is refused,
 /// none is fmi3OK. `values` is the first value array, checked like any other.
 pub unsafe fn no_such_type<M: Model, T>(
-    c: Component,
+    c: Live,
     func: Func,
     type_name: &'static str,
     (vr, nvr): (*const u32, usize),
@@ -174,8 +170,7 @@ pub unsafe fn no_such_type<M: Model, T>(
         unsafe { array(values, nvr, "values[]") }?;
         inst.no_variables_of_type(func, type_name, vr)
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
 /// The out-arguments of fmi3DoStep.
@@ -189,7 +184,7 @@ pub struct StepOut {
 
 /// fmi3DoStep: the out-arguments are written whenever the status is fmi3OK, fmi3Warning
 /// or fmi3Discard (for fmi3Discard, lastSuccessfulTime is the unchanged time).
-pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, out: StepOut) -> c_int {
+pub unsafe fn do_step<M: Model>(c: Live, t: f64, h: f64, out: StepOut) -> c_int {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: eventHandlingNeeded is NULL or a value of ours to write (the function's contract)
         let event = unsafe { out_arg(out.event_handling_needed, "eventHandlingNeeded") }?;
@@ -209,8 +204,7 @@ pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, out: StepOut) -> c
         }
         r
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::Fmi3DoStep, f) }
+    call::<M>(c, Func::Fmi3DoStep, f)
 }
 
 /// The out-arguments of fmi3UpdateDiscreteStates.
@@ -225,7 +219,7 @@ pub struct DiscreteOut {
 
 /// fmi3UpdateDiscreteStates: the out-arguments are written also when it warns (it carries
 /// terminateSimulation then).
-pub unsafe fn update_discrete_states<M: Model>(c: Component, out: DiscreteOut) -> c_int {
+pub unsafe fn update_discrete_states<M: Model>(c: Live, out: DiscreteOut) -> c_int {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: discreteStatesNeedUpdate is NULL or a value of ours to write (the function's contract)
         let need = unsafe { out_arg(out.need_update, "discreteStatesNeedUpdate") }?;
@@ -252,12 +246,11 @@ pub unsafe fn update_discrete_states<M: Model>(c: Component, out: DiscreteOut) -
         }
         r
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::NewDiscreteStates, f) }
+    call::<M>(c, Func::NewDiscreteStates, f)
 }
 
 pub unsafe fn completed_integrator_step<M: Model>(
-    c: Component,
+    c: Live,
     enter_event_mode: *mut u8,
     terminate: *mut u8,
 ) -> c_int {
@@ -270,14 +263,13 @@ pub unsafe fn completed_integrator_step<M: Model>(
         (*event, *stop) = (e as u8, t as u8);
         Ok(())
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, Func::CompletedIntegratorStep, f) }
+    call::<M>(c, Func::CompletedIntegratorStep, f)
 }
 
 /// fmi3GetNumberOfContinuousStates and fmi3GetNumberOfEventIndicators (`f` checks the
 /// state).
 pub unsafe fn get_number<M: Model>(
-    c: Component,
+    c: Live,
     func: Func,
     out: *mut usize,
     f: fn(&Instance<M>) -> Result<usize, Fault>,
@@ -288,12 +280,11 @@ pub unsafe fn get_number<M: Model>(
         *out = f(inst)?;
         Ok(())
     };
-    // SAFETY: the instance is not freed during the call (the function's contract)
-    unsafe { call::<M>(c, func, f) }
+    call::<M>(c, func, f)
 }
 
 pub unsafe fn set_debug_logging<M: Model>(
-    c: Component,
+    c: Live,
     on: u8,
     n: usize,
     categories: *const *const c_char,

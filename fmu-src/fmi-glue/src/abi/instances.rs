@@ -16,6 +16,22 @@ use crate::{Instance, Model};
 /// fmi2Component / fmi3Instance: a handle into this library's table, never dereferenced.
 pub type Component = *mut c_void;
 
+/// The component a call was given, on that call's contract: the importer does not free the
+/// instance before the call returns (FMI 2.0 section 2.1.2, FMI 3.0 section 2.2.2: an
+/// instance's functions are not called concurrently). Every function here takes one.
+#[derive(Clone, Copy)]
+pub struct Live(Component);
+
+impl Live {
+    /// # Safety
+    /// No fmi2FreeInstance / fmi3FreeInstance of `c` runs until the call that received `c`
+    /// has returned.
+    #[inline(always)]
+    pub unsafe fn new(c: Component) -> Self {
+        Live(c)
+    }
+}
+
 fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     payload
         .downcast_ref::<&str>()
@@ -108,11 +124,11 @@ mod components {
 /// The entry a component names, if it is a live instance of this model. Nothing is read
 /// but this library's own table and the shells in it.
 #[inline]
-unsafe fn entry<'a, M: Model>(c: Component) -> Option<&'a Entry<M>> {
+fn entry<'a, M: Model>(Live(c): Live) -> Option<&'a Entry<M>> {
     let p = components::get(c.addr());
     // SAFETY: the table holds only live entries made by `register` (of some model linked
     // in this library), each an `Entry<_>` whose first field is its `Header` (repr(C)), so
-    // the pointer is a valid `Header` whatever the model
+    // the pointer is a valid `Header` whatever the model; `Live` keeps it alive for the call
     let header = unsafe { (p as *const Header).as_ref() }?;
     let ours =
         header.handle.load(Ordering::Relaxed) == c.addr() && header.kind == const { kind::<M>() };
@@ -124,13 +140,12 @@ unsafe fn entry<'a, M: Model>(c: Component) -> Option<&'a Entry<M>> {
 /// fmi2Error, a panic fmi2Fatal. A call while another runs on the same instance (from
 /// the logger callback, or from another thread) is refused with fmi2Error: an instance's
 /// functions must not overlap (section 2.1.2), and the running call is unaffected.
-pub unsafe fn call<M: Model>(
-    c: Component,
+pub fn call<M: Model>(
+    c: Live,
     func: Func,
     f: impl FnOnce(&mut Instance<M>) -> Result<(), Fault>,
 ) -> c_int {
-    // SAFETY: the instance is not freed during the call (the caller's contract)
-    let Some(entry) = (unsafe { entry::<M>(c) }) else {
+    let Some(entry) = entry::<M>(c) else {
         return Status::Error as c_int;
     };
     let code = func as u8 + 1;
@@ -227,9 +242,8 @@ pub fn register<M: Model>(
 
 /// fmi2FreeInstance: also frees every FMU state the instance still holds. NULL, a freed or
 /// a foreign component is ignored; during another call on the instance it is refused.
-pub unsafe fn free_instance<M: Model>(c: Component) {
-    // SAFETY: no other call frees it meanwhile (the caller's contract)
-    let Some(entry) = (unsafe { entry::<M>(c) }) else {
+pub fn free_instance<M: Model>(c: Live) {
+    let Some(entry) = entry::<M>(c) else {
         return;
     };
     let code = Func::FreeInstance as u8 + 1;
@@ -253,11 +267,11 @@ mod tests {
 
     use super::*;
     use crate::abi::common::simple;
-    use crate::abi::fmi2::{do_step, instantiate, setup_experiment, CallbackFunctions};
+    use crate::abi::fmi2::{instantiate, setup_experiment, CallbackFunctions};
     use crate::tests::Dahlquist;
 
     /// A Co-Simulation instance of the test model, without a logger.
-    fn co_simulation_instance() -> Component {
+    fn co_simulation_instance() -> Live {
         let guid = CString::new(crate::token::token::<Dahlquist>()).unwrap();
         let name = CString::new("test").unwrap();
         let cb = CallbackFunctions {
@@ -272,7 +286,8 @@ mod tests {
             instantiate::<Dahlquist>(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0)
         };
         assert!(!c.is_null());
-        c
+        // SAFETY: each test frees its instance last, from its own thread
+        unsafe { Live::new(c) }
     }
 
     /// No panic crosses the C boundary: it becomes fmi2Fatal, after which only
@@ -280,14 +295,12 @@ mod tests {
     #[test]
     fn a_panic_inside_a_call_becomes_fatal_and_only_free_instance_remains() {
         let c = co_simulation_instance();
-        // SAFETY: the component is used until freed below
-        unsafe {
-            let status = call::<Dahlquist>(c, Func::Fmi2DoStep, |_| panic!("a bug"));
-            assert_eq!(status, Status::Fatal as c_int);
-            assert_eq!(do_step::<Dahlquist>(c, 0.0, 0.1), Status::Error as c_int);
-            assert_eq!(simple::<Dahlquist>(c, Func::Reset, |i| i.reset()), Status::Error as c_int);
-            free_instance::<Dahlquist>(c);
-        }
+        let status = call::<Dahlquist>(c, Func::Fmi2DoStep, |_| panic!("a bug"));
+        assert_eq!(status, Status::Fatal as c_int);
+        let step = call::<Dahlquist>(c, Func::Fmi2DoStep, |i| i.do_step(0.0, 0.1));
+        assert_eq!(step, Status::Error as c_int);
+        assert_eq!(simple::<Dahlquist>(c, Func::Reset, |i| i.reset()), Status::Error as c_int);
+        free_instance::<Dahlquist>(c);
     }
 
     /// In a library that links two models, one model's component is refused by the other's
@@ -296,19 +309,15 @@ mod tests {
     fn another_models_component_is_refused_and_stays_usable() {
         use crate::tests::description::Constant;
         let c = co_simulation_instance();
-        // SAFETY: the component is used until freed below
-        unsafe {
-            let r = simple::<Constant>(c, Func::EnterInitializationMode, |i| {
-                i.enter_initialization_mode()
-            });
-            assert_eq!(r, Status::Error as c_int);
-            free_instance::<Constant>(c); // not its component: ignored
-            let r = simple::<Dahlquist>(c, Func::EnterInitializationMode, |i| {
-                i.enter_initialization_mode()
-            });
-            assert_eq!(r, Status::Ok as c_int);
-            free_instance::<Dahlquist>(c);
-        }
+        let r =
+            simple::<Constant>(c, Func::EnterInitializationMode, |i| i.enter_initialization_mode());
+        assert_eq!(r, Status::Error as c_int);
+        free_instance::<Constant>(c); // not its component: ignored
+        let r = simple::<Dahlquist>(c, Func::EnterInitializationMode, |i| {
+            i.enter_initialization_mode()
+        });
+        assert_eq!(r, Status::Ok as c_int);
+        free_instance::<Dahlquist>(c);
     }
 
     /// A call on an instance while another runs on it (a logger that calls back in, or a
@@ -317,20 +326,17 @@ mod tests {
     #[test]
     fn an_overlapping_call_is_refused_and_the_running_one_completes() {
         let c = co_simulation_instance();
-        // SAFETY: the component is used until freed below
-        unsafe {
-            let outer = call::<Dahlquist>(c, Func::SetupExperiment, |inst| {
-                let inner = setup_experiment::<Dahlquist>(c, (0, 0.0), 0.0, (0, 0.0));
-                assert_eq!(inner, Status::Error as c_int);
-                free_instance::<Dahlquist>(c); // refused: the instance is in a call
-                inst.setup_experiment(None, 0.0, None)
-            });
-            assert_eq!(outer, Status::Ok as c_int);
-            let enter = simple::<Dahlquist>(c, Func::EnterInitializationMode, |i| {
-                i.enter_initialization_mode()
-            });
-            assert_eq!(enter, Status::Ok as c_int, "the instance is alive and idle");
-            free_instance::<Dahlquist>(c);
-        }
+        let outer = call::<Dahlquist>(c, Func::SetupExperiment, |inst| {
+            let inner = setup_experiment::<Dahlquist>(c, (0, 0.0), 0.0, (0, 0.0));
+            assert_eq!(inner, Status::Error as c_int);
+            free_instance::<Dahlquist>(c); // refused: the instance is in a call
+            inst.setup_experiment(None, 0.0, None)
+        });
+        assert_eq!(outer, Status::Ok as c_int);
+        let enter = simple::<Dahlquist>(c, Func::EnterInitializationMode, |i| {
+            i.enter_initialization_mode()
+        });
+        assert_eq!(enter, Status::Ok as c_int, "the instance is alive and idle");
+        free_instance::<Dahlquist>(c);
     }
 }
