@@ -4,27 +4,34 @@ use super::*;
 
 impl Bench {
     /// Seconds for the whole scenario through the FMI 3.0 functions of the same library.
+    ///
+    /// # Safety
+    /// The loaded library is an FMU whose functions have the standard's types, and the
+    /// instances passed in are live.
     unsafe fn run_fmi3(&self, h: f64) -> (f64, f64) {
-        let f = self.lib.fmi3().unwrap_or_else(|e| panic!("{e}"));
-        let c = f.co_simulation(c"bench", &self.guid, None);
-        assert!(!c.is_null());
-        assert_eq!((f.fmi3EnterInitializationMode)(c, false, 0.0, 0.0, true, STOP), OK);
-        assert_eq!((f.fmi3ExitInitializationMode)(c), OK);
-        let n = (STOP / h).round() as usize;
-        let mut out = vec![0.0; self.outputs.len()];
-        let (mut event, mut stop, mut early, mut last) = (false, false, false, 0.0);
-        let start = Instant::now();
-        let mut t = 0.0;
-        for _ in 0..n {
-            (f.fmi3DoStep)(c, t, h, true, &mut event, &mut stop, &mut early, &mut last);
-            let k = self.outputs.len();
-            (f.fmi3GetFloat64)(c, self.outputs.as_ptr(), k, out.as_mut_ptr(), k);
-            t += h;
+        // SAFETY: run_fmi3's contract (its # Safety), which its caller keeps
+        unsafe {
+            let f = self.lib.fmi3().unwrap_or_else(|e| panic!("{e}"));
+            let c = f.co_simulation(c"bench", &self.guid, None);
+            assert!(!c.is_null());
+            assert_eq!((f.fmi3EnterInitializationMode)(c, false, 0.0, 0.0, true, STOP), OK);
+            assert_eq!((f.fmi3ExitInitializationMode)(c), OK);
+            let n = (STOP / h).round() as usize;
+            let mut out = vec![0.0; self.outputs.len()];
+            let (mut event, mut stop, mut early, mut last) = (false, false, false, 0.0);
+            let start = Instant::now();
+            let mut t = 0.0;
+            for _ in 0..n {
+                (f.fmi3DoStep)(c, t, h, true, &mut event, &mut stop, &mut early, &mut last);
+                let k = self.outputs.len();
+                (f.fmi3GetFloat64)(c, self.outputs.as_ptr(), k, out.as_mut_ptr(), k);
+                t += h;
+            }
+            let secs = start.elapsed().as_secs_f64();
+            black_box(&out);
+            (f.fmi3FreeInstance)(c);
+            (secs, out[5])
         }
-        let secs = start.elapsed().as_secs_f64();
-        black_box(&out);
-        (f.fmi3FreeInstance)(c);
-        (secs, out[5])
     }
 }
 
@@ -36,7 +43,9 @@ pub(crate) fn fmi3_against_fmi2(bench: &Bench) {
         let reps = if h < 1e-3 { 9 } else { 41 };
         let (mut two, mut three) = (Vec::new(), Vec::new());
         for _ in 0..reps {
+            // SAFETY: run_fmu makes, runs and frees its own FMI 2.0 instance
             let (a, e2) = unsafe { bench.run_fmu(h) };
+            // SAFETY: run_fmi3 makes, runs and frees its own FMI 3.0 instance
             let (b, e3) = unsafe { bench.run_fmi3(h) };
             assert_eq!(e2, e3, "both standards compute the same numbers");
             two.push(a / n * 1e9);

@@ -28,6 +28,9 @@
 //!   interleaved.
 //!
 //! Lines starting with `result` (and `wp`) are machine-readable (examples/benchmark.py reads them).
+// a program that loads FMUs and calls them through C: unsafe is allowed, on the workspace's
+// other rules
+#![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::{c_char, c_int, c_void, CString};
@@ -73,47 +76,69 @@ pub struct Bench {
 }
 
 impl Bench {
+    /// # Safety
+    /// The loaded library is an FMU whose functions have the standard's types, and the
+    /// instances passed in are live.
     unsafe fn instantiate(&self) -> Component {
-        self.instantiate_with(None)
+        // SAFETY: instantiate's contract (its # Safety), which its caller keeps
+        unsafe { self.instantiate_with(None) }
     }
 
     /// An initialized instance, with `solver` set if given.
+    ///
+    /// # Safety
+    /// The loaded library is an FMU whose functions have the standard's types, and the
+    /// instances passed in are live.
     unsafe fn instantiate_with(&self, solver: Option<i32>) -> Component {
-        let f = &self.lib.f;
-        let name = c"bench".as_ptr();
-        let c = (f.fmi2Instantiate)(name, 1, self.guid.as_ptr(), null(), &self.callbacks, 0, 0);
-        assert!(!c.is_null());
-        if let (Some(k), Some(vr)) = (solver, self.solver) {
-            assert_eq!((f.fmi2SetInteger)(c, &vr, 1, &k), OK);
+        // SAFETY: instantiate_with's contract (its # Safety), which its caller keeps
+        unsafe {
+            let f = &self.lib.f;
+            let name = c"bench".as_ptr();
+            let c = (f.fmi2Instantiate)(name, 1, self.guid.as_ptr(), null(), &self.callbacks, 0, 0);
+            assert!(!c.is_null());
+            if let (Some(k), Some(vr)) = (solver, self.solver) {
+                assert_eq!((f.fmi2SetInteger)(c, &vr, 1, &k), OK);
+            }
+            assert_eq!((f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, STOP), OK);
+            assert_eq!((f.fmi2EnterInitializationMode)(c), OK);
+            assert_eq!((f.fmi2ExitInitializationMode)(c), OK);
+            c
         }
-        assert_eq!((f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 1, STOP), OK);
-        assert_eq!((f.fmi2EnterInitializationMode)(c), OK);
-        assert_eq!((f.fmi2ExitInitializationMode)(c), OK);
-        c
     }
 
     /// Seconds for the whole scenario through the C ABI at the FMU's defaults (or with
     /// `solver` set); the final e_y as a check.
+    ///
+    /// # Safety
+    /// The loaded library is an FMU whose functions have the standard's types, and the
+    /// instances passed in are live.
     unsafe fn run_fmu(&self, h: f64) -> (f64, f64) {
-        self.run_fmu_with(h, None)
+        // SAFETY: run_fmu's contract (its # Safety), which its caller keeps
+        unsafe { self.run_fmu_with(h, None) }
     }
 
+    /// # Safety
+    /// The loaded library is an FMU whose functions have the standard's types, and the
+    /// instances passed in are live.
     unsafe fn run_fmu_with(&self, h: f64, solver: Option<i32>) -> (f64, f64) {
-        let f = &self.lib.f;
-        let c = self.instantiate_with(solver);
-        let n = (STOP / h).round() as usize;
-        let mut out = vec![0.0; self.outputs.len()];
-        let start = Instant::now();
-        let mut t = 0.0;
-        for _ in 0..n {
-            (f.fmi2DoStep)(c, t, h, 1);
-            (f.fmi2GetReal)(c, self.outputs.as_ptr(), self.outputs.len(), out.as_mut_ptr());
-            t += h;
+        // SAFETY: run_fmu_with's contract (its # Safety), which its caller keeps
+        unsafe {
+            let f = &self.lib.f;
+            let c = self.instantiate_with(solver);
+            let n = (STOP / h).round() as usize;
+            let mut out = vec![0.0; self.outputs.len()];
+            let start = Instant::now();
+            let mut t = 0.0;
+            for _ in 0..n {
+                (f.fmi2DoStep)(c, t, h, 1);
+                (f.fmi2GetReal)(c, self.outputs.as_ptr(), self.outputs.len(), out.as_mut_ptr());
+                t += h;
+            }
+            let secs = start.elapsed().as_secs_f64();
+            black_box(&out);
+            (f.fmi2FreeInstance)(c);
+            (secs, out[5])
         }
-        let secs = start.elapsed().as_secs_f64();
-        black_box(&out);
-        (f.fmi2FreeInstance)(c);
-        (secs, out[5])
     }
 }
 
@@ -188,12 +213,16 @@ fn main() {
         return;
     }
     if args.len() == 4 && args[3] == "jacobian" {
+        // SAFETY: the library is the FMU just loaded, its functions of the FMI 2.0 types
         unsafe { jacobian::jacobian_cost(&bench, &vars) };
         return;
     }
     if args.len() == 4 && args[3] == "alloc" {
+        // SAFETY: the linked FMU is called with its own GUID, one instance at a time
         let (per_step, per_get) = unsafe { allocations::allocations(&bench.guid, &bench.outputs) };
+        // SAFETY: as for allocations: the linked FMU, its own GUID
         let per_me = unsafe { allocations::model_exchange_allocations(&bench.guid) };
+        // SAFETY: as for allocations: one linked instance, freed inside
         let per_dd = unsafe { allocations::directional_allocations(&bench.guid) };
         println!(
             "result alloc_per_step={per_step} alloc_per_get={per_get} alloc_per_me={per_me} \
@@ -215,6 +244,7 @@ fn main() {
         // one run of one path, for instruction counting under callgrind
         let h: f64 = args[4].parse().expect("STEP");
         let (_, e_y) = match args[3].as_str() {
+            // SAFETY: run_fmu instantiates, runs and frees its own instance of the loaded FMU
             "fmu" => unsafe { bench.run_fmu(h) },
             _ => run_direct(h, &bench.outputs),
         };
@@ -241,8 +271,10 @@ fn main() {
         let (mut fmu, mut direct, mut rk4) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..reps {
             // interleaved, so that machine noise hits all alike
+            // SAFETY: one instance of the loaded FMU, made and freed inside run_fmu
             let (a, e_fmu) = unsafe { bench.run_fmu(h) };
             let (b, e_direct) = run_direct(h, &bench.outputs);
+            // SAFETY: as run_fmu, with the solver parameter set before initialization
             let (c, _) = unsafe { bench.run_fmu_with(h, Some(0)) };
             assert_eq!(e_fmu, e_direct, "FMU and direct runs must compute the same numbers");
             fmu.push(a / n * 1e9);
@@ -267,13 +299,16 @@ fn main() {
     let reps = 2000;
     let start = Instant::now();
     for _ in 0..reps {
+        // SAFETY: a fresh instance, freed at once and never used again
         unsafe { (f.fmi2FreeInstance)(bench.instantiate()) };
     }
     let init_us = start.elapsed().as_secs_f64() / reps as f64 * 1e6;
+    // SAFETY: instantiate returns a live instance or panics; freed at the end of main
     let c = unsafe { bench.instantiate() };
     let mut state = null_mut();
     let start = Instant::now();
     for _ in 0..reps {
+        // SAFETY: c is live; state is NULL, then its own state, overwritten in place
         unsafe {
             (f.fmi2GetFMUstate)(c, &mut state);
             (f.fmi2SetFMUstate)(c, state);
@@ -281,16 +316,19 @@ fn main() {
     }
     let state_ns = start.elapsed().as_secs_f64() / reps as f64 * 1e9;
     let mut size = 0;
+    // SAFETY: state is the live FMU state of c written by fmi2GetFMUstate above
     unsafe { (f.fmi2SerializedFMUstateSize)(c, state, &mut size) };
     let mut buf = vec![0 as c_char; size];
     let start = Instant::now();
     for _ in 0..reps {
+        // SAFETY: buf holds size bytes, the serialized size of the live state
         unsafe {
             (f.fmi2SerializeFMUstate)(c, state, buf.as_mut_ptr(), size);
             (f.fmi2DeSerializeFMUstate)(c, buf.as_ptr(), size, &mut state);
         }
     }
     let ser_ns = start.elapsed().as_secs_f64() / reps as f64 * 1e9;
+    // SAFETY: the last use of state and of c, both live
     unsafe {
         (f.fmi2FreeFMUstate)(c, &mut state);
         (f.fmi2FreeInstance)(c);
@@ -300,7 +338,9 @@ fn main() {
     println!("fmi2SerializeFMUstate + fmi2DeSerializeFMUstate ({size} bytes): {ser_ns:.0} ns");
     println!("result init_us={init_us:.3} state_ns={state_ns:.1} serialize_ns={ser_ns:.1} state_bytes={size}");
 
+    // SAFETY: the linked FMU is called with its own GUID, one instance at a time
     let (per_step, per_get) = unsafe { allocations::allocations(&bench.guid, &bench.outputs) };
+    // SAFETY: as for allocations: the linked FMU, its own GUID
     let per_me = unsafe { allocations::model_exchange_allocations(&bench.guid) };
     println!(
         "heap allocations per fmi2DoStep: {per_step}, per fmi2GetReal of all outputs: \

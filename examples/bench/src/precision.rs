@@ -43,73 +43,93 @@ struct Names {
 
 impl Bench {
     /// Seconds for 0..20 s at 10 ms, the four errors at every point written to `out`.
+    ///
+    /// # Safety
+    /// The loaded library is an FMU whose functions have the standard's types, and the
+    /// instances passed in are live.
     unsafe fn run_config(&self, names: &Names, cfg: Config, out: &mut [f64]) -> f64 {
-        let f = &self.lib.f;
-        let n = POINTS - 1;
-        match cfg {
-            Config::Fmu { solver, setting } => {
-                let name = c"wp".as_ptr();
-                let c =
-                    (f.fmi2Instantiate)(name, 1, self.guid.as_ptr(), null(), &self.callbacks, 0, 0);
-                if let Some(vr) = names.solver {
-                    assert_eq!((f.fmi2SetInteger)(c, &vr, 1, &solver), OK);
-                }
-                let tol = if solver == 0 {
-                    assert_eq!((f.fmi2SetReal)(c, &names.h_max, 1, &setting), OK);
-                    (0, 0.0)
-                } else {
-                    (1, setting)
-                };
-                assert_eq!((f.fmi2SetupExperiment)(c, tol.0, tol.1, 0.0, 1, STOP), OK);
-                assert_eq!((f.fmi2EnterInitializationMode)(c), OK);
-                assert_eq!((f.fmi2ExitInitializationMode)(c), OK);
-                let mut o = vec![0.0; self.outputs.len()];
-                let copy = |o: &[f64], at: &mut [f64]| {
-                    for (k, &i) in names.read.iter().enumerate() {
-                        at[k] = o[i];
+        // SAFETY: run_config's contract (its # Safety), which its caller keeps
+        // SAFETY: rk4_ld writes 4 * POINTS values, the length of both buffers
+        unsafe {
+            let f = &self.lib.f;
+            let n = POINTS - 1;
+            match cfg {
+                Config::Fmu { solver, setting } => {
+                    let name = c"wp".as_ptr();
+                    let c = (f.fmi2Instantiate)(
+                        name,
+                        1,
+                        self.guid.as_ptr(),
+                        null(),
+                        &self.callbacks,
+                        0,
+                        0,
+                    );
+                    if let Some(vr) = names.solver {
+                        assert_eq!((f.fmi2SetInteger)(c, &vr, 1, &solver), OK);
                     }
-                };
-                (f.fmi2GetReal)(c, self.outputs.as_ptr(), self.outputs.len(), o.as_mut_ptr());
-                copy(&o, &mut out[..4]);
-                let start = Instant::now();
-                for i in 0..n {
-                    (f.fmi2DoStep)(c, i as f64 * COMM, COMM, 1);
+                    let tol = if solver == 0 {
+                        assert_eq!((f.fmi2SetReal)(c, &names.h_max, 1, &setting), OK);
+                        (0, 0.0)
+                    } else {
+                        (1, setting)
+                    };
+                    assert_eq!((f.fmi2SetupExperiment)(c, tol.0, tol.1, 0.0, 1, STOP), OK);
+                    assert_eq!((f.fmi2EnterInitializationMode)(c), OK);
+                    assert_eq!((f.fmi2ExitInitializationMode)(c), OK);
+                    let mut o = vec![0.0; self.outputs.len()];
+                    let copy = |o: &[f64], at: &mut [f64]| {
+                        for (k, &i) in names.read.iter().enumerate() {
+                            at[k] = o[i];
+                        }
+                    };
                     (f.fmi2GetReal)(c, self.outputs.as_ptr(), self.outputs.len(), o.as_mut_ptr());
-                    copy(&o, &mut out[4 * (i + 1)..4 * (i + 2)]);
-                }
-                let secs = start.elapsed().as_secs_f64();
-                (f.fmi2FreeInstance)(c);
-                secs
-            }
-            Config::Direct { solver, setting } => {
-                let (mut robot, mut values) = (Robot::default(), start_values::<Robot>());
-                let vr = names.solver.expect("this release's model has a solver");
-                values.integers_mut()[vr as usize] = solver;
-                if solver == 0 {
-                    values.reals_mut()[names.h_max as usize] = setting;
-                }
-                robot.update(&mut values, Phase::Start).unwrap();
-                let first = self.outputs[0] as usize;
-                let copy = |values: &<Robot as Model>::Values, at: &mut [f64]| {
-                    let o = &values.reals()[first..first + self.outputs.len()];
-                    for (k, &j) in names.read.iter().enumerate() {
-                        at[k] = o[j];
+                    copy(&o, &mut out[..4]);
+                    let start = Instant::now();
+                    for i in 0..n {
+                        (f.fmi2DoStep)(c, i as f64 * COMM, COMM, 1);
+                        (f.fmi2GetReal)(
+                            c,
+                            self.outputs.as_ptr(),
+                            self.outputs.len(),
+                            o.as_mut_ptr(),
+                        );
+                        copy(&o, &mut out[4 * (i + 1)..4 * (i + 2)]);
                     }
-                };
-                copy(&values, &mut out[..4]);
-                let start = Instant::now();
-                for i in 0..n {
-                    let _ = robot.step(&mut values, COMM, setting);
-                    copy(&values, &mut out[4 * (i + 1)..4 * (i + 2)]);
+                    let secs = start.elapsed().as_secs_f64();
+                    (f.fmi2FreeInstance)(c);
+                    secs
                 }
-                start.elapsed().as_secs_f64()
-            }
-            Config::C { run, setting, .. } => {
-                let start = Instant::now();
-                let evals = run(COMM, setting, out.as_mut_ptr());
-                let secs = start.elapsed().as_secs_f64();
-                assert!(evals > 0, "the C limit failed");
-                secs
+                Config::Direct { solver, setting } => {
+                    let (mut robot, mut values) = (Robot::default(), start_values::<Robot>());
+                    let vr = names.solver.expect("this release's model has a solver");
+                    values.integers_mut()[vr as usize] = solver;
+                    if solver == 0 {
+                        values.reals_mut()[names.h_max as usize] = setting;
+                    }
+                    robot.update(&mut values, Phase::Start).unwrap();
+                    let first = self.outputs[0] as usize;
+                    let copy = |values: &<Robot as Model>::Values, at: &mut [f64]| {
+                        let o = &values.reals()[first..first + self.outputs.len()];
+                        for (k, &j) in names.read.iter().enumerate() {
+                            at[k] = o[j];
+                        }
+                    };
+                    copy(&values, &mut out[..4]);
+                    let start = Instant::now();
+                    for i in 0..n {
+                        let _ = robot.step(&mut values, COMM, setting);
+                        copy(&values, &mut out[4 * (i + 1)..4 * (i + 2)]);
+                    }
+                    start.elapsed().as_secs_f64()
+                }
+                Config::C { run, setting, .. } => {
+                    let start = Instant::now();
+                    let evals = run(COMM, setting, out.as_mut_ptr());
+                    let secs = start.elapsed().as_secs_f64();
+                    assert!(evals > 0, "the C limit failed");
+                    secs
+                }
             }
         }
     }
@@ -146,6 +166,7 @@ pub(crate) fn precision(
     let mut reference = vec![0.0; 4 * POINTS];
     let mut coarser = vec![0.0; 4 * POINTS];
     let fine = if only.is_some() { 1e-3 } else { 1e-5 };
+    // SAFETY: rk4_ld writes 4 * POINTS values, the length of both buffers
     unsafe {
         assert!(rk4_ld(COMM, fine, reference.as_mut_ptr()) > 0);
         assert!(rk4_ld(COMM, 2.0 * fine, coarser.as_mut_ptr()) > 0);
@@ -183,6 +204,7 @@ pub(crate) fn precision(
         // BENCH_REPEAT runs (default 1; more for perf), the fastest printed
         let repeat = std::env::var("BENCH_REPEAT").ok().and_then(|r| r.parse().ok()).unwrap_or(1);
         let secs = (0..repeat.max(1))
+            // SAFETY: run_config makes, runs and frees its own instance of the loaded FMU
             .map(|_| unsafe { bench.run_config(&names, *cfg, &mut out) })
             .fold(f64::INFINITY, f64::min);
         println!("{pick:?}: {:.1} us, error {:.2e}", secs * 1e6, deviation(&out, &reference));
@@ -194,6 +216,7 @@ pub(crate) fn precision(
     for _ in 0..31 {
         // round-robin: machine noise hits every configuration alike
         for (k, cfg) in configs.iter().enumerate() {
+            // SAFETY: as above: one instance per run, out of the length run_config fills
             times[k].push(unsafe { bench.run_config(&names, *cfg, &mut out) });
             errors[k] = deviation(&out, &reference);
         }

@@ -34,7 +34,7 @@ pub fn report(bench: &crate::Bench, vars: &[(String, u32)], args: &[String]) {
     let coupling = vr("adapt_coupling");
     let n = (stop / step).round() as usize;
     let f = &bench.lib.f;
-    // SAFETY (of the calls below): the library's FMI 2.0 functions on one live instance
+    // SAFETY: the library's FMI 2.0 functions, in their calling sequence, on one live instance
     let best = unsafe {
         let c = (f.fmi2Instantiate)(
             c"sweep".as_ptr(),

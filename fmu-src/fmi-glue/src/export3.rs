@@ -22,7 +22,7 @@ macro_rules! export_fmi3 {
             #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
             use std::ffi::c_char;
             use $crate::abi::fmi3::{self, DiscreteOut, StepOut};
-            use $crate::abi::instances::{call, free_instance};
+            use $crate::abi::instances::free_instance;
             use $crate::abi::{common, Component, RawFmuState};
             use $crate::fmi3_types::{self as T, *};
             use $crate::state::{Func, Interface};

@@ -19,9 +19,7 @@
 //!
 //! An FMU is a cdylib whose library is two lines, `fmi_glue::export_fmi2!(MyModel);` and
 //! `fmi_glue::export_fmi3!(MyModel);`.
-#![deny(unsafe_code)]
-// every unsafe operation in its own block, each with a `// SAFETY:` line saying why it holds
-#![deny(unsafe_op_in_unsafe_fn, clippy::undocumented_unsafe_blocks)]
+// the workspace's unsafe rules apply (Cargo.toml): unsafe code in `abi` alone
 
 #[allow(unsafe_code)]
 pub mod abi;

@@ -102,18 +102,23 @@ const LAST_SUCCESSFUL_TIME: c_int = 2;
 
 impl FmuStates for Fmi2 {
     unsafe fn get(&self, c: *mut c_void, s: *mut *mut c_void) -> i32 {
+        // SAFETY: fmi2GetFMUstate itself, called on FmuStates' contract
         unsafe { (self.fmi2GetFMUstate)(c, s) }
     }
     unsafe fn set(&self, c: *mut c_void, s: *mut c_void) -> i32 {
+        // SAFETY: fmi2SetFMUstate itself, called on FmuStates' contract
         unsafe { (self.fmi2SetFMUstate)(c, s) }
     }
     unsafe fn free(&self, c: *mut c_void, s: *mut *mut c_void) -> i32 {
+        // SAFETY: fmi2FreeFMUstate itself, called on FmuStates' contract
         unsafe { (self.fmi2FreeFMUstate)(c, s) }
     }
     unsafe fn size(&self, c: *mut c_void, s: *mut c_void, size: *mut usize) -> i32 {
+        // SAFETY: fmi2SerializedFMUstateSize itself, called on FmuStates' contract
         unsafe { (self.fmi2SerializedFMUstateSize)(c, s, size) }
     }
     unsafe fn serialize(&self, c: *mut c_void, s: *mut c_void, buf: *mut u8, n: usize) -> i32 {
+        // SAFETY: fmi2SerializeFMUstate itself, called on FmuStates' contract
         unsafe { (self.fmi2SerializeFMUstate)(c, s, buf as *mut c_char, n) }
     }
     unsafe fn deserialize(
@@ -123,10 +128,12 @@ impl FmuStates for Fmi2 {
         n: usize,
         s: *mut *mut c_void,
     ) -> i32 {
+        // SAFETY: fmi2DeSerializeFMUstate itself, called on FmuStates' contract
         unsafe { (self.fmi2DeSerializeFMUstate)(c, buf as *const c_char, n, s) }
     }
     unsafe fn time(&self, c: *mut c_void, _time_vr: u32) -> Option<f64> {
         let mut last = 0.0;
+        // SAFETY: fmi2GetRealStatus itself, called on FmuStates' contract
         (unsafe { (self.fmi2GetRealStatus)(c, LAST_SUCCESSFUL_TIME, &mut last) } == 0)
             .then_some(last)
     }

@@ -105,18 +105,23 @@ macro_rules! fmi3_table {
 
 impl FmuStates for Fmi3 {
     unsafe fn get(&self, c: *mut c_void, s: *mut *mut c_void) -> i32 {
+        // SAFETY: fmi3GetFMUState itself, called on FmuStates' contract
         unsafe { (self.fmi3GetFMUState)(c, s) }
     }
     unsafe fn set(&self, c: *mut c_void, s: *mut c_void) -> i32 {
+        // SAFETY: fmi3SetFMUState itself, called on FmuStates' contract
         unsafe { (self.fmi3SetFMUState)(c, s) }
     }
     unsafe fn free(&self, c: *mut c_void, s: *mut *mut c_void) -> i32 {
+        // SAFETY: fmi3FreeFMUState itself, called on FmuStates' contract
         unsafe { (self.fmi3FreeFMUState)(c, s) }
     }
     unsafe fn size(&self, c: *mut c_void, s: *mut c_void, size: *mut usize) -> i32 {
+        // SAFETY: fmi3SerializedFMUStateSize itself, called on FmuStates' contract
         unsafe { (self.fmi3SerializedFMUStateSize)(c, s, size) }
     }
     unsafe fn serialize(&self, c: *mut c_void, s: *mut c_void, buf: *mut u8, n: usize) -> i32 {
+        // SAFETY: fmi3SerializeFMUState itself, called on FmuStates' contract
         unsafe { (self.fmi3SerializeFMUState)(c, s, buf, n) }
     }
     unsafe fn deserialize(
@@ -126,10 +131,12 @@ impl FmuStates for Fmi3 {
         n: usize,
         s: *mut *mut c_void,
     ) -> i32 {
+        // SAFETY: fmi3DeserializeFMUState itself, called on FmuStates' contract
         unsafe { (self.fmi3DeserializeFMUState)(c, buf, n, s) }
     }
     unsafe fn time(&self, c: *mut c_void, time_vr: u32) -> Option<f64> {
         let mut now = 0.0;
+        // SAFETY: fmi3GetFloat64 itself, called on FmuStates' contract
         (unsafe { (self.fmi3GetFloat64)(c, &time_vr, 1, &mut now, 1) } == 0).then_some(now)
     }
 }

@@ -18,6 +18,9 @@
 //! `FUZZ_FMU` names the FMU (its model identifier); the FMUs come from
 //! [`fmu_registry::for_each_fmu!`], each with its functions exported unmangled into this
 //! program.
+// a program of FMI calls on the FMUs' C functions: unsafe is allowed, on the workspace's
+// other rules
+#![allow(unsafe_code)]
 
 pub mod fmi2;
 pub mod fmi3;

@@ -49,6 +49,8 @@ impl Session {
     /// `api` holds the FMU's functions of the instance's standard.
     pub unsafe fn fmu_state_op(&mut self, api: &impl FmuStates, op: Op, input: &mut Input) -> bool {
         let c = self.c;
+        // SAFETY: api is the FMU's (this function's contract); the handles are the program's,
+        // forged ones included, which the FMU must refuse
         unsafe {
             match op {
                 Op::GetState => {
@@ -109,6 +111,7 @@ impl Session {
     /// As [`Session::fmu_state_op`].
     pub unsafe fn free_states(&mut self, api: &impl FmuStates) {
         for mut s in std::mem::take(&mut self.states) {
+            // SAFETY: a state this session got from the FMU, on fmu_state_op's contract
             check(unsafe { api.free(self.c, &mut s) });
         }
     }

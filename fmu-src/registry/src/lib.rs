@@ -4,7 +4,6 @@
 //! FMU-state handles apart; the tests of the built FMUs read the list build-fmu writes from
 //! it (`target/fmu/fmus.txt`). A new FMU is a folder of `fmu-src/fmus/` (copy one) and its
 //! line in `Cargo.toml`.
-#![deny(unsafe_code)]
 
 use std::path::{Path, PathBuf};
 

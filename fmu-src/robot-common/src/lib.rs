@@ -9,7 +9,6 @@
 //! - [`solver`]: the integrator `solver` and `h_max` choose, and the step rules;
 //! - [`state_and_step`]: the state vector and the carried step in one array;
 //! - `testing` (feature `testing`): the checks every binding's tests run.
-#![deny(unsafe_code)]
 
 pub mod catalogue;
 pub mod coupling;

@@ -2,6 +2,8 @@
 //! (`dlopen` on Unix, `LoadLibraryW` on Windows) and calls it through its C ABI. Used by the
 //! memcheck driver (valgrind), the benchmark, and the programs the platform tests run under
 //! wine and qemu (`fmu-run`, `fmu-bridge`). It shares no code with the FMU.
+// an importer's whole job is calling C: unsafe is allowed here, on the workspace's other rules
+#![allow(unsafe_code)]
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 
@@ -44,15 +46,21 @@ macro_rules! functions {
         }
 
         impl $struct {
+            /// # Safety
+            /// `handle` is a live library whose symbols of these names have these types.
             unsafe fn resolve(handle: *mut c_void) -> Result<Self, String> {
                 Ok($struct {
                     $($name: {
                         let name = CString::new(stringify!($name)).unwrap();
-                        let sym = sys::symbol(handle, &name);
+                        // SAFETY: a live handle (the caller's contract); dlsym only looks up
+                        let sym = unsafe { sys::symbol(handle, &name) };
                         if sym.is_null() {
                             return Err(format!("{} is not exported", stringify!($name)));
                         }
-                        std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($arg),*) $(-> $ret)?>(sym)
+                        // SAFETY: the symbol has this function type (the caller's contract)
+                        unsafe {
+                            std::mem::transmute::<*mut c_void, unsafe extern "C" fn($($arg),*) $(-> $ret)?>(sym)
+                        }
                     },)*
                 })
             }
@@ -147,21 +155,32 @@ functions! {
 mod sys {
     use std::ffi::{c_void, CStr, CString};
 
+    /// # Safety
+    /// Loading runs the library's initializers: it must be one whose initializers are sound.
     pub unsafe fn open(path: &str) -> Result<*mut c_void, String> {
         let c_path = CString::new(path).map_err(|e| e.to_string())?;
-        let handle = libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
+        // SAFETY: a NUL-terminated path; the initializers are the caller's contract
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
         if handle.is_null() {
-            return Err(CStr::from_ptr(libc::dlerror()).to_string_lossy().into_owned());
+            // SAFETY: after a failed dlopen, dlerror gives a NUL-terminated message
+            let error = unsafe { CStr::from_ptr(libc::dlerror()) };
+            return Err(error.to_string_lossy().into_owned());
         }
         Ok(handle)
     }
 
+    /// # Safety
+    /// `handle` came from [`open`] and is not closed.
     pub unsafe fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
-        libc::dlsym(handle, name.as_ptr())
+        // SAFETY: a live handle (the caller's contract) and a NUL-terminated name
+        unsafe { libc::dlsym(handle, name.as_ptr()) }
     }
 
+    /// # Safety
+    /// `handle` came from [`open`], and nothing of the library is used after.
     pub unsafe fn close(handle: *mut c_void) {
-        libc::dlclose(handle);
+        // SAFETY: the caller's contract
+        unsafe { libc::dlclose(handle) };
     }
 }
 
@@ -177,22 +196,33 @@ mod sys {
         fn GetLastError() -> u32;
     }
 
+    /// # Safety
+    /// Loading runs the library's DllMain: it must be one whose initializers are sound.
     pub unsafe fn open(path: &str) -> Result<*mut c_void, String> {
         // LoadLibrary wants backslashes; wine maps an absolute Unix path to drive Z:.
         let wide: Vec<u16> = path.replace('/', "\\").encode_utf16().chain([0]).collect();
-        let handle = LoadLibraryW(wide.as_ptr());
+        // SAFETY: a NUL-terminated wide path; DllMain is the caller's contract
+        let handle = unsafe { LoadLibraryW(wide.as_ptr()) };
         if handle.is_null() {
-            return Err(format!("LoadLibraryW failed, GetLastError = {}", GetLastError()));
+            // SAFETY: GetLastError has no preconditions
+            let error = unsafe { GetLastError() };
+            return Err(format!("LoadLibraryW failed, GetLastError = {error}"));
         }
         Ok(handle)
     }
 
+    /// # Safety
+    /// `handle` came from [`open`] and is not freed.
     pub unsafe fn symbol(handle: *mut c_void, name: &CStr) -> *mut c_void {
-        GetProcAddress(handle, name.as_ptr())
+        // SAFETY: a live module (the caller's contract) and a NUL-terminated name
+        unsafe { GetProcAddress(handle, name.as_ptr()) }
     }
 
+    /// # Safety
+    /// `handle` came from [`open`], and nothing of the library is used after.
     pub unsafe fn close(handle: *mut c_void) {
-        FreeLibrary(handle);
+        // SAFETY: the caller's contract
+        unsafe { FreeLibrary(handle) };
     }
 }
 
@@ -210,20 +240,23 @@ impl Functions3 {
     ) -> Component {
         let (n, t) = (name.as_ptr(), token.as_ptr());
         let null = std::ptr::null_mut();
-        (self.fmi3InstantiateCoSimulation)(
-            n,
-            t,
-            std::ptr::null(),
-            false,
-            true,
-            false,
-            false,
-            std::ptr::null(),
-            0,
-            null,
-            log,
-            null,
-        )
+        // SAFETY: valid strings, NULL where the standard allows it (the caller's contract)
+        unsafe {
+            (self.fmi3InstantiateCoSimulation)(
+                n,
+                t,
+                std::ptr::null(),
+                false,
+                true,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                null,
+                log,
+                null,
+            )
+        }
     }
 
     /// fmi3InstantiateModelExchange (NULL when refused).
@@ -237,15 +270,18 @@ impl Functions3 {
         log: Option<Logger3>,
     ) -> Component {
         let (n, t) = (name.as_ptr(), token.as_ptr());
-        (self.fmi3InstantiateModelExchange)(
-            n,
-            t,
-            std::ptr::null(),
-            false,
-            true,
-            std::ptr::null_mut(),
-            log,
-        )
+        // SAFETY: as in co_simulation
+        unsafe {
+            (self.fmi3InstantiateModelExchange)(
+                n,
+                t,
+                std::ptr::null(),
+                false,
+                true,
+                std::ptr::null_mut(),
+                log,
+            )
+        }
     }
 }
 
@@ -258,6 +294,7 @@ pub struct Library {
 // SAFETY: the handle and the function pointers are plain addresses; the FMU's functions may
 // be called from any thread (each instance from one thread at a time).
 unsafe impl Send for Library {}
+// SAFETY: as for Send: nothing in it is mutated through a shared reference
 unsafe impl Sync for Library {}
 
 impl Library {

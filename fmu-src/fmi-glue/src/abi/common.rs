@@ -140,13 +140,13 @@ pub unsafe fn partial_derivative<M: Model>(
     let func = if adjoint { Func::GetAdjointDerivative } else { Func::GetDirectionalDerivative };
     let f = |inst: &mut Instance<M>| {
         inst.require(func)?;
-        // SAFETY: each array holds its count of elements, or is NULL (the function's contract)
+        // SAFETY: unknowns[] holds n_unknowns elements or is NULL (the function's contract)
         let unknowns = unsafe { array(unknowns, n_unknowns, "unknowns") }?;
-        // SAFETY: as above
+        // SAFETY: knowns[] holds n_knowns elements or is NULL (the function's contract)
         let knowns = unsafe { array(knowns, n_knowns, "knowns") }?;
-        // SAFETY: as above
+        // SAFETY: seed[] holds n_seed elements or is NULL (the function's contract)
         let seed = unsafe { array(seed, n_seed, "seed") }?;
-        // SAFETY: as above, and the sensitivity array is ours to write
+        // SAFETY: sensitivity[] holds n_sensitivity elements, ours to write, or is NULL
         let out = unsafe { array_mut(sensitivity, n_sensitivity, "sensitivity") }?;
         if adjoint {
             inst.adjoint_derivative(unknowns, knowns, seed, out)

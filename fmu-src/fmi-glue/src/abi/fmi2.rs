@@ -61,17 +61,17 @@ pub unsafe fn instantiate<M: Model>(
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: NULL (refused) or the importer's callbacks (the function's contract)
         let cb = unsafe { callbacks.as_ref() }?;
-        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        // SAFETY: instanceName is NULL or NUL-terminated (fmi2 instantiate's contract)
         let instance_name = unsafe { str_arg(name) };
         let log = LogSink::Fmi2 {
             logger: cb.logger,
             env: cb.component_environment,
             name: c_string(instance_name.unwrap_or("?")),
         };
-        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        // SAFETY: fmuGUID is NULL or NUL-terminated (fmi2 instantiate's contract)
         let guid = unsafe { str_arg(guid) };
         let guid = (!guid_ptr_is_null).then(|| guid.unwrap_or("<not UTF-8>"));
-        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        // SAFETY: fmuResourceLocation is NULL or NUL-terminated (fmi2 instantiate's contract)
         let resources = unsafe { str_arg(resources) };
         let new = |log| {
             let mut inst = Instance::<M>::new(log, fmu_type, guid, logging_on != 0)?;
@@ -121,7 +121,7 @@ pub unsafe fn get<M: Model, T>(
     get: SafeGet<M, T>,
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
-        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        // SAFETY: vr[] holds n elements or is NULL (fmi2 get's contract)
         let vr = unsafe { array(vr, n, "vr[]") }?;
         // SAFETY: value[] holds n elements of ours to write, or is NULL (the function's contract)
         let v = unsafe { array_mut(v, n, "value[]") }?;
@@ -139,7 +139,7 @@ pub unsafe fn set<M: Model, T>(
     set: SafeSet<M, T>,
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
-        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        // SAFETY: vr[] holds n elements or is NULL (fmi2 set's contract)
         let vr = unsafe { array(vr, n, "vr[]") }?;
         // SAFETY: value[] holds n elements, or is NULL (the function's contract)
         let v = unsafe { array(v, n, "value[]") }?;
@@ -156,7 +156,7 @@ pub unsafe fn get_string<M: Model>(
     v: *mut *const c_char,
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
-        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        // SAFETY: vr[] holds n elements or is NULL (fmi2 get_string's contract)
         let vr = unsafe { array(vr, n, "vr[]") }?;
         // SAFETY: value[] holds n elements of ours to write, or is NULL (the function's contract)
         let v = unsafe { array_mut(v, n, "value[]") }?;
@@ -174,7 +174,7 @@ pub unsafe fn set_string<M: Model>(
     v: *const *const c_char,
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
-        // SAFETY: vr[] holds n elements, or is NULL (the function's contract)
+        // SAFETY: vr[] holds n elements or is NULL (fmi2 set_string's contract)
         let vr = unsafe { array(vr, n, "vr[]") }?;
         // SAFETY: value[] holds n elements, or is NULL (the function's contract)
         let v = unsafe { array(v, n, "value[]") }?;
@@ -239,7 +239,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
     let f = |inst: &mut Instance<M>| {
         // SAFETY: enterEventMode is NULL or a value of ours to write (the function's contract)
         let event = unsafe { out_arg(enter_event_mode, "enterEventMode") }?;
-        // SAFETY: terminateSimulation is NULL or a value of ours to write (the function's contract)
+        // SAFETY: terminateSimulation is NULL or ours to write (fmi2 completed_integrator_step's contract)
         let stop = unsafe { out_arg(terminate, "terminateSimulation") }?;
         let (e, t) = inst.completed_integrator_step()?;
         (*event, *stop) = (e as c_int, t as c_int);

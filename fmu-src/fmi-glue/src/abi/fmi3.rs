@@ -28,10 +28,10 @@ pub unsafe fn instantiate<M: Model>(
 ) -> Component {
     let result = catch_unwind(AssertUnwindSafe(|| {
         let log = LogSink::Fmi3 { logger, env, logging_on: logging_on != 0 };
-        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        // SAFETY: instantiationToken is NULL or NUL-terminated (fmi3 instantiate's contract)
         let token = (!token.is_null()).then(|| unsafe { str_arg(token) }.unwrap_or("<not UTF-8>"));
         let options = (options.0 != 0, options.1 != 0);
-        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        // SAFETY: resourcePath is NULL or NUL-terminated (fmi3 instantiate's contract)
         let resources = unsafe { str_arg(resources) };
         let new = |log| {
             let mut inst =
@@ -39,7 +39,7 @@ pub unsafe fn instantiate<M: Model>(
             inst.set_resource_path(resources);
             Ok(inst)
         };
-        // SAFETY: NULL or a NUL-terminated string (the function's contract)
+        // SAFETY: instanceName is NULL or NUL-terminated (fmi3 instantiate's contract)
         let name = unsafe { str_arg(name) };
         register::<M>(log, Standard::Fmi3, name, new)
     }));
@@ -105,7 +105,7 @@ pub unsafe fn get<M: Model, T>(
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
         scalars(nvr, n_values)?;
-        // SAFETY: valueReferences[] holds nvr elements, or is NULL (the function's contract)
+        // SAFETY: valueReferences[] holds nvr elements or is NULL (fmi3 get's contract)
         let vr = unsafe { array(vr, nvr, "valueReferences[]") }?;
         // SAFETY: values[] holds n_values elements of ours to write, or is NULL (the function's contract)
         let v = unsafe { array_mut(v, n_values, "values[]") }?;
@@ -124,7 +124,7 @@ pub unsafe fn set<M: Model, T>(
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
         scalars(nvr, n_values)?;
-        // SAFETY: valueReferences[] holds nvr elements, or is NULL (the function's contract)
+        // SAFETY: valueReferences[] holds nvr elements or is NULL (fmi3 set's contract)
         let vr = unsafe { array(vr, nvr, "valueReferences[]") }?;
         // SAFETY: values[] holds n_values elements, or is NULL (the function's contract)
         let v = unsafe { array(v, n_values, "values[]") }?;
@@ -142,7 +142,7 @@ pub unsafe fn set_string<M: Model>(
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
         scalars(nvr, n_values)?;
-        // SAFETY: valueReferences[] holds nvr elements, or is NULL (the function's contract)
+        // SAFETY: valueReferences[] holds nvr elements or is NULL (fmi3 set_string's contract)
         let vr = unsafe { array(vr, nvr, "valueReferences[]") }?;
         // SAFETY: values[] holds n_values elements, or is NULL (the function's contract)
         let v = unsafe { array(v, n_values, "values[]") }?;
@@ -164,7 +164,7 @@ pub unsafe fn no_such_type<M: Model, T>(
     values: *const T,
 ) -> c_int {
     let f = |inst: &mut Instance<M>| {
-        // SAFETY: valueReferences[] holds nvr elements, or is NULL (the function's contract)
+        // SAFETY: valueReferences[] holds nvr elements or is NULL (fmi3 no_such_type's contract)
         let vr = unsafe { array(vr, nvr, "valueReferences[]") }?;
         // SAFETY: values[] holds nvr elements, or is NULL (the function's contract)
         unsafe { array(values, nvr, "values[]") }?;
@@ -188,7 +188,7 @@ pub unsafe fn do_step<M: Model>(c: Live, t: f64, h: f64, out: StepOut) -> c_int 
     let f = |inst: &mut Instance<M>| {
         // SAFETY: eventHandlingNeeded is NULL or a value of ours to write (the function's contract)
         let event = unsafe { out_arg(out.event_handling_needed, "eventHandlingNeeded") }?;
-        // SAFETY: terminateSimulation is NULL or a value of ours to write (the function's contract)
+        // SAFETY: terminateSimulation is NULL or ours to write (fmi3 do_step's contract)
         let stop = unsafe { out_arg(out.terminate_simulation, "terminateSimulation") }?;
         // SAFETY: earlyReturn is NULL or a value of ours to write (the function's contract)
         let early = unsafe { out_arg(out.early_return, "earlyReturn") }?;
@@ -223,7 +223,7 @@ pub unsafe fn update_discrete_states<M: Model>(c: Live, out: DiscreteOut) -> c_i
     let f = |inst: &mut Instance<M>| {
         // SAFETY: discreteStatesNeedUpdate is NULL or a value of ours to write (the function's contract)
         let need = unsafe { out_arg(out.need_update, "discreteStatesNeedUpdate") }?;
-        // SAFETY: terminateSimulation is NULL or a value of ours to write (the function's contract)
+        // SAFETY: terminateSimulation is NULL or ours to write (fmi3 update_discrete_states's contract)
         let stop = unsafe { out_arg(out.terminate_simulation, "terminateSimulation") }?;
         // SAFETY: nominalsOfContinuousStatesChanged is NULL or a value of ours to write (the function's contract)
         let nominals =
@@ -257,7 +257,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
     let f = |inst: &mut Instance<M>| {
         // SAFETY: enterEventMode is NULL or a value of ours to write (the function's contract)
         let event = unsafe { out_arg(enter_event_mode, "enterEventMode") }?;
-        // SAFETY: terminateSimulation is NULL or a value of ours to write (the function's contract)
+        // SAFETY: terminateSimulation is NULL or ours to write (fmi3 completed_integrator_step's contract)
         let stop = unsafe { out_arg(terminate, "terminateSimulation") }?;
         let (e, t) = inst.completed_integrator_step()?;
         (*event, *stop) = (e as u8, t as u8);

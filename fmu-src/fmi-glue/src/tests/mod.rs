@@ -6,6 +6,7 @@ mod co_simulation;
 mod dahlquist;
 mod derivatives;
 pub(crate) mod description;
+mod exports;
 mod fmi3;
 mod fmu_states;
 mod model_exchange;

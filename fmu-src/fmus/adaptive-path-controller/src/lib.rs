@@ -1,5 +1,4 @@
 //! The AdaptivePathController FMU: the controller alone, measurements in, torques out.
-#![deny(unsafe_code)]
 
 mod binding;
 

@@ -1,5 +1,4 @@
 //! The DiffDrivePlant FMU: the robot's dynamics alone, wheel torques in.
-#![deny(unsafe_code)]
 
 mod binding;
 

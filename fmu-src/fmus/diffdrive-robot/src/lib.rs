@@ -1,5 +1,4 @@
 //! The DiffDriveRobot FMU: the closed loop (plant, path, adaptive controller) in one FMU.
-#![deny(unsafe_code)]
 
 mod binding;
 

@@ -1,5 +1,4 @@
 //! The FirstOrderLag example FMU (the book's "Adding an FMU").
-#![deny(unsafe_code)]
 
 mod binding;
 

@@ -13,6 +13,9 @@
 //! Reply: `u64` tag, the return (`u8` kind: 0 none, 1 `i32`, 2 `u64`, 3 string or 4 NULL),
 //! every buffer and string array in argument order, then the log messages as
 //! `u32` count, per message `u64` slot, `i32` status and three strings (name, category, text).
+// a program that loads FMUs and calls them through C: unsafe is allowed, on the workspace's
+// other rules
+#![allow(unsafe_code)]
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -203,128 +206,144 @@ enum Return {
 /// # Safety
 /// The arguments are whatever the Python side sent: that is the point of the hostile suite.
 unsafe fn dispatch(lib: &Library, name: &str, a: &mut [Arg]) -> Return {
-    use Return::{Pointer, Status};
-    let f = &lib.f;
-    match name {
-        "fmi2GetTypesPlatform" => Return::Text((f.fmi2GetTypesPlatform)()),
-        "fmi2GetVersion" => Return::Text((f.fmi2GetVersion)()),
-        "fmi2SetDebugLogging" => {
-            Status((f.fmi2SetDebugLogging)(a[0].ptr(), a[1].int(), a[2].size(), a[3].ptr()))
+    // SAFETY: dispatch's contract (its # Safety), which its caller keeps
+    unsafe {
+        use Return::{Pointer, Status};
+        let f = &lib.f;
+        match name {
+            "fmi2GetTypesPlatform" => Return::Text((f.fmi2GetTypesPlatform)()),
+            "fmi2GetVersion" => Return::Text((f.fmi2GetVersion)()),
+            "fmi2SetDebugLogging" => {
+                Status((f.fmi2SetDebugLogging)(a[0].ptr(), a[1].int(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2Instantiate" => Pointer((f.fmi2Instantiate)(
+                a[0].ptr(),
+                a[1].int(),
+                a[2].ptr(),
+                a[3].ptr(),
+                a[4].ptr(),
+                a[5].int(),
+                a[6].int(),
+            )),
+            "fmi2FreeInstance" => {
+                (f.fmi2FreeInstance)(a[0].ptr());
+                Return::None
+            }
+            "fmi2SetupExperiment" => Status((f.fmi2SetupExperiment)(
+                a[0].ptr(),
+                a[1].int(),
+                a[2].real(),
+                a[3].real(),
+                a[4].int(),
+                a[5].real(),
+            )),
+            "fmi2EnterInitializationMode" => Status((f.fmi2EnterInitializationMode)(a[0].ptr())),
+            "fmi2ExitInitializationMode" => Status((f.fmi2ExitInitializationMode)(a[0].ptr())),
+            "fmi2Terminate" => Status((f.fmi2Terminate)(a[0].ptr())),
+            "fmi2Reset" => Status((f.fmi2Reset)(a[0].ptr())),
+            "fmi2CancelStep" => Status((f.fmi2CancelStep)(a[0].ptr())),
+            "fmi2GetReal" => {
+                Status((f.fmi2GetReal)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2GetInteger" => {
+                Status((f.fmi2GetInteger)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2GetBoolean" => {
+                Status((f.fmi2GetBoolean)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2GetString" => {
+                Status((f.fmi2GetString)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2SetReal" => {
+                Status((f.fmi2SetReal)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2SetInteger" => {
+                Status((f.fmi2SetInteger)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2SetBoolean" => {
+                Status((f.fmi2SetBoolean)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2SetString" => {
+                Status((f.fmi2SetString)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2GetFMUstate" => Status((f.fmi2GetFMUstate)(a[0].ptr(), a[1].ptr())),
+            "fmi2SetFMUstate" => Status((f.fmi2SetFMUstate)(a[0].ptr(), a[1].ptr())),
+            "fmi2FreeFMUstate" => Status((f.fmi2FreeFMUstate)(a[0].ptr(), a[1].ptr())),
+            "fmi2SerializedFMUstateSize" => {
+                Status((f.fmi2SerializedFMUstateSize)(a[0].ptr(), a[1].ptr(), a[2].ptr()))
+            }
+            "fmi2SerializeFMUstate" => {
+                Status((f.fmi2SerializeFMUstate)(a[0].ptr(), a[1].ptr(), a[2].ptr(), a[3].size()))
+            }
+            "fmi2DeSerializeFMUstate" => {
+                Status((f.fmi2DeSerializeFMUstate)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
+            }
+            "fmi2GetDirectionalDerivative" => Status((f.fmi2GetDirectionalDerivative)(
+                a[0].ptr(),
+                a[1].ptr(),
+                a[2].size(),
+                a[3].ptr(),
+                a[4].size(),
+                a[5].ptr(),
+                a[6].ptr(),
+            )),
+            "fmi2SetRealInputDerivatives" => Status((f.fmi2SetRealInputDerivatives)(
+                a[0].ptr(),
+                a[1].ptr(),
+                a[2].size(),
+                a[3].ptr(),
+                a[4].ptr(),
+            )),
+            "fmi2GetRealOutputDerivatives" => Status((f.fmi2GetRealOutputDerivatives)(
+                a[0].ptr(),
+                a[1].ptr(),
+                a[2].size(),
+                a[3].ptr(),
+                a[4].ptr(),
+            )),
+            "fmi2DoStep" => {
+                Status((f.fmi2DoStep)(a[0].ptr(), a[1].real(), a[2].real(), a[3].int()))
+            }
+            "fmi2GetStatus" => Status((f.fmi2GetStatus)(a[0].ptr(), a[1].int(), a[2].ptr())),
+            "fmi2GetRealStatus" => {
+                Status((f.fmi2GetRealStatus)(a[0].ptr(), a[1].int(), a[2].ptr()))
+            }
+            "fmi2GetIntegerStatus" => {
+                Status((f.fmi2GetIntegerStatus)(a[0].ptr(), a[1].int(), a[2].ptr()))
+            }
+            "fmi2GetBooleanStatus" => {
+                Status((f.fmi2GetBooleanStatus)(a[0].ptr(), a[1].int(), a[2].ptr()))
+            }
+            "fmi2GetStringStatus" => {
+                Status((f.fmi2GetStringStatus)(a[0].ptr(), a[1].int(), a[2].ptr()))
+            }
+            "fmi2EnterEventMode" => Status((f.fmi2EnterEventMode)(a[0].ptr())),
+            "fmi2NewDiscreteStates" => Status((f.fmi2NewDiscreteStates)(a[0].ptr(), a[1].ptr())),
+            "fmi2EnterContinuousTimeMode" => Status((f.fmi2EnterContinuousTimeMode)(a[0].ptr())),
+            "fmi2CompletedIntegratorStep" => Status((f.fmi2CompletedIntegratorStep)(
+                a[0].ptr(),
+                a[1].int(),
+                a[2].ptr(),
+                a[3].ptr(),
+            )),
+            "fmi2SetTime" => Status((f.fmi2SetTime)(a[0].ptr(), a[1].real())),
+            "fmi2SetContinuousStates" => {
+                Status((f.fmi2SetContinuousStates)(a[0].ptr(), a[1].ptr(), a[2].size()))
+            }
+            "fmi2GetDerivatives" => {
+                Status((f.fmi2GetDerivatives)(a[0].ptr(), a[1].ptr(), a[2].size()))
+            }
+            "fmi2GetEventIndicators" => {
+                Status((f.fmi2GetEventIndicators)(a[0].ptr(), a[1].ptr(), a[2].size()))
+            }
+            "fmi2GetContinuousStates" => {
+                Status((f.fmi2GetContinuousStates)(a[0].ptr(), a[1].ptr(), a[2].size()))
+            }
+            "fmi2GetNominalsOfContinuousStates" => {
+                Status((f.fmi2GetNominalsOfContinuousStates)(a[0].ptr(), a[1].ptr(), a[2].size()))
+            }
+            other => panic!("unknown function {other}"),
         }
-        "fmi2Instantiate" => Pointer((f.fmi2Instantiate)(
-            a[0].ptr(),
-            a[1].int(),
-            a[2].ptr(),
-            a[3].ptr(),
-            a[4].ptr(),
-            a[5].int(),
-            a[6].int(),
-        )),
-        "fmi2FreeInstance" => {
-            (f.fmi2FreeInstance)(a[0].ptr());
-            Return::None
-        }
-        "fmi2SetupExperiment" => Status((f.fmi2SetupExperiment)(
-            a[0].ptr(),
-            a[1].int(),
-            a[2].real(),
-            a[3].real(),
-            a[4].int(),
-            a[5].real(),
-        )),
-        "fmi2EnterInitializationMode" => Status((f.fmi2EnterInitializationMode)(a[0].ptr())),
-        "fmi2ExitInitializationMode" => Status((f.fmi2ExitInitializationMode)(a[0].ptr())),
-        "fmi2Terminate" => Status((f.fmi2Terminate)(a[0].ptr())),
-        "fmi2Reset" => Status((f.fmi2Reset)(a[0].ptr())),
-        "fmi2CancelStep" => Status((f.fmi2CancelStep)(a[0].ptr())),
-        "fmi2GetReal" => Status((f.fmi2GetReal)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr())),
-        "fmi2GetInteger" => {
-            Status((f.fmi2GetInteger)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
-        }
-        "fmi2GetBoolean" => {
-            Status((f.fmi2GetBoolean)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
-        }
-        "fmi2GetString" => {
-            Status((f.fmi2GetString)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
-        }
-        "fmi2SetReal" => Status((f.fmi2SetReal)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr())),
-        "fmi2SetInteger" => {
-            Status((f.fmi2SetInteger)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
-        }
-        "fmi2SetBoolean" => {
-            Status((f.fmi2SetBoolean)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
-        }
-        "fmi2SetString" => {
-            Status((f.fmi2SetString)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
-        }
-        "fmi2GetFMUstate" => Status((f.fmi2GetFMUstate)(a[0].ptr(), a[1].ptr())),
-        "fmi2SetFMUstate" => Status((f.fmi2SetFMUstate)(a[0].ptr(), a[1].ptr())),
-        "fmi2FreeFMUstate" => Status((f.fmi2FreeFMUstate)(a[0].ptr(), a[1].ptr())),
-        "fmi2SerializedFMUstateSize" => {
-            Status((f.fmi2SerializedFMUstateSize)(a[0].ptr(), a[1].ptr(), a[2].ptr()))
-        }
-        "fmi2SerializeFMUstate" => {
-            Status((f.fmi2SerializeFMUstate)(a[0].ptr(), a[1].ptr(), a[2].ptr(), a[3].size()))
-        }
-        "fmi2DeSerializeFMUstate" => {
-            Status((f.fmi2DeSerializeFMUstate)(a[0].ptr(), a[1].ptr(), a[2].size(), a[3].ptr()))
-        }
-        "fmi2GetDirectionalDerivative" => Status((f.fmi2GetDirectionalDerivative)(
-            a[0].ptr(),
-            a[1].ptr(),
-            a[2].size(),
-            a[3].ptr(),
-            a[4].size(),
-            a[5].ptr(),
-            a[6].ptr(),
-        )),
-        "fmi2SetRealInputDerivatives" => Status((f.fmi2SetRealInputDerivatives)(
-            a[0].ptr(),
-            a[1].ptr(),
-            a[2].size(),
-            a[3].ptr(),
-            a[4].ptr(),
-        )),
-        "fmi2GetRealOutputDerivatives" => Status((f.fmi2GetRealOutputDerivatives)(
-            a[0].ptr(),
-            a[1].ptr(),
-            a[2].size(),
-            a[3].ptr(),
-            a[4].ptr(),
-        )),
-        "fmi2DoStep" => Status((f.fmi2DoStep)(a[0].ptr(), a[1].real(), a[2].real(), a[3].int())),
-        "fmi2GetStatus" => Status((f.fmi2GetStatus)(a[0].ptr(), a[1].int(), a[2].ptr())),
-        "fmi2GetRealStatus" => Status((f.fmi2GetRealStatus)(a[0].ptr(), a[1].int(), a[2].ptr())),
-        "fmi2GetIntegerStatus" => {
-            Status((f.fmi2GetIntegerStatus)(a[0].ptr(), a[1].int(), a[2].ptr()))
-        }
-        "fmi2GetBooleanStatus" => {
-            Status((f.fmi2GetBooleanStatus)(a[0].ptr(), a[1].int(), a[2].ptr()))
-        }
-        "fmi2GetStringStatus" => {
-            Status((f.fmi2GetStringStatus)(a[0].ptr(), a[1].int(), a[2].ptr()))
-        }
-        "fmi2EnterEventMode" => Status((f.fmi2EnterEventMode)(a[0].ptr())),
-        "fmi2NewDiscreteStates" => Status((f.fmi2NewDiscreteStates)(a[0].ptr(), a[1].ptr())),
-        "fmi2EnterContinuousTimeMode" => Status((f.fmi2EnterContinuousTimeMode)(a[0].ptr())),
-        "fmi2CompletedIntegratorStep" => {
-            Status((f.fmi2CompletedIntegratorStep)(a[0].ptr(), a[1].int(), a[2].ptr(), a[3].ptr()))
-        }
-        "fmi2SetTime" => Status((f.fmi2SetTime)(a[0].ptr(), a[1].real())),
-        "fmi2SetContinuousStates" => {
-            Status((f.fmi2SetContinuousStates)(a[0].ptr(), a[1].ptr(), a[2].size()))
-        }
-        "fmi2GetDerivatives" => Status((f.fmi2GetDerivatives)(a[0].ptr(), a[1].ptr(), a[2].size())),
-        "fmi2GetEventIndicators" => {
-            Status((f.fmi2GetEventIndicators)(a[0].ptr(), a[1].ptr(), a[2].size()))
-        }
-        "fmi2GetContinuousStates" => {
-            Status((f.fmi2GetContinuousStates)(a[0].ptr(), a[1].ptr(), a[2].size()))
-        }
-        "fmi2GetNominalsOfContinuousStates" => {
-            Status((f.fmi2GetNominalsOfContinuousStates)(a[0].ptr(), a[1].ptr(), a[2].size()))
-        }
-        other => panic!("unknown function {other}"),
     }
 }
 

@@ -7,6 +7,9 @@
 //! t and of every Real (Float64) variable as 16 hex digits each, so that runs on different
 //! platforms, and of the two standards, compare bit for bit. The platform tests run it
 //! natively and, cross-built, under wine and qemu.
+// a program that loads FMUs and calls them through C: unsafe is allowed, on the workspace's
+// other rules
+#![allow(unsafe_code)]
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::fmt::Write as _;
