@@ -65,3 +65,38 @@ def test_every_path_a_development_page_names_exists(page):
                 missing.append(token)
         # (a path that starts elsewhere is another tool's, or inside a folder just named)
     assert not missing, missing
+
+
+def body(text, name):
+    """The body, braces included, of the one function `name` that `text` defines (`fn name`,
+    or a row `name:` of an export table)."""
+    found = [m.end() for m in re.finditer(rf"\bfn {name}\b|^\s*{name}:", text, re.M)]
+    assert len(found) == 1, f"{name} is defined {len(found)} times"
+    start = text.index("{", found[0])
+    depth = 0
+    for i in range(start, len(text)):
+        depth += {"{": 1, "}": -1}.get(text[i], 0)
+        if depth == 0:
+            return text[start:i + 1]
+    raise AssertionError(f"{name}'s body does not end")
+
+
+def test_fmi2_do_step_reaches_the_integrator_through_the_six_files_the_layout_page_draws():
+    page = (ROOT / "docs" / "src" / "development" / "layout.md").read_text()
+    block = page.split("## One fmi2DoStep, end to end", 1)[1].split("```text\n", 1)[1]
+    hops = [line.split(": ", 1) for line in block.split("```", 1)[0].strip().splitlines()]
+    assert len(hops) <= 6, "fmi2DoStep passes through more than six files"
+    assert hops[0][1] == "fmi2DoStep" and hops[-1][0].endswith("integrator/mod.rs")
+    calls = []  # (file, function, its body), in the order of the call
+    for file, names in hops:
+        text = (ROOT / file).read_text()
+        calls += [(file, n, body(text, n)) for n in names.split(", ")]
+    for k in range(1, len(calls)):
+        # the callee is called in its caller's body, or in the closure the caller's caller
+        # hands it (fmi2DoStep gives `call` the step as a closure)
+        callee = calls[k][1]
+        bodies = [b for _, _, b in calls[max(0, k - 2):k]]
+        assert any(re.search(rf"\b{callee}(::<[^>]*>)?\(", b) for b in bodies), \
+            f"{calls[k - 1][0]}: {calls[k - 1][1]} does not call {callee}"
+    integrator = calls[-1][2]
+    assert re.search(r"\brk4::", integrator) and re.search(r"\bdp5::", integrator)
