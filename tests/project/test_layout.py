@@ -100,3 +100,17 @@ def test_fmi2_do_step_reaches_the_integrator_through_the_six_files_the_layout_pa
             f"{calls[k - 1][0]}: {calls[k - 1][1]} does not call {callee}"
     integrator = calls[-1][2]
     assert re.search(r"\brk4::", integrator) and re.search(r"\bdp5::", integrator)
+
+
+def test_no_fmu_links_the_build_side():
+    """The description writing and the dependency derivation (`fmi-describe`) are not in the
+    dependency graph of any FMU crate, so that no FMU's library carries them."""
+    crates = sorted((ROOT / "fmu-src" / "fmus").glob("*/Cargo.toml"))
+    assert len(crates) >= 4
+    for manifest in crates:
+        package = re.search(r'^name = "([^"]+)"', manifest.read_text(), re.M).group(1)
+        tree = subprocess.run(["cargo", "tree", "-e", "normal", "-p", package, "--prefix", "none"],
+                              cwd=ROOT, capture_output=True, text=True, check=True).stdout
+        assert "fmi-glue " in tree, tree  # the runtime glue is there
+        assert "fmi-describe " not in tree, f"{package} links the build side"
+    assert not (ROOT / "fmu-src" / "fmi-glue" / "src" / "structure.rs").exists()

@@ -17,6 +17,11 @@
 //! - `export.rs`, `export3.rs`: the [`export_fmi2!`] and [`export_fmi3!`] macros that emit the
 //!   trampolines, checked against [`fmi2_types`] and [`fmi3_types`].
 //!
+//! - `fixtures` (tests, and the feature `fixtures`): the test models.
+//!
+//! The description written from a model, and its dependencies found by running it, are
+//! the build side's (the crate `fmi-describe`), which no FMU links.
+//!
 //! An FMU is a cdylib whose library is two lines, `fmi_glue::export_fmi2!(MyModel);` and
 //! `fmi_glue::export_fmi3!(MyModel);`.
 // the workspace's unsafe rules apply (Cargo.toml): unsafe code in `abi` alone
@@ -36,6 +41,8 @@ macro_rules! export {
         $crate::export_fmi3!($model);
     };
 }
+#[cfg(any(test, feature = "fixtures"))]
+pub mod fixtures;
 pub mod fmi2_types;
 pub mod fmi3_types;
 pub mod instance;
@@ -44,7 +51,6 @@ pub mod serialize;
 pub mod state;
 pub mod state_store;
 pub mod status;
-pub mod structure;
 #[cfg(test)]
 mod tests;
 pub mod token;
@@ -57,9 +63,7 @@ pub use status::{Fault, Log, Silent, Status};
 pub use values::{ValueStore, Values};
 pub use variables::{Variable, VariableKind};
 
-use model_description::{
-    CoSimulationCapabilities, DefaultExperiment, ModelDescription, ModelExchangeCapabilities, Unit,
-};
+use model_description::{CoSimulationCapabilities, DefaultExperiment, Unit};
 
 /// How a model's step can end short of the communication point.
 #[derive(Clone, Debug, PartialEq)]
@@ -239,56 +243,3 @@ pub const CAPABILITIES: CoSimulationCapabilities = CoSimulationCapabilities {
     can_serialize_fmu_state: true,
     provides_directional_derivative: true,
 };
-
-/// The `<ModelExchange>` flags of a model (section 3.3.1): those it shares with its
-/// Co-Simulation flags, and whether it needs fmi2CompletedIntegratorStep
-/// ([`Model::NEEDS_COMPLETED_INTEGRATOR_STEP`]).
-pub const fn model_exchange_capabilities(
-    cs: &CoSimulationCapabilities,
-    needs_completed_integrator_step: bool,
-) -> ModelExchangeCapabilities {
-    ModelExchangeCapabilities {
-        completed_integrator_step_not_needed: !needs_completed_integrator_step,
-        can_be_instantiated_only_once_per_process: cs.can_be_instantiated_only_once_per_process,
-        can_not_use_memory_management_functions: cs.can_not_use_memory_management_functions,
-        can_get_and_set_fmu_state: cs.can_get_and_set_fmu_state,
-        can_serialize_fmu_state: cs.can_serialize_fmu_state,
-        provides_directional_derivative: cs.provides_directional_derivative,
-    }
-}
-
-/// The model description of `M`, ready for [`model_description::to_xml`]. It offers Model
-/// Exchange when the model has continuous states (derivative variables). Its dependencies
-/// come from running the model ([`structure`]), its files looked up in `resources`.
-pub fn description<M: Model>(resources: Option<&std::path::Path>) -> ModelDescription {
-    let mut md = bare_description::<M>();
-    md.dependencies = structure::dependencies::<M>(&md, resources);
-    md
-}
-
-fn bare_description<M: Model>() -> ModelDescription {
-    let info = &M::INFO;
-    ModelDescription {
-        model_name: info.model_name,
-        model_identifier: info.model_identifier,
-        guid: token::token::<M>(),
-        description: info.description,
-        author: info.author,
-        version: info.version,
-        generation_tool: info.generation_tool,
-        capabilities: info.capabilities,
-        model_exchange: (!variables::states_and_derivatives(M::VARIABLES).is_empty()).then_some(
-            model_exchange_capabilities(&info.capabilities, M::NEEDS_COMPLETED_INTEGRATOR_STEP),
-        ),
-        event_indicators: variables::event_indicators(M::VARIABLES),
-        units: variables::units_used(info.units, M::VARIABLES),
-        log_categories: LOG_CATEGORIES.to_vec(),
-        default_experiment: info.default_experiment,
-        variables: M::VARIABLES
-            .iter()
-            .enumerate()
-            .map(|(i, v)| v.scalar_variable(i as u32, M::VARIABLES))
-            .collect(),
-        dependencies: Default::default(),
-    }
-}

@@ -54,7 +54,7 @@ pub fn described<M: Model>(folder: &str) -> ModelDescription {
         return md.clone();
     }
     let resources = Path::new(folder).join(M::INFO.resources_folder);
-    let md = fmi_glue::description::<M>(Some(&resources));
+    let md = fmi_describe::description::<M>(Some(&resources));
     found.lock().unwrap_or_else(|e| e.into_inner()).insert(id, md.clone());
     md
 }

@@ -10,7 +10,7 @@ use fmi_glue::{Instance, Interface, Model};
 /// resources) reads back without a problem, and offers Model Exchange.
 pub fn check_description<M: Model>(folder: &str) -> model_description::ModelDescription {
     let resources = std::path::Path::new(folder).join(M::INFO.resources_folder);
-    let md = fmi_glue::description::<M>(Some(&resources));
+    let md = fmi_describe::description::<M>(Some(&resources));
     let xml = model_description::to_xml(&md);
     assert_eq!(model_description::check(&xml, &md), Vec::<String>::new());
     assert!(md.model_exchange.is_some(), "{}", M::INFO.model_name);

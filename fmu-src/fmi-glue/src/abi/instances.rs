@@ -307,7 +307,7 @@ mod tests {
     /// functions (fmi2Error), its entry never taken for the other's; it stays usable.
     #[test]
     fn another_models_component_is_refused_and_stays_usable() {
-        use crate::tests::description::Constant;
+        use crate::fixtures::Constant;
         let c = co_simulation_instance();
         let r =
             simple::<Constant>(c, Func::EnterInitializationMode, |i| i.enter_initialization_mode());

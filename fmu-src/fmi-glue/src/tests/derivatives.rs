@@ -106,12 +106,11 @@ fn fmi3_adjoint_is_the_transpose_and_lengths_are_checked() {
     );
 }
 
-/// The initial unknowns the instance accepts are the description's `<InitialUnknowns>`
-/// (one rule, `ScalarVariable::is_initial_unknown`).
+/// The initial unknowns the instance accepts are those of `<InitialUnknowns>` (FMI 2.0.5
+/// section 2.2.8; one rule, `ScalarVariable::is_initial_unknown`, which the description
+/// follows too): the state x, computed from x0 in Initialization Mode, and its derivative.
 #[test]
-fn the_initial_unknowns_accepted_are_the_descriptions() {
-    let md = description::<Dahlquist>(None);
-    let want: Vec<usize> = md.initial_unknown_indices().iter().map(|i| i - 1).collect();
+fn the_initial_unknowns_accepted_are_the_state_and_its_derivative() {
     let states: Vec<u32> =
         crate::variables::states_and_derivatives(VARIABLES).iter().map(|p| p.0).collect();
     let derivatives: Vec<u32> =
@@ -120,6 +119,5 @@ fn the_initial_unknowns_accepted_are_the_descriptions() {
     let got: Vec<usize> = (0..VARIABLES.len())
         .filter(|&vr| roles[vr] & crate::instance::INITIAL_UNKNOWN != 0)
         .collect();
-    assert_eq!(got, want);
     assert_eq!(got, [vr("x") as usize, vr("der(x)") as usize]);
 }

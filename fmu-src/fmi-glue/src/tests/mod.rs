@@ -3,26 +3,20 @@
 
 mod calling_sequence;
 mod co_simulation;
-mod dahlquist;
 mod derivatives;
-pub(crate) mod description;
 mod exports;
 mod fmi3;
 mod fmu_states;
 mod model_exchange;
+mod without_states;
 
-pub use dahlquist::{Dahlquist, BUDGET, LONGEST, VARIABLES};
+pub use crate::fixtures::{vr, Dahlquist, BUDGET, LONGEST, VARIABLES};
 
 use crate::instance::{EventInfo, StepEnd, LAST_SUCCESSFUL_TIME};
 use crate::state::{Func, Interface, State};
 use crate::state_store::Handle;
 use crate::status::Silent;
-use crate::{description, Fault, Instance, Model, ModelInfo, Phase, StepFailure, Variable};
-
-/// The value reference of the Dahlquist variable `name`.
-pub fn vr(name: &str) -> u32 {
-    crate::variables::index_of(dahlquist::VARIABLES, name) as u32
-}
+use crate::{Fault, Instance};
 
 pub fn instance(interface: Interface) -> Instance<Dahlquist> {
     let guid = Some(crate::token::token::<Dahlquist>());

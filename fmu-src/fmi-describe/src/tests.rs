@@ -1,6 +1,9 @@
-//! The model description written from a table: both interfaces, no problems.
+//! The description of the glue's test models (`fmi_glue::fixtures`): both interfaces, no
+//! problems, and the dependencies of their equations.
 
-use super::*;
+use fmi_glue::fixtures::{vr, Constant, Dahlquist};
+
+use crate::description;
 
 #[test]
 fn model_description_offers_both_interfaces_and_has_no_problems() {
@@ -13,45 +16,20 @@ fn model_description_offers_both_interfaces_and_has_no_problems() {
     assert_eq!(md.derivative_indices(), [vr("der(x)") as usize + 1]);
 }
 
-/// A model without states: y = 0 (also the second model of a library, for the handle tests).
-#[derive(Clone, Default)]
-pub(crate) struct Constant;
-impl Model for Constant {
-    const INFO: ModelInfo = Dahlquist::INFO;
-    const VARIABLES: &'static [Variable] = &[Variable::output("y", None, "always 0")];
-    type Values = crate::Values<1>;
-    fn update(&mut self, _: &mut Self::Values, _: Phase) -> Result<(), String> {
-        Ok(())
-    }
-    fn step(&mut self, _: &mut Self::Values, _: f64, _: f64) -> Result<(), StepFailure> {
-        Ok(())
-    }
-    fn directional(
-        &self,
-        _: &Self::Values,
-        _: bool,
-        _: &[f64],
-        _: &mut [f64],
-    ) -> Result<(), String> {
-        Ok(())
-    }
-    fn continuous_state(&self) -> &[f64] {
-        &[]
-    }
-    fn set_continuous_state(&mut self, _: &[f64]) -> Result<(), String> {
-        Ok(())
-    }
-}
-
-/// A model without continuous states has no `<ModelExchange>` in its description, and
-/// fmi2Instantiate for Model Exchange refuses it.
+/// A model without continuous states has no `<ModelExchange>` (section 3.3.1).
 #[test]
 fn a_model_without_states_offers_co_simulation_only() {
     assert!(description::<Constant>(None).model_exchange.is_none());
-    let guid = Some(crate::token::token::<Constant>());
-    let me = Instance::<Constant>::new(Box::new(Silent), 0, guid, false);
-    assert!(me.err().unwrap().1.contains("offers Co-Simulation only"));
-    assert!(Instance::<Constant>::new(Box::new(Silent), 1, guid, false).is_ok());
+    assert!(description::<Constant>(None).capabilities.can_get_and_set_fmu_state);
+}
+
+/// `<InitialUnknowns>` (FMI 2.0.5 section 2.2.8): the outputs and the state derivatives,
+/// with the states themselves, since x = x0 is computed in Initialization Mode: x and der(x).
+#[test]
+fn the_initial_unknowns_are_the_state_and_its_derivative() {
+    let md = description::<Dahlquist>(None);
+    let (x, der) = (vr("x") as usize + 1, vr("der(x)") as usize + 1);
+    assert_eq!(md.initial_unknown_indices(), [x, der]);
 }
 
 /// The dependencies come from running the equations: x' = -k x depends on the state x by the

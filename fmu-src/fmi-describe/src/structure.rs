@@ -21,9 +21,9 @@ use std::path::Path;
 
 use model_description::{Causality, Dependencies, Dependency, DependencyKind, ModelDescription};
 
-use crate::values::{string_position, ValueStore};
-use crate::variables::{self, start_values, Variable, VariableKind};
-use crate::{Model, Phase};
+use fmi_glue::values::{string_position, ValueStore};
+use fmi_glue::variables::{self, start_values, Variable, VariableKind};
+use fmi_glue::{Model, Phase};
 
 /// Parameter draws besides the start values, per combination of the discrete parameters.
 const DRAWS: usize = 2;
@@ -370,7 +370,7 @@ fn kind(seen: &Seen, initial: bool) -> DependencyKind {
 }
 
 /// The dependencies of the unknowns of `md`, `M`'s description, its files looked up in
-/// `resources` (the folder its [`crate::ModelInfo::resources`] are in; without it, String
+/// `resources` (the folder its [`fmi_glue::ModelInfo::resources`] are in; without it, String
 /// parameters keep their start).
 pub fn dependencies<M: Model>(md: &ModelDescription, resources: Option<&Path>) -> Dependencies {
     let table = M::VARIABLES;
