@@ -188,27 +188,28 @@ index!(Integer, i32, integer);
 index!(Boolean, bool, boolean);
 index!(Text, String, string);
 
-/// Declares, in a binding's module, the typed keys of its table `$table` as const fns:
-/// `real("x")`, `integer("solver")`, `boolean("held")`, `string("path_file")`, for
-/// `values[const { real("x") }]`, where a misspelt name or a wrong type fails to compile.
+/// Declares, in a binding's module, the typed keys of its table `$table` as const fns of a
+/// row: `real(&X)`, `integer(&SOLVER)`, `boolean(&HELD)`, `string(&PATH_FILE)`, for
+/// `values[const { real(&X) }]`, where `X` is the row's const, so that the name is written
+/// in the row alone; a row the table lacks, or of another type, fails to compile.
 #[macro_export]
 macro_rules! lookup {
     ($table:expr) => {
         #[allow(dead_code)]
-        const fn real(name: &str) -> $crate::values::Real {
-            $crate::values::Real::of(&$table, name)
+        const fn real(row: &$crate::Variable) -> $crate::values::Real {
+            $crate::values::Real::of(&$table, row.name)
         }
         #[allow(dead_code)]
-        const fn integer(name: &str) -> $crate::values::Integer {
-            $crate::values::Integer::of(&$table, name)
+        const fn integer(row: &$crate::Variable) -> $crate::values::Integer {
+            $crate::values::Integer::of(&$table, row.name)
         }
         #[allow(dead_code)]
-        const fn boolean(name: &str) -> $crate::values::Boolean {
-            $crate::values::Boolean::of(&$table, name)
+        const fn boolean(row: &$crate::Variable) -> $crate::values::Boolean {
+            $crate::values::Boolean::of(&$table, row.name)
         }
         #[allow(dead_code)]
-        const fn string(name: &str) -> $crate::values::Text {
-            $crate::values::Text::of(&$table, name)
+        const fn string(row: &$crate::Variable) -> $crate::values::Text {
+            $crate::values::Text::of(&$table, row.name)
         }
     };
 }

@@ -5,13 +5,12 @@
 //! - [`catalogue`]: the shared variable rows, each written once, and the paper's start pose;
 //! - [`info`]: units, author, icon and experiment ([`ROBOT_INFO`]);
 //! - [`paths`]: the path the parameters choose, built again only when they change;
-//! - [`coupling`]: the coupling extension's parameters; [`readers`]: the gains read by name;
+//! - [`readers`]: what the FMUs read alike (gains, robot, path and coupling parameters);
 //! - [`solver`]: the integrator `solver` and `h_max` choose, and the step rules;
 //! - [`state_and_step`]: the state vector and the carried step in one array;
 //! - `testing` (feature `testing`): the checks every binding's tests run.
 
 pub mod catalogue;
-pub mod coupling;
 pub mod info;
 pub mod paths;
 pub mod readers;
@@ -20,9 +19,8 @@ pub mod state_and_step;
 #[cfg(feature = "testing")]
 pub mod testing;
 
-pub use coupling::coupling;
 pub use info::{PAPER_EXPERIMENT, ROBOT_INFO, UNITS};
 pub use paths::{PathCache, PATH_FILES, PATH_FROM_FILE};
-pub use readers::{gain_keys, gains};
+pub use readers::{gain_keys, gains, CouplingKeys, PathKeys, RobotKeys};
 pub use solver::{check_internal_step, check_substeps, integrator};
 pub use state_and_step::StateAndStep;

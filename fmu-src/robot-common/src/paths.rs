@@ -2,11 +2,15 @@
 
 use diffdrive_model::path::{Path, PathParameters};
 
+use crate::readers::{PathKeys, Store};
+
 /// The path the parameters choose, built again only when they change: a chain of
 /// segments is computed (or read from its file) and allocated once, not on each evaluation.
 #[derive(Clone, Debug, Default)]
 pub struct PathCache {
     built: Option<(PathKey, Path)>,
+    /// the FMU's resources folder, where a relative `path_file` is
+    resources: Option<std::path::PathBuf>,
 }
 
 /// What a path is built from: the parameters, and for `path_type` 5 the file's name and
@@ -26,40 +30,48 @@ pub const PATH_FILES: &[&str] = &["s-bend.xodr", "warehouse-loop.csv", "chicane.
 pub const PATH_FROM_FILE: i32 = 5;
 
 impl PathCache {
-    /// The path of `p`; `file` (`path_file`) is read only when `path_type` is 5, relative
-    /// to the FMU's `resources` folder unless absolute.
-    pub fn path(
-        &mut self,
-        p: PathParameters,
-        file: &str,
-        resources: Option<&std::path::Path>,
-    ) -> Result<&Path, String> {
-        let from_file = p.path_type == PATH_FROM_FILE;
-        let file = if from_file { file } else { "" };
-        let same = |k: &PathKey| {
-            k.parameters == p
-                && k.file == file
-                && (!from_file || k.resources.as_deref() == resources)
-        };
-        if !self.built.as_ref().is_some_and(|(key, _)| same(key)) {
-            let path = if from_file {
-                if file.is_empty() {
-                    return Err(
-                        "path_type = 5 follows the file path_file names, and path_file is empty"
-                            .into(),
-                    );
-                }
-                let chain = diffdrive_model::path::file::load(file, resources)
-                    .map_err(|e| format!("path_file: {e}"))?;
-                Path::Chain(std::sync::Arc::new(chain))
-            } else {
-                Path::from_parameters(&p).map_err(crate::catalogue::named)?
-            };
-            let key =
-                PathKey { parameters: p, file: file.into(), resources: resources.map(Into::into) };
-            self.built = Some((key, path));
-        }
-        // just built or kept
-        Ok(&self.built.as_ref().unwrap_or_else(|| unreachable!()).1)
+    /// The FMU's resources folder (`fmi_glue::Model::set_resources`).
+    pub fn set_resources(&mut self, folder: Option<&std::path::Path>) {
+        self.resources = folder.map(Into::into);
     }
+
+    /// The path the parameters in `v` choose, at their keys `keys`.
+    pub fn read(&mut self, keys: &PathKeys, v: &impl Store) -> Result<&Path, String> {
+        let (parameters, file) = keys.read(v);
+        build(&mut self.built, parameters, file, self.resources.as_deref())
+    }
+}
+
+/// The path of `p`, kept in `built`; `file` (`path_file`) is read only when `path_type` is 5,
+/// relative to the FMU's `resources` folder unless absolute.
+fn build<'a>(
+    built: &'a mut Option<(PathKey, Path)>,
+    p: PathParameters,
+    file: &str,
+    resources: Option<&std::path::Path>,
+) -> Result<&'a Path, String> {
+    let from_file = p.path_type == PATH_FROM_FILE;
+    let file = if from_file { file } else { "" };
+    let same = |k: &PathKey| {
+        k.parameters == p && k.file == file && (!from_file || k.resources.as_deref() == resources)
+    };
+    if !built.as_ref().is_some_and(|(key, _)| same(key)) {
+        let path = if from_file {
+            if file.is_empty() {
+                return Err(
+                    "path_type = 5 follows the file path_file names, and path_file is empty".into(),
+                );
+            }
+            let chain = diffdrive_model::path::file::load(file, resources)
+                .map_err(|e| format!("path_file: {e}"))?;
+            Path::Chain(std::sync::Arc::new(chain))
+        } else {
+            Path::from_parameters(&p).map_err(crate::catalogue::named)?
+        };
+        let key =
+            PathKey { parameters: p, file: file.into(), resources: resources.map(Into::into) };
+        *built = Some((key, path));
+    }
+    // just built or kept
+    Ok(&built.as_ref().unwrap_or_else(|| unreachable!()).1)
 }

@@ -7,19 +7,22 @@
 //! it between two samples is refused (eq. 20 singular) rather than projected on the far side.
 //! The control law is the one of [`diffdrive_model::controller`].
 
-use diffdrive_model::controller::{Control, Controller, Coupling, Estimates, Gains, Measurement};
-use diffdrive_model::path::{Heading, Path, PathParameters, Projection, Track, LEAST_CLEARANCE};
+use diffdrive_model::controller::{Control, Controller, Estimates, Gains, Measurement};
+use diffdrive_model::path::{Heading, Path, Projection, Track, LEAST_CLEARANCE};
 use diffdrive_model::{Dual, Invalid, Quantity, Real as Scalar, Rule};
 use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
-use robot_common::PathCache;
 use robot_common::ROBOT_INFO;
+use robot_common::{CouplingKeys, PathCache, PathKeys};
 
-/// Where the values live; `real("x")` and friends are their typed keys.
+/// Where the values live; `real(&catalogue::X)` and friends are their typed keys.
 type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(VARIABLES) }>;
 fmi_glue::lookup!(VARIABLES);
-/// The keys of the gains' fields in the table.
+/// The keys of what the robot FMUs read alike: the gains, the path's and the coupling
+/// extension's parameters.
 const GAINS: [Option<Real>; Gains::N] = robot_common::gain_keys(VARIABLES);
+const PATH: PathKeys = PathKeys::of(VARIABLES);
+const COUPLING: CouplingKeys = CouplingKeys::of(VARIABLES);
 
 /// The controller's own state `[rho_hat, beta_hat, mu_hat, b_x, b_y]`: the estimates (eq. 33
 /// and the coupling extension's; the Model Exchange state vector) and the branch vector of
@@ -41,40 +44,23 @@ pub struct AdaptivePathController {
     controller: Controller,
     path: Path,
     paths: PathCache,
-    /// the FMU's resources folder, where a relative path_file is
-    resources: Option<std::path::PathBuf>,
     internal: Internal,
     control: Control,
 }
 
 impl AdaptivePathController {
     fn build(&mut self, v: &Store) -> Result<(), String> {
-        let resources = self.resources.as_deref();
-        let path = self.paths.path(
-            PathParameters {
-                path_type: v[const { integer("path_type") }],
-                radius: v[const { real("path_radius") }],
-                lane_width: v[const { real("lane_width") }],
-                length: v[const { real("path_length") }],
-            },
-            &v[const { string("path_file") }],
-            resources,
-        )?;
+        let path = self.paths.read(&PATH, v)?;
         if *path != self.path {
             self.path = path.clone();
         }
         let gains = robot_common::gains(&GAINS, |k| v[k]);
         gains.validate().map_err(catalogue::named)?;
-        let (m, r) = (v[const { real("m") }], v[const { real("r") }]);
+        let (m, r) = (v[const { real(&catalogue::M) }], v[const { real(&catalogue::R) }]);
         for (q, x) in [(Quantity::Mass, m), (Quantity::WheelRadius, r)] {
             Invalid::check(q, x, Rule::FiniteAndPositive).map_err(catalogue::named)?;
         }
-        let coupling = robot_common::coupling(
-            v[const { boolean("adapt_coupling") }],
-            v[const { real("gamma_beta") }],
-            v[const { real("gamma_mu") }],
-            r,
-        )?;
+        let coupling = COUPLING.read(v, r)?;
         self.controller = Controller { gains, mass_times_radius: m * r, coupling };
         Ok(())
     }
@@ -83,8 +69,8 @@ impl AdaptivePathController {
     /// `continued`: also past the centre of curvature (for a Model Exchange solver, which
     /// locates that point by the event indicator).
     fn control(&mut self, v: &mut Store, continued: bool) -> Result<(), String> {
-        let heading = Heading::new(v[const { real("theta") }]);
-        let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
+        let heading = Heading::new(v[const { real(&catalogue::THETA) }]);
+        let (x, y) = (v[const { real(&catalogue::X) }], v[const { real(&catalogue::Y) }]);
         let projection = if continued {
             self.path.project_continued(x, y, &heading, self.track())
         } else {
@@ -92,15 +78,15 @@ impl AdaptivePathController {
         };
         let meas = Measurement {
             projection,
-            v: v[const { real("v") }],
-            omega: v[const { real("omega") }],
+            v: v[const { real(&catalogue::VEL) }],
+            omega: v[const { real(&catalogue::OMEGA) }],
         };
         let est = Estimates {
             rho_hat: self.internal[RHO_HAT],
             beta_hat: self.internal[BETA_HAT],
             mu_hat: self.internal[MU_HAT],
         };
-        let c = self.controller.control(&meas, v[const { real("v_ref") }], &est);
+        let c = self.controller.control(&meas, v[const { real(&catalogue::V_REF) }], &est);
         let rates = [c.rho_hat_dot, c.beta_hat_dot, c.mu_hat_dot];
         if !(c.u1 + c.u2 + c.s_dot + rates.iter().sum::<f64>() + est.beta_hat + est.mu_hat)
             .is_finite()
@@ -117,14 +103,12 @@ impl AdaptivePathController {
     /// here ([`Model::directional`] builds it in dual numbers where that matters).
     fn dual_controller(&self, d: impl Fn(Real) -> Dual) -> (Controller<Dual>, Path<Dual>) {
         let gains = robot_common::gains(&GAINS, &d);
-        let (m, r) = (d(const { real("m") }), d(const { real("r") }));
-        let coupling = self.controller.coupling.map(|_| Coupling {
-            gamma_beta: d(const { real("gamma_beta") }),
-            gamma_mu: d(const { real("gamma_mu") }),
-            radius: r,
-        });
+        let (m, r) = (d(const { real(&catalogue::M) }), d(const { real(&catalogue::R) }));
+        let coupling = self.controller.coupling.map(|_| COUPLING.gains(&d, r));
         let path = match &self.path {
-            Path::Circle { .. } => Path::Circle { radius: d(const { real("path_radius") }) },
+            Path::Circle { .. } => {
+                Path::Circle { radius: d(const { real(&catalogue::PATH_RADIUS) }) }
+            }
             other => other.lift(),
         };
         (Controller { gains, mass_times_radius: m * r, coupling }, path)
@@ -139,24 +123,24 @@ fn each_output<T: Scalar>(
     est: &Estimates<T>,
     mut put: impl FnMut(Real, T),
 ) {
-    put(const { real("tau1") }, c.tau1);
-    put(const { real("tau2") }, c.tau2);
-    put(const { real("e_y") }, projection.e_y);
-    put(const { real("e_theta") }, projection.e_theta);
-    put(const { real("e_omega") }, c.e_omega);
-    put(const { real("omega_d") }, c.omega_d);
-    put(const { real("u1") }, c.u1);
-    put(const { real("u2") }, c.u2);
-    put(const { real("rho_hat") }, est.rho_hat);
-    put(const { real("a_hat") }, T::from(1.0) / est.rho_hat);
-    put(const { real("beta_hat") }, est.beta_hat);
-    put(const { real("mu_hat") }, est.mu_hat);
+    put(const { real(&catalogue::TAU1) }, c.tau1);
+    put(const { real(&catalogue::TAU2) }, c.tau2);
+    put(const { real(&catalogue::E_Y) }, projection.e_y);
+    put(const { real(&catalogue::E_THETA) }, projection.e_theta);
+    put(const { real(&catalogue::E_OMEGA) }, c.e_omega);
+    put(const { real(&catalogue::OMEGA_D) }, c.omega_d);
+    put(const { real(&catalogue::U1) }, c.u1);
+    put(const { real(&catalogue::U2) }, c.u2);
+    put(const { real(&catalogue::RHO_HAT) }, est.rho_hat);
+    put(const { real(&catalogue::A_HAT) }, T::from(1.0) / est.rho_hat);
+    put(const { real(&catalogue::BETA_HAT) }, est.beta_hat);
+    put(const { real(&catalogue::MU_HAT) }, est.mu_hat);
     // the continuous-time law (Model Exchange), eq. (33) and the extension's
-    put(const { real("der(rho_hat)") }, c.rho_hat_dot);
-    put(const { real("der(beta_hat)") }, c.beta_hat_dot);
-    put(const { real("der(mu_hat)") }, c.mu_hat_dot);
-    put(const { real("clearance") }, projection.clearance());
-    put(const { real("clearance_left") }, projection.clearance() - LEAST_CLEARANCE);
+    put(const { real(&catalogue::DER_RHO_HAT) }, c.rho_hat_dot);
+    put(const { real(&catalogue::DER_BETA_HAT) }, c.beta_hat_dot);
+    put(const { real(&catalogue::DER_MU_HAT) }, c.mu_hat_dot);
+    put(const { real(&CLEARANCE) }, projection.clearance());
+    put(const { real(&catalogue::CLEARANCE_LEFT) }, projection.clearance() - LEAST_CLEARANCE);
 }
 
 impl AdaptivePathController {
@@ -167,9 +151,9 @@ impl AdaptivePathController {
     /// The track at the measured pose: the circle's branch there, or where a chain's
     /// projection from the last one lands (on the side of the centre of curvature of it).
     fn track_at(&self, v: &Store) -> Option<Track> {
-        let (x, y) = (v[const { real("x") }], v[const { real("y") }]);
+        let (x, y) = (v[const { real(&catalogue::X) }], v[const { real(&catalogue::Y) }]);
         if let Path::Chain(_) = self.path {
-            let heading = Heading::new(v[const { real("theta") }]);
+            let heading = Heading::new(v[const { real(&catalogue::THETA) }]);
             let p = self.path.project(x, y, &heading, self.track()).ok()?;
             return p.s.is_finite().then_some(Track { s: p.s, ..self.track() });
         }
@@ -200,11 +184,14 @@ impl Model for AdaptivePathController {
     fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
         self.build(v)?;
         if phase == Phase::Start {
-            let a_hat_0 = v[const { real("a_hat_0") }];
+            let a_hat_0 = v[const { real(&catalogue::A_HAT_0) }];
             Invalid::check(Quantity::InitialEstimate, a_hat_0, Rule::FiniteAndPositive)
                 .map_err(catalogue::named)?;
             // finite, as every Real parameter (fmi2SetReal's rule)
-            let (beta_0, mu_0) = (v[const { real("beta_hat_0") }], v[const { real("mu_hat_0") }]);
+            let (beta_0, mu_0) = (
+                v[const { real(&catalogue::BETA_HAT_0) }],
+                v[const { real(&catalogue::MU_HAT_0) }],
+            );
             // before the first sample there is no history: the branch is the measurement's
             let (bx, by) = self.path.start_branch();
             self.internal = [1.0 / a_hat_0, beta_0, mu_0, bx, by, 0.0];
@@ -253,7 +240,7 @@ impl Model for AdaptivePathController {
     }
 
     fn set_resources(&mut self, folder: Option<&std::path::Path>) {
-        self.resources = folder.map(Into::into);
+        self.paths.set_resources(folder);
     }
 
     /// The control law (eq. 20, 22, 32, 33) in dual numbers at the measured inputs: in
@@ -273,29 +260,29 @@ impl Model for AdaptivePathController {
         let (controller, path) = self.dual_controller(d);
         let est = if initial {
             Estimates {
-                rho_hat: Dual::from(1.0) / d(const { real("a_hat_0") }),
-                beta_hat: d(const { real("beta_hat_0") }),
-                mu_hat: d(const { real("mu_hat_0") }),
+                rho_hat: Dual::from(1.0) / d(const { real(&catalogue::A_HAT_0) }),
+                beta_hat: d(const { real(&catalogue::BETA_HAT_0) }),
+                mu_hat: d(const { real(&catalogue::MU_HAT_0) }),
             }
         } else {
             let x = &self.internal;
             let state = |k: usize, vr: Real| Dual::new(x[k], seed[vr.vr()]);
             Estimates {
-                rho_hat: state(RHO_HAT, const { real("rho_hat") }),
-                beta_hat: state(BETA_HAT, const { real("beta_hat") }),
-                mu_hat: state(MU_HAT, const { real("mu_hat") }),
+                rho_hat: state(RHO_HAT, const { real(&catalogue::RHO_HAT) }),
+                beta_hat: state(BETA_HAT, const { real(&catalogue::BETA_HAT) }),
+                mu_hat: state(MU_HAT, const { real(&catalogue::MU_HAT) }),
             }
         };
         let t = self.track();
         let track = Track { branch: (t.branch.0.into(), t.branch.1.into()), s: t.s.into() };
-        let heading = Heading::new(d(const { real("theta") }));
-        let (x, y) = (d(const { real("x") }), d(const { real("y") }));
+        let heading = Heading::new(d(const { real(&catalogue::THETA) }));
+        let (x, y) = (d(const { real(&catalogue::X) }), d(const { real(&catalogue::Y) }));
         let sizes = [
-            const { real("path_radius") },
-            const { real("lane_width") },
-            const { real("path_length") },
+            const { real(&catalogue::PATH_RADIUS) },
+            const { real(&catalogue::LANE_WIDTH) },
+            const { real(&catalogue::PATH_LENGTH) },
         ];
-        let path_type = v[const { integer("path_type") }];
+        let path_type = v[const { integer(&catalogue::PATH_TYPE) }];
         let sized = (2..=4).contains(&path_type) && sizes.iter().any(|k| seed[k.vr()] != 0.0);
         let projection = if let (Path::Chain(_), true) = (&self.path, sized) {
             // along a built-in chain's sizes: its geometry in dual numbers (built here, as
@@ -307,9 +294,10 @@ impl Model for AdaptivePathController {
         } else {
             path.project_continued(x, y, &heading, track)
         };
-        let (v_meas, omega) = (d(const { real("v") }), d(const { real("omega") }));
+        let (v_meas, omega) =
+            (d(const { real(&catalogue::VEL) }), d(const { real(&catalogue::OMEGA) }));
         let meas = Measurement { projection, v: v_meas, omega };
-        let c = controller.control(&meas, d(const { real("v_ref") }), &est);
+        let c = controller.control(&meas, d(const { real(&catalogue::V_REF) }), &est);
         each_output(&projection, &c, &est, |k, x| tangent[k.vr()] = x.du);
         Ok(())
     }
@@ -319,7 +307,7 @@ impl Model for AdaptivePathController {
     const NEEDS_COMPLETED_INTEGRATOR_STEP: bool = true;
 
     fn accept(&mut self, v: &Store) {
-        let projection_ok = v[const { real("clearance") }] > 0.0;
+        let projection_ok = v[const { real(&CLEARANCE) }] > 0.0;
         if let (true, Some(t)) = (projection_ok, self.track_at(v)) {
             (self.internal[B_X], self.internal[B_Y], self.internal[S]) =
                 (t.branch.0, t.branch.1, t.s);
@@ -330,6 +318,8 @@ impl Model for AdaptivePathController {
 use fmi_glue::variables::Start::Computed;
 use robot_common::catalogue::{self, paper_start};
 
+/// The rows the code reads by key (`real(&ROW)`: the name is written in the row alone).
+const CLEARANCE: Variable = Variable::local("clearance", None, "1 - c_r e_y, eq. (20), on the side of the centre of curvature of the last accepted measurement: 0 at the centre, where eq. (20) is singular");
 /// The controller's variables; a value reference is the index here (append only). The
 /// measurement inputs start at the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
@@ -346,7 +336,7 @@ const VARIABLES: &[Variable] = &[
     catalogue::TAU1, catalogue::TAU2, catalogue::E_Y, catalogue::E_THETA, catalogue::E_OMEGA, catalogue::OMEGA_D, catalogue::U1, catalogue::U2,
     catalogue::RHO_HAT, catalogue::A_HAT,
     catalogue::DER_RHO_HAT,
-    Variable::local("clearance", None, "1 - c_r e_y, eq. (20), on the side of the centre of curvature of the last accepted measurement: 0 at the centre, where eq. (20) is singular"),
+    CLEARANCE,
     catalogue::CLEARANCE_LEFT,
     catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0,
     catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
@@ -372,7 +362,7 @@ mod tests {
         use fmi_glue::instance::EventInfo;
         use fmi_glue::Fault;
         let mut i = robot_common::testing::continuous_time_instance::<AdaptivePathController>();
-        let (x, y) = (real("x").vr() as u32, real("y").vr() as u32);
+        let (x, y) = (real(&catalogue::X).vr() as u32, real(&catalogue::Y).vr() as u32);
         let mut z = [0.0];
         for px in [0.5, 1e-3] {
             i.set_real(&[x, y], &[px, 0.0]).unwrap();

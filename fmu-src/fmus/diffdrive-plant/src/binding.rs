@@ -1,27 +1,35 @@
 //! DiffDrivePlant: the robot's dynamics alone (eq. 5, 12-16) as an FMU, driven by the wheel
 //! torques as inputs; `VARIABLES` is the one declaration of its variables.
 
-use diffdrive_model::dynamics::{Plant, PlantState, RobotParams};
+use diffdrive_model::dynamics::{Plant, PlantState};
 use diffdrive_model::integrator;
 use diffdrive_model::{Dual, Real as Scalar};
 use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 use robot_common::ROBOT_INFO;
-use robot_common::{check_internal_step, check_substeps, integrator, StateAndStep};
+use robot_common::{check_internal_step, check_substeps, integrator, RobotKeys, StateAndStep};
 
-/// Where the values live; `real("x")` and friends are their typed keys.
+/// Where the values live; `real(&catalogue::X)` and friends are their typed keys.
 type Store = Values<{ VARIABLES.len() }>;
 fmi_glue::lookup!(VARIABLES);
+/// The keys of the robot's parameters, which the robot FMUs read alike.
+const ROBOT: RobotKeys = RobotKeys::of(VARIABLES);
 
 /// The value references of the state vector [x, y, theta, phi1', phi2'] and of its
 /// derivative.
-const STATE: [Real; 5] = [real("x"), real("y"), real("theta"), real("phi1_dot"), real("phi2_dot")];
+const STATE: [Real; 5] = [
+    real(&catalogue::X),
+    real(&catalogue::Y),
+    real(&catalogue::THETA),
+    real(&catalogue::PHI1_DOT),
+    real(&catalogue::PHI2_DOT),
+];
 const RATE: [Real; 5] = [
-    real("der(x)"),
-    real("der(y)"),
-    real("der(theta)"),
-    real("der(phi1_dot)"),
-    real("der(phi2_dot)"),
+    real(&catalogue::DER_X),
+    real(&catalogue::DER_Y),
+    real(&catalogue::DER_THETA),
+    real(&catalogue::DER_PHI1_DOT),
+    real(&catalogue::DER_PHI2_DOT),
 ];
 
 /// The plant and its state (the glue keeps the values).
@@ -34,7 +42,7 @@ pub struct DiffDrivePlant {
 
 impl DiffDrivePlant {
     fn tau(v: &Store) -> [f64; 2] {
-        [v[const { real("tau1") }], v[const { real("tau2") }]]
+        [v[const { real(&catalogue::TAU1) }], v[const { real(&catalogue::TAU2) }]]
     }
 
     /// The plant's derivative at a state; a state that is no longer finite is refused.
@@ -65,8 +73,8 @@ fn each_value<T: Scalar>(plant: &Plant<T>, s: &[T], rate: &[T], mut put: impl Fn
         put(STATE[k], s[k]);
         put(RATE[k], rate[k]);
     }
-    put(const { real("v") }, v);
-    put(const { real("omega") }, omega);
+    put(const { real(&catalogue::VEL) }, v);
+    put(const { real(&catalogue::OMEGA) }, omega);
 }
 
 impl Model for DiffDrivePlant {
@@ -87,19 +95,13 @@ impl Model for DiffDrivePlant {
     type Values = Store;
 
     fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
-        let params = RobotParams {
-            m: v[const { real("m") }],
-            j: v[const { real("J") }],
-            b: v[const { real("b") }],
-            r: v[const { real("r") }],
-            c: v[const { real("c") }],
-        };
-        check_internal_step(v[const { real("h_max") }])?;
+        let params = ROBOT.read(|k| v[k]);
+        check_internal_step(v[const { real(&catalogue::H_MAX) }])?;
         self.plant = Plant::new(params).map_err(catalogue::named)?;
         if phase == Phase::Start {
-            let phi = params.wheel_speeds(v[const { real("v_0") }], v[const { real("omega_0") }]);
+            let phi = params.wheel_speeds(v[const { real(&V_0) }], v[const { real(&OMEGA_0) }]);
             let (x, y, theta) =
-                (v[const { real("x_0") }], v[const { real("y_0") }], v[const { real("theta_0") }]);
+                (v[const { real(&X_0) }], v[const { real(&Y_0) }], v[const { real(&THETA_0) }]);
             self.kept.keep(&PlantState::from([x, y, theta, phi[0], phi[1]]), 0.0);
         }
         let (rate, ()) = self.evaluate(&self.kept.state(), Self::tau(v))?;
@@ -109,8 +111,8 @@ impl Model for DiffDrivePlant {
 
     fn step(&mut self, v: &mut Store, h: f64, tolerance: f64) -> Result<(), StepFailure> {
         let solver = integrator(
-            v[const { integer("solver") }],
-            v[const { real("h_max") }],
+            v[const { integer(&catalogue::SOLVER) }],
+            v[const { real(&catalogue::H_MAX) }],
             tolerance,
             self.kept.carried_step(),
         );
@@ -156,23 +158,17 @@ impl Model for DiffDrivePlant {
         tangent: &mut [f64],
     ) -> Result<(), String> {
         let d = |k: Real| Dual::new(v[k], seed[k.vr()]);
-        let params = RobotParams {
-            m: d(const { real("m") }),
-            j: d(const { real("J") }),
-            b: d(const { real("b") }),
-            r: d(const { real("r") }),
-            c: d(const { real("c") }),
-        };
+        let params = ROBOT.read(d);
         let plant = Plant::unchecked(params);
         let s: [Dual; 5] = if initial {
-            let phi = params.wheel_speeds(d(const { real("v_0") }), d(const { real("omega_0") }));
-            let (x, y) = (d(const { real("x_0") }), d(const { real("y_0") }));
-            [x, y, d(const { real("theta_0") }), phi[0], phi[1]]
+            let phi = params.wheel_speeds(d(const { real(&V_0) }), d(const { real(&OMEGA_0) }));
+            let (x, y) = (d(const { real(&X_0) }), d(const { real(&Y_0) }));
+            [x, y, d(const { real(&THETA_0) }), phi[0], phi[1]]
         } else {
             let s = self.kept.as_slice();
             std::array::from_fn(|k| Dual::new(s[k], seed[STATE[k].vr()]))
         };
-        let tau = [d(const { real("tau1") }), d(const { real("tau2") })];
+        let tau = [d(const { real(&catalogue::TAU1) }), d(const { real(&catalogue::TAU2) })];
         let r = plant.rates(s[2].sin_cos(), [s[3], s[4]], tau);
         let rate = [r.x_dot, r.y_dot, r.theta_dot, r.phi_ddot[0], r.phi_ddot[1]];
         each_value(&plant, &s, &rate, |k, x| tangent[k.vr()] = x.du);
@@ -182,16 +178,31 @@ impl Model for DiffDrivePlant {
 
 use fmi_glue::variables::Start::Value;
 use robot_common::catalogue::{self, paper_start};
+/// The rows the code reads by key (`real(&ROW)`: the name is written in the row alone).
+const X_0: Variable =
+    Variable::computed_parameter("x_0", Some("m"), paper_start::x, "Initial x position of P");
+const Y_0: Variable =
+    Variable::computed_parameter("y_0", Some("m"), paper_start::y, "Initial y position of P");
+const THETA_0: Variable =
+    Variable::computed_parameter("theta_0", Some("rad"), paper_start::theta, "Initial heading");
+const V_0: Variable =
+    Variable::computed_parameter("v_0", Some("m/s"), paper_start::v, "Initial forward speed");
+const OMEGA_0: Variable = Variable::computed_parameter(
+    "omega_0",
+    Some("rad/s"),
+    paper_start::omega,
+    "Initial angular velocity (the paper's start: omega_d(0) + 0.1)",
+);
 /// The plant's variables; a value reference is the index here (append only). The initial
 /// state defaults to the paper's Section 5 start, computed by DiffDriveRobot.
 #[rustfmt::skip]
 const VARIABLES: &[Variable] = &[
     catalogue::M, catalogue::J, catalogue::B, catalogue::R, catalogue::C,
-    Variable::computed_parameter("x_0", Some("m"), paper_start::x, "Initial x position of P"),
-    Variable::computed_parameter("y_0", Some("m"), paper_start::y, "Initial y position of P"),
-    Variable::computed_parameter("theta_0", Some("rad"), paper_start::theta, "Initial heading"),
-    Variable::computed_parameter("v_0", Some("m/s"), paper_start::v, "Initial forward speed"),
-    Variable::computed_parameter("omega_0", Some("rad/s"), paper_start::omega, "Initial angular velocity (the paper's start: omega_d(0) + 0.1)"),
+    X_0,
+    Y_0,
+    THETA_0,
+    V_0,
+    OMEGA_0,
     catalogue::H_MAX,
     catalogue::TAU1.as_input(Value(0.0)).described("Torque of the right wheel"),
     catalogue::TAU2.as_input(Value(0.0)).described("Torque of the left wheel"),
@@ -219,9 +230,11 @@ mod tests {
         DiffDrivePlant::default().update(&mut plant, Phase::Start).unwrap();
         let mut robot = start_values::<Robot>();
         Robot::default().update(&mut robot, Phase::Start).unwrap();
-        for name in ["x", "y", "theta", "v", "omega", "phi1_dot", "phi2_dot"] {
+        use catalogue::{OMEGA, PHI1_DOT, PHI2_DOT, THETA, VEL, X, Y};
+        for row in [X, Y, THETA, VEL, OMEGA, PHI1_DOT, PHI2_DOT] {
+            let name = row.name;
             let at_robot = Robot::VARIABLES.iter().position(|v| v.name == name).unwrap();
-            let (p, r) = (plant[real(name)], robot.reals()[at_robot]);
+            let (p, r) = (plant[real(&row)], robot.reals()[at_robot]);
             assert!((p - r).abs() <= 1e-15 * (1.0 + r.abs()), "{name}: {p} vs {r}");
         }
     }

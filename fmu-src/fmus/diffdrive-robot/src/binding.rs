@@ -3,42 +3,43 @@
 //! written from it, and the glue keeps the values, which the model reads by typed keys.
 
 use diffdrive_model::closed_loop::{ClosedLoop, InitialErrors, LoopState, Outputs};
-use diffdrive_model::controller::{Controller, Coupling, Gains};
-use diffdrive_model::dynamics::{Plant, RobotParams};
-use diffdrive_model::path::{Path, PathParameters, LEAST_CLEARANCE};
+use diffdrive_model::controller::{Controller, Gains};
+use diffdrive_model::dynamics::Plant;
+use diffdrive_model::path::{Path, LEAST_CLEARANCE};
 use diffdrive_model::{Dual, Invalid, Quantity, Real as Scalar, Rule};
 use fmi_glue::values::Real;
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 use robot_common::ROBOT_INFO;
 use robot_common::{check_internal_step, check_substeps, integrator, PathCache, StateAndStep};
+use robot_common::{CouplingKeys, PathKeys, RobotKeys};
 
 /// The value references of the state vector's variables and of their derivatives, in the
 /// order of [`LoopState`].
 const STATE: [Real; 11] = [
-    real("x"),
-    real("y"),
-    real("theta"),
-    real("phi1_dot"),
-    real("phi2_dot"),
-    real("rho_hat"),
-    real("s"),
-    real("b_x"),
-    real("b_y"),
-    real("beta_hat"),
-    real("mu_hat"),
+    real(&catalogue::X),
+    real(&catalogue::Y),
+    real(&catalogue::THETA),
+    real(&catalogue::PHI1_DOT),
+    real(&catalogue::PHI2_DOT),
+    real(&catalogue::RHO_HAT),
+    real(&S),
+    real(&B_X),
+    real(&B_Y),
+    real(&catalogue::BETA_HAT),
+    real(&catalogue::MU_HAT),
 ];
 const RATE: [Real; 11] = [
-    real("der(x)"),
-    real("der(y)"),
-    real("der(theta)"),
-    real("der(phi1_dot)"),
-    real("der(phi2_dot)"),
-    real("der(rho_hat)"),
-    real("der(s)"),
-    real("der(b_x)"),
-    real("der(b_y)"),
-    real("der(beta_hat)"),
-    real("der(mu_hat)"),
+    real(&catalogue::DER_X),
+    real(&catalogue::DER_Y),
+    real(&catalogue::DER_THETA),
+    real(&catalogue::DER_PHI1_DOT),
+    real(&catalogue::DER_PHI2_DOT),
+    real(&catalogue::DER_RHO_HAT),
+    real(&DER_S),
+    real(&DER_B_X),
+    real(&DER_B_Y),
+    real(&catalogue::DER_BETA_HAT),
+    real(&catalogue::DER_MU_HAT),
 ];
 
 /// Closed loop and simulated state of one robot (the glue keeps the values).
@@ -46,8 +47,6 @@ const RATE: [Real; 11] = [
 pub struct Robot {
     closed_loop: ClosedLoop,
     paths: PathCache,
-    /// the FMU's resources folder, where a relative path_file is
-    resources: Option<std::path::PathBuf>,
     /// the state ([`LoopState`]) and the step size the adaptive solver carries to the next
     /// communication step (0: none yet), which an FMU state keeps too
     kept: StateAndStep<12>,
@@ -55,47 +54,26 @@ pub struct Robot {
     rate: Option<LoopState>,
 }
 
-/// Where the values live; `real("x")` and friends are their typed keys.
+/// Where the values live; `real(&catalogue::X)` and friends are their typed keys.
 type Store = Values<{ VARIABLES.len() }, { fmi_glue::values::strings_in(VARIABLES) }>;
 fmi_glue::lookup!(VARIABLES);
-/// The keys of the gains' fields in the table.
+/// The keys of what the robot FMUs read alike: the gains, the robot's, the path's and the
+/// coupling extension's parameters.
 const GAINS: [Option<Real>; Gains::N] = robot_common::gain_keys(VARIABLES);
+const ROBOT: RobotKeys = RobotKeys::of(VARIABLES);
+const PATH: PathKeys = PathKeys::of(VARIABLES);
+const COUPLING: CouplingKeys = CouplingKeys::of(VARIABLES);
 
 impl Robot {
-    fn build(
-        v: &Store,
-        paths: &mut PathCache,
-        resources: Option<&std::path::Path>,
-    ) -> Result<ClosedLoop, String> {
-        let path = paths.path(
-            PathParameters {
-                path_type: v[const { integer("path_type") }],
-                radius: v[const { real("path_radius") }],
-                lane_width: v[const { real("lane_width") }],
-                length: v[const { real("path_length") }],
-            },
-            &v[const { string("path_file") }],
-            resources,
-        )?;
-        let path = path.clone();
+    fn build(v: &Store, paths: &mut PathCache) -> Result<ClosedLoop, String> {
+        let path = paths.read(&PATH, v)?.clone();
         let gains = robot_common::gains(&GAINS, |k| v[k]);
         gains.validate().map_err(catalogue::named)?;
-        check_internal_step(v[const { real("h_max") }])?;
-        let robot = RobotParams {
-            m: v[const { real("m") }],
-            j: v[const { real("J") }],
-            b: v[const { real("b") }],
-            r: v[const { real("r") }],
-            c: v[const { real("c") }],
-        };
+        check_internal_step(v[const { real(&catalogue::H_MAX) }])?;
+        let robot = ROBOT.read(|k| v[k]);
         let plant = Plant::new(robot).map_err(catalogue::named)?;
-        let coupling = robot_common::coupling(
-            v[const { boolean("adapt_coupling") }],
-            v[const { real("gamma_beta") }],
-            v[const { real("gamma_mu") }],
-            robot.r,
-        )?;
-        let m_nom = v[const { real("m_nom") }];
+        let coupling = COUPLING.read(v, robot.r)?;
+        let m_nom = v[const { real(&catalogue::M_NOM) }];
         Invalid::check(Quantity::NominalMass, m_nom, Rule::FiniteAndNonNegative)
             .map_err(catalogue::named)?;
         let m_nom = if m_nom == 0.0 { robot.m } else { m_nom };
@@ -116,13 +94,13 @@ impl Robot {
     /// with its seed).
     fn initial_errors<T: Scalar>(scalar: impl Fn(Real) -> T) -> InitialErrors<T> {
         InitialErrors {
-            e_y: scalar(const { real("e_y_0") }),
-            e_theta: scalar(const { real("e_theta_0") }),
-            e_omega: scalar(const { real("e_omega_0") }),
-            v: scalar(const { real("v_ref") }),
-            a_hat: scalar(const { real("a_hat_0") }),
-            beta_hat: scalar(const { real("beta_hat_0") }),
-            mu_hat: scalar(const { real("mu_hat_0") }),
+            e_y: scalar(const { real(&catalogue::E_Y_0) }),
+            e_theta: scalar(const { real(&catalogue::E_THETA_0) }),
+            e_omega: scalar(const { real(&catalogue::E_OMEGA_0) }),
+            v: scalar(const { real(&catalogue::V_REF) }),
+            a_hat: scalar(const { real(&catalogue::A_HAT_0) }),
+            beta_hat: scalar(const { real(&catalogue::BETA_HAT_0) }),
+            mu_hat: scalar(const { real(&catalogue::MU_HAT_0) }),
         }
     }
 
@@ -131,7 +109,7 @@ impl Robot {
     fn store(&self, v: &mut Store, o: &Outputs, rate: &LoopState) {
         let state = self.kept.as_slice();
         each_value(state, o, rate.as_slice(), |k, x| v[k] = x);
-        v[const { real("joint_switch") }] = self.closed_loop.path.joint_indicator(o.s);
+        v[const { real(&JOINT_SWITCH) }] = self.closed_loop.path.joint_indicator(o.s);
     }
 
     /// The closed loop in dual numbers: each parameter's value with its seed (the checks
@@ -140,24 +118,16 @@ impl Robot {
     /// depends on its sizes, which are fixed parameters, knowns in Initialization Mode
     /// only.
     fn dual_loop(&self, d: impl Fn(Real) -> Dual) -> ClosedLoop<Dual> {
-        let r = d(const { real("r") });
-        let params = RobotParams {
-            m: d(const { real("m") }),
-            j: d(const { real("J") }),
-            b: d(const { real("b") }),
-            r,
-            c: d(const { real("c") }),
-        };
+        let params = ROBOT.read(&d);
+        let r = params.r;
         let gains = robot_common::gains(&GAINS, &d);
-        let coupling = self.closed_loop.controller.coupling.map(|_| Coupling {
-            gamma_beta: d(const { real("gamma_beta") }),
-            gamma_mu: d(const { real("gamma_mu") }),
-            radius: r,
-        });
-        let m_nom = d(const { real("m_nom") });
+        let coupling = self.closed_loop.controller.coupling.map(|_| COUPLING.gains(&d, r));
+        let m_nom = d(const { real(&catalogue::M_NOM) });
         let m_nom = if m_nom.re == 0.0 { params.m } else { m_nom };
         let path = match &self.closed_loop.path {
-            Path::Circle { .. } => Path::Circle { radius: d(const { real("path_radius") }) },
+            Path::Circle { .. } => {
+                Path::Circle { radius: d(const { real(&catalogue::PATH_RADIUS) }) }
+            }
             other => other.lift(),
         };
         let controller = Controller { gains, mass_times_radius: m_nom * r, coupling };
@@ -174,20 +144,20 @@ fn each_value<T: Scalar>(state: &[T], o: &Outputs<T>, rate: &[T], mut put: impl 
         put(STATE[k], state[k]);
         put(RATE[k], rate[k]);
     }
-    put(const { real("clearance") }, o.clearance);
-    put(const { real("clearance_left") }, o.clearance - LEAST_CLEARANCE);
-    put(const { real("v") }, o.v);
-    put(const { real("omega") }, o.omega);
-    put(const { real("e_y") }, o.e_y);
-    put(const { real("e_theta") }, o.e_theta);
-    put(const { real("e_omega") }, c.e_omega);
-    put(const { real("omega_d") }, c.omega_d);
-    put(const { real("u1") }, c.u1);
-    put(const { real("u2") }, c.u2);
-    put(const { real("tau1") }, c.tau1);
-    put(const { real("tau2") }, c.tau2);
-    put(const { real("a_hat") }, T::from(1.0) / o.rho_hat);
-    put(const { real("omega_r") }, c.omega_r);
+    put(const { real(&catalogue::CLEARANCE) }, o.clearance);
+    put(const { real(&catalogue::CLEARANCE_LEFT) }, o.clearance - LEAST_CLEARANCE);
+    put(const { real(&catalogue::VEL) }, o.v);
+    put(const { real(&catalogue::OMEGA) }, o.omega);
+    put(const { real(&catalogue::E_Y) }, o.e_y);
+    put(const { real(&catalogue::E_THETA) }, o.e_theta);
+    put(const { real(&catalogue::E_OMEGA) }, c.e_omega);
+    put(const { real(&catalogue::OMEGA_D) }, c.omega_d);
+    put(const { real(&catalogue::U1) }, c.u1);
+    put(const { real(&catalogue::U2) }, c.u2);
+    put(const { real(&catalogue::TAU1) }, c.tau1);
+    put(const { real(&catalogue::TAU2) }, c.tau2);
+    put(const { real(&catalogue::A_HAT) }, T::from(1.0) / o.rho_hat);
+    put(const { real(&OMEGA_R) }, c.omega_r);
 }
 
 impl Model for Robot {
@@ -213,7 +183,7 @@ impl Model for Robot {
     /// `clearance` <= 0), which a Model Exchange solver may try, and which the next
     /// co-simulation step refuses.
     fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
-        self.closed_loop = Self::build(v, &mut self.paths, self.resources.as_deref())?;
+        self.closed_loop = Self::build(v, &mut self.paths)?;
         if phase == Phase::Start {
             let start = self
                 .closed_loop
@@ -221,7 +191,7 @@ impl Model for Robot {
                 .map_err(catalogue::named)?;
             self.kept.keep(&start, 0.0);
         }
-        let v_ref = v[const { real("v_ref") }];
+        let v_ref = v[const { real(&catalogue::V_REF) }];
         let (rate, out) = self
             .closed_loop
             .evaluate_continued(&self.kept.state(), v_ref)
@@ -233,10 +203,10 @@ impl Model for Robot {
     }
 
     fn step(&mut self, v: &mut Store, h: f64, tolerance: f64) -> Result<(), StepFailure> {
-        let v_ref = v[const { real("v_ref") }];
+        let v_ref = v[const { real(&catalogue::V_REF) }];
         let solver = integrator(
-            v[const { integer("solver") }],
-            v[const { real("h_max") }],
+            v[const { integer(&catalogue::SOLVER) }],
+            v[const { real(&catalogue::H_MAX) }],
             tolerance,
             self.kept.carried_step(),
         );
@@ -276,7 +246,7 @@ impl Model for Robot {
     }
 
     fn set_resources(&mut self, folder: Option<&std::path::Path>) {
-        self.resources = folder.map(Into::into);
+        self.paths.set_resources(folder);
     }
 
     /// The closed loop in dual numbers (eq. 12-33 as evaluated by [`Model::update`]): in
@@ -297,7 +267,7 @@ impl Model for Robot {
             let s: LoopState = self.kept.state();
             std::array::from_fn(|k| Dual::new(s[k], seed[STATE[k].vr()]))
         };
-        let v_ref = d(const { real("v_ref") });
+        let v_ref = d(const { real(&catalogue::V_REF) });
         let (rate, out) = cl.evaluate_in(&state, v_ref, true).map_err(|e| e.to_string())?;
         each_value(&state, &out, &rate, |k, x| tangent[k.vr()] = x.du);
         Ok(())
@@ -305,6 +275,31 @@ impl Model for Robot {
 }
 
 use robot_common::catalogue;
+/// The rows the code reads by key (`real(&ROW)`: the name is written in the row alone).
+const OMEGA_R: Variable =
+    Variable::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)");
+const S: Variable = Variable::output(
+    "s",
+    Some("m"),
+    "Arc length of the projection point R travelled since the start",
+);
+const B_X: Variable = Variable::local("b_x", None, "x of the unit vector from the centre of curvature to R, followed along eq. (20) (a continuous state)");
+const B_Y: Variable = Variable::local(
+    "b_y",
+    None,
+    "y of the unit vector from the centre of curvature to R (a continuous state)",
+);
+const DER_S: Variable = Variable::derivative(
+    "der(s)",
+    "s",
+    Some("m/s"),
+    "s' = v cos e_theta / (1 - c_r e_y), eq. (20)",
+);
+const DER_B_X: Variable =
+    Variable::derivative("der(b_x)", "b_x", Some("1/s"), "b_x' = -omega_r b_y, eq. (20)");
+const DER_B_Y: Variable =
+    Variable::derivative("der(b_y)", "b_y", Some("1/s"), "b_y' = omega_r b_x, eq. (20)");
+const JOINT_SWITCH: Variable = Variable::local("joint_switch", Some("m"), "Changes sign at each joint of a path of segments (path_type 2 to 5), where the curvature or its rate jumps: a state event, at which a Model Exchange solver restarts; 1 on the circle and the line").switch_indicator();
 /// The FMU's variables; a value reference is the index here (append only).
 #[rustfmt::skip]
 const VARIABLES: &[Variable] = &[
@@ -316,21 +311,21 @@ const VARIABLES: &[Variable] = &[
     catalogue::X, catalogue::Y, catalogue::THETA, catalogue::VEL, catalogue::OMEGA,
     catalogue::E_Y, catalogue::E_THETA, catalogue::E_OMEGA, catalogue::OMEGA_D, catalogue::U1, catalogue::U2, catalogue::TAU1, catalogue::TAU2,
     catalogue::RHO_HAT, catalogue::A_HAT,
-    Variable::output("omega_r", Some("rad/s"), "Angular velocity of the path frame, eq. (20)"),
-    Variable::output("s", Some("m"), "Arc length of the projection point R travelled since the start"),
+    OMEGA_R,
+    S,
     catalogue::PHI1_DOT, catalogue::PHI2_DOT,
-    Variable::local("b_x", None, "x of the unit vector from the centre of curvature to R, followed along eq. (20) (a continuous state)"),
-    Variable::local("b_y", None, "y of the unit vector from the centre of curvature to R (a continuous state)"),
+    B_X,
+    B_Y,
     catalogue::DER_X, catalogue::DER_Y, catalogue::DER_THETA, catalogue::DER_PHI1_DOT, catalogue::DER_PHI2_DOT, catalogue::DER_RHO_HAT,
-    Variable::derivative("der(s)", "s", Some("m/s"), "s' = v cos e_theta / (1 - c_r e_y), eq. (20)"),
-    Variable::derivative("der(b_x)", "b_x", Some("1/s"), "b_x' = -omega_r b_y, eq. (20)"),
-    Variable::derivative("der(b_y)", "b_y", Some("1/s"), "b_y' = omega_r b_x, eq. (20)"),
+    DER_S,
+    DER_B_X,
+    DER_B_Y,
     catalogue::CLEARANCE, catalogue::CLEARANCE_LEFT,
     catalogue::SOLVER,
     catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0, catalogue::M_NOM,
     catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
     catalogue::LANE_WIDTH, catalogue::PATH_LENGTH, catalogue::PATH_FILE,
-    Variable::local("joint_switch", Some("m"), "Changes sign at each joint of a path of segments (path_type 2 to 5), where the curvature or its rate jumps: a state event, at which a Model Exchange solver restarts; 1 on the circle and the line").switch_indicator(),
+    JOINT_SWITCH,
 ];
 
 #[cfg(test)]

@@ -7,15 +7,15 @@ use diffdrive_model::{Dual, Real};
 use fmi_glue::{Model, ModelInfo, Phase, StepFailure, Values, Variable};
 use model_description::{BaseUnit, DefaultExperiment, Unit};
 
+/// The rows the code reads by key (`real(&ROW)`: the name is written in the row alone).
+const T: Variable = Variable::parameter("T", Some("s"), 1.0, "Time constant");
+const K: Variable = Variable::parameter("K", None, 1.0, "Static gain");
+const Y_0: Variable = Variable::parameter("y_0", None, 0.0, "Initial output y(0)");
+const U: Variable = Variable::input("u", None, 1.0, "Input, held over a Co-Simulation step");
+const Y: Variable = Variable::output("y", None, "Output, the lag's state");
+const DER_Y: Variable = Variable::derivative("der(y)", "y", Some("1/s"), "(K u - y) / T");
 /// The variable table: value references are the positions.
-pub const VARIABLES: &[Variable] = &[
-    Variable::parameter("T", Some("s"), 1.0, "Time constant"),
-    Variable::parameter("K", None, 1.0, "Static gain"),
-    Variable::parameter("y_0", None, 0.0, "Initial output y(0)"),
-    Variable::input("u", None, 1.0, "Input, held over a Co-Simulation step"),
-    Variable::output("y", None, "Output, the lag's state"),
-    Variable::derivative("der(y)", "y", Some("1/s"), "(K u - y) / T"),
-];
+pub const VARIABLES: &[Variable] = &[T, K, Y_0, U, Y, DER_Y];
 
 fmi_glue::lookup!(VARIABLES);
 
@@ -29,9 +29,9 @@ pub struct FirstOrderLag {
 
 impl FirstOrderLag {
     fn store(&self, v: &mut Store) {
-        let (t, k, u) = (v[const { real("T") }], v[const { real("K") }], v[const { real("u") }]);
-        v[const { real("y") }] = self.y[0];
-        v[const { real("der(y)") }] = rate(t, k, u, self.y[0]);
+        let (t, k, u) = (v[const { real(&T) }], v[const { real(&K) }], v[const { real(&U) }]);
+        v[const { real(&Y) }] = self.y[0];
+        v[const { real(&DER_Y) }] = rate(t, k, u, self.y[0]);
     }
 }
 
@@ -63,12 +63,12 @@ impl Model for FirstOrderLag {
     type Values = Store;
 
     fn update(&mut self, v: &mut Store, phase: Phase) -> Result<(), String> {
-        let t = v[const { real("T") }];
+        let t = v[const { real(&T) }];
         if !(t.is_finite() && t > 0.0) {
             return Err(format!("T = {t} must be finite and > 0"));
         }
         if phase == Phase::Start {
-            self.y[0] = v[const { real("y_0") }];
+            self.y[0] = v[const { real(&Y_0) }];
         }
         self.store(v);
         Ok(())
@@ -83,16 +83,16 @@ impl Model for FirstOrderLag {
         tangent: &mut [f64],
     ) -> Result<(), String> {
         let d = |k: fmi_glue::values::Real| Dual::new(v[k], seed[k.vr()]);
-        let y = if initial { d(const { real("y_0") }) } else { d(const { real("y") }) };
-        let der = rate(d(const { real("T") }), d(const { real("K") }), d(const { real("u") }), y);
-        tangent[const { real("y") }.vr()] = y.du;
-        tangent[const { real("der(y)") }.vr()] = der.du;
+        let y = if initial { d(const { real(&Y_0) }) } else { d(const { real(&Y) }) };
+        let der = rate(d(const { real(&T) }), d(const { real(&K) }), d(const { real(&U) }), y);
+        tangent[const { real(&Y) }.vr()] = y.du;
+        tangent[const { real(&DER_Y) }.vr()] = der.du;
         Ok(())
     }
 
     fn step(&mut self, v: &mut Store, h: f64, _tolerance: f64) -> Result<(), StepFailure> {
-        let target = v[const { real("K") }] * v[const { real("u") }];
-        let y = target + (self.y[0] - target) * (-h / v[const { real("T") }]).exp();
+        let target = v[const { real(&K) }] * v[const { real(&U) }];
+        let y = target + (self.y[0] - target) * (-h / v[const { real(&T) }]).exp();
         if !y.is_finite() {
             let message = format!("y = {y} after a step of {h} s");
             return Err(StepFailure { advanced: 0.0, message, retry: false });
