@@ -12,7 +12,7 @@ from fmpy.fmi1 import FMICallException
 import fmi2_raw as raw
 import path_reference as pr
 from fmi_helpers import Slave
-from paths import FMUS, FMUS3
+from paths import FMUS, FMUS3, ROOT
 
 ROBOT = str(FMUS / "DiffDriveRobot.fmu")
 CONTROLLER = str(FMUS / "AdaptivePathController.fmu")
@@ -177,7 +177,10 @@ def test_xml_that_is_not_an_opendrive_road_is_refused(tmp_path):
 
 
 def test_a_missing_unreadable_or_huge_file_is_refused_before_it_is_read(tmp_path):
-    assert "nowhere.xodr: cannot be read" in refusal("nowhere.xodr")
+    missing = refusal("nowhere.xodr")
+    assert "nowhere.xodr: is not in the FMU's resources folder, where a relative name is " \
+        "looked up (name a file of your own by its absolute path or a file: URI)" in missing
+    assert f"{tmp_path / 'gone.xodr'}: cannot be read" in refusal(tmp_path / "gone.xodr")
     assert "is not a file" in refusal(tmp_path)
     huge = tmp_path / "huge.xodr"
     with open(huge, "wb") as f:
@@ -250,3 +253,42 @@ def test_a_serialized_state_on_a_path_file_restores_into_a_fresh_instance_bit_id
             b.fmu.doStep(t, 0.01)
             t += 0.01
         assert a.real(*names) == b.real(*names)
+
+
+def test_a_path_file_named_by_a_file_uri_is_the_file_its_decoded_path_names(tmp_path):
+    """`path_file` as a `file:` URI (percent-encoded, as `Path.as_uri()` writes it) names the
+    same file as its absolute path: the runs agree bit for bit, in both standards."""
+    folder = tmp_path / "my roads €"
+    folder.mkdir()
+    road = folder / "s-bend.xodr"
+    road.write_bytes((ROOT / "fmu-src/robot-common/resources/s-bend.xodr").read_bytes())
+    assert "%20" in road.as_uri() and "%E2%82%AC" in road.as_uri()
+    for fmi in (2, 3):
+        by_path, by_uri = run(road, fmi=fmi, stop=5.0), run(road.as_uri(), fmi=fmi, stop=5.0)
+        for name in ("x", "y", "e_y", "s"):
+            assert np.array_equal(by_path[name], by_uri[name]), (fmi, name)
+    assert "a file: URI names a file of this machine" in refusal("file://server/share/r.xodr")
+
+
+def test_a_file_that_reports_no_size_is_read_only_to_the_limit(tmp_path):
+    """/proc/self/pagemap says 0 bytes and holds far more: the read stops one byte past
+    16 MiB, whatever the size says, and refuses it."""
+    road = tmp_path / "road.xodr"
+    road.symlink_to("/proc/self/pagemap")
+    assert f"{road}: holds more than the 16777216 bytes a path file may have" in refusal(road)
+
+
+def test_a_resource_location_with_a_query_or_fragment_names_its_path(tmp_path):
+    """fmuResourceLocation is a URI: its path ends at `?` or `#` (RFC 3986 section 3.3, which
+    FMI 2.0.5 section 2.1.5 cites), so a relative path_file is found in that folder."""
+    lib = raw.Library(ROBOT)
+    folder = (lib.dir / "resources").as_uri()
+    for location in (folder + "/?v=1", folder + "#top"):
+        inst = raw.Instance(lib, resources=location.encode())
+        assert inst.f("fmi2SetInteger", raw.vrs(lib.vr["path_type"]), 1,
+                      (ctypes.c_int * 1)(5)) == raw.OK
+        name = (ctypes.c_char_p * 1)(b"s-bend.xodr")
+        assert inst.f("fmi2SetString", raw.vrs(lib.vr["path_file"]), 1, name) == raw.OK
+        inst.initialize()
+        inst.free()
+    lib._unpacked.cleanup()

@@ -3,6 +3,7 @@ import csv
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import time
@@ -205,3 +206,18 @@ def test_every_example_explains_itself_whole_in_its_help(example):
     first_paragraph = " ".join(doc.split("\n\n")[0].split())
     assert first_paragraph.endswith("."), first_paragraph
     assert first_paragraph in " ".join(proc.stdout.split()), proc.stdout
+
+
+def test_the_readmes_own_road_runs_as_printed_beside_the_file(tmp_path):
+    """The README's "Your own road", copied from it as printed, run in a folder that holds
+    `my-road.xodr` (here the shipped s-bend) and target/fmu/: the robot ends on the road."""
+    readme = (ROOT / "README.md").read_text()
+    code = readme.split("### Your own road", 1)[1].split("```python\n", 1)[1].split("```")[0]
+    (tmp_path / "target").mkdir()
+    (tmp_path / "target" / "fmu").symlink_to(ROOT / "target" / "fmu")
+    shutil.copy(ROOT / "fmu-src/robot-common/resources/s-bend.xodr", tmp_path / "my-road.xodr")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    e_y = float(proc.stdout.split("e_y at the end: ")[1].split()[0])
+    assert abs(e_y) < 1e-2, proc.stdout

@@ -136,18 +136,22 @@ class Library:
         cb.componentEnvironment = env
         return cb
 
-    def instantiate(self, name=b"robot", guid=None, kind=CO_SIMULATION, logging_on=0):
+    def instantiate(self, name=b"robot", guid=None, kind=CO_SIMULATION, logging_on=0,
+                    resources=None):
+        """fmi2Instantiate; `resources` the fmuResourceLocation (bytes), NULL by default."""
         self._cb = self.callbacks()
         guid = self.md.guid.encode() if guid is None else guid
-        return self.dll.fmi2Instantiate(name, kind, guid, None, C.byref(self._cb), 0, logging_on)
+        return self.dll.fmi2Instantiate(name, kind, guid, resources, C.byref(self._cb), 0,
+                                        logging_on)
 
 
 class Instance:
     """One instance with shorthand calls; `s.f("fmi2Reset")` calls with the component first."""
 
-    def __init__(self, lib, name=b"robot", logging_on=0, kind=CO_SIMULATION):
+    def __init__(self, lib, name=b"robot", logging_on=0, kind=CO_SIMULATION, resources=None):
         self.lib, self.dll = lib, lib.dll
-        self.c = lib.instantiate(name=name, logging_on=logging_on, kind=kind)
+        self.c = lib.instantiate(name=name, logging_on=logging_on, kind=kind,
+                                 resources=resources)
         assert self.c, lib.text()
 
     def f(self, name, *args):

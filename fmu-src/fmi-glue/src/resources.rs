@@ -4,10 +4,14 @@
 
 use std::path::PathBuf;
 
-/// The folder a `file:` URI names (`file:///C:/x`, `file:/x`, `file://localhost/x`),
-/// percent-decoded; `None` for another scheme, a remote host or a name that is not UTF-8.
+/// The folder a `file:` URI names (`file:///C:/x`, `file:/x`, `file://localhost/x`): its
+/// path component, which ends at a query `?` or a fragment `#` (RFC 3986 section 3.3, which
+/// FMI 2.0.5 section 2.1.5 cites), percent-decoded; `None` for another scheme, a remote host
+/// or a name that is not UTF-8. Any file's URI reads the same way (a `path_file`).
 pub fn folder_from_uri(uri: &str) -> Option<PathBuf> {
-    let rest = uri.strip_prefix("file:")?;
+    let scheme = uri.get(..5).filter(|s| s.eq_ignore_ascii_case("file:"))?;
+    let rest = &uri[scheme.len()..];
+    let rest = rest.split(['?', '#']).next().unwrap_or_default();
     let path = if let Some(authority) = rest.strip_prefix("//") {
         // file://host/path: only an empty host or localhost is this machine
         let slash = authority.find('/')?;
@@ -56,6 +60,11 @@ mod tests {
         assert_eq!(p("file://localhost/tmp/x").as_deref(), Some("/tmp/x"));
         assert_eq!(p("file:///C:/fmu/resources").as_deref(), Some("C:/fmu/resources"));
         assert_eq!(p("file:///t/%E2%82%AC").as_deref(), Some("/t/\u{20ac}"));
+        // the path ends at a query or a fragment (RFC 3986 section 3.3); the scheme's case
+        // is free (section 3.1)
+        assert_eq!(p("file:///tmp/fmu/resources/?v=1").as_deref(), Some("/tmp/fmu/resources/"));
+        assert_eq!(p("file:///tmp/fmu/resources#top").as_deref(), Some("/tmp/fmu/resources"));
+        assert_eq!(p("FILE:///tmp/a%3Fb").as_deref(), Some("/tmp/a?b"));
         for refused in
             ["http://x/y", "file://server/share", "file:///bad%zz", "file:///%FF", "/tmp"]
         {

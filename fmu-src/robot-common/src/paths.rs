@@ -62,8 +62,7 @@ fn build<'a>(
                     "path_type = 5 follows the file path_file names, and path_file is empty".into(),
                 );
             }
-            let chain = diffdrive_model::path::file::load(file, resources)
-                .map_err(|e| format!("path_file: {e}"))?;
+            let chain = load(file, resources)?;
             Path::Chain(std::sync::Arc::new(chain))
         } else {
             Path::from_parameters(&p).map_err(crate::catalogue::named)?
@@ -74,4 +73,25 @@ fn build<'a>(
     }
     // just built or kept
     Ok(&built.as_ref().unwrap_or_else(|| unreachable!()).1)
+}
+
+/// The chain of the file `path_file` names: an absolute path, a `file:` URI (of this
+/// machine, percent-decoded, as the resource location) or a name in the FMU's resources.
+fn load(
+    file: &str,
+    resources: Option<&std::path::Path>,
+) -> Result<diffdrive_model::path::chain::Chain, String> {
+    let uri = file.get(..5).is_some_and(|s| s.eq_ignore_ascii_case("file:"));
+    let named = if uri {
+        let path = fmi_glue::resources::folder_from_uri(file).ok_or_else(|| {
+            format!(
+                "path_file: {file}: a file: URI names a file of this machine, \
+                 file:///absolute/path, percent-encoded UTF-8"
+            )
+        })?;
+        path.to_string_lossy().into_owned()
+    } else {
+        file.to_owned()
+    };
+    diffdrive_model::path::file::load(&named, resources).map_err(|e| format!("path_file: {e}"))
 }

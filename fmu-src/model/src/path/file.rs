@@ -12,7 +12,8 @@ use quick_xml::Reader;
 
 use super::chain::{Chain, ChainError, Pose, Segment};
 
-/// The largest path file read; a larger one is refused by its size, before it is read.
+/// The largest path file read; a larger one is refused by its size before it is read, or
+/// when the read passes the limit (a size the file system reports is not trusted).
 pub const MAX_FILE_BYTES: u64 = 16 << 20;
 
 /// Why a path file gives no path: `at` is the line or element ("" for the whole file).
@@ -55,7 +56,14 @@ pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, FileErro
 pub fn load(name: &str, resources: Option<&Path>) -> Result<Chain, FileError> {
     let file = resolve(name, resources)?;
     let fail = |rule: String| FileError { file: file.clone(), at: String::new(), rule };
-    let meta = std::fs::metadata(&file).map_err(|e| fail(format!("cannot be read: {e}")))?;
+    let meta = std::fs::metadata(&file).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound if Path::new(name).is_relative() => fail(
+            "is not in the FMU's resources folder, where a relative name is looked up (name a \
+             file of your own by its absolute path or a file: URI)"
+                .into(),
+        ),
+        _ => fail(format!("cannot be read: {e}")),
+    })?;
     if !meta.is_file() {
         return Err(fail("is not a file".into()));
     }
@@ -64,13 +72,38 @@ pub fn load(name: &str, resources: Option<&Path>) -> Result<Chain, FileError> {
             format!("{} bytes, more than the {MAX_FILE_BYTES} a path file may have", meta.len());
         return Err(fail(rule));
     }
-    let bytes = std::fs::read(&file).map_err(|e| fail(format!("cannot be read: {e}")))?;
+    // read to the limit, whatever the size said (a file of /proc says 0)
+    let bytes = read_bounded(&file).map_err(|e| fail(format!("cannot be read: {e}")))?;
+    let Some(bytes) = bytes else {
+        let rule = format!("holds more than the {MAX_FILE_BYTES} bytes a path file may have");
+        return Err(fail(rule));
+    };
     let text = String::from_utf8(bytes).map_err(|e| fail(format!("is not UTF-8: {e}")))?;
     let kind = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match kind.as_deref() {
         Some("xodr") => opendrive(&text, &file),
         Some("csv") => csv(&text, &file),
         _ => Err(fail("is neither OpenDRIVE (.xodr) nor a segment table (.csv)".into())),
+    }
+}
+
+/// The bytes of `file`, or `None` once they pass [`MAX_FILE_BYTES`]: read in blocks of
+/// 64 KiB (a multiple of what any special file reads in), never more than one block past
+/// the limit.
+fn read_bounded(file: &Path) -> std::io::Result<Option<Vec<u8>>> {
+    use std::io::Read;
+    let mut f = std::fs::File::open(file)?;
+    let (mut bytes, mut block) = (Vec::new(), vec![0u8; 1 << 16]);
+    loop {
+        match f.read(&mut block) {
+            Ok(0) => return Ok(Some(bytes)),
+            Ok(n) => bytes.extend_from_slice(&block[..n]),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        }
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Ok(None);
+        }
     }
 }
 
