@@ -18,7 +18,7 @@ fn the_generated_functions_answer_and_refuse_a_forged_component() {
     unsafe {
         assert_eq!(CStr::from_ptr(fmi2_exports::fmi2GetVersion()).to_str(), Ok("2.0"));
         assert_eq!(CStr::from_ptr(fmi3_exports::fmi3GetVersion()).to_str(), Ok("3.0"));
-        let forged = std::ptr::without_provenance_mut(0xC0DE_0000_0000_0001);
+        let forged = std::ptr::without_provenance_mut(0xC0DE_0001);
         assert_eq!(fmi2_exports::fmi2DoStep(forged, 0.0, 0.1, 1), Status::Error as i32);
         assert_eq!(fmi2_exports::fmi2Terminate(null_mut()), Status::Error as i32);
         assert_eq!(fmi3_exports::fmi3Terminate(forged), Status::Error as i32);
