@@ -78,6 +78,34 @@ def test_path_file_is_ignored_unless_path_type_is_5():
         assert np.array_equal(circle[var], named[var]), var
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("fmu", ["DiffDriveRobot", "AdaptivePathController"])
+@pytest.mark.parametrize("path_type", [1, 5])
+def test_path_radius_is_ignored_by_the_line_and_a_path_file(fmu, path_type, fmi):
+    """The line and a path file take no radius: path_radius, even <= 0 (nonphysical for a
+    circle and the built-in shapes, the bad-input page), changes no bit of their runs."""
+    path = (FMUS if fmi == 2 else FMUS3) / f"{fmu}.fmu"
+    start = dict(path_type=path_type, path_file="s-bend.xodr")
+    runs = [simulate_fmu(str(path), stop_time=2.0, start_values=dict(start, **extra))
+            for extra in ({}, {"path_radius": -1.0}, {"path_radius": 0.0})]
+    for name in runs[0].dtype.names:
+        for other in runs[1:]:
+            assert np.array_equal(runs[0][name], other[name]), name
+
+
+@pytest.mark.parametrize("path_type, sizes, blamed", [
+    (2, dict(path_length=1e300), "path_length = 1e300"),
+    (4, dict(path_length=1e300), "path_length = 1e300"),
+    (2, dict(lane_width=1e300), "lane_width = 1e300"),
+    (2, dict(lane_width=-1e300), "lane_width = -1e300"),
+    (3, dict(path_radius=1e300), "path_radius = 1e300"),
+])
+def test_a_built_in_shape_too_large_to_build_names_the_size_that_overflows(path_type, sizes,
+                                                                           blamed):
+    message = refusal("", path_type=path_type, **sizes)
+    assert f"{blamed} makes the path's pieces overflow" in message, message
+
+
 def test_the_controller_fmu_follows_a_path_file_as_the_robot_fmu():
     """The digital controller on its own, fed the robot FMU's pose each step: the same
     torques as the robot FMU's law at the same pose (to the ZOH of one step)."""
@@ -96,14 +124,17 @@ def test_the_controller_fmu_follows_a_path_file_as_the_robot_fmu():
 
 # ---- refusals ----
 
-def refusal(path_file, path_type=5):
-    """The message of the fmi2Error that setting `path_file` and initializing ends in; then
-    fmi2Reset makes the instance usable again (a shipped file initializes)."""
+def refusal(path_file, path_type=5, **reals):
+    """The message of the fmi2Error that setting `path_file` (and the Reals `reals`) and
+    initializing ends in; then fmi2Reset makes the instance usable again (a shipped file
+    initializes)."""
     with Slave(ROBOT) as s:
         f = s.fmu
         try:
             f.setupExperiment(startTime=0.0)
             f.setInteger([s.vr["path_type"]], [path_type])
+            if reals:
+                f.setReal([s.vr[n] for n in reals], list(reals.values()))
             f.setString([s.vr["path_file"]], [str(path_file)])
             f.enterInitializationMode()
             f.exitInitializationMode()

@@ -133,9 +133,19 @@ impl Path {
     /// built-in chain ([`shapes`]) sized by R and the lane width and straight length.
     pub fn from_parameters(p: &PathParameters) -> Result<Path, Invalid> {
         let chain = |built: Result<Chain, ChainError>| {
-            // the shapes are built from checked numbers: a failure is an extreme size
+            // the shapes are built from checked numbers: a failure is an extreme size, that
+            // of the largest of the sizes the shape takes
             built.map(|c| Path::Chain(Arc::new(c))).map_err(|_| {
-                Invalid::new(Quantity::PathRadius, p.radius, Rule::Overflows("the path's pieces"))
+                let mut sizes =
+                    vec![(Quantity::PathRadius, p.radius), (Quantity::PathLength, p.length)];
+                if p.path_type == 2 {
+                    sizes.push((Quantity::LaneWidth, p.lane_width));
+                }
+                let largest =
+                    |a: &(Quantity, f64), b: &(Quantity, f64)| a.1.abs().total_cmp(&b.1.abs());
+                let (q, x) =
+                    sizes.into_iter().max_by(largest).unwrap_or((Quantity::PathRadius, p.radius));
+                Invalid::new(q, x, Rule::Overflows("the path's pieces"))
             })
         };
         let positive = |q, x| Invalid::check(q, x, Rule::FiniteAndPositive);
