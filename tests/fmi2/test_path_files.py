@@ -232,9 +232,11 @@ def test_a_bad_segment_table_is_refused_naming_the_line(tmp_path):
     table.write_text("0,0,0\narc,1,0.5,0.4\n")
     assert f"{table}: line 2: an arc's curvature is constant" in refusal(table)
     # found by the fuzz target: a segment shorter than the rounding of where it starts
-    table.write_text("0,0,0\nline,1.7e20\narc,1.2,0.6\n")
-    assert (f"{table}: line 3: segment 1: length 1.2 is below the rounding of the arc length "
-            "1.7e20 where it starts") in refusal(table)
+    table.write_text("0,0,0\nline,1e9\narc,1e-8,0.6\n")
+    assert (f"{table}: line 3: segment 1: length 1e-8 is below the rounding of the arc length "
+            "1e9 where it starts") in refusal(table)
+    table.write_text("0,0,0\nline,1.7e20\n")
+    assert f"{table}: line 2: the length 1.7e20 is beyond 1e9 m" in refusal(table)
 
 
 def test_a_relative_name_without_a_resources_folder_is_refused():
@@ -323,3 +325,32 @@ def test_a_resource_location_with_a_query_or_fragment_names_its_path(tmp_path):
         inst.initialize()
         inst.free()
     lib._unpacked.cleanup()
+
+
+def test_headings_and_coordinates_beyond_what_f64_keeps_are_refused_naming_the_bound(tmp_path):
+    """hdg = 1e300 would be followed as another angle altogether (sin and cos of it are
+    another heading's): refused, as are coordinates beyond 1e9 m, in both kinds of file."""
+    road = tmp_path / "far.xodr"
+    geometry = '<geometry s="0" x="0" y="0" hdg="{}" length="5"><arc curvature="0.2"/></geometry>'
+    text = ('<?xml version="1.0"?>\n<OpenDRIVE><header/><road id="1" length="5"><planView>\n'
+            '{}\n</planView></road></OpenDRIVE>\n')
+    road.write_text(text.format(geometry.format("1e300")))
+    assert 'hdg="1e300" is beyond 1e6 rad, where f64 no longer keeps a path to 1.2e-7 m' \
+        in refusal(road)
+    table = tmp_path / "far.csv"
+    table.write_text("2e9,0,0\nline,1\n")
+    assert f"{table}: line 1: x 2e9 is beyond 1e9 m" in refusal(table)
+
+
+def test_a_road_of_sixteen_mebibytes_is_read_in_linear_time(tmp_path):
+    """220,000 geometries, just under the 16 MiB limit, are read and followed; a reader that
+    counts lines from the start for each element would take hours here (the timeout)."""
+    road = tmp_path / "long.xodr"
+    n = 220_000
+    rows = "".join(f'<geometry s="{i}" x="{i}" y="0" hdg="0" length="1"><line/></geometry>\n'
+                   for i in range(n))
+    road.write_text(f'<?xml version="1.0"?>\n<OpenDRIVE><header/><road id="1" length="{n}">'
+                    f'<planView>\n{rows}</planView></road></OpenDRIVE>\n')
+    assert 15 * 2**20 < road.stat().st_size <= 16 * 2**20
+    res = run(road, stop=0.1, e_y_0=0.0, e_theta_0=0.0)
+    assert abs(res["e_y"][-1]) < 1e-3 and 0.05 < res["s"][-1] < 0.2  # on the line, at 1 m/s

@@ -16,6 +16,46 @@ use super::chain::{Chain, ChainError, Pose, Segment};
 /// when the read passes the limit (a size the file system reports is not trusted).
 pub const MAX_FILE_BYTES: u64 = 16 << 20;
 
+/// The largest |x|, |y|, s or length a path file may give [m]: there f64's spacing is
+/// 1.2e-7 m, the fidelity the paths are held to (the book's Paths page).
+pub const MAX_COORDINATE: f64 = 1e9;
+/// The largest |heading| a path file may give [rad]: there f64's spacing is 1.2e-10 rad, so
+/// that sin and cos keep the heading to 1.2e-7 m over a kilometre of road; beyond it they
+/// drift (at 1e300 they answer for another angle altogether).
+pub const MAX_HEADING: f64 = 1e6;
+
+/// `x` if |x| <= `bound`, else why not (`what` names it, `unit` its unit).
+fn within(x: f64, bound: f64, what: &str, unit: &str) -> Result<f64, String> {
+    if x.abs() <= bound {
+        Ok(x)
+    } else {
+        Err(format!(
+            "{what} is beyond {bound:e} {unit}, where f64 no longer keeps a path to 1.2e-7 m"
+        ))
+    }
+}
+
+/// Line numbers of a text, counted forwards once: asking for increasing positions costs the
+/// text's length in all, not its square.
+struct Lines<'t> {
+    text: &'t [u8],
+    at: usize,
+    line: usize,
+}
+
+impl Lines<'_> {
+    /// The line (from 1) of byte `pos`.
+    fn of(&mut self, pos: u64) -> usize {
+        let pos = (pos as usize).min(self.text.len());
+        if pos < self.at {
+            (self.at, self.line) = (0, 1);
+        }
+        self.line += self.text[self.at..pos].iter().filter(|&&b| b == b'\n').count();
+        self.at = pos;
+        self.line
+    }
+}
+
 /// Why a path file gives no path: `at` is the line or element ("" for the whole file).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FileError {
@@ -153,14 +193,20 @@ pub fn csv(text: &str, file: &Path) -> Result<Chain, FileError> {
                 let rule = "the first row is the start pose: x,y,heading (m, m, rad)".to_string();
                 return Err(fail(line, rule));
             }
+            let bounded = |i: usize, what: &str, bound: f64, unit: &str| {
+                let x = number(i, what)?;
+                within(x, bound, &format!("{what} {x:e}"), unit).map_err(|r| fail(line, r))
+            };
             start = Some(Pose {
-                x: number(0, "x")?,
-                y: number(1, "y")?,
-                heading: number(2, "heading")?,
+                x: bounded(0, "x", MAX_COORDINATE, "m")?,
+                y: bounded(1, "y", MAX_COORDINATE, "m")?,
+                heading: bounded(2, "heading", MAX_HEADING, "rad")?,
             });
             continue;
         };
         let length = number(1, "the length")?;
+        within(length, MAX_COORDINATE, &format!("the length {length:e}"), "m")
+            .map_err(|r| fail(line, r))?;
         let seg = match cells[0].to_ascii_lowercase().as_str() {
             "line" => {
                 for i in 2..cells.len() {
@@ -206,10 +252,7 @@ pub fn csv(text: &str, file: &Path) -> Result<Chain, FileError> {
 
 /// The reference line of the first `<road>`'s `<planView>`.
 pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
-    let line_of = |pos: u64| {
-        text.as_bytes()[..(pos as usize).min(text.len())].iter().filter(|&&b| b == b'\n').count()
-            + 1
-    };
+    let mut lines = Lines { text: text.as_bytes(), at: 0, line: 1 };
     let fail = |at: String, rule: String| FileError { file: file.into(), at, rule };
     let mut reader = Reader::from_str(text);
     reader.config_mut().check_end_names = true;
@@ -220,10 +263,13 @@ pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
     let mut where_: Vec<String> = Vec::new();
     loop {
         let pos = reader.buffer_position();
-        let event = reader.read_event().map_err(|e| {
-            let at = format!("line {}", line_of(reader.error_position()));
-            fail(at, format!("not well-formed XML: {e}"))
-        })?;
+        let event = match reader.read_event() {
+            Ok(event) => event,
+            Err(e) => {
+                let at = format!("line {}", lines.of(reader.error_position()));
+                return Err(fail(at, format!("not well-formed XML: {e}")));
+            }
+        };
         let (e, empty) = match &event {
             Event::Start(e) => (Some(e), false),
             Event::Empty(e) => (Some(e), true),
@@ -244,7 +290,7 @@ pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
             _ => (None, false),
         };
         let Some(e) = e else { continue };
-        let line = line_of(pos);
+        let line = lines.of(pos);
         let name = e.name();
         let name = name.as_ref();
         let at = |what: &str| format!("<{what}> at line {line}");
@@ -258,10 +304,15 @@ pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
                 in_plan = plan_views == 1 && !empty;
             }
             "geometry" if in_plan => {
-                let number = |key: &str| attribute(e, key).map_err(|r| fail(at("geometry"), r));
-                let pose = Pose { x: number("x")?, y: number("y")?, heading: number("hdg")? };
-                let length = number("length")?;
-                number("s")?;
+                let number = |key: &str, bound: f64, unit: &str| {
+                    let x = attribute(e, key).map_err(|r| fail(at("geometry"), r))?;
+                    within(x, bound, &format!("{key}=\"{x:e}\""), unit)
+                        .map_err(|r| fail(at("geometry"), r))
+                };
+                let (x, y) = (number("x", MAX_COORDINATE, "m")?, number("y", MAX_COORDINATE, "m")?);
+                let pose = Pose { x, y, heading: number("hdg", MAX_HEADING, "rad")? };
+                let length = number("length", MAX_COORDINATE, "m")?;
+                number("s", MAX_COORDINATE, "m")?;
                 if empty {
                     return Err(fail(
                         at("geometry"),
@@ -379,6 +430,15 @@ mod tests {
         assert!(broken.starts_with("road.xodr: line 1: not well-formed XML"), "{broken}");
         let none = opendrive("<OpenDRIVE/>", file).unwrap_err().to_string();
         assert_eq!(none, "road.xodr: holds no <road>");
+        let far = err(
+            "<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"1e300\" length=\"1\"><line/></geometry>\n",
+        );
+        assert_eq!(far, "road.xodr: <geometry> at line 6: hdg=\"1e300\" is beyond 1e6 rad, where f64 no longer keeps a path to 1.2e-7 m");
+        let wide =
+            err("<geometry s=\"0\" x=\"-2e9\" y=\"0\" hdg=\"0\" length=\"1\"><line/></geometry>\n");
+        assert!(wide.contains("x=\"-2e9\" is beyond 1e9 m"), "{wide}");
+        // a heading within the bound (the same arc as -2.1839 rad) is read as it is
+        assert!(opendrive(&xodr("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"999998.1\" length=\"1\"><line/></geometry>\n"), file).is_ok());
         let unknown =
             err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"1\"><circle/></geometry>\n");
         assert!(unknown.contains("<circle> at line 6: is not a geometry"), "{unknown}");
@@ -401,6 +461,11 @@ mod tests {
             "p.csv: line 2: segment 0: length -2 must be finite and > 0"
         );
         assert_eq!(err("0,0,0\narc,1,inf\n"), "p.csv: line 2: the curvature inf must be finite");
+        assert_eq!(
+            err("0,0,-1e7\nline,1\n"),
+            "p.csv: line 1: heading -1e7 is beyond 1e6 rad, where f64 no longer keeps a path to 1.2e-7 m"
+        );
+        assert!(err("0,0,0\nline,1e10\n").contains("line 2: the length 1e10 is beyond 1e9 m"));
         assert_eq!(
             err("0,0,0\narc,1,0.5,0.4\n"),
             "p.csv: line 2: an arc's curvature is constant: start and end equal"
