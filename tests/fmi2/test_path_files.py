@@ -354,3 +354,48 @@ def test_a_road_of_sixteen_mebibytes_is_read_in_linear_time(tmp_path):
     assert 15 * 2**20 < road.stat().st_size <= 16 * 2**20
     res = run(road, stop=0.1, e_y_0=0.0, e_theta_0=0.0)
     assert abs(res["e_y"][-1]) < 1e-3 and 0.05 < res["s"][-1] < 0.2  # on the line, at 1 m/s
+
+
+def not_well_formed():
+    """Documents that are not well-formed XML (XML 1.0): the shipped s-bend cut short or
+    broken in one place each; Python's expat refuses every one."""
+    text = (ROOT / "fmu-src/robot-common/resources/s-bend.xodr").read_text()
+    second = text.index("</geometry>", text.index("</geometry>") + 1) + len("</geometry>")
+    return {
+        "cut after its second geometry": text[:second],
+        "without its </OpenDRIVE>": text.replace("</OpenDRIVE>", ""),
+        "with a second root": text + "<OpenDRIVE/>\n",
+        "with an undeclared entity": text.replace('name="path"', 'name="&road;"'),
+        "with a < in an attribute": text.replace('name="path"', 'name="a<b"'),
+        "with &#0;": text.replace('name="path"', 'name="&#0;"'),
+        "with text outside the root": text + "trailing words\n",
+    }
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("case", sorted(not_well_formed()))
+def test_a_document_that_is_not_well_formed_is_refused_as_expat_refuses_it(tmp_path, case,
+                                                                          fmi):
+    """The reader sees the whole document: what a strict parser (expat) refuses, the FMUs
+    refuse, with the line, in both standards (a truncated road was followed for 2 of its 7
+    segments)."""
+    import xml.parsers.expat
+    text = not_well_formed()[case]
+    parser = xml.parsers.expat.ParserCreate()
+    with pytest.raises(xml.parsers.expat.ExpatError):
+        parser.Parse(text, True)
+    road = tmp_path / "road.xodr"
+    road.write_text(text)
+    if fmi == 2:
+        message = refusal(road)
+    else:
+        from fmpy import extract
+        unzipped = extract(str(FMUS3 / "DiffDriveRobot.fmu"), unzipdir=str(tmp_path / "fmu"))
+        with pytest.raises(Exception) as refused:
+            simulate_fmu(unzipped, stop_time=1.0,
+                         start_values=dict(path_type=5, path_file=str(road)))
+        message = str(refused.value)
+    assert str(road) in message or fmi == 3, message
+    words = ("not well-formed", "second root", "cut short", "no declaration", "forbids",
+             "not a character", "outside the root", "not permitted", "unrecognized entity")
+    assert fmi == 3 or any(w in message for w in words), message

@@ -261,6 +261,8 @@ pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
     let mut geometry: Option<(Pose, f64, usize)> = None;
     let mut legs: Vec<(Pose, Segment)> = Vec::new();
     let mut where_: Vec<String> = Vec::new();
+    // the elements open (where each starts), and the root elements seen
+    let (mut open, mut roots): (Vec<u64>, usize) = (Vec::new(), 0);
     loop {
         let pos = reader.buffer_position();
         let event = match reader.read_event() {
@@ -270,6 +272,54 @@ pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
                 return Err(fail(at, format!("not well-formed XML: {e}")));
             }
         };
+        // well-formed as a whole (XML 1.0 section 2.1): one root, closed, nothing but
+        // markup and space outside it, every reference declared and every attribute legal
+        match &event {
+            Event::Start(e) | Event::Empty(e) => {
+                let line = lines.of(pos);
+                let here = || format!("<{}> at line {line}", e.name().as_ref());
+                if open.is_empty() {
+                    roots += 1;
+                    if roots > 1 {
+                        return Err(fail(
+                            here(),
+                            "is a second root element: a document has one (XML 1.0 section 2.1)"
+                                .into(),
+                        ));
+                    }
+                }
+                legal_attributes(e).map_err(|r| fail(here(), r))?;
+                if matches!(event, Event::Start(_)) {
+                    if open.len() == MAX_DEPTH {
+                        let rule = format!(
+                            "nests deeper than {MAX_DEPTH} elements, more than any road needs"
+                        );
+                        return Err(fail(here(), rule));
+                    }
+                    open.push(pos);
+                }
+            }
+            Event::End(_) => {
+                open.pop();
+            }
+            Event::Text(t) if open.is_empty() && !t.chars().all(|c| c.is_ascii_whitespace()) => {
+                let at = format!("line {}", lines.of(pos));
+                return Err(fail(at, "text outside the root element (XML 1.0 section 2.1)".into()));
+            }
+            Event::GeneralRef(r) => {
+                legal_reference(r).map_err(|rule| fail(format!("line {}", lines.of(pos)), rule))?
+            }
+            Event::Eof => {
+                if let Some(&start) = open.last() {
+                    let rule = format!(
+                        "ends inside an element opened at line {}: the document is cut short (XML 1.0 section 2.1: the root element is closed)",
+                        lines.of(start)
+                    );
+                    return Err(fail(String::new(), rule));
+                }
+            }
+            _ => {}
+        }
         let (e, empty) = match &event {
             Event::Start(e) => (Some(e), false),
             Event::Empty(e) => (Some(e), true),
@@ -359,6 +409,58 @@ pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
         return Err(whole("the first <road>'s <planView> holds no <geometry>"));
     }
     Chain::from_poses(&legs).map_err(|e| chain_error(file, e, |k| where_[k].clone()))
+}
+
+/// The deepest nesting read: an OpenDRIVE road nests about eight deep.
+pub const MAX_DEPTH: usize = 256;
+
+/// Every attribute of `e` well-formed (XML 1.0 section 3.1, AttValue): no `<`, every
+/// reference declared (the five predefined entities, or a character XML allows).
+fn legal_attributes(e: &BytesStart) -> Result<(), String> {
+    for a in e.attributes() {
+        let a = a.map_err(|e| format!("an attribute is not well-formed: {e}"))?;
+        let key = a.key.as_ref().to_owned();
+        if a.value.contains('<') {
+            return Err(format!(
+                "attribute {key} holds '<', which XML 1.0 forbids there (section 3.1)"
+            ));
+        }
+        let value = a
+            .normalized_value(quick_xml::XmlVersion::Explicit1_0)
+            .map_err(|e| format!("attribute {key}: {e}"))?;
+        if let Some(c) = value.chars().find(|&c| !legal_char(c)) {
+            return Err(format!(
+                "attribute {key} holds U+{:04X}, not a character XML 1.0 allows (section 2.2)",
+                c as u32
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A reference in text: a predefined entity, or a character XML allows (no entity is
+/// declared, a path file has no DTD).
+fn legal_reference(r: &quick_xml::events::BytesRef) -> Result<(), String> {
+    let name: &str = r;
+    if matches!(name, "lt" | "gt" | "amp" | "apos" | "quot") {
+        return Ok(());
+    }
+    match r.resolve_char_ref() {
+        Ok(Some(c)) if legal_char(c) => Ok(()),
+        Ok(Some(c)) => Err(format!(
+            "&{name}; is U+{:04X}, not a character XML 1.0 allows (section 2.2)",
+            c as u32
+        )),
+        Ok(None) => {
+            Err(format!("&{name}; refers to an entity no declaration names (XML 1.0 section 4.1)"))
+        }
+        Err(e) => Err(format!("&{name};: {e}")),
+    }
+}
+
+/// XML 1.0's Char (section 2.2).
+fn legal_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}' | '\u{10000}'..)
 }
 
 /// A finite number attribute.
