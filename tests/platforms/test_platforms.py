@@ -244,9 +244,14 @@ def test_a_panic_inside_the_library_is_fatal_and_the_process_lives_on(platform):
 
 @pytest.mark.parametrize("platform", BUILT_CROSS)
 def test_the_rust_unit_tests_pass_on(platform):
+    # the crates the FMUs are made of (build-fmu's UNIT_TESTED) and every FMU's own: one
+    # test executable each
+    crates = ["diffdrive-model", "fmi-glue", "model-description", "robot-common", "fmu-registry"]
+    crates += [re.search(r'^name = "(.+)"', f.read_text(), re.M).group(1)
+               for f in sorted((ROOT / "fmu-src" / "fmus").glob("*/Cargo.toml"))]
     tests = sorted((platforms.PROGRAMS / platform / "unit-tests").glob("*"))
     tests = [t for t in tests if t.name != "bcryptprimitives.dll"]
-    assert len(tests) == 4, f"{tests}: build with build-fmu --platform-tests"
+    assert len(tests) == len(crates), f"{tests}: build with build-fmu --platform-tests"
     passed = 0
     for exe in tests:
         runner = PLATFORMS[platform][1]
@@ -257,9 +262,6 @@ def test_the_rust_unit_tests_pass_on(platform):
         assert result, proc.stdout[-2000:]
         passed += int(result.group(1))
     # every test of these crates ran: the count of the native run of the same tests
-    crates = ["diffdrive-model", "fmi-glue", "model-description", "robot-common", "fmu-registry"]
-    crates += [re.search(r'^name = "(.+)"', f.read_text(), re.M).group(1)
-               for f in sorted((ROOT / "fmu-src" / "fmus").glob("*/Cargo.toml"))]
     native = subprocess.run(["cargo", "test", "--quiet", "--lib", "--bins", "--tests",
                              *[a for c in crates for a in ("-p", c)], "--", "--list"],
                             capture_output=True, text=True, cwd=ROOT, timeout=600)

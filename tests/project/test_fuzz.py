@@ -32,21 +32,27 @@ ENV = dict(os.environ, RUSTC_BOOTSTRAP="1")  # cargo-fuzz needs nightly flags
 pytestmark = pytest.mark.full
 
 
+def fuzz(command, *args):
+    """`cargo fuzz <command>` on the fuzz crate, named by --fuzz-dir: cargo-fuzz 0.13 looks
+    for `fuzz/` beside the workspace's top Cargo.toml, not in the folder it runs in."""
+    return ["cargo", "fuzz", command, "--fuzz-dir", str(SRC / "fuzz"), *args]
+
+
 @pytest.fixture(scope="module")
 def fuzz_build():
-    proc = subprocess.run(["cargo", "fuzz", "build"], cwd=SRC, env=ENV, capture_output=True,
+    proc = subprocess.run(fuzz("build"), cwd=SRC, env=ENV, capture_output=True,
                           text=True, timeout=1200)
     assert proc.returncode == 0, proc.stderr[-3000:]
 
 
 def test_every_fmu_has_a_fuzz_target_and_a_seed_corpus(fuzz_build, tmp_path):
-    targets = subprocess.run(["cargo", "fuzz", "list"], cwd=SRC, env=ENV, capture_output=True,
+    targets = subprocess.run(fuzz("list"), cwd=SRC, env=ENV, capture_output=True,
                              text=True, check=True).stdout.split()
     assert targets == ["fmus", "path_file", "ssp"]
     # the target names the FMUs it fuzzes when FUZZ_FMU names none of them
     (tmp_path / "corpus").mkdir()
-    proc = subprocess.run(["cargo", "fuzz", "run", "fmus", str(tmp_path / "corpus"), "--",
-                           "-runs=1", f"-artifact_prefix={tmp_path}/"], cwd=SRC,
+    proc = subprocess.run(fuzz("run", "fmus", str(tmp_path / "corpus"), "--",
+                           "-runs=1", f"-artifact_prefix={tmp_path}/"), cwd=SRC,
                           env=dict(ENV, FUZZ_FMU="NoSuchFMU"), capture_output=True, text=True,
                           timeout=600)
     assert proc.returncode != 0
@@ -72,9 +78,8 @@ def run_target(target, seeds, tmp_path, env):
         archive.extractall(corpus, filter="data")
     seeded = len(list(corpus.iterdir()))
     proc = subprocess.run(
-        ["cargo", "fuzz", "run", target, str(corpus), "--", f"-max_total_time={SECONDS}",
-         "-timeout=10", "-rss_limit_mb=4096", "-print_final_stats=1",
-         f"-artifact_prefix={tmp_path}/"],
+        fuzz("run", target, str(corpus), "--", f"-max_total_time={SECONDS}", "-timeout=10",
+             "-rss_limit_mb=4096", "-print_final_stats=1", f"-artifact_prefix={tmp_path}/"),
         cwd=SRC, env=env, capture_output=True, text=True, timeout=SECONDS + 600)
     log = proc.stderr
     assert proc.returncode == 0, log[-4000:]

@@ -1,4 +1,4 @@
-//! The fuzz target of every FMU: `FUZZ_FMU=<model identifier> cargo fuzz run fmus`; the
+//! The fuzz target of every FMU: `FUZZ_FMU=<model identifier> cargo fuzz run --fuzz-dir fuzz fmus`; the
 //! program is the crate's (`src/lib.rs`).
 #![no_main]
 

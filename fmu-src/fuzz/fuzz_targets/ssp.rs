@@ -1,4 +1,4 @@
-//! The fuzz target of the SSP checker: `cargo fuzz run ssp`; the program is the crate's
+//! The fuzz target of the SSP checker: `cargo fuzz run --fuzz-dir fuzz ssp`; the program is the crate's
 //! (`src/ssp.rs`).
 #![no_main]
 
