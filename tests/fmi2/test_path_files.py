@@ -106,6 +106,91 @@ def test_a_built_in_shape_too_large_to_build_names_the_size_that_overflows(path_
     assert f"{blamed} makes the path's pieces overflow" in message, message
 
 
+# ---- gaps and kinks between geometries, as the tools write them ----
+
+
+def gapped(tmp_path, road=None, name="gapped.xodr"):
+    path = tmp_path / name
+    path.write_text(pr.posed_xodr_text(road or pr.gapped_road()))
+    return path
+
+
+@pytest.mark.parametrize("fmi, step", [(2, 1e-3), (2, 1e-2), (2, 1e-1), (3, 1e-2)])
+def test_a_road_with_gaps_and_kinks_is_followed_as_the_reduced_model_across_them(tmp_path, fmi,
+                                                                                 step):
+    """Each geometry at its own pose; across a gap s goes on, the foot moves to the next
+    geometry (e_y and e_theta jump by the gap and the kink) and omega is continuous:
+    Dormand-Prince ends its step on the joint as the reference does (1e-7 everywhere)."""
+    road = pr.gapped_road()
+    res = run(gapped(tmp_path, road), step, fmi=fmi)
+    ref = pr.solve_posed(road, res["time"])
+    dev = {n: np.max(np.abs(res[n] - ref[n])) for n in ("e_y", "e_theta", "e_omega", "rho_hat",
+                                                        "s", "x", "y")}
+    assert max(dev.values()) <= 1e-7, (step, dev)
+    jump = np.max(np.abs(np.diff(res["e_y"])))
+    assert jump > 3e-3, "the gap's aside part is seen in e_y"
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_model_exchange_stops_on_each_gap_and_follows_the_reduced_model(tmp_path, fmi):
+    road = pr.gapped_road()
+    fmu = (FMUS if fmi == 2 else FMUS3) / "DiffDriveRobot.fmu"
+    res = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=20.0, output_interval=0.01,
+                       relative_tolerance=1e-11,
+                       start_values=dict(path_type=5, path_file=str(gapped(tmp_path, road))))
+    t = res["time"]
+    at_event = np.r_[np.diff(t) == 0, False]
+    events, res = t[at_event], res[~at_event]
+    ref = pr.solve_posed(road, res["time"])
+    assert len(events) == 3, events  # the joints at s = 8, 13 and 16 m (22 m is not reached)
+    away = np.min(np.abs(res["time"][:, None] - events[None, :]), axis=1) > 1e-6
+    for name in ("e_y", "e_theta", "e_omega", "rho_hat", "s"):
+        dev = np.max(np.abs(res[name] - ref[name])[away])
+        assert dev <= 1e-7, f"{name}: {dev:.2e}"
+
+
+def initialization_messages(fmu, path_file):
+    """The status of fmi2/fmi3ExitInitializationMode on `path_file` and the messages logged
+    by the end of a first step, debug logging on."""
+    messages = []
+    res = simulate_fmu(str(fmu), stop_time=0.1, output_interval=0.1, debug_logging=True,
+                       logger=lambda *m: messages.append(m), start_values=dict(
+                           path_type=5, path_file=str(path_file)))
+    assert len(res) >= 2
+    # FMI 2.0's logger is (env, instance, status, category, message), FMI 3.0's
+    # (env, status, category, message)
+    text = lambda b: b.decode() if isinstance(b, bytes) else b
+    return [(m[-3], text(m[-1])) for m in messages if text(m[-2]) != "logEvents"]
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_each_tolerated_joint_is_warned_of_once_at_initialization_largest_first(tmp_path, fmi):
+    fmu = (FMUS if fmi == 2 else FMUS3) / "DiffDriveRobot.fmu"
+    path = gapped(tmp_path)
+    warned = initialization_messages(fmu, path)
+    assert [m[0] for m in warned] == [1, 1, 1], warned
+    head = f"fmi{fmi}ExitInitializationMode: path_file: {path}: road 7: the joint at "
+    assert warned[0][1].startswith(head + "s = 16 m, before <line> at line 9: a gap of 5.385e-3 m"
+                                   " and a kink of -4.000e-3 rad, tolerated up to 0.01 m and"
+                                   " 0.01 rad"), warned
+    assert warned[1][1].startswith(head + "s = 8 m, before <arc> at line 7: a gap of 5.000e-3 m"
+                                   " and a kink of 6.000e-3 rad"), warned
+    assert warned[2][1].startswith(head + "s = 22 m, before <arc> at line 10: a gap of 0.000e0"
+                                   " m and a kink of 8.000e-3 rad"), warned
+    # twelve joints: each, then the summary
+    segments = [pr.line(1.0)] * 13
+    offsets = [None] + [(1e-4 * k, 0.0, 0.0) for k in range(1, 13)]
+    many = gapped(tmp_path, pr.posed(segments, offsets), name="many.xodr")
+    warned = initialization_messages(fmu, many)
+    assert len(warned) == 13 and all(m[0] == 1 for m in warned), warned
+    sizes = [float(m[1].split("a gap of ")[1].split(" m")[0]) for m in warned[:12]]
+    assert sizes == sorted(sizes, reverse=True) and sizes[0] == pytest.approx(1.2e-3), sizes
+    assert "road 7: 12 joints with a gap or a kink in all, the largest gap 1.200e-3 m" \
+        in warned[12][1], warned[12]
+    # a road that joins within 1e-9 m and rad warns of nothing
+    assert initialization_messages(fmu, "s-bend.xodr") == []
+
+
 def test_the_controller_fmu_follows_a_path_file_as_the_robot_fmu():
     """The digital controller on its own, fed the robot FMU's pose each step: the same
     torques as the robot FMU's law at the same pose (to the ZOH of one step)."""
@@ -184,15 +269,18 @@ def test_a_bad_geometry_is_refused_naming_the_element_and_the_rule(tmp_path, len
     assert f"path_file: {path}: {expected}" in message, message
 
 
-def test_a_gap_or_a_kink_between_geometries_is_refused_saying_where(tmp_path):
-    first = GEOMETRY.format(length="1", shape="<line/>")
-    gap = road(tmp_path, first, '<geometry s="1" x="1.000001" y="0" hdg="0" length="1">'
-                                '<line/></geometry>')
-    assert "<line> at line 6: segment 1 starts 1.000e-6 m from where segment 0 ends" \
-        in refusal(gap)
-    kink = road(tmp_path, first, '<geometry s="1" x="1" y="0" hdg="1e-6" length="1">'
-                                 '<line/></geometry>', name="kink.xodr")
-    assert "<line> at line 6: segment 1 starts 1.000e-6 rad off the heading" in refusal(kink)
+def test_a_gap_or_a_kink_past_the_limits_is_refused_naming_the_largest(tmp_path):
+    """Past ASAM's 0.01 m and 0.01 rad: the largest, where, and how many are over."""
+    segments = [pr.line(1.0)] * 4
+    offsets = [None, (0.02, 0.0, 0.0), (0.0, -0.03, 0.0), (0.005, 0.0, 0.0)]
+    gaps = gapped(tmp_path, pr.posed(segments, offsets), name="gaps.xodr")
+    message = refusal(gaps)
+    assert "<line> at line 8: segment 2 starts 3.000e-2 m from where segment 1 ends: more than" \
+           " the 0.01 m a joint may leave (the largest of 2 joints over the limits, 0.01 m and" \
+           " 0.01 rad)" in message, message
+    kink = gapped(tmp_path, pr.posed(segments[:2], [None, (0.0, 0.0, -0.02)]), name="kink.xodr")
+    assert "<line> at line 7: segment 1 starts 2.000e-2 rad off the heading segment 0 ends in:" \
+           " more than the 0.01 rad a joint may turn" in refusal(kink)
 
 
 def test_xml_that_is_not_an_opendrive_road_is_refused(tmp_path):

@@ -313,3 +313,180 @@ def nearest_distance(chain, x, y, s_guess, window=0.5):
     res = minimize_scalar(f, bounds=(s_guess - window, s_guess + window), method="bounded",
                           options=dict(xatol=1e-12))
     return res.fun
+
+
+# ---- a plan view of posed segments: gaps and kinks at joints (the book's "Paths") ----
+
+
+class PosedRoad:
+    """Segments each placed at its own start pose, as OpenDRIVE's <geometry>; a joint whose
+    start is off the previous end by more than 1e-9 m or rad is a break. Between two breaks
+    (a side) the road is those segments, continued past the side's ends along their end
+    tangents. s is the arc length the projection travels, continuous through a break; the
+    foot point there moves to the next side, offset by its along-distance."""
+
+    def __init__(self, poses, segments):
+        self.poses, self.segments = list(poses), list(segments)
+        self.s0 = [0.0]
+        for seg in self.segments:
+            self.s0.append(self.s0[-1] + seg[0])
+        self.length = self.s0[-1]
+        self.ends = [_advance(p, seg, seg[0]) for p, seg in zip(self.poses, self.segments)]
+        self.breaks = []
+        for k in range(1, len(self.segments)):
+            (x, y, h), (ex, ey, eh) = self.poses[k], self.ends[k - 1]
+            turn = (h - eh + np.pi) % (2 * np.pi) - np.pi
+            if np.hypot(x - ex, y - ey) > 1e-9 or abs(turn) > 1e-9:
+                self.breaks.append(k)
+
+    def side(self, s):
+        """(first, last) segment of the side that progress s is on (at a break, the next)."""
+        first, last = 0, len(self.segments) - 1
+        for k in self.breaks:
+            if self.s0[k] <= s:
+                first = k
+            else:
+                last = k - 1
+                break
+        return first, last
+
+    def geometry(self, side, f):
+        """x, y, heading, curvature, curvature rate of the side at arc length f; past the
+        side's ends, the circle (or line) of the end's curvature."""
+        first, last = side
+        if f < self.s0[first]:
+            c = self.segments[first][1]
+            return (*_advance(self.poses[first], arc(1.0, c), f - self.s0[first]), c, 0.0)
+        if f >= self.s0[last + 1]:
+            c = self.segments[last][2]
+            return (*_advance(self.ends[last], arc(1.0, c), f - self.s0[last + 1]), c, 0.0)
+        k = first + int(np.searchsorted(self.s0[first + 1:last + 1], f, side="right"))
+        seg, u = self.segments[k], f - self.s0[k]
+        x, y, h = _advance(self.poses[k], seg, u)
+        length, k0, k1 = seg
+        return x, y, h, k0 + (k1 - k0) / length * u, (k1 - k0) / length
+
+    def foot(self, side, x, y, guess):
+        """The arc length of the foot of (x, y) on the side, near `guess`."""
+        def along(f):
+            rx, ry, h = self.geometry(side, f)[:3]
+            return (x - rx) * np.cos(h) + (y - ry) * np.sin(h)
+        return brentq(along, guess - 0.5, guess + 0.5, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+
+
+def _omega_d(c, e_y, e_theta, v, k1):
+    return -e_y * v + c * v * np.cos(e_theta) / (1.0 - c * e_y) - k1 * e_theta
+
+
+def solve_posed(road, t_eval, **overrides):
+    """As `solve`, on a PosedRoad: the reduced model with the foot at s + delta, delta the
+    offset taken at the last break; at a break P and its heading are kept and projected on
+    the next side (e_y, e_theta and delta move, omega is continuous); at a joint inside a
+    side, as `solve`. Also returns x, y of P."""
+    p = dict(PAPER, **overrides)
+    v, k1 = p["v"], p["k1"]
+    z = np.array([0.0, p["e_y0"], p["e_theta0"], p["e_omega0"], 1.0 / p["a_hat0"]])
+    delta, side = 0.0, road.side(0.0)
+    t_eval = np.asarray(t_eval)
+    out = np.empty((len(t_eval), 7))
+    t, i = t_eval[0], 0
+
+    def chain_at(delta, side):
+        class At:  # the curvature `rhs` reads, at the foot
+            @staticmethod
+            def curvature(s, before=False):
+                return road.geometry(side, s + delta)[3:]
+        return At
+
+    while i < len(t_eval):
+        first, last = side
+        # the side's joints where the foot passes them, its ends among them (G2 with the
+        # continuations: the curvature's rate changes there), and the break that ends it
+        inner = [road.s0[k] - delta for k in range(first, last + 2)]
+        edge = [road.s0[last + 1]] if last + 1 < len(road.segments) else []
+        ahead = [j for j in inner + edge if j > z[0] + 1e-12]
+        nxt = min(ahead) if ahead else np.inf
+
+        def joint(_t, zz, *_args, nxt=nxt):
+            return zz[0] - nxt
+        joint.terminal, joint.direction = True, 1
+        te = t_eval[i:]
+        sol = solve_ivp(rhs, (t, t_eval[-1]), z, method="DOP853", t_eval=te, rtol=1e-13,
+                        atol=1e-13, args=(chain_at(delta, side), p),
+                        events=joint if np.isfinite(nxt) else None)
+        assert sol.status >= 0, sol.message
+        n = np.shape(sol.y)[1] if np.size(sol.y) else 0  # no output time before the event
+        for j in range(n):
+            s, e_y = sol.y[0, j], sol.y[1, j]
+            x, y, h = road.geometry(side, s + delta)[:3]
+            out[i + j] = [*sol.y[:, j], x - e_y * np.sin(h), y + e_y * np.cos(h)]
+        i += n
+        if sol.status != 1:
+            break
+        t, z = sol.t_events[0][0], sol.y_events[0][0].copy()
+        z[0] = nxt
+        f = nxt + delta
+        if edge and nxt == edge[0]:
+            # a break: P and theta kept, projected on the next side
+            x, y, h, c, _ = road.geometry(side, f)
+            px, py, theta = x - z[1] * np.sin(h), y + z[1] * np.cos(h), h + z[2]
+            w_before = _omega_d(c, z[1], z[2], v, k1)
+            side = road.side(nxt)
+            f_new = road.foot(side, px, py, nxt)
+            xn, yn, hn, cn, _ = road.geometry(side, f_new)
+            z[1] = -(px - xn) * np.sin(hn) + (py - yn) * np.cos(hn)
+            z[2] = (theta - hn + np.pi) % (2 * np.pi) - np.pi
+            delta = f_new - nxt
+            z[3] += w_before - _omega_d(cn, z[1], z[2], v, k1)
+        elif first < (k := inner.index(nxt) + first) <= last:
+            c_before, c = road.segments[k - 1][2], road.segments[k][1]
+            z[3] += _omega_d(c_before, z[1], z[2], v, k1) - _omega_d(c, z[1], z[2], v, k1)
+    s, e_y, e_theta, e_omega, rho_hat, x, y = out.T
+    return dict(s=s, e_y=e_y, e_theta=e_theta, e_omega=e_omega, rho_hat=rho_hat, x=x, y=y)
+
+
+def posed_xodr_text(road):
+    """An OpenDRIVE document of the PosedRoad, each geometry at its own pose."""
+    rows = []
+    for (x, y, hdg), s0, (length, k0, k1) in zip(road.poses, road.s0, road.segments):
+        if k0 == k1 == 0.0:
+            shape = "<line/>"
+        elif k0 == k1:
+            shape = f'<arc curvature="{k0!r}"/>'
+        else:
+            shape = f'<spiral curvStart="{k0!r}" curvEnd="{k1!r}"/>'
+        rows.append(f'      <geometry s="{s0!r}" x="{x!r}" y="{y!r}" hdg="{hdg!r}" '
+                    f'length="{length!r}">{shape}</geometry>')
+    geometries = "\n".join(rows)
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<OpenDRIVE>
+  <header revMajor="1" revMinor="8" name="posed" version="1"/>
+  <road name="gaps" length="{road.length!r}" id="7" junction="-1">
+    <planView>
+{geometries}
+    </planView>
+  </road>
+</OpenDRIVE>
+"""
+
+
+def posed(segments, offsets, start=(0.0, 0.0, 0.0)):
+    """A PosedRoad of `segments` from `start`, where `offsets[k]` (along, aside, turn) places
+    segment k off the previous one's end (None: on it)."""
+    poses = [tuple(float(q) for q in start)]
+    for k in range(1, len(segments)):
+        x, y, h = (float(q) for q in _advance(poses[-1], segments[k - 1], segments[k - 1][0]))
+        if offsets[k] is not None:
+            along, aside, turn = offsets[k]
+            x, y, h = x + along * np.cos(h) - aside * np.sin(h), \
+                y + along * np.sin(h) + aside * np.cos(h), h + turn
+        poses.append((float(x), float(y), float(h)))
+    return PosedRoad(poses, segments)
+
+
+def gapped_road():
+    """A line, an arc and a clothoid, a line and an arc, joined by a gap with a kink
+    (5e-3 m: 3e-3 along, 4e-3 aside; 6e-3 rad), a hole with a kink (5e-3 m ahead, -2e-3
+    aside; -4e-3 rad) and a kink alone (8e-3 rad): within ASAM's 0.01 m and 0.01 rad."""
+    return posed([line(8.0), arc(5.0, 0.2), clothoid(3.0, 0.2, 0.0), line(6.0), arc(4.0, -0.15)],
+                 [None, (3e-3, 4e-3, 6e-3), None, (5e-3, -2e-3, -4e-3), (0.0, 0.0, 8e-3)])

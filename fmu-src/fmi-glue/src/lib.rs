@@ -214,6 +214,14 @@ pub trait Model: Default + Clone + 'static {
         tangent: &mut [f64],
     ) -> Result<(), String>;
 
+    /// What the model warns of once it is initialized (a path file's tolerated faults, say),
+    /// taken at fmi2ExitInitializationMode (fmi3ExitInitializationMode): each message is
+    /// logged as a warning and the call returns fmi2Warning (fmi3Warning). Taken, so that
+    /// each is told once.
+    fn take_warnings(&mut self) -> Vec<String> {
+        Vec::new()
+    }
+
     /// Model Exchange: the importer accepted the current state (a completed integrator
     /// step, or an event that does not end the run); a model with memory beyond its state
     /// vector updates it here. The glue then calls [`Model::update`] before the next read.

@@ -11,6 +11,8 @@ pub struct PathCache {
     built: Option<(PathKey, Path)>,
     /// the FMU's resources folder, where a relative `path_file` is
     resources: Option<std::path::PathBuf>,
+    /// what reading the path file warned of, not yet told
+    warnings: Vec<String>,
 }
 
 /// What a path is built from: the parameters, and for `path_type` 5 the file's name and
@@ -38,7 +40,13 @@ impl PathCache {
     /// The path the parameters in `v` choose, at their keys `keys`.
     pub fn read(&mut self, keys: &PathKeys, v: &impl Store) -> Result<&Path, String> {
         let (parameters, file) = keys.read(v);
-        build(&mut self.built, parameters, file, self.resources.as_deref())
+        build(&mut self.built, &mut self.warnings, parameters, file, self.resources.as_deref())
+    }
+
+    /// What reading the path's file warned of since this was last asked
+    /// (`fmi_glue::Model::take_warnings`).
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
     }
 }
 
@@ -46,6 +54,7 @@ impl PathCache {
 /// relative to the FMU's `resources` folder unless absolute.
 fn build<'a>(
     built: &'a mut Option<(PathKey, Path)>,
+    warnings: &mut Vec<String>,
     p: PathParameters,
     file: &str,
     resources: Option<&std::path::Path>,
@@ -62,8 +71,9 @@ fn build<'a>(
                     "path_type = 5 follows the file path_file names, and path_file is empty".into(),
                 );
             }
-            let chain = load(file, resources)?;
-            Path::Chain(std::sync::Arc::new(chain))
+            let read = load(file, resources)?;
+            *warnings = read.warnings.iter().map(|w| format!("path_file: {w}")).collect();
+            Path::Chain(std::sync::Arc::new(read.chain))
         } else {
             Path::from_parameters(&p).map_err(crate::catalogue::named)?
         };
@@ -80,7 +90,7 @@ fn build<'a>(
 fn load(
     file: &str,
     resources: Option<&std::path::Path>,
-) -> Result<diffdrive_model::path::chain::Chain, String> {
+) -> Result<diffdrive_model::path::file::PathFile, String> {
     let uri = file.get(..5).is_some_and(|s| s.eq_ignore_ascii_case("file:"));
     let named = if uri {
         let path = fmi_glue::resources::folder_from_uri(file).ok_or_else(|| {

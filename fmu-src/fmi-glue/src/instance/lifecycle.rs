@@ -106,7 +106,18 @@ impl<M: Model> Instance<M> {
         };
         self.fmu.initialized = true;
         self.event(|| "initialization done".into());
-        Ok(())
+        self.warn(Func::ExitInitializationMode)
+    }
+
+    /// The model's warnings ([`Model::take_warnings`]): each logged but the last, which is
+    /// the call's fmi2Warning.
+    fn warn(&mut self, func: Func) -> Result<(), Fault> {
+        let mut warnings = self.fmu.model.take_warnings();
+        let Some(last) = warnings.pop() else { return Ok(()) };
+        for w in &warnings {
+            self.warning(func, w);
+        }
+        Err(Fault::Warning(last))
     }
 
     pub fn terminate(&mut self) -> Result<(), Fault> {

@@ -42,6 +42,12 @@ impl<M: Model> Instance<M> {
         status
     }
 
+    /// A warning of `func` logged as [`Instance::finish`] logs a [`Fault::Warning`], where
+    /// the call returns another first.
+    pub(super) fn warning(&self, func: Func, msg: &str) {
+        self.log(Status::Warning, &format!("{}: {msg}", func.name(self.fmu.standard)));
+    }
+
     /// A panic caught at the C boundary: the instance can only be freed now.
     pub fn panicked(&mut self, func: Func, what: &str) -> Status {
         self.fmu.state = State::Fatal;

@@ -191,3 +191,71 @@ fn the_resources_folder_reaches_the_model_through_reset_and_fmu_states() {
     j.set_resource_path(Some("/opt/fmu/resources/"));
     assert_eq!(j.model().resources, Some("/opt/fmu/resources/".into()));
 }
+
+use crate::status::Status;
+
+/// The messages an instance logs, with their status and category.
+#[derive(Clone, Default)]
+struct Recorded(std::rc::Rc<std::cell::RefCell<Vec<(Status, String, String)>>>);
+
+impl crate::status::Log for Recorded {
+    fn emit(&self, status: Status, category: &str, message: &str) {
+        self.0.borrow_mut().push((status, category.into(), message.into()));
+    }
+}
+
+/// A model's warnings ([`crate::Model::take_warnings`]) end initialization with a Warning:
+/// each is logged once, in the model's order, in the warning category; the instance is
+/// initialized and steps; a run without any ends with OK.
+#[test]
+fn a_models_warnings_are_logged_once_as_exit_initialization_mode_returns_a_warning() {
+    for standard in [crate::state::Standard::Fmi2, crate::state::Standard::Fmi3] {
+        let log = Recorded::default();
+        let guid = Some(crate::token::token::<Dahlquist>());
+        let mut i = match standard {
+            crate::state::Standard::Fmi2 => {
+                Instance::<Dahlquist>::new(Box::new(log.clone()), 1, guid, true)
+            }
+            crate::state::Standard::Fmi3 => Instance::new_fmi3(
+                Box::new(log.clone()),
+                Interface::CoSimulation,
+                guid,
+                true,
+                (false, false),
+            ),
+        }
+        .ok()
+        .unwrap();
+        let fmi2 = standard == crate::state::Standard::Fmi2;
+        let initialize = |i: &mut Instance<Dahlquist>| {
+            if fmi2 {
+                i.setup_experiment(None, 0.0, None).unwrap();
+                i.enter_initialization_mode().unwrap();
+            } else {
+                i.enter_initialization_mode_with(None, 0.0, None).unwrap();
+            }
+        };
+        i.set_real(&[vr("x0")], &[-2.0]).unwrap();
+        initialize(&mut i);
+        let r = i.exit_initialization_mode();
+        let status = i.finish(Func::ExitInitializationMode, r);
+        assert_eq!(status, Status::Warning);
+        let name = Func::ExitInitializationMode.name(standard);
+        let warned: Vec<_> = log.0.borrow().iter().filter(|m| m.0 != Status::Ok).cloned().collect();
+        let expected =
+            [format!("{name}: x0 = -2 is negative"), format!("{name}: x rises towards 0")];
+        assert_eq!(warned.iter().map(|m| m.2.clone()).collect::<Vec<_>>(), expected);
+        assert!(warned.iter().all(|m| m.0 == Status::Warning && m.1 == "logStatusWarning"));
+        match standard {
+            crate::state::Standard::Fmi2 => i.do_step(0.0, 0.5).unwrap(),
+            crate::state::Standard::Fmi3 => {
+                i.do_step_fmi3(0.0, 0.5, &mut StepEnd::default()).unwrap()
+            }
+        }
+        assert!((real(&mut i, "x") + 2.0 * (-0.5f64).exp()).abs() < 1e-6);
+        assert_eq!(log.0.borrow().iter().filter(|m| m.0 != Status::Ok).count(), 2, "once");
+        i.reset().unwrap();
+        initialize(&mut i);
+        assert_eq!(i.exit_initialization_mode(), Ok(()), "x0 = 1 warns of nothing");
+    }
+}

@@ -243,6 +243,10 @@ impl Model for AdaptivePathController {
         self.paths.set_resources(folder);
     }
 
+    fn take_warnings(&mut self) -> Vec<String> {
+        self.paths.take_warnings()
+    }
+
     /// The control law (eq. 20, 22, 32, 33) in dual numbers at the measured inputs: in
     /// Initialization Mode with the estimates from the seeded initial parameters, after it
     /// at the estimates seeded by the states' directions. The tracked branch and arc length

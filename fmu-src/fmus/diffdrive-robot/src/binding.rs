@@ -249,6 +249,10 @@ impl Model for Robot {
         self.paths.set_resources(folder);
     }
 
+    fn take_warnings(&mut self) -> Vec<String> {
+        self.paths.take_warnings()
+    }
+
     /// The closed loop in dual numbers (eq. 12-33 as evaluated by [`Model::update`]): in
     /// Initialization Mode from the seeded parameters and inputs through the initial state,
     /// after it at the state seeded by the states' directions.

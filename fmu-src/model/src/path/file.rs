@@ -74,6 +74,53 @@ impl fmt::Display for FileError {
     }
 }
 
+/// A path file read: its chain, and what the reading warns of (the joints it tolerated, in
+/// the order the importer is told them).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathFile {
+    pub chain: Chain,
+    pub warnings: Vec<String>,
+}
+
+/// The most tolerated joints listed before a summary line is added.
+pub const LISTED_JOINTS: usize = 10;
+
+/// One warning per discontinuous joint of `chain`, the largest gap first (then the largest
+/// kink), each naming `file`, the road, the joint's segment `at` and its size, and with more
+/// than [`LISTED_JOINTS`] a summary line after them.
+fn joint_warnings(
+    chain: &Chain,
+    file: &Path,
+    road: &str,
+    at: impl Fn(usize) -> String,
+) -> Vec<String> {
+    let mut joints = chain.discontinuities().to_vec();
+    joints.sort_by(|a, b| b.gap.total_cmp(&a.gap).then(b.kink.abs().total_cmp(&a.kink.abs())));
+    let (file, limits) =
+        (file.display(), "tolerated up to 0.01 m and 0.01 rad, as ASAM's OpenDRIVE checker does");
+    let mut lines: Vec<String> = joints
+        .iter()
+        .map(|j| {
+            format!(
+                "{file}: road {road}: the joint at s = {} m, before {}: a gap of {:.3e} m and a kink of {:.3e} rad, {limits}",
+                crate::Num(j.s),
+                at(j.segment),
+                j.gap,
+                j.kink
+            )
+        })
+        .collect();
+    if joints.len() > LISTED_JOINTS {
+        let (gap, kink) =
+            joints.iter().fold((0.0f64, 0.0f64), |(g, k), j| (g.max(j.gap), k.max(j.kink.abs())));
+        lines.push(format!(
+            "{file}: road {road}: {} joints with a gap or a kink in all, the largest gap {gap:.3e} m and the largest kink {kink:.3e} rad, {limits}",
+            joints.len()
+        ));
+    }
+    lines
+}
+
 /// Where `name` is: as given when absolute, else in the FMU's resources folder.
 pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, FileError> {
     let path = Path::new(name);
@@ -93,7 +140,7 @@ pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, FileErro
 }
 
 /// The chain of the file `name` (relative to `resources` unless absolute).
-pub fn load(name: &str, resources: Option<&Path>) -> Result<Chain, FileError> {
+pub fn load(name: &str, resources: Option<&Path>) -> Result<PathFile, FileError> {
     let file = resolve(name, resources)?;
     let fail = |rule: String| FileError { file: file.clone(), at: String::new(), rule };
     let meta = std::fs::metadata(&file).map_err(|e| match e.kind() {
@@ -122,7 +169,7 @@ pub fn load(name: &str, resources: Option<&Path>) -> Result<Chain, FileError> {
     let kind = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match kind.as_deref() {
         Some("xodr") => opendrive(&text, &file),
-        Some("csv") => csv(&text, &file),
+        Some("csv") => csv(&text, &file).map(|chain| PathFile { chain, warnings: Vec::new() }),
         _ => Err(fail("is neither OpenDRIVE (.xodr) nor a segment table (.csv)".into())),
     }
 }
@@ -251,7 +298,7 @@ pub fn csv(text: &str, file: &Path) -> Result<Chain, FileError> {
 }
 
 /// The reference line of the first `<road>`'s `<planView>`.
-pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
+pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
     let mut lines = Lines { text: text.as_bytes(), at: 0, line: 1 };
     let fail = |at: String, rule: String| FileError { file: file.into(), at, rule };
     let mut reader = Reader::from_str(text);
@@ -259,6 +306,7 @@ pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
     // where we are: inside the first road, its plan view, a geometry
     let (mut roads, mut in_road, mut in_plan, mut plan_views) = (0, false, false, 0);
     let mut geometry: Option<(Pose, f64, usize)> = None;
+    let mut road_id = String::new();
     let mut legs: Vec<(Pose, Segment)> = Vec::new();
     let mut where_: Vec<String> = Vec::new();
     // the elements open (where each starts), and the root elements seen
@@ -348,6 +396,9 @@ pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
             "road" => {
                 roads += 1;
                 in_road = roads == 1 && !empty;
+                if roads == 1 {
+                    road_id = text_attribute(e, "id").unwrap_or_default();
+                }
             }
             "planView" if in_road => {
                 plan_views += 1;
@@ -408,7 +459,10 @@ pub fn opendrive(text: &str, file: &Path) -> Result<Chain, FileError> {
     if legs.is_empty() {
         return Err(whole("the first <road>'s <planView> holds no <geometry>"));
     }
-    Chain::from_poses(&legs).map_err(|e| chain_error(file, e, |k| where_[k].clone()))
+    let chain =
+        Chain::from_poses(&legs).map_err(|e| chain_error(file, e, |k| where_[k].clone()))?;
+    let warnings = joint_warnings(&chain, file, &road_id, |k| where_[k].clone());
+    Ok(PathFile { chain, warnings })
 }
 
 /// The deepest nesting read: an OpenDRIVE road nests about eight deep.
@@ -463,6 +517,13 @@ fn legal_char(c: char) -> bool {
     matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}' | '\u{10000}'..)
 }
 
+/// An attribute's text, if `e` has it (and it is well-formed).
+fn text_attribute(e: &BytesStart, key: &str) -> Option<String> {
+    e.attributes().flatten().find(|a| a.key.as_ref() == key).and_then(|a| {
+        a.normalized_value(quick_xml::XmlVersion::Explicit1_0).ok().map(|v| v.into_owned())
+    })
+}
+
 /// A finite number attribute.
 fn attribute(e: &BytesStart, key: &str) -> Result<f64, String> {
     for a in e.attributes() {
@@ -501,10 +562,58 @@ mod tests {
             "<geometry s=\"0\" x=\"1\" y=\"2\" hdg=\"0\" length=\"3\"><line/></geometry>\n\
              <geometry s=\"3\" x=\"4\" y=\"2\" hdg=\"0\" length=\"2\"><spiral curvStart=\"0\" curvEnd=\"0.5\"/></geometry>\n",
         );
-        let chain = opendrive(&text, Path::new("r.xodr")).unwrap();
+        let chain = opendrive(&text, Path::new("r.xodr")).unwrap().chain;
         assert_eq!(chain.length(), 5.0);
         assert_eq!(chain.joints(), [3.0]);
         assert!((chain.point(5.0).curvature - 0.5).abs() < 1e-15);
+    }
+
+    /// Joints off by up to 0.01 m and 0.01 rad are read, each placed at its own pose, and
+    /// warned of largest first, with a summary past ten; beyond, the largest is refused
+    /// with the count over the limits.
+    #[test]
+    fn gaps_and_kinks_within_the_limits_are_warned_of_largest_first() {
+        let row_at = |x: f64, y: f64, hdg: f64| {
+            format!("<geometry s=\"0\" x=\"{x}\" y=\"{y}\" hdg=\"{hdg}\" length=\"1\"><line/></geometry>\n")
+        };
+        let row = |x: f64, hdg: f64| row_at(x, 0.0, hdg);
+        // unit lines, each starting its gap (along x) and kink off the previous one's end
+        let (gaps, kinks) = ([0.0, 2e-3, 5e-6, 1e-12, 9e-3], [0.0, 0.0, 3e-3, 0.0, -1e-8]);
+        let (mut rows, mut end) = (String::new(), (0.0f64, 0.0f64, 0.0f64));
+        for k in 0..5 {
+            let (x, y, h) = (end.0 + gaps[k], end.1, end.2 + kinks[k]);
+            rows += &row_at(x, y, h);
+            end = (x + h.cos(), y + h.sin(), h);
+        }
+        let read = opendrive(&xodr(&rows), Path::new("r.xodr")).unwrap();
+        assert_eq!(read.chain.discontinuities().len(), 3, "1e-12 m is continuous");
+        assert_eq!(read.warnings.len(), 3);
+        assert!(read.warnings[0].starts_with("r.xodr: road 1: the joint at s = 4 m, before <line> at line 10: a gap of 9.000e-3 m and a kink of -1.000e-8 rad, tolerated"), "{:?}", read.warnings);
+        assert!(read.warnings[1].contains("s = 1 m, before <line> at line 7: a gap of 2.000e-3 m"));
+        assert!(read.warnings[2].contains("a gap of 5.000e-6 m and a kink of 3.000e-3 rad"));
+        // the second segment starts where its pose says, 2e-3 m on
+        assert_eq!(read.chain.point(1.0).x, 1.002);
+        let many: String = (0..13).map(|k| row(k as f64 * 1.001, 0.0)).collect();
+        let read = opendrive(&xodr(&many), Path::new("r.xodr")).unwrap();
+        assert_eq!(read.warnings.len(), 13);
+        assert!(
+            read.warnings[12].contains(
+                "road 1: 12 joints with a gap or a kink in all, the largest gap 1.000e-3 m"
+            ),
+            "{}",
+            read.warnings[12]
+        );
+        let over: String =
+            [row(0.0, 0.0), row(1.02, 0.0), row(2.05, 0.0), row(3.06, 0.02)].concat();
+        let err = opendrive(&xodr(&over), Path::new("r.xodr")).unwrap_err().to_string();
+        assert!(err.starts_with("r.xodr: <line> at line 8: segment 2 starts 3.000e-2 m"), "{err}");
+        assert!(
+            err.contains("(the largest of 3 joints over the limits, 0.01 m and 0.01 rad)"),
+            "{err}"
+        );
+        let kink = [row(0.0, 0.0), row(1.0, 0.02)].concat();
+        let err = opendrive(&xodr(&kink), Path::new("r.xodr")).unwrap_err().to_string();
+        assert!(err.contains("segment 1 starts 2.000e-2 rad off the heading"), "{err}");
     }
 
     #[test]
@@ -514,9 +623,9 @@ mod tests {
         let poly = err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"1\"><poly3 a=\"0\" b=\"0\" c=\"0\" d=\"0\"/></geometry>\n");
         assert_eq!(poly, "road.xodr: <poly3> at line 6: is not supported: a plan view of <line/>, <arc/> and <spiral/> only");
         let gap = err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"1\"><line/></geometry>\n\
-                       <geometry s=\"1\" x=\"1.001\" y=\"0\" hdg=\"0\" length=\"1\"><line/></geometry>\n");
+                       <geometry s=\"1\" x=\"1.011\" y=\"0\" hdg=\"0\" length=\"1\"><line/></geometry>\n");
         assert!(
-            gap.starts_with("road.xodr: <line> at line 7: segment 1 starts 1.000e-3 m"),
+            gap.starts_with("road.xodr: <line> at line 7: segment 1 starts 1.100e-2 m"),
             "{gap}"
         );
         let nan =

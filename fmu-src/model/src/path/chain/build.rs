@@ -14,10 +14,12 @@ pub enum ChainError {
     Curvature { segment: usize, curvature: f64 },
     /// a start pose that is not finite
     Start { segment: usize },
-    /// the segment does not start where the previous one ends
-    Gap { segment: usize, distance: f64 },
-    /// the segment does not start in the previous one's end heading
-    Kink { segment: usize, angle: f64 },
+    /// the segment starts farther than [`GAP_LIMIT`] from where the previous one ends: the
+    /// largest such gap, and how many joints are over a limit
+    Gap { segment: usize, distance: f64, over: usize },
+    /// the segment starts more than [`KINK_LIMIT`] off the previous one's end heading (and
+    /// no gap is over its limit): the largest such kink
+    Kink { segment: usize, angle: f64, over: usize },
     /// the chain turns so much that it needs more than [`MAX_PIECES`] pieces
     TooLong { pieces: usize },
     /// the segment is shorter than the rounding of the arc length where it starts
@@ -37,19 +39,21 @@ impl fmt::Display for ChainError {
             ChainError::Start { segment } => {
                 write!(f, "segment {segment}: its start pose must be finite")
             }
-            ChainError::Gap { segment, distance } => write!(
+            ChainError::Gap { segment, distance, over } => write!(
                 f,
                 "segment {segment} starts {distance:.3e} m from where segment {} ends: more \
-                 than the {} m a joint may leave",
+                 than the {} m a joint may leave{}",
                 segment - 1,
-                Num(POSITION_TOLERANCE)
+                Num(GAP_LIMIT),
+                Over(over)
             ),
-            ChainError::Kink { segment, angle } => write!(
+            ChainError::Kink { segment, angle, over } => write!(
                 f,
                 "segment {segment} starts {angle:.3e} rad off the heading segment {} ends \
-                 in: more than the {} rad a joint may turn",
+                 in: more than the {} rad a joint may turn{}",
                 segment - 1,
-                Num(HEADING_TOLERANCE)
+                Num(KINK_LIMIT),
+                Over(over)
             ),
             ChainError::Unresolved { segment, length, at } => write!(
                 f,
@@ -67,6 +71,23 @@ impl fmt::Display for ChainError {
     }
 }
 
+/// ", the largest of n joints over the limits" when there are several.
+struct Over(usize);
+
+impl fmt::Display for Over {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            0 | 1 => Ok(()),
+            n => write!(
+                f,
+                " (the largest of {n} joints over the limits, {} m and {} rad)",
+                Num(GAP_LIMIT),
+                Num(KINK_LIMIT)
+            ),
+        }
+    }
+}
+
 impl<P: Real> Chain<P> {
     /// The chain of `segments` from `start`, each joint continuous by construction.
     pub fn new(start: Pose<P>, segments: &[Segment<P>]) -> Result<Chain<P>, ChainError> {
@@ -76,8 +97,9 @@ impl<P: Real> Chain<P> {
     }
 
     /// The chain of segments that each carry their own start pose (as OpenDRIVE's
-    /// `<geometry>` does): each must start where the previous one ends, to
-    /// [`POSITION_TOLERANCE`] and [`HEADING_TOLERANCE`].
+    /// `<geometry>` does), each placed at its pose: a joint may leave a gap up to
+    /// [`GAP_LIMIT`] and turn up to [`KINK_LIMIT`]; one beyond [`POSITION_TOLERANCE`] or
+    /// [`HEADING_TOLERANCE`] is a [`Discontinuity`] ([`Chain::discontinuities`]).
     pub fn from_poses(legs: &[(Pose<P>, Segment<P>)]) -> Result<Chain<P>, ChainError> {
         let first = legs.first().ok_or(ChainError::Empty)?.0;
         let legs: Vec<(Option<Pose<P>>, Segment<P>)> =
@@ -118,18 +140,35 @@ impl<P: Real> Chain<P> {
         let mut starts = Vec::with_capacity(pieces_needed);
         let mut table = Vec::new();
         let mut joints = Vec::with_capacity(legs.len());
+        let (mut discontinuities, mut breaks) = (Vec::new(), Vec::new());
+        // the largest gap and kink over their limits, and the joints over either
+        let (mut gap_over, mut kink_over, mut over) = (None, None, 0);
         let zero = P::from(0.0);
         let (mut at, mut heading, mut s) = ([start.x, start.y], start.heading, zero);
-        let mut end = None;
+        let mut end: Option<Point<P>> = None;
         for (k, (pose, seg)) in legs.iter().enumerate() {
-            if let (Some(p), true) = (pose, k > 0) {
-                let distance = (p.x.re() - at[0].re()).hypot(p.y.re() - at[1].re());
-                if distance.is_nan() || distance > POSITION_TOLERANCE {
-                    return Err(ChainError::Gap { segment: k, distance });
+            let mut broken = false;
+            if let (Some(p), Some(before)) = (pose, end.filter(|_| k > 0)) {
+                let gap = (p.x.re() - at[0].re()).hypot(p.y.re() - at[1].re());
+                let kink = wrap_angle(p.heading.re() - heading.re());
+                if gap.is_nan() || kink.is_nan() {
+                    return Err(ChainError::Start { segment: k });
                 }
-                let angle = wrap_angle(p.heading.re() - heading.re());
-                if angle.is_nan() || angle.abs() > HEADING_TOLERANCE {
-                    return Err(ChainError::Kink { segment: k, angle });
+                let larger = |worst: Option<(usize, f64)>, x: f64| match worst {
+                    Some((_, w)) if w >= x => worst,
+                    _ => Some((k, x)),
+                };
+                if gap > GAP_LIMIT {
+                    gap_over = larger(gap_over, gap);
+                }
+                if kink.abs() > KINK_LIMIT {
+                    kink_over = larger(kink_over, kink.abs());
+                }
+                over += usize::from(gap > GAP_LIMIT || kink.abs() > KINK_LIMIT);
+                if gap > POSITION_TOLERANCE || kink.abs() > HEADING_TOLERANCE {
+                    discontinuities.push(Discontinuity { segment: k, s: s.re(), gap, kink });
+                    breaks.push(Break { s: s.re(), before, after: before });
+                    broken = true;
                 }
                 (at, heading) = ([p.x, p.y], p.heading);
             }
@@ -156,6 +195,9 @@ impl<P: Real> Chain<P> {
                 // the centre is the start plus the offset from -half to 0
                 let back = piece.point(&table, -half);
                 piece.at = [at[0] - back.x, at[1] - back.y];
+                if let (true, 0, Some(b)) = (broken, j, breaks.last_mut()) {
+                    b.after = piece.point(&table, -half);
+                }
                 let ahead = piece.point(&table, half);
                 at = [ahead.x, ahead.y];
                 end = Some(ahead);
@@ -164,6 +206,12 @@ impl<P: Real> Chain<P> {
             }
             heading += seg.curvature_start * seg.length + rate * 0.5 * seg.length * seg.length;
             s += seg.length;
+        }
+        if let Some((segment, distance)) = gap_over {
+            return Err(ChainError::Gap { segment, distance, over });
+        }
+        if let Some((segment, angle)) = kink_over {
+            return Err(ChainError::Kink { segment, angle, over });
         }
         let mut end = end.ok_or(ChainError::Empty)?;
         let (hs, hc) = heading.sin_cos();
@@ -190,6 +238,8 @@ impl<P: Real> Chain<P> {
             length: s,
             closed,
             joints,
+            discontinuities,
+            breaks,
             starts,
             grid,
             cells_per_metre,
@@ -219,15 +269,33 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_gap_or_kink_between_posed_segments_is_refused_with_where() {
+    fn a_gap_or_kink_between_posed_segments_past_the_limits_is_refused_with_where() {
         let a = (Pose::default(), Segment::line(1.0));
-        let b = (Pose { x: 1.0 + 1e-6, y: 0.0, heading: 0.0 }, Segment::line(1.0));
+        let b = (Pose { x: 1.0 + 0.0125, y: 0.0, heading: 0.0 }, Segment::line(1.0));
         let err = Chain::from_poses(&[a, b]).unwrap_err();
-        assert!(matches!(err, ChainError::Gap { segment: 1, .. }), "{err}");
-        assert!(err.to_string().contains("segment 1 starts 1.000e-6 m"), "{err}");
-        let c = (Pose { x: 1.0, y: 0.0, heading: 1e-6 }, Segment::line(1.0));
+        assert!(matches!(err, ChainError::Gap { segment: 1, over: 1, .. }), "{err}");
+        assert!(err.to_string().contains("segment 1 starts 1.250e-2 m"), "{err}");
+        let c = (Pose { x: 1.0, y: 0.0, heading: -0.0125 }, Segment::line(1.0));
         let err = Chain::from_poses(&[a, c]).unwrap_err();
         assert!(matches!(err, ChainError::Kink { segment: 1, .. }), "{err}");
+        assert!(err.to_string().contains("segment 1 starts 1.250e-2 rad off"), "{err}");
+    }
+
+    /// Within the limits each segment starts at its own pose: the chain jumps there, and
+    /// the joint is a discontinuity of that size.
+    #[test]
+    fn a_gap_within_the_limits_places_the_next_segment_at_its_own_pose() {
+        let a = (Pose::default(), Segment::line(1.0));
+        let b = (Pose { x: 1.003, y: 0.004, heading: 0.005 }, Segment::arc(2.0, 0.1));
+        let chain = Chain::from_poses(&[a, b]).unwrap();
+        let [d] = chain.discontinuities() else { panic!("{:?}", chain.discontinuities()) };
+        assert_eq!((d.segment, d.s), (1, 1.0));
+        assert!((d.gap - 5e-3).abs() < 1e-15 && (d.kink - 5e-3).abs() < 1e-15, "{d:?}");
+        let (before, after) = (chain.point(1.0 - 1e-12), chain.point(1.0));
+        assert!((before.x - 1.0).abs() < 1e-11 && before.y == 0.0);
+        let off = (after.x - 1.003).abs() + (after.y - 0.004).abs() + (after.heading - 0.005).abs();
+        assert!(off < 1e-15, "{after:?}");
+        assert_eq!(chain.joints(), [1.0]);
     }
 
     #[test]

@@ -25,6 +25,11 @@ impl Chain {
         &self.joints
     }
 
+    /// The joints that are not continuous (a gap or a kink), in order of s.
+    pub fn discontinuities(&self) -> &[Discontinuity] {
+        &self.discontinuities
+    }
+
     /// The first joint (where the curvature or its rate may change) met going from arc
     /// length `a` to `b`, strictly after `a`: the joints between segments, and for a closed
     /// chain its start, repeating with its length.
@@ -182,6 +187,8 @@ impl<P: Real> Chain<P> {
     /// where the clearance is <= 0, or where the step is small enough (1e-5 m and rad,
     /// within one smooth piece) to be taken by the local expansion of the chain to second
     /// order, without evaluating it again: the guess of an integrated s needs one evaluation.
+    /// Between two discontinuities the chain is the guess's side alone, continued past them
+    /// along its tangents: the foot never jumps across a gap or kink the guess has not passed.
     #[inline(always)]
     pub fn project<T: Mixed<P>>(
         &self,
@@ -190,10 +197,81 @@ impl<P: Real> Chain<P> {
         heading: &Heading<T>,
         guess: T,
     ) -> Projection<T> {
+        if self.breaks.is_empty() {
+            return self.project_on(x, y, heading, guess, |s| self.point_within(s));
+        }
+        let (lo, after, hi, before) = self.side_of(guess.re());
+        self.project_on(x, y, heading, guess, |s: T| {
+            if s.re() < lo {
+                (Self::along(after, s - lo), f64::NEG_INFINITY, lo)
+            } else if s.re() >= hi {
+                (Self::along(before, s - hi), hi, f64::INFINITY)
+            } else {
+                let (r, a, b) = self.point_within(s);
+                (r, a.max(lo), b.min(hi))
+            }
+        })
+    }
+
+    /// The side of the discontinuities that arc length `s` is on: from `lo` (the start of
+    /// the segment after a break, `after`) to `hi` (the end of the one before the next,
+    /// `before`), over the turns of a closed chain; open ends are infinite.
+    fn side_of(&self, s: f64) -> (f64, &Point<P>, f64, &Point<P>) {
+        let (length, n) = (self.length.re(), self.breaks.len());
+        let turn = if self.closed { (s / length).floor() * length } else { 0.0 };
+        let k = self.breaks.partition_point(|b| b.s <= s - turn);
+        let (first, last) = (&self.breaks[0], &self.breaks[n - 1]);
+        let (lo, after) = match k.checked_sub(1).map(|k| &self.breaks[k]) {
+            Some(b) => (turn + b.s, &b.after),
+            None if self.closed => (turn + last.s - length, &last.after),
+            None => (f64::NEG_INFINITY, &first.after),
+        };
+        let (hi, before) = match self.breaks.get(k) {
+            Some(b) => (turn + b.s, &b.before),
+            None if self.closed => (turn + length + first.s, &first.before),
+            None => (f64::INFINITY, &last.before),
+        };
+        (lo, after, hi, before)
+    }
+
+    /// The point `w` on from `r` along the circle of r's curvature (a line for 0): a side of a
+    /// break continued past it, G2 with it, so that a foot moving onto the side meets no
+    /// jump of the curvature. `a = c w`: the tangent turns by a, and the point moves by
+    /// `w sinc(a) t + w sin(a/2) sinc(a/2) n`.
+    #[inline(always)]
+    fn along<T: Mixed<P>>(r: &Point<P>, w: T) -> Point<T> {
+        let sinc =
+            |x: T| if x.re().abs() < 1e-4 { T::from(1.0) - x * x / 6.0 } else { x.sin_cos().0 / x };
+        let a = w * r.curvature;
+        let (sin, cos) = a.sin_cos();
+        let half = a * 0.5;
+        let (ahead, aside) = (w * sinc(a), w * half.sin_cos().0 * sinc(half));
+        let (tx, ty) = (T::from(r.tangent.0), T::from(r.tangent.1));
+        Point {
+            x: ahead * tx - aside * ty + r.x,
+            y: ahead * ty + aside * tx + r.y,
+            heading: a + r.heading,
+            tangent: (cos * tx - sin * ty, sin * tx + cos * ty),
+            curvature: T::from(r.curvature),
+            curvature_rate: T::from(0.0),
+        }
+    }
+
+    /// [`Chain::project`] on the chain that `point` evaluates (a point, and the interval
+    /// around it that is one smooth piece).
+    #[inline(always)]
+    fn project_on<T: Mixed<P>>(
+        &self,
+        x: T,
+        y: T,
+        heading: &Heading<T>,
+        guess: T,
+        point: impl Fn(T) -> (Point<T>, f64, f64),
+    ) -> Projection<T> {
         let mut s = guess;
         let mut iterations = 0;
         loop {
-            let (r, lo, hi) = self.point_within(s);
+            let (r, lo, hi) = point(s);
             let (dx, dy) = (x - r.x, y - r.y);
             let (tx, ty) = r.tangent;
             let along = dx * tx + dy * ty;
@@ -301,6 +379,33 @@ mod tests {
             let p = chain.project(x, y, &Heading::new(0.0), s0 + 0.05);
             assert!((p.s - s0).abs() < 1e-12 && (p.e_y - e_y).abs() < 1e-12, "{s0}: {p:?}");
         }
+    }
+
+    /// Across a gap the foot stays on the side of the guess, continued past its end along
+    /// the circle of its end curvature: a point in the hole between two lines projects on
+    /// the first line's continuation from before the joint, on the second's from after it.
+    #[test]
+    fn a_projection_keeps_to_the_side_of_a_gap_its_guess_is_on() {
+        let a = (Pose::default(), Segment::line(1.0));
+        let b = (Pose { x: 1.005, y: 0.002, heading: 0.0 }, Segment::line(1.0));
+        let chain = Chain::from_poses(&[a, b]).unwrap();
+        let h = Heading::new(0.1);
+        let before = chain.project(1.002, 0.5, &h, 0.99);
+        assert!((before.s - 1.002).abs() < 1e-15 && (before.e_y - 0.5).abs() < 1e-15, "{before:?}");
+        let after = chain.project(1.002, 0.5, &h, 1.0);
+        assert!((after.s - 0.997).abs() < 1e-15 && (after.e_y - 0.498).abs() < 1e-15, "{after:?}");
+        assert_eq!((before.e_theta, after.e_theta), (0.1, 0.1));
+        // an arc continued by its circle: the foot of its centre's ray lies on the circle
+        let r = 2.0;
+        let arc = (Pose::default(), Segment::arc(1.0, 1.0 / r));
+        let end = Chain::new(Pose::default(), &[arc.1]).unwrap().point(1.0);
+        let next = (Pose { x: end.x, y: end.y + 0.003, heading: end.heading }, Segment::line(1.0));
+        let chain = Chain::from_poses(&[arc, next]).unwrap();
+        let phi = 1.05 / r;
+        let (x, y) = (0.9 * r * phi.sin(), r - 0.9 * r * phi.cos());
+        let p = chain.project(x, y, &Heading::new(phi), 0.99);
+        assert!((p.s - 1.05).abs() < 1e-14 && (p.e_y - 0.1 * r).abs() < 1e-14, "{p:?}");
+        assert_eq!((p.curvature, p.curvature_rate), (0.5, 0.0));
     }
 
     #[test]

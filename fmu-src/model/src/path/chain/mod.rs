@@ -1,6 +1,9 @@
 //! A chain of lines, arcs and clothoids (curvature linear in arc length) from a start pose:
 //! the "smooth planar curve" of Section 3, parameterised by arc length s from 0 at the
-//! start. Joints are G1 (position and heading continuous); the curvature may jump there.
+//! start. Joints are G1 (position and heading continuous) to [`POSITION_TOLERANCE`] and
+//! [`HEADING_TOLERANCE`], and the curvature may jump there; a chain of posed segments (an
+//! OpenDRIVE plan view) may also jump in position and heading at a joint, up to [`GAP_LIMIT`]
+//! and [`KINK_LIMIT`]: there the projection keeps to the side of its guess ([`Break`]).
 //!
 //! Each segment is cut into pieces short enough that the Taylor series of the unit tangent
 //! `t(w) = exp(i theta(w))` about the piece's centre, with `theta' = c + c' w`, converges to
@@ -36,9 +39,37 @@ impl<P, Q> Mixed<P> for Q where
 {
 }
 
-/// Position (1e-9 m) and heading (1e-9 rad) continuity demanded at a joint.
+/// Position (1e-9 m) and heading (1e-9 rad) continuity below which a joint is continuous
+/// (the rounding of the files' coordinates); beyond, it is a [`Discontinuity`].
 pub const POSITION_TOLERANCE: f64 = 1e-9;
 pub const HEADING_TOLERANCE: f64 = 1e-9;
+
+/// The largest gap (0.01 m) and kink (0.01 rad) a joint of posed segments may have: the
+/// bounds of ASAM's OpenDRIVE checker for a plan view's geometries.
+pub const GAP_LIMIT: f64 = 0.01;
+pub const KINK_LIMIT: f64 = 0.01;
+
+/// A joint of posed segments that is not continuous: where, and by how much the segment
+/// `segment` (from 0) starts off the end of the one before.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Discontinuity {
+    pub segment: usize,
+    /// the joint's arc length
+    pub s: f64,
+    /// the distance [m] and the heading difference [rad], wrapped to (-pi, pi]
+    pub gap: f64,
+    pub kink: f64,
+}
+
+/// A [`Discontinuity`] as the projection sees it: the end of the segment before and the
+/// start of the one after, from which each side continues along its tangent, so that a
+/// projection whose guess lies on one side finds its foot on that side's geometry.
+#[derive(Clone, Debug, PartialEq)]
+struct Break<P> {
+    s: f64,
+    before: Point<P>,
+    after: Point<P>,
+}
 
 /// The most pieces a chain may have (each turns at most 0.2 rad): a chain that needs more
 /// is refused rather than allocated.
@@ -226,6 +257,9 @@ pub struct Chain<P = f64> {
     closed: bool,
     /// arc length at each joint between segments (not 0 nor the end)
     joints: Vec<f64>,
+    /// the joints that are not continuous, in order of s
+    discontinuities: Vec<Discontinuity>,
+    breaks: Vec<Break<P>>,
     /// arc length at each piece's start
     starts: Vec<f64>,
     /// the piece at each of `cells` equal steps of arc length from 0: where a lookup's
