@@ -106,6 +106,24 @@ def test_a_built_in_shape_too_large_to_build_names_the_size_that_overflows(path_
     assert f"{blamed} makes the path's pieces overflow" in message, message
 
 
+# ---- paramPoly3 and poly3 ----
+
+
+@pytest.mark.parametrize("fmi, step", [(2, 1e-3), (2, 1e-2), (2, 1e-1), (3, 1e-2)])
+def test_a_param_poly3_road_is_followed_as_the_reduced_model(tmp_path, fmi, step):
+    """Both pRange values: the FMU's series pieces against the reference's quadrature and
+    ODE for the parameter of an arc length, within 1e-7."""
+    road = pr.param_poly3_road()
+    path = tmp_path / "poly.xodr"
+    path.write_text(pr.posed_xodr_text(road))
+    res = run(path, step, fmi=fmi)
+    ref = pr.solve_posed(road, res["time"])
+    dev = {n: np.max(np.abs(res[n] - ref[n])) for n in ("e_y", "e_theta", "e_omega", "rho_hat",
+                                                        "s", "x", "y")}
+    assert max(dev.values()) <= 1e-7, (step, dev)
+    assert res["s"][-1] > 19.5, "far into the second curve (from s = 15.1 m)"
+
+
 # ---- gaps and kinks between geometries, as the tools write them ----
 
 
@@ -132,8 +150,14 @@ def test_a_road_with_gaps_and_kinks_is_followed_as_the_reduced_model_across_them
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
-def test_model_exchange_stops_on_each_gap_and_follows_the_reduced_model(tmp_path, fmi):
-    road = pr.gapped_road()
+@pytest.mark.parametrize("road, joints", [(pr.gapped_road, 3), (pr.param_poly3_road, 3)],
+                         ids=["gaps", "paramPoly3"])
+def test_model_exchange_stops_on_each_joint_of_a_posed_road_and_follows_the_reduced_model(
+        tmp_path, fmi, road, joints):
+    """A gapped road (its joints at s = 8, 13 and 16 m are passed in 20 s) and a paramPoly3
+    road (at 2, 14.1 and 15.1 m): CVode stops on each, the run agrees with the reference away
+    from them."""
+    road = road()
     fmu = (FMUS if fmi == 2 else FMUS3) / "DiffDriveRobot.fmu"
     res = simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=20.0, output_interval=0.01,
                        relative_tolerance=1e-11,
@@ -142,7 +166,7 @@ def test_model_exchange_stops_on_each_gap_and_follows_the_reduced_model(tmp_path
     at_event = np.r_[np.diff(t) == 0, False]
     events, res = t[at_event], res[~at_event]
     ref = pr.solve_posed(road, res["time"])
-    assert len(events) == 3, events  # the joints at s = 8, 13 and 16 m (22 m is not reached)
+    assert len(events) == joints, events
     away = np.min(np.abs(res["time"][:, None] - events[None, :]), axis=1) > 1e-6
     for name in ("e_y", "e_theta", "e_omega", "rho_hat", "s"):
         dev = np.max(np.abs(res[name] - ref[name])[away])
@@ -251,8 +275,13 @@ def road(tmp_path, *geometries, name="bad.xodr"):
 
 
 @pytest.mark.parametrize("length, shape, expected", [
-    ("1", "<poly3 a='0' b='0' c='0' d='0'/>", "<poly3> at line 5: is not supported"),
-    ("1", "<paramPoly3/>", "<paramPoly3> at line 5: is not supported"),
+    ("1", "<poly3 a='0' b='0' c='0'/>", "<poly3> at line 5: has no d attribute"),
+    ("1", "<paramPoly3/>", "<paramPoly3> at line 5: has no aU attribute"),
+    ("1", "<paramPoly3 aU='0' bU='0' cU='1' dU='0' aV='0' bV='0' cV='0' dV='1'/>",
+     "<paramPoly3> at line 5: segment 0: the curve stops (its derivative vanishes"),
+    ("1", "<paramPoly3 aU='0' bU='1' cU='0' dU='0' aV='0' bV='0' cV='0' dV='0' pRange='p'/>",
+     "<paramPoly3> at line 5: pRange=\"p\" must be arcLength or normalized"),
+    ("0", "<poly3 a='0' b='0' c='0' d='0'/>", "<poly3> at line 5: length 0 must be finite"),
     ("1", "<clothoid/>", "<clothoid> at line 5: is not a geometry"),
     ("0", "<line/>", "<line> at line 5: segment 0: length 0 must be finite and > 0"),
     ("-2", "<line/>", "<line> at line 5: segment 0: length -2 must be finite and > 0"),

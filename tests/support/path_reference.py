@@ -318,23 +318,88 @@ def nearest_distance(chain, x, y, s_guess, window=0.5):
 # ---- a plan view of posed segments: gaps and kinks at joints (the book's "Paths") ----
 
 
+class Cubic:
+    """OpenDRIVE's paramPoly3 in its frame: u(p), v(p) cubics (coefficients a..d), p in
+    [0, p_end]. Its length by quad of the speed; the parameter of an arc length from
+    dp/ds = 1 / |(u', v')| by DOP853 (dense output), not the FMU's series."""
+
+    def __init__(self, u, v, p_end):
+        self.u, self.v, self.p_end = [float(c) for c in u], [float(c) for c in v], float(p_end)
+        opts = dict(epsabs=1e-14, epsrel=1e-14, limit=400)
+        with warnings.catch_warnings():
+            # quad says when rounding keeps it from 1e-14; it is then at rounding
+            warnings.simplefilter("ignore", IntegrationWarning)
+            self.length = quad(self.speed, 0.0, self.p_end, **opts)[0]
+        self.p_of = solve_ivp(lambda _s, p: [1.0 / self.speed(p[0])], (0.0, self.length),
+                              [0.0], method="DOP853", rtol=1e-13, atol=1e-15,
+                              dense_output=True).sol
+
+    @staticmethod
+    def _d(c, p, n):
+        """The n-th derivative of the cubic c at p."""
+        a, b, cc, d = c
+        return [a + p * (b + p * (cc + p * d)), b + p * (2 * cc + 3 * d * p), 2 * cc + 6 * d * p,
+                6 * d][n]
+
+    def speed(self, p):
+        return np.hypot(self._d(self.u, p, 1), self._d(self.v, p, 1))
+
+    def pose(self, frame, s):
+        """x, y, heading at arc length s (0 <= s <= length), in the plane."""
+        p = float(self.p_of(s)[0])
+        x0, y0, h0 = frame
+        u, v = self._d(self.u, p, 0), self._d(self.v, p, 0)
+        du, dv = self._d(self.u, p, 1), self._d(self.v, p, 1)
+        return (x0 + u * np.cos(h0) - v * np.sin(h0), y0 + u * np.sin(h0) + v * np.cos(h0),
+                h0 + np.arctan2(dv, du))
+
+    def curvature(self, s):
+        """c and dc/ds at arc length s."""
+        p = float(self.p_of(s)[0])
+        d = [[self._d(c, p, n) for n in (1, 2, 3)] for c in (self.u, self.v)]
+        (u1, u2, u3), (v1, v2, v3) = d
+        cross, sq = u1 * v2 - v1 * u2, u1 * u1 + v1 * v1
+        sigma = np.sqrt(sq)
+        c = cross / sigma ** 3
+        dc_dp = (u1 * v3 - v1 * u3) / sigma ** 3 - 3 * cross * (u1 * u2 + v1 * v2) / sigma ** 5
+        return c, dc_dp / sigma
+
+
+def seg_length(seg):
+    return seg.length if isinstance(seg, Cubic) else seg[0]
+
+
+def seg_pose(pose, seg, u):
+    """The pose u along the segment posed at `pose` (a cubic's: its frame)."""
+    return seg.pose(pose, u) if isinstance(seg, Cubic) else _advance(pose, seg, u)
+
+
+def seg_curvature(seg, u):
+    if isinstance(seg, Cubic):
+        return seg.curvature(u)
+    length, k0, k1 = seg
+    return k0 + (k1 - k0) / length * u, (k1 - k0) / length
+
+
 class PosedRoad:
-    """Segments each placed at its own start pose, as OpenDRIVE's <geometry>; a joint whose
-    start is off the previous end by more than 1e-9 m or rad is a break. Between two breaks
-    (a side) the road is those segments, continued past the side's ends along their end
-    tangents. s is the arc length the projection travels, continuous through a break; the
-    foot point there moves to the next side, offset by its along-distance."""
+    """Segments (and Cubics) each placed at its own pose, as OpenDRIVE's <geometry>; a joint
+    whose start is off the previous end by more than 1e-9 m or rad is a break. Between two
+    breaks (a side) the road is those segments, continued past the side's ends on the circle
+    of their end curvature. s is the arc length the projection travels, continuous through a
+    break; the foot point there moves to the next side, offset by its along-distance."""
 
     def __init__(self, poses, segments):
         self.poses, self.segments = list(poses), list(segments)
         self.s0 = [0.0]
         for seg in self.segments:
-            self.s0.append(self.s0[-1] + seg[0])
+            self.s0.append(self.s0[-1] + seg_length(seg))
         self.length = self.s0[-1]
-        self.ends = [_advance(p, seg, seg[0]) for p, seg in zip(self.poses, self.segments)]
+        self.starts = [seg_pose(p, seg, 0.0) for p, seg in zip(self.poses, self.segments)]
+        self.ends = [seg_pose(p, seg, seg_length(seg))
+                     for p, seg in zip(self.poses, self.segments)]
         self.breaks = []
         for k in range(1, len(self.segments)):
-            (x, y, h), (ex, ey, eh) = self.poses[k], self.ends[k - 1]
+            (x, y, h), (ex, ey, eh) = self.starts[k], self.ends[k - 1]
             turn = (h - eh + np.pi) % (2 * np.pi) - np.pi
             if np.hypot(x - ex, y - ey) > 1e-9 or abs(turn) > 1e-9:
                 self.breaks.append(k)
@@ -355,16 +420,15 @@ class PosedRoad:
         side's ends, the circle (or line) of the end's curvature."""
         first, last = side
         if f < self.s0[first]:
-            c = self.segments[first][1]
-            return (*_advance(self.poses[first], arc(1.0, c), f - self.s0[first]), c, 0.0)
+            c = seg_curvature(self.segments[first], 0.0)[0]
+            return (*_advance(self.starts[first], arc(1.0, c), f - self.s0[first]), c, 0.0)
         if f >= self.s0[last + 1]:
-            c = self.segments[last][2]
+            seg = self.segments[last]
+            c = seg_curvature(seg, seg_length(seg))[0]
             return (*_advance(self.ends[last], arc(1.0, c), f - self.s0[last + 1]), c, 0.0)
         k = first + int(np.searchsorted(self.s0[first + 1:last + 1], f, side="right"))
         seg, u = self.segments[k], f - self.s0[k]
-        x, y, h = _advance(self.poses[k], seg, u)
-        length, k0, k1 = seg
-        return x, y, h, k0 + (k1 - k0) / length * u, (k1 - k0) / length
+        return (*seg_pose(self.poses[k], seg, u), *seg_curvature(seg, u))
 
     def foot(self, side, x, y, guess):
         """The arc length of the foot of (x, y) on the side, near `guess`."""
@@ -439,7 +503,9 @@ def solve_posed(road, t_eval, **overrides):
             delta = f_new - nxt
             z[3] += w_before - _omega_d(cn, z[1], z[2], v, k1)
         elif first < (k := inner.index(nxt) + first) <= last:
-            c_before, c = road.segments[k - 1][2], road.segments[k][1]
+            before = road.segments[k - 1]
+            c_before = seg_curvature(before, seg_length(before))[0]
+            c = seg_curvature(road.segments[k], 0.0)[0]
             z[3] += _omega_d(c_before, z[1], z[2], v, k1) - _omega_d(c, z[1], z[2], v, k1)
     s, e_y, e_theta, e_omega, rho_hat, x, y = out.T
     return dict(s=s, e_y=e_y, e_theta=e_theta, e_omega=e_omega, rho_hat=rho_hat, x=x, y=y)
@@ -448,7 +514,18 @@ def solve_posed(road, t_eval, **overrides):
 def posed_xodr_text(road):
     """An OpenDRIVE document of the PosedRoad, each geometry at its own pose."""
     rows = []
-    for (x, y, hdg), s0, (length, k0, k1) in zip(road.poses, road.s0, road.segments):
+    for (x, y, hdg), s0, seg in zip(road.poses, road.s0, road.segments):
+        if isinstance(seg, Cubic):
+            (au, bu, cu, du), (av, bv, cv, dv) = seg.u, seg.v
+            # arcLength: p runs over [0, length], the length given (normalized: [0, 1])
+            rng, length = ("normalized", seg.length) if seg.p_end == 1.0 else \
+                ("arcLength", seg.p_end)
+            rows.append(f'      <geometry s="{s0!r}" x="{x!r}" y="{y!r}" hdg="{hdg!r}" '
+                        f'length="{length!r}"><paramPoly3 aU="{au!r}" bU="{bu!r}" '
+                        f'cU="{cu!r}" dU="{du!r}" aV="{av!r}" bV="{bv!r}" cV="{cv!r}" '
+                        f'dV="{dv!r}" pRange="{rng}"/></geometry>')
+            continue
+        length, k0, k1 = seg
         if k0 == k1 == 0.0:
             shape = "<line/>"
         elif k0 == k1:
@@ -472,10 +549,12 @@ def posed_xodr_text(road):
 
 def posed(segments, offsets, start=(0.0, 0.0, 0.0)):
     """A PosedRoad of `segments` from `start`, where `offsets[k]` (along, aside, turn) places
-    segment k off the previous one's end (None: on it)."""
+    segment k off the previous one's end (None: on it); a Cubic there starts at its frame's
+    origin along its heading (aU = aV = bV = 0)."""
     poses = [tuple(float(q) for q in start)]
     for k in range(1, len(segments)):
-        x, y, h = (float(q) for q in _advance(poses[-1], segments[k - 1], segments[k - 1][0]))
+        previous = segments[k - 1]
+        x, y, h = (float(q) for q in seg_pose(poses[-1], previous, seg_length(previous)))
         if offsets[k] is not None:
             along, aside, turn = offsets[k]
             x, y, h = x + along * np.cos(h) - aside * np.sin(h), \
@@ -490,3 +569,12 @@ def gapped_road():
     aside; -4e-3 rad) and a kink alone (8e-3 rad): within ASAM's 0.01 m and 0.01 rad."""
     return posed([line(8.0), arc(5.0, 0.2), clothoid(3.0, 0.2, 0.0), line(6.0), arc(4.0, -0.15)],
                  [None, (3e-3, 4e-3, 6e-3), None, (5e-3, -2e-3, -4e-3), (0.0, 0.0, 8e-3)])
+
+
+def param_poly3_road():
+    """A line, a paramPoly3 lane change of 1.5 m over p in [0, 1] (normalized), a line, a
+    paramPoly3 left bend over p in [0, 10] (arcLength) and a line, all G1: the curvature
+    jumps at each joint."""
+    change = Cubic([0.0, 12.0, 0.0, 0.0], [0.0, 0.0, 4.5, -3.0], 1.0)
+    bend = Cubic([0.0, 1.0, 0.0, -4e-4], [0.0, 0.0, 0.02, 0.0], 10.0)
+    return posed([line(2.0), change, line(1.0), bend, line(6.0)], [None] * 5)

@@ -9,13 +9,30 @@ use diffdrive_model::closed_loop::at;
 use diffdrive_model::closed_loop::{ClosedLoop, LoopState};
 use diffdrive_model::integrator::Solver;
 use diffdrive_model::paper;
-use diffdrive_model::path::{Heading, Track};
+use diffdrive_model::path::{Heading, Path, Track};
 
-const PATHS: [(&str, i32); 4] =
-    [("circle", 0), ("lane change", 2), ("figure-eight", 3), ("rounded rectangle", 4)];
+/// The built-in paths by `path_type`, and (-1) a road of one OpenDRIVE paramPoly3.
+const PATHS: [(&str, i32); 5] = [
+    ("circle", 0),
+    ("lane change", 2),
+    ("figure-eight", 3),
+    ("rounded rectangle", 4),
+    ("paramPoly3", -1),
+];
+
+/// 30 m of u = p, v = 0.02 p^2 - 0.0008 p^3 (pRange arcLength): curvature 0.04 to -0.08 1/m.
+const PARAM_POLY3: &str = r#"<OpenDRIVE><road id="1" length="30"><planView>
+<geometry s="0" x="0" y="0" hdg="0" length="30"><paramPoly3 aU="0" bU="1" cU="0" dU="0"
+aV="0" bV="0" cV="0.02" dV="-0.0008" pRange="arcLength"/></geometry>
+</planView></road></OpenDRIVE>"#;
 
 pub fn closed_loop(path_type: i32) -> ClosedLoop {
-    paper::closed_loop(path_type)
+    if path_type >= 0 {
+        return paper::closed_loop(path_type);
+    }
+    let file = std::path::Path::new("paramPoly3.xodr");
+    let read = diffdrive_model::path::file::opendrive(PARAM_POLY3, file).expect("the road");
+    ClosedLoop { path: Path::Chain(std::sync::Arc::new(read.chain)), ..paper::closed_loop(1) }
 }
 
 /// The states of the paper's run on the path, every 10 ms.

@@ -554,9 +554,29 @@ mod tests {
         assert!(stop.error.to_string().contains("1 - c_r e_y"), "{}", stop.error);
     }
 
+    /// A road of a line, a paramPoly3 bend and a poly3 (OpenDRIVE cubics,
+    /// [`crate::path::chain::poly`]), G2 as the shapes are (a run's integrated s then
+    /// follows the projection's to the integrator's accuracy, and so does the derivative
+    /// along it, which is 0 only at the exact foot).
+    fn param_poly3() -> crate::path::Chain {
+        use crate::path::chain::poly::Cubic;
+        use crate::path::chain::{Geometry, Pose, Segment};
+        let bend = Cubic { u: [0.0, 1.0, 0.0, 0.0], v: [0.0, 0.0, 0.0, 0.004], p_end: 8.0 };
+        let mut legs = vec![(Pose::default(), Geometry::Segment(Segment::line(1.0)))];
+        for k in 0..2 {
+            let end = crate::path::Chain::from_geometries(&legs).unwrap();
+            let end = end.point(end.length());
+            let c = 0.5 * end.curvature;
+            let cubic =
+                if k == 0 { bend } else { Cubic::poly3(0.0, 0.0, c, -c / 15.0, 10.0).unwrap() };
+            legs.push((Pose { x: end.x, y: end.y, heading: end.heading }, Geometry::Cubic(cubic)));
+        }
+        crate::path::Chain::from_geometries(&legs).unwrap()
+    }
+
     /// The dual evaluation's derivative along each state component and v_ref equals the
     /// Richardson-extrapolated central difference of the f64 evaluation (relative 1e-7 of
-    /// the rate's scale), on the circle, the line and chains with clothoids, with and
+    /// the rate's scale), on the circle, the line and chains with clothoids and cubics, with and
     /// without the coupling extension, at states along a run; its value is the f64 result.
     #[test]
     fn dual_rates_and_outputs_are_the_derivatives_of_the_f64_ones() {
@@ -568,6 +588,7 @@ mod tests {
             Path::Line,
             Path::Chain(std::sync::Arc::new(shapes::figure_eight(2.0).unwrap())),
             Path::Chain(std::sync::Arc::new(shapes::lane_change(3.0, 2.0, 4.0).unwrap())),
+            Path::Chain(std::sync::Arc::new(param_poly3())),
         ];
         let coupling = Coupling { gamma_beta: 10.0, gamma_mu: 200.0, radius: 0.1 };
         // the outputs a model reads, as one vector
@@ -637,7 +658,7 @@ mod tests {
                 }
             }
         }
-        assert_eq!(checked, 4 * 2 * 4 * (FULL + 1) * (FULL + 9));
+        assert_eq!(checked, 5 * 2 * 4 * (FULL + 1) * (FULL + 9));
     }
 
     /// The initial state, and the rates and outputs there, in dual numbers seeded along

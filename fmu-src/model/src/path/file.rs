@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
-use super::chain::{Chain, ChainError, Pose, Segment};
+use super::chain::poly::{Cubic, CubicError};
+use super::chain::{Chain, ChainError, Geometry, Pose, Segment};
 
 /// The largest path file read; a larger one is refused by its size before it is read, or
 /// when the read passes the limit (a size the file system reports is not trusted).
@@ -201,7 +202,8 @@ fn chain_error(file: &Path, err: ChainError, at: impl Fn(usize) -> String) -> Fi
         | ChainError::Start { segment }
         | ChainError::Gap { segment, .. }
         | ChainError::Kink { segment, .. }
-        | ChainError::Unresolved { segment, .. } => (at(*segment), err.to_string()),
+        | ChainError::Unresolved { segment, .. }
+        | ChainError::Cubic { segment, .. } => (at(*segment), err.to_string()),
         ChainError::Empty | ChainError::TooLong { .. } => (String::new(), err.to_string()),
     };
     FileError { file: file.to_path_buf(), at, rule }
@@ -307,7 +309,7 @@ pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
     let (mut roads, mut in_road, mut in_plan, mut plan_views) = (0, false, false, 0);
     let mut geometry: Option<(Pose, f64, usize)> = None;
     let mut road_id = String::new();
-    let mut legs: Vec<(Pose, Segment)> = Vec::new();
+    let mut legs: Vec<(Pose, Geometry)> = Vec::new();
     let mut where_: Vec<String> = Vec::new();
     // the elements open (where each starts), and the root elements seen
     let (mut open, mut roots): (Vec<u64>, usize) = (Vec::new(), 0);
@@ -377,7 +379,8 @@ pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
                     "planView" if in_plan => in_plan = false,
                     "geometry" if geometry.is_some() => {
                         let (_, _, line) = geometry.take().unwrap_or_default();
-                        let rule = "holds no <line/>, <arc/> or <spiral/>".to_string();
+                        let rule = "holds no <line/>, <arc/>, <spiral/>, <poly3/> or <paramPoly3/>"
+                            .to_string();
                         return Err(fail(format!("<geometry> at line {line}"), rule));
                     }
                     _ => {}
@@ -417,7 +420,7 @@ pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
                 if empty {
                     return Err(fail(
                         at("geometry"),
-                        "holds no <line/>, <arc/> or <spiral/>".into(),
+                        "holds no <line/>, <arc/>, <spiral/>, <poly3/> or <paramPoly3/>".into(),
                     ));
                 }
                 geometry = Some((pose, length, line));
@@ -426,24 +429,56 @@ pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
                 let (pose, length, _) = geometry.take().unwrap_or_default();
                 let kind = name.to_string();
                 let number = |key: &str| attribute(e, key).map_err(|r| fail(at(&kind), r));
-                let seg = match name {
-                    "line" => Segment::line(length),
-                    "arc" => Segment::arc(length, number("curvature")?),
-                    "spiral" => Segment::clothoid(length, number("curvStart")?, number("curvEnd")?),
+                let cubic = |c: Result<Cubic, CubicError>| {
+                    c.map(Geometry::Cubic).map_err(|why| {
+                        let rule = match why {
+                            CubicError::Range => format!("length {length} must be finite and > 0"),
+                            CubicError::Stops => {
+                                "the curve turns too sharply to be followed".into()
+                            }
+                        };
+                        fail(at(&kind), rule)
+                    })
+                };
+                let geometry = match name {
+                    "line" => Geometry::Segment(Segment::line(length)),
+                    "arc" => Geometry::Segment(Segment::arc(length, number("curvature")?)),
+                    "spiral" => Geometry::Segment(Segment::clothoid(
+                        length,
+                        number("curvStart")?,
+                        number("curvEnd")?,
+                    )),
+                    "poly3" => {
+                        let [a, b, c, d] = ["a", "b", "c", "d"].map(number);
+                        cubic(Cubic::poly3(a?, b?, c?, d?, length))?
+                    }
                     _ => {
-                        let rule =
-                            "is not supported: a plan view of <line/>, <arc/> and <spiral/> only";
-                        return Err(fail(at(&kind), rule.into()));
+                        let u = ["aU", "bU", "cU", "dU"].map(number);
+                        let v = ["aV", "bV", "cV", "dV"].map(number);
+                        let p_end = match text_attribute(e, "pRange").as_deref() {
+                            None | Some("normalized") => 1.0,
+                            Some("arcLength") => length,
+                            Some(other) => {
+                                let rule =
+                                    format!("pRange=\"{other}\" must be arcLength or normalized");
+                                return Err(fail(at(&kind), rule));
+                            }
+                        };
+                        let [au, bu, cu, du] = u;
+                        let [av, bv, cv, dv] = v;
+                        let (u, v) = ([au?, bu?, cu?, du?], [av?, bv?, cv?, dv?]);
+                        Geometry::Cubic(Cubic { u, v, p_end })
                     }
                 };
-                legs.push((pose, seg));
+                legs.push((pose, geometry));
                 where_.push(at(&kind));
             }
             // OpenDRIVE's additional data may stand anywhere
             "userData" | "include" | "dataQuality" => {}
             _ if geometry.is_some() => {
                 let kind = name.to_string();
-                let rule = "is not a geometry: a <geometry> holds <line/>, <arc/> or <spiral/>";
+                let rule = "is not a geometry: a <geometry> holds <line/>, <arc/>, <spiral/>, \
+                            <poly3/> or <paramPoly3/>";
                 return Err(fail(at(&kind), rule.into()));
             }
             _ => {}
@@ -460,7 +495,7 @@ pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
         return Err(whole("the first <road>'s <planView> holds no <geometry>"));
     }
     let chain =
-        Chain::from_poses(&legs).map_err(|e| chain_error(file, e, |k| where_[k].clone()))?;
+        Chain::from_geometries(&legs).map_err(|e| chain_error(file, e, |k| where_[k].clone()))?;
     let warnings = joint_warnings(&chain, file, &road_id, |k| where_[k].clone());
     Ok(PathFile { chain, warnings })
 }
@@ -616,12 +651,82 @@ mod tests {
         assert!(err.contains("segment 1 starts 2.000e-2 rad off the heading"), "{err}");
     }
 
+    /// A paramPoly3 (both ranges) and a poly3 read into pieces whose points are the
+    /// polynomials' at the parameter of their arc length, found here independently (Simpson's
+    /// rule of the speed, 20,000 panels, and bisection): position and heading to 1e-12, the
+    /// length to 1e-12 relative.
+    #[test]
+    fn a_param_poly3_and_a_poly3_are_followed_at_their_true_arc_length() {
+        let (u, v) = ([0.5, 20.0, 0.0, 0.0], [0.2, 0.0, 3.0, -2.0]);
+        let frame = (1.0f64, 2.0f64, 0.4f64);
+        // the curve of parameter t in [0, 1]; the poly3 is the same with u = 20 t, no offset
+        let rates = |k: usize, t: f64| {
+            let du = if k == 2 { 20.0 } else { (3.0 * u[3] * t + 2.0 * u[2]) * t + u[1] };
+            (du, (3.0 * v[3] * t + 2.0 * v[2]) * t + v[1])
+        };
+        for k in 0..3 {
+            let arc = |to: f64| {
+                let (n, f) = (20_000, |t: f64| {
+                    let (du, dv) = rates(k, t);
+                    du.hypot(dv)
+                });
+                let h = to / n as f64;
+                let simpson = |a: f64| h / 6.0 * (f(a) + 4.0 * f(a + 0.5 * h) + f(a + h));
+                (0..n).map(|i| simpson(i as f64 * h)).sum::<f64>()
+            };
+            let length = arc(1.0);
+            let shape = match k {
+                0 => format!("<paramPoly3 aU=\"{}\" bU=\"{}\" cU=\"0\" dU=\"0\" aV=\"{}\" bV=\"0\" cV=\"{}\" dV=\"{}\" pRange=\"normalized\"/>", u[0], u[1], v[0], v[2], v[3]),
+                1 => format!("<paramPoly3 aU=\"{}\" bU=\"{}\" cU=\"0\" dU=\"0\" aV=\"{}\" bV=\"0\" cV=\"{}\" dV=\"{}\" pRange=\"arcLength\"/>", u[0], u[1] / length, v[0], v[2] / length.powi(2), v[3] / length.powi(3)),
+                _ => format!("<poly3 a=\"{}\" b=\"0\" c=\"{}\" d=\"{}\"/>", v[0], v[2] / 400.0, v[3] / 8000.0),
+            };
+            let text = xodr(&format!(
+                "<geometry s=\"0\" x=\"{}\" y=\"{}\" hdg=\"{}\" length=\"{length}\">{shape}</geometry>\n",
+                frame.0, frame.1, frame.2
+            ));
+            let chain = opendrive(&text, Path::new("p.xodr")).unwrap().chain;
+            let relative = (chain.length() - length).abs() / length;
+            assert!(relative < 1e-12, "{k}: {} vs {length}", chain.length());
+            for i in 0..=16 {
+                let s = length * i as f64 / 16.0;
+                let (mut lo, mut hi) = (0.0, 1.0);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    (lo, hi) = if arc(mid) < s { (mid, hi) } else { (lo, mid) };
+                }
+                let t = 0.5 * (lo + hi);
+                let value = |c: &[f64; 4]| ((c[3] * t + c[2]) * t + c[1]) * t + c[0];
+                let pu = if k == 2 { 20.0 * t } else { value(&u) };
+                let (du, dv) = rates(k, t);
+                let (sin, cos) = frame.2.sin_cos();
+                let (x, y) =
+                    (frame.0 + cos * pu - sin * value(&v), frame.1 + sin * pu + cos * value(&v));
+                let p = chain.point(s);
+                let err = (p.x - x).hypot(p.y - y);
+                assert!(err < 1e-12, "{k} s {s}: {err:e}");
+                assert!((p.heading - (frame.2 + dv.atan2(du))).abs() < 1e-12, "{k} s {s}");
+            }
+        }
+    }
+
     #[test]
     fn refusals_name_the_file_the_element_and_the_rule() {
         let file = Path::new("road.xodr");
         let err = |g: &str| opendrive(&xodr(g), file).unwrap_err().to_string();
-        let poly = err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"1\"><poly3 a=\"0\" b=\"0\" c=\"0\" d=\"0\"/></geometry>\n");
-        assert_eq!(poly, "road.xodr: <poly3> at line 6: is not supported: a plan view of <line/>, <arc/> and <spiral/> only");
+        let geometry = |shape: &str| {
+            format!("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"1\">{shape}</geometry>\n")
+        };
+        let poly = err(&geometry("<poly3 a=\"0\" b=\"0\" c=\"0\"/>"));
+        assert_eq!(poly, "road.xodr: <poly3> at line 6: has no d attribute");
+        let cusp = err(&geometry(
+            "<paramPoly3 aU=\"0\" bU=\"0\" cU=\"1\" dU=\"0\" aV=\"0\" bV=\"0\" cV=\"0\" dV=\"1\"/>",
+        ));
+        assert_eq!(cusp, "road.xodr: <paramPoly3> at line 6: segment 0: the curve stops (its derivative vanishes, so it has no heading there) or turns too sharply to be followed");
+        let range = err(&geometry("<paramPoly3 aU=\"0\" bU=\"1\" cU=\"0\" dU=\"0\" aV=\"0\" bV=\"0\" cV=\"0\" dV=\"0\" pRange=\"unit\"/>"));
+        assert_eq!(
+            range,
+            "road.xodr: <paramPoly3> at line 6: pRange=\"unit\" must be arcLength or normalized"
+        );
         let gap = err("<geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"1\"><line/></geometry>\n\
                        <geometry s=\"1\" x=\"1.011\" y=\"0\" hdg=\"0\" length=\"1\"><line/></geometry>\n");
         assert!(

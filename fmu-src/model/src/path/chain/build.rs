@@ -1,6 +1,7 @@
 //! A chain built from its segments: each cut into pieces, the joints checked (G1), the
 //! sizes bounded; [`ChainError`] says what was refused, and where.
 
+use super::poly::{CubicError, CurvePiece};
 use super::*;
 
 /// Why a chain cannot be built. `segment` counts from 0.
@@ -24,6 +25,8 @@ pub enum ChainError {
     TooLong { pieces: usize },
     /// the segment is shorter than the rounding of the arc length where it starts
     Unresolved { segment: usize, length: f64, at: f64 },
+    /// a cubic without a range, or one that stops (no heading) or turns too sharply
+    Cubic { segment: usize, why: CubicError },
 }
 
 impl fmt::Display for ChainError {
@@ -62,6 +65,14 @@ impl fmt::Display for ChainError {
                 Num(length),
                 Num(at)
             ),
+            ChainError::Cubic { segment, why: CubicError::Range } => {
+                write!(f, "segment {segment}: its parameter range must be finite and > 0")
+            }
+            ChainError::Cubic { segment, why: CubicError::Stops } => write!(
+                f,
+                "segment {segment}: the curve stops (its derivative vanishes, so it has no \
+                 heading there) or turns too sharply to be followed"
+            ),
             ChainError::TooLong { pieces } => write!(
                 f,
                 "the path turns too often: it needs {pieces} pieces of about a radian each, \
@@ -91,9 +102,17 @@ impl fmt::Display for Over {
 impl<P: Real> Chain<P> {
     /// The chain of `segments` from `start`, each joint continuous by construction.
     pub fn new(start: Pose<P>, segments: &[Segment<P>]) -> Result<Chain<P>, ChainError> {
-        let legs: Vec<(Option<Pose<P>>, Segment<P>)> =
-            segments.iter().map(|s| (None, *s)).collect();
+        let legs: Vec<(Option<Pose<P>>, Geometry<P>)> =
+            segments.iter().map(|s| (None, Geometry::Segment(*s))).collect();
         Self::build(start, &legs)
+    }
+
+    /// [`Chain::from_poses`] of segments and cubics, each cubic in the frame of its pose.
+    pub fn from_geometries(legs: &[(Pose<P>, Geometry<P>)]) -> Result<Chain<P>, ChainError> {
+        let (pose, geometry) = legs.first().ok_or(ChainError::Empty)?;
+        let legs: Vec<(Option<Pose<P>>, Geometry<P>)> =
+            legs.iter().map(|(p, g)| (Some(*p), g.clone())).collect();
+        Self::build(geometry.start(pose), &legs)
     }
 
     /// The chain of segments that each carry their own start pose (as OpenDRIVE's
@@ -102,23 +121,45 @@ impl<P: Real> Chain<P> {
     /// [`HEADING_TOLERANCE`] is a [`Discontinuity`] ([`Chain::discontinuities`]).
     pub fn from_poses(legs: &[(Pose<P>, Segment<P>)]) -> Result<Chain<P>, ChainError> {
         let first = legs.first().ok_or(ChainError::Empty)?.0;
-        let legs: Vec<(Option<Pose<P>>, Segment<P>)> =
-            legs.iter().map(|(p, s)| (Some(*p), *s)).collect();
+        let legs: Vec<(Option<Pose<P>>, Geometry<P>)> =
+            legs.iter().map(|(p, s)| (Some(*p), Geometry::Segment(*s))).collect();
         Self::build(first, &legs)
     }
 
     /// Every check looks at the values; the arithmetic is in `P`.
     fn build(
         start: Pose<P>,
-        legs: &[(Option<Pose<P>>, Segment<P>)],
+        legs: &[(Option<Pose<P>>, Geometry<P>)],
     ) -> Result<Chain<P>, ChainError> {
         if legs.is_empty() {
             return Err(ChainError::Empty);
         }
         let values = |p: &Pose<P>| Pose { x: p.x.re(), y: p.y.re(), heading: p.heading.re() };
         let mut pieces_needed = 0usize;
-        for (k, (pose, seg)) in legs.iter().enumerate() {
-            let (pose, seg) = (pose.as_ref().map(values), seg.values());
+        // each cubic's pieces, and each leg's start pose (a cubic's is its curve's start)
+        let mut curves: Vec<Option<Vec<CurvePiece>>> = Vec::with_capacity(legs.len());
+        let starts_of: Vec<Option<Pose<P>>> =
+            legs.iter().map(|(pose, g)| pose.as_ref().map(|p| g.start(p))).collect();
+        for (k, (frame, geometry)) in legs.iter().enumerate() {
+            let seg = match geometry {
+                Geometry::Segment(seg) => {
+                    curves.push(None);
+                    seg.values()
+                }
+                Geometry::Cubic(cubic) => {
+                    let p = frame.as_ref().map(values).unwrap_or(values(&start));
+                    if !(p.x.is_finite() && p.y.is_finite() && p.heading.is_finite()) {
+                        return Err(ChainError::Start { segment: k });
+                    }
+                    let pieces =
+                        cubic.pieces().map_err(|why| ChainError::Cubic { segment: k, why })?;
+                    pieces_needed = pieces_needed.saturating_add(pieces.len());
+                    let length = pieces.iter().map(|c| c.before + c.after).sum();
+                    curves.push(Some(pieces));
+                    Segment::line(length)
+                }
+            };
+            let pose = starts_of[k].as_ref().map(values);
             if !(seg.length.is_finite() && seg.length > 0.0) {
                 return Err(ChainError::Length { segment: k, length: seg.length });
             }
@@ -131,7 +172,9 @@ impl<P: Real> Chain<P> {
             if !(p.x.is_finite() && p.y.is_finite() && p.heading.is_finite()) {
                 return Err(ChainError::Start { segment: k });
             }
-            pieces_needed = pieces_needed.saturating_add(Self::pieces_of(&seg));
+            if let Geometry::Segment(_) = geometry {
+                pieces_needed = pieces_needed.saturating_add(Self::pieces_of(&seg));
+            }
         }
         if pieces_needed > MAX_PIECES {
             return Err(ChainError::TooLong { pieces: pieces_needed });
@@ -146,7 +189,7 @@ impl<P: Real> Chain<P> {
         let zero = P::from(0.0);
         let (mut at, mut heading, mut s) = ([start.x, start.y], start.heading, zero);
         let mut end: Option<Point<P>> = None;
-        for (k, (pose, seg)) in legs.iter().enumerate() {
+        for (k, ((frame, geometry), pose)) in legs.iter().zip(&starts_of).enumerate() {
             let mut broken = false;
             if let (Some(p), Some(before)) = (pose, end.filter(|_| k > 0)) {
                 let gap = (p.x.re() - at[0].re()).hypot(p.y.re() - at[1].re());
@@ -175,6 +218,37 @@ impl<P: Real> Chain<P> {
             if k > 0 {
                 joints.push(s.re());
             }
+            if k == 0 {
+                // a cubic's curve starts off its frame's origin
+                if let Some(p) = pose {
+                    (at, heading) = ([p.x, p.y], p.heading);
+                }
+            }
+            let seg = match (geometry, curves[k].take()) {
+                (Geometry::Segment(seg), _) => *seg,
+                (Geometry::Cubic(_), Some(curve)) => {
+                    let frame = frame.unwrap_or(start).heading;
+                    let length: f64 = curve.iter().map(|c| c.before + c.after).sum();
+                    let from = s.re();
+                    let past = from + length;
+                    if !past.is_finite() || past - from < 0.5 * length {
+                        return Err(ChainError::Unresolved { segment: k, length, at: from });
+                    }
+                    let made = Self::cubic_pieces(frame, &curve, &mut s, &mut at, &mut table);
+                    for (j, (start, piece)) in made.into_iter().enumerate() {
+                        if let (true, 0, Some(b)) = (broken, j, breaks.last_mut()) {
+                            b.after = piece.point(&table, P::from(start) - piece.centre);
+                        }
+                        starts.push(start);
+                        pieces.push(piece);
+                    }
+                    let last = pieces.last().ok_or(ChainError::Empty)?;
+                    let ahead = last.point(&table, s - last.centre);
+                    (at, heading, end) = ([ahead.x, ahead.y], ahead.heading, Some(ahead));
+                    continue;
+                }
+                (Geometry::Cubic(_), None) => return Err(ChainError::Empty),
+            };
             // the segment must end past its start in f64, or its joints would coincide
             let past = s.re() + seg.length.re();
             if !past.is_finite() || past - s.re() < 0.5 * seg.length.re() {
@@ -191,7 +265,7 @@ impl<P: Real> Chain<P> {
                 let curvature = seg.curvature_start + rate * u;
                 let start = s + half * (2.0 * j as f64);
                 let mut piece =
-                    Piece::new(start + half, half, centre_heading, curvature, rate, &mut table);
+                    Piece::new(start + half, half, centre_heading, &[curvature, rate], &mut table);
                 // the centre is the start plus the offset from -half to 0
                 let back = piece.point(&table, -half);
                 piece.at = [at[0] - back.x, at[1] - back.y];
@@ -216,11 +290,17 @@ impl<P: Real> Chain<P> {
         let mut end = end.ok_or(ChainError::Empty)?;
         let (hs, hc) = heading.sin_cos();
         (end.tangent, end.heading) = ((hc, hs), heading);
-        let first = &legs[0].1;
+        let first_curvature = match &legs[0].1 {
+            Geometry::Segment(first) => first.curvature_start.re(),
+            Geometry::Cubic(_) => {
+                let first = &pieces[0];
+                first.point(&table, P::from(starts[0]) - first.centre).curvature.re()
+            }
+        };
         let closed = (end.x.re() - start.x.re()).hypot(end.y.re() - start.y.re())
             <= POSITION_TOLERANCE
             && wrap_angle(heading.re() - start.heading.re()).abs() <= HEADING_TOLERANCE
-            && (end.curvature.re() - first.curvature_start.re()).abs() <= 1e-9;
+            && (end.curvature.re() - first_curvature).abs() <= 1e-9;
         let (ss, sc) = start.heading.sin_cos();
         let start_tangent = (sc, ss);
         // two cells per piece: most lookups then compare one or two starts
@@ -246,6 +326,35 @@ impl<P: Real> Chain<P> {
             pieces,
             table,
         })
+    }
+
+    /// A cubic's pieces from arc length `s` and point `at` (both moved to its end), in the
+    /// frame of heading `frame`: each with its arc length where it starts.
+    fn cubic_pieces(
+        frame: P,
+        curve: &[CurvePiece],
+        s: &mut P,
+        at: &mut [P; 2],
+        table: &mut Vec<[P; 4]>,
+    ) -> Vec<(f64, Piece<P>)> {
+        let mut made = Vec::with_capacity(curve.len());
+        for c in curve {
+            let mut series: Box<[P]> = c.heading.iter().map(|&b| P::from(b)).collect();
+            series[0] += frame;
+            let rates: Vec<P> =
+                (1..c.heading.len()).map(|k| P::from(k as f64 * c.heading[k])).collect();
+            let (before, after) = (P::from(c.before), P::from(c.after));
+            let reach = P::from(c.before.max(c.after));
+            let mut piece = Piece::new(*s + before, reach, series[0], &rates, table);
+            piece.shape = Some(series);
+            let back = piece.point(table, -before);
+            piece.at = [at[0] - back.x, at[1] - back.y];
+            let ahead = piece.point(table, after);
+            *at = [ahead.x, ahead.y];
+            made.push((s.re(), piece));
+            *s += before + after;
+        }
+        made
     }
 
     /// Pieces for a segment: the half length h keeps |c| h and |c'|^(1/2) h at most [`REACH`].

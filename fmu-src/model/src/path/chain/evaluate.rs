@@ -122,6 +122,7 @@ impl<P: Real> Chain<P> {
             tangent: (T::from(e.tangent.0), T::from(e.tangent.1)),
             curvature: T::from(0.0),
             curvature_rate: T::from(0.0),
+            curvature_jerk: T::from(0.0),
         }
     }
 
@@ -154,6 +155,7 @@ impl<P: Real> Chain<P> {
                 tangent: (T::from(c), T::from(d)),
                 curvature: T::from(0.0),
                 curvature_rate: T::from(0.0),
+                curvature_jerk: T::from(0.0),
             };
             return (point, f64::NEG_INFINITY, 0.0);
         }
@@ -254,6 +256,7 @@ impl<P: Real> Chain<P> {
             tangent: (cos * tx - sin * ty, sin * tx + cos * ty),
             curvature: T::from(r.curvature),
             curvature_rate: T::from(0.0),
+            curvature_jerk: T::from(0.0),
         }
     }
 
@@ -323,7 +326,7 @@ impl<P: Real> Chain<P> {
             sin_e,
             cos_e,
             curvature: r.curvature + r.curvature_rate * w,
-            curvature_rate: r.curvature_rate,
+            curvature_rate: r.curvature_rate + r.curvature_jerk * w,
             s: s + w,
         }
     }

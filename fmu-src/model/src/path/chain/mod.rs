@@ -23,6 +23,7 @@ use crate::{Num, Real};
 
 mod build;
 mod evaluate;
+pub mod poly;
 
 pub use build::ChainError;
 
@@ -137,6 +138,33 @@ impl<T: Real> Segment<T> {
     }
 }
 
+/// A leg of a chain: a segment of linear curvature, or a cubic (OpenDRIVE's paramPoly3 and
+/// poly3) in the frame of its pose, which is then the frame's, not the curve's start.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Geometry<P = f64> {
+    Segment(Segment<P>),
+    Cubic(poly::Cubic),
+}
+
+impl<P: Real> Geometry<P> {
+    /// Where the leg posed at `pose` starts: a cubic at its curve's start, in the heading of
+    /// its derivative there.
+    pub fn start(&self, pose: &Pose<P>) -> Pose<P> {
+        match self {
+            Geometry::Segment(_) => *pose,
+            Geometry::Cubic(c) => {
+                let (sin, cos) = pose.heading.sin_cos();
+                let (u, v) = (c.u[0], c.v[0]);
+                Pose {
+                    x: cos * u - sin * v + pose.x,
+                    y: sin * u + cos * v + pose.y,
+                    heading: pose.heading + c.v[1].atan2(c.u[1]),
+                }
+            }
+        }
+    }
+}
+
 /// A point of the chain: position, heading and unit tangent, curvature and its rate dc/ds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Point<T = f64> {
@@ -147,6 +175,8 @@ pub struct Point<T = f64> {
     pub tangent: (T, T),
     pub curvature: T,
     pub curvature_rate: T,
+    /// the rate's own rate (0 but on a cubic), for the derivatives of the projection
+    pub curvature_jerk: T,
 }
 
 #[inline(always)]
@@ -169,36 +199,40 @@ struct Piece<T = f64> {
     /// its rows of the coefficient table
     first: u32,
     count: u32,
+    /// a cubic's piece: its heading's Taylor coefficients in w (a clothoid's heading is the
+    /// quadratic of `heading`, `curvature` and `curvature_rate`)
+    shape: Option<Box<[T]>>,
 }
 
 impl<P: Real> Piece<P> {
-    /// The piece about arc length `centre` (heading, curvature and rate there), its
-    /// coefficients appended to `table` up to the last term above rounding (2^-56 of the
-    /// unit tangent) over the half length: the series runs until two consecutive terms are
-    /// below it, then those are dropped (the count decided on the values).
-    fn new(
-        centre: P,
-        half: P,
-        heading: P,
-        curvature: P,
-        rate: P,
-        table: &mut Vec<[P; 4]>,
-    ) -> Piece<P> {
+    /// The piece about arc length `centre` with `heading` there and the heading's rate
+    /// `theta'(w) = sum_j rates[j] w^j` (a clothoid's: its curvature and rate there), its
+    /// tangent's coefficients `(n + 1) a_(n+1) = i sum_j rates[j] a_(n-j)` appended to
+    /// `table` up to the last term above rounding (2^-56 of the unit tangent) over `half`:
+    /// the series runs until two consecutive terms are below it, then those are dropped (the
+    /// count decided on the values).
+    fn new(centre: P, half: P, heading: P, rates: &[P], table: &mut Vec<[P; 4]>) -> Piece<P> {
         const ROUNDING: f64 = 1.0 / (1u64 << 56) as f64;
         let (sin, cos) = heading.sin_cos();
         let first = table.len();
         let zero = P::from(0.0);
-        let (mut an, mut before) = ([cos, sin], [zero, zero]);
+        let mut terms: Vec<[P; 2]> = vec![[cos, sin]];
         let (mut small, mut scale, mut n) = (0, 1.0, 0);
         loop {
+            let an = terms[n];
             let k = 1.0 / (n as f64 + 1.0);
             table.push([an[0], an[1], an[0] * k, an[1] * k]);
             if n + 1 == TERMS || small == 2 {
                 break;
             }
-            let sum = [curvature * an[0] + rate * before[0], curvature * an[1] + rate * before[1]];
+            let earlier = |j: usize| if j <= n { terms[n - j] } else { [zero, zero] };
+            let mut sum = [rates[0] * an[0], rates[0] * an[1]];
+            for (j, &r) in rates.iter().enumerate().skip(1) {
+                let a = earlier(j);
+                sum = [sum[0] + r * a[0], sum[1] + r * a[1]];
+            }
             let next = mul([zero, P::from(k)], sum);
-            (before, an) = (an, next);
+            terms.push(next);
             scale *= half.re();
             let size = (next[0].re().abs() + next[1].re().abs()) * scale;
             small = if size < ROUNDING { small + 1 } else { 0 };
@@ -206,15 +240,40 @@ impl<P: Real> Piece<P> {
         }
         table.truncate(table.len() - small);
         let count = (table.len() - first) as u32;
+        let rate = |j: usize| rates.get(j).copied().unwrap_or(zero);
         Piece {
             centre,
             at: [zero, zero],
             heading,
-            curvature,
-            curvature_rate: rate,
+            curvature: rate(0),
+            curvature_rate: rate(1),
             first: first as u32,
             count,
+            shape: None,
         }
+    }
+
+    /// The heading, curvature, its rate and the rate's rate at w: a clothoid's quadratic, or
+    /// a cubic's series with its first three derivatives (Horner).
+    #[inline(always)]
+    fn heading_at<T: Mixed<P>>(&self, w: T) -> [T; 4] {
+        let Some(shape) = &self.shape else {
+            return [
+                (w * (self.curvature_rate * 0.5) + self.curvature) * w + self.heading,
+                w * self.curvature_rate + self.curvature,
+                T::from(self.curvature_rate),
+                T::from(0.0),
+            ];
+        };
+        // d[k] accumulates the k-th derivative divided by k!
+        let mut d = [T::from(0.0); 4];
+        for &b in shape.iter().rev() {
+            for k in (1..4).rev() {
+                d[k] = d[k] * w + d[k - 1];
+            }
+            d[0] = d[0] * w + b;
+        }
+        [d[0], d[1], d[2] * 2.0, d[3] * 6.0]
     }
 
     /// The point `w` from the centre: both series at once, each split into its even and
@@ -236,13 +295,15 @@ impl<P: Real> Piece<P> {
             }
         }
         let acc: [T; 4] = std::array::from_fn(|i| even[i] + w * odd[i]);
+        let [heading, curvature, curvature_rate, curvature_jerk] = self.heading_at(w);
         Point {
             x: w * acc[2] + self.at[0],
             y: w * acc[3] + self.at[1],
-            heading: (w * (self.curvature_rate * 0.5) + self.curvature) * w + self.heading,
+            heading,
             tangent: (acc[0], acc[1]),
-            curvature: w * self.curvature_rate + self.curvature,
-            curvature_rate: T::from(self.curvature_rate),
+            curvature,
+            curvature_rate,
+            curvature_jerk,
         }
     }
 }
