@@ -106,6 +106,66 @@ def test_a_built_in_shape_too_large_to_build_names_the_size_that_overflows(path_
     assert f"{blamed} makes the path's pieces overflow" in message, message
 
 
+# ---- any road of a file ----
+
+
+def town(tmp_path):
+    """One file of three roads: a paramPoly3 road "pp", the s-bend as road "12", the chicane
+    as "c 3"."""
+    roads = []
+    for rid, text in (("pp", pr.posed_xodr_text(pr.param_poly3_road())),
+                      ("12", pr.xodr_text(pr.s_bend())), ("c 3", pr.xodr_text(pr.chicane()))):
+        body = text[text.index("<road "):text.index("</road>") + len("</road>")]
+        roads.append(body.replace(' id="1"', f' id="{rid}"').replace(' id="7"', f' id="{rid}"'))
+    path = tmp_path / "town.xodr"
+    path.write_text('<?xml version="1.0"?>\n<OpenDRIVE>\n<header revMajor="1" revMinor="8"/>\n'
+                    + "\n".join(roads) + "\n</OpenDRIVE>\n")
+    return path
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_path_road_follows_the_road_of_that_id_as_the_reduced_model(tmp_path, fmi):
+    path = town(tmp_path)
+    for road, chain in (("12", pr.s_bend()), ("c 3", pr.chicane())):
+        dev = agreement(run(path, 1e-2, fmi=fmi, path_road=road), chain)
+        assert max(dev.values()) <= 1e-7, (road, dev)
+    res = run(path, 1e-2, fmi=fmi, stop=5.0)  # empty: the first road, the paramPoly3's
+    ref = pr.solve_posed(pr.param_poly3_road(), res["time"])
+    assert np.max(np.abs(res["e_y"] - ref["e_y"])) <= 1e-7
+
+
+def test_a_road_id_the_file_lacks_is_refused_naming_the_ids_it_has(tmp_path):
+    path = town(tmp_path)
+    message = refusal(path, path_road="13")
+    assert f'path_file: {path}: has no road of id "13" (path_road); its 3 roads: "pp", "12",' \
+           ' "c 3"' in message, message
+    table = tmp_path / "p.csv"
+    table.write_text(pr.csv_text(pr.warehouse_loop()))
+    assert "is a segment table, which has no roads: path_road = \"12\"" in \
+        refusal(table, path_road="12")
+
+
+def test_the_controller_fmu_follows_the_road_path_road_names(tmp_path):
+    """The controller on the chicane as road "c 3" of a town file, fed the robot's pose at
+    3 s on it (still on the chicane's first line, where the first road already bends): its
+    e_y is the robot's; on the first road it is not."""
+    path = town(tmp_path)
+    res = run(path, step=1e-2, stop=3.0, path_road="c 3")
+
+    def controller_e_y(road):
+        with Slave(CONTROLLER) as s:
+            s.fmu.setupExperiment(startTime=0.0)
+            s.fmu.setInteger([s.vr["path_type"]], [5])
+            s.fmu.setString([s.vr["path_file"], s.vr["path_road"]], [str(path), road])
+            names = ["x", "y", "theta", "v", "omega"]
+            s.fmu.setReal([s.vr[n] for n in names], [float(res[n][-1]) for n in names])
+            s.fmu.enterInitializationMode()
+            s.fmu.exitInitializationMode()
+            return s.real("e_y")[0]
+    assert controller_e_y("c 3") == pytest.approx(res["e_y"][-1], abs=1e-12)
+    assert abs(controller_e_y("") - res["e_y"][-1]) > 0.02  # 0.028: the first road bends away
+
+
 # ---- paramPoly3 and poly3 ----
 
 
@@ -233,10 +293,10 @@ def test_the_controller_fmu_follows_a_path_file_as_the_robot_fmu():
 
 # ---- refusals ----
 
-def refusal(path_file, path_type=5, **reals):
-    """The message of the fmi2Error that setting `path_file` (and the Reals `reals`) and
-    initializing ends in; then fmi2Reset makes the instance usable again (a shipped file
-    initializes)."""
+def refusal(path_file, path_type=5, path_road="", **reals):
+    """The message of the fmi2Error that setting `path_file` and `path_road` (and the Reals
+    `reals`) and initializing ends in; then fmi2Reset makes the instance usable again (a
+    shipped file initializes)."""
     with Slave(ROBOT) as s:
         f = s.fmu
         try:
@@ -244,7 +304,7 @@ def refusal(path_file, path_type=5, **reals):
             f.setInteger([s.vr["path_type"]], [path_type])
             if reals:
                 f.setReal([s.vr[n] for n in reals], list(reals.values()))
-            f.setString([s.vr["path_file"]], [str(path_file)])
+            f.setString([s.vr["path_file"], s.vr["path_road"]], [str(path_file), path_road])
             f.enterInitializationMode()
             f.exitInitializationMode()
         except FMICallException:

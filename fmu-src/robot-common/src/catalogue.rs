@@ -142,7 +142,12 @@ pub const PATH_TYPE: Variable = Variable::integer_parameter(
 pub const PATH_FILE: Variable = Variable::string_parameter(
     "path_file",
     "",
-    "With path_type 5: an OpenDRIVE road (.xodr, the first road's planView of line, arc and spiral) or a segment table (.csv), relative to the FMU's resources folder unless absolute; ignored for the other path types",
+    "With path_type 5: an OpenDRIVE road (.xodr: the planView of the road path_road names, of line, arc, spiral, poly3 and paramPoly3) or a segment table (.csv); an absolute path, a file: URI or a name in the FMU's resources folder; ignored for the other path types",
+);
+pub const PATH_ROAD: Variable = Variable::string_parameter(
+    "path_road",
+    "",
+    "With path_type 5 and an OpenDRIVE path_file: the id of the road to follow; empty: the file's first road",
 );
 pub const LANE_WIDTH: Variable = Variable::parameter(
     "lane_width",

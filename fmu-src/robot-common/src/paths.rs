@@ -15,12 +15,13 @@ pub struct PathCache {
     warnings: Vec<String>,
 }
 
-/// What a path is built from: the parameters, and for `path_type` 5 the file's name and
-/// the resources folder it resolves against.
+/// What a path is built from: the parameters, and for `path_type` 5 the file's name, the
+/// road in it and the resources folder it resolves against.
 #[derive(Clone, Debug, PartialEq)]
 struct PathKey {
     parameters: PathParameters,
     file: String,
+    road: String,
     resources: Option<std::path::PathBuf>,
 }
 
@@ -39,8 +40,9 @@ impl PathCache {
 
     /// The path the parameters in `v` choose, at their keys `keys`.
     pub fn read(&mut self, keys: &PathKeys, v: &impl Store) -> Result<&Path, String> {
-        let (parameters, file) = keys.read(v);
-        build(&mut self.built, &mut self.warnings, parameters, file, self.resources.as_deref())
+        let (parameters, file, road) = keys.read(v);
+        let resources = self.resources.as_deref();
+        build(&mut self.built, &mut self.warnings, parameters, (file, road), resources)
     }
 
     /// What reading the path's file warned of since this was last asked
@@ -56,13 +58,16 @@ fn build<'a>(
     built: &'a mut Option<(PathKey, Path)>,
     warnings: &mut Vec<String>,
     p: PathParameters,
-    file: &str,
+    (file, road): (&str, &str),
     resources: Option<&std::path::Path>,
 ) -> Result<&'a Path, String> {
     let from_file = p.path_type == PATH_FROM_FILE;
-    let file = if from_file { file } else { "" };
+    let (file, road) = if from_file { (file, road) } else { ("", "") };
     let same = |k: &PathKey| {
-        k.parameters == p && k.file == file && (!from_file || k.resources.as_deref() == resources)
+        k.parameters == p
+            && k.file == file
+            && k.road == road
+            && (!from_file || k.resources.as_deref() == resources)
     };
     if !built.as_ref().is_some_and(|(key, _)| same(key)) {
         let path = if from_file {
@@ -71,14 +76,14 @@ fn build<'a>(
                     "path_type = 5 follows the file path_file names, and path_file is empty".into(),
                 );
             }
-            let read = load(file, resources)?;
+            let read = load(file, road, resources)?;
             *warnings = read.warnings.iter().map(|w| format!("path_file: {w}")).collect();
             Path::Chain(std::sync::Arc::new(read.chain))
         } else {
             Path::from_parameters(&p).map_err(crate::catalogue::named)?
         };
-        let key =
-            PathKey { parameters: p, file: file.into(), resources: resources.map(Into::into) };
+        let resources = resources.map(Into::into);
+        let key = PathKey { parameters: p, file: file.into(), road: road.into(), resources };
         *built = Some((key, path));
     }
     // just built or kept
@@ -89,6 +94,7 @@ fn build<'a>(
 /// machine, percent-decoded, as the resource location) or a name in the FMU's resources.
 fn load(
     file: &str,
+    road: &str,
     resources: Option<&std::path::Path>,
 ) -> Result<diffdrive_model::path::file::PathFile, String> {
     let uri = file.get(..5).is_some_and(|s| s.eq_ignore_ascii_case("file:"));
@@ -103,5 +109,6 @@ fn load(
     } else {
         file.to_owned()
     };
-    diffdrive_model::path::file::load(&named, resources).map_err(|e| format!("path_file: {e}"))
+    diffdrive_model::path::file::load(&named, road, resources)
+        .map_err(|e| format!("path_file: {e}"))
 }

@@ -13,7 +13,7 @@ use fmi_glue::Variable;
 
 use crate::catalogue::{
     ADAPT_COUPLING, B, C, GAMMA_BETA, GAMMA_MU, J, LANE_WIDTH, M, PATH_FILE, PATH_LENGTH,
-    PATH_RADIUS, PATH_TYPE, R,
+    PATH_RADIUS, PATH_ROAD, PATH_TYPE, R,
 };
 
 /// An FMU's values, which the keys index (its `fmi_glue::Values`).
@@ -87,6 +87,7 @@ pub struct PathKeys {
     pub lane_width: Real,
     pub length: Real,
     pub file: Text,
+    pub road: Text,
 }
 
 impl PathKeys {
@@ -98,18 +99,19 @@ impl PathKeys {
             lane_width: Real::of(table, LANE_WIDTH.name),
             length: Real::of(table, PATH_LENGTH.name),
             file: Text::of(table, PATH_FILE.name),
+            road: Text::of(table, PATH_ROAD.name),
         }
     }
 
-    /// The path's parameters in `v`, and the file `path_file` names.
-    pub fn read<'v>(&self, v: &'v impl Store) -> (PathParameters, &'v str) {
+    /// The path's parameters in `v`, the file `path_file` names and the road `path_road`.
+    pub fn read<'v>(&self, v: &'v impl Store) -> (PathParameters, &'v str, &'v str) {
         let parameters = PathParameters {
             path_type: v[self.path_type],
             radius: v[self.radius],
             lane_width: v[self.lane_width],
             length: v[self.length],
         };
-        (parameters, &v[self.file])
+        (parameters, &v[self.file], &v[self.road])
     }
 }
 

@@ -345,6 +345,7 @@ const VARIABLES: &[Variable] = &[
     catalogue::ADAPT_COUPLING, catalogue::GAMMA_BETA, catalogue::GAMMA_MU, catalogue::BETA_HAT_0, catalogue::MU_HAT_0,
     catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
     catalogue::LANE_WIDTH, catalogue::PATH_LENGTH, catalogue::PATH_FILE,
+    catalogue::PATH_ROAD,
 ];
 
 #[cfg(test)]

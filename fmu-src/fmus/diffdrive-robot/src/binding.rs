@@ -330,6 +330,7 @@ const VARIABLES: &[Variable] = &[
     catalogue::BETA_HAT, catalogue::MU_HAT, catalogue::DER_BETA_HAT, catalogue::DER_MU_HAT,
     catalogue::LANE_WIDTH, catalogue::PATH_LENGTH, catalogue::PATH_FILE,
     JOINT_SWITCH,
+    catalogue::PATH_ROAD,
 ];
 
 #[cfg(test)]

@@ -140,8 +140,9 @@ pub fn resolve(name: &str, resources: Option<&Path>) -> Result<PathBuf, FileErro
     }
 }
 
-/// The chain of the file `name` (relative to `resources` unless absolute).
-pub fn load(name: &str, resources: Option<&Path>) -> Result<PathFile, FileError> {
+/// The chain of the file `name` (relative to `resources` unless absolute); of an OpenDRIVE
+/// file, the road of id `road` (empty: the first).
+pub fn load(name: &str, road: &str, resources: Option<&Path>) -> Result<PathFile, FileError> {
     let file = resolve(name, resources)?;
     let fail = |rule: String| FileError { file: file.clone(), at: String::new(), rule };
     let meta = std::fs::metadata(&file).map_err(|e| match e.kind() {
@@ -169,8 +170,14 @@ pub fn load(name: &str, resources: Option<&Path>) -> Result<PathFile, FileError>
     let text = String::from_utf8(bytes).map_err(|e| fail(format!("is not UTF-8: {e}")))?;
     let kind = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match kind.as_deref() {
-        Some("xodr") => opendrive(&text, &file),
-        Some("csv") => csv(&text, &file).map(|chain| PathFile { chain, warnings: Vec::new() }),
+        Some("xodr") => opendrive_road(&text, &file, road),
+        Some("csv") if road.is_empty() => {
+            csv(&text, &file).map(|chain| PathFile { chain, warnings: Vec::new() })
+        }
+        Some("csv") => Err(fail(format!(
+            "is a segment table, which has no roads: path_road = \"{road}\" names a road of \
+             an OpenDRIVE file (leave it empty)"
+        ))),
         _ => Err(fail("is neither OpenDRIVE (.xodr) nor a segment table (.csv)".into())),
     }
 }
@@ -301,6 +308,11 @@ pub fn csv(text: &str, file: &Path) -> Result<Chain, FileError> {
 
 /// The reference line of the first `<road>`'s `<planView>`.
 pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
+    opendrive_road(text, file, "")
+}
+
+/// The reference line of the `<planView>` of the `<road>` of id `road` (empty: the first).
+pub fn opendrive_road(text: &str, file: &Path, road: &str) -> Result<PathFile, FileError> {
     let mut lines = Lines { text: text.as_bytes(), at: 0, line: 1 };
     let fail = |at: String, rule: String| FileError { file: file.into(), at, rule };
     let mut reader = Reader::from_str(text);
@@ -309,6 +321,8 @@ pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
     let (mut roads, mut in_road, mut in_plan, mut plan_views) = (0, false, false, 0);
     let mut geometry: Option<(Pose, f64, usize)> = None;
     let mut road_id = String::new();
+    // the roads' ids, to name when `road` is none of them, and whether it was found
+    let (mut ids, mut found): (Vec<String>, bool) = (Vec::new(), false);
     let mut legs: Vec<(Pose, Geometry)> = Vec::new();
     let mut where_: Vec<String> = Vec::new();
     // the elements open (where each starts), and the root elements seen
@@ -398,9 +412,14 @@ pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
         match name {
             "road" => {
                 roads += 1;
-                in_road = roads == 1 && !empty;
-                if roads == 1 {
-                    road_id = text_attribute(e, "id").unwrap_or_default();
+                let id = text_attribute(e, "id").unwrap_or_default();
+                let chosen = !found && (id == road || (road.is_empty() && roads == 1));
+                in_road = chosen && !empty;
+                if chosen {
+                    (found, road_id) = (true, id.clone());
+                }
+                if ids.len() <= LISTED_ROADS {
+                    ids.push(id);
                 }
             }
             "planView" if in_road => {
@@ -488,17 +507,34 @@ pub fn opendrive(text: &str, file: &Path) -> Result<PathFile, FileError> {
     if roads == 0 {
         return Err(whole("holds no <road>"));
     }
+    if !found {
+        let listed = ids.iter().take(LISTED_ROADS).map(|i| format!("\"{i}\""));
+        let mut known: Vec<String> = listed.collect();
+        if roads > LISTED_ROADS {
+            known.push(format!("and {} more", roads - LISTED_ROADS));
+        }
+        let rule = format!(
+            "has no road of id \"{road}\" (path_road); its {roads} roads: {}",
+            known.join(", ")
+        );
+        return Err(whole(&rule));
+    }
+    let which =
+        if road.is_empty() { "the first <road>".to_string() } else { format!("road \"{road}\"") };
     if plan_views == 0 {
-        return Err(whole("the first <road> has no <planView>"));
+        return Err(whole(&format!("{which} has no <planView>")));
     }
     if legs.is_empty() {
-        return Err(whole("the first <road>'s <planView> holds no <geometry>"));
+        return Err(whole(&format!("{which}'s <planView> holds no <geometry>")));
     }
     let chain =
         Chain::from_geometries(&legs).map_err(|e| chain_error(file, e, |k| where_[k].clone()))?;
     let warnings = joint_warnings(&chain, file, &road_id, |k| where_[k].clone());
     Ok(PathFile { chain, warnings })
 }
+
+/// The most road ids a refusal lists.
+pub const LISTED_ROADS: usize = 10;
 
 /// The deepest nesting read: an OpenDRIVE road nests about eight deep.
 pub const MAX_DEPTH: usize = 256;
@@ -707,6 +743,35 @@ mod tests {
                 assert!((p.heading - (frame.2 + dv.atan2(du))).abs() < 1e-12, "{k} s {s}");
             }
         }
+    }
+
+    /// `path_road` picks a road by its id, whatever its place; an id no road has is refused
+    /// with the ids there are.
+    #[test]
+    fn a_road_is_chosen_by_its_id_and_a_missing_id_names_those_there_are() {
+        let road = |id: &str, x: f64| {
+            format!("<road id=\"{id}\" length=\"2\"><planView><geometry s=\"0\" x=\"{x}\" y=\"0\" hdg=\"0\" length=\"2\"><line/></geometry></planView></road>\n")
+        };
+        let text = format!(
+            "<OpenDRIVE>\n{}{}{}</OpenDRIVE>\n",
+            road("7", 1.0),
+            road("a b", 2.0),
+            road("3", 3.0)
+        );
+        let file = Path::new("town.xodr");
+        let start = |id: &str| opendrive_road(&text, file, id).unwrap().chain.start().x;
+        assert_eq!((start(""), start("7"), start("a b"), start("3")), (1.0, 1.0, 2.0, 3.0));
+        let err = opendrive_road(&text, file, "12").unwrap_err().to_string();
+        assert_eq!(
+            err,
+            "town.xodr: has no road of id \"12\" (path_road); its 3 roads: \"7\", \"a b\", \"3\""
+        );
+        let many: String = (0..14).map(|k| road(&k.to_string(), 0.0)).collect();
+        let err = opendrive_road(&format!("<OpenDRIVE>{many}</OpenDRIVE>"), file, "x").unwrap_err();
+        assert!(err.to_string().ends_with("its 14 roads: \"0\", \"1\", \"2\", \"3\", \"4\", \"5\", \"6\", \"7\", \"8\", \"9\", and 4 more"), "{err}");
+        let bare = "<OpenDRIVE><road id=\"1\"/><road id=\"2\"><planView/></road></OpenDRIVE>";
+        let err = opendrive_road(bare, file, "2").unwrap_err().to_string();
+        assert_eq!(err, "town.xodr: road \"2\"'s <planView> holds no <geometry>");
     }
 
     #[test]
