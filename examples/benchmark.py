@@ -11,6 +11,7 @@ instruction counts from valgrind's callgrind (repeatable on a noisy machine); ac
 the independent scipy solution of tests/support/reference.py.
 """
 import argparse
+import gzip
 import os
 import pathlib
 import platform
@@ -95,6 +96,15 @@ def report(tmp):
                            check=True)
     print("\n".join(line for line in paths.stdout.splitlines()
                     if not line.startswith("paths ")) + "\n")
+
+    # reading one road of the largest town of the corpus (tests/roads/), 2.9 MB
+    town = tmp / "Town05.xodr"
+    town.write_bytes(gzip.decompress((ROOT / "tests" / "roads" / "carla" /
+                                      "Town05.xodr.gz").read_bytes()))
+    roads = subprocess.run([str(BENCH), so, xml, "roads", str(town)], capture_output=True,
+                           text=True, check=True)
+    print("\n".join(line for line in roads.stdout.splitlines()
+                    if not line.startswith("load ")) + "\n")
 
     if shutil.which("valgrind"):
         # per-step instructions: the difference of a 20000- and a 40000-step run

@@ -168,7 +168,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if !(3..=8).contains(&args.len()) {
         eprintln!(
-            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | paths | jacobian | dual | sweep STEP STOP OUTPUTS | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
+            "usage: bench <DiffDriveRobot.so> <modelDescription.xml> [fmu|direct STEP | alloc | fmi3 | paths | roads FILE.xodr | jacobian | dual | sweep STEP STOP OUTPUTS | precision LIMIT.so REFERENCE.csv [KIND SETTING]]"
         );
         std::process::exit(2);
     }
@@ -194,6 +194,10 @@ fn main() {
     };
     if args.len() == 4 && args[3] == "paths" {
         paths::report();
+        return;
+    }
+    if args.len() == 5 && args[3] == "roads" {
+        paths::load_report(&args[4]);
         return;
     }
     if args.len() == 4 && args[3] == "fmi3" {

@@ -104,3 +104,39 @@ pub fn report() {
         println!("paths name={} ns={m:.2} ratio={:.4}", name.replace(' ', "-"), m / circle);
     }
 }
+
+/// `bench SO XML roads FILE`: the time to read and build a road of the OpenDRIVE file FILE
+/// (`path_file` with `path_road`): its first, middle and last roads, interleaved, median of 11.
+pub fn load_report(file: &str) {
+    let text = std::fs::read_to_string(file).expect("the road file");
+    let ids: Vec<&str> = text
+        .match_indices("<road ")
+        .filter_map(|(at, _)| {
+            let tag = &text[at..at + text[at..].find('>')?];
+            let id = tag.split(" id=\"").nth(1)?;
+            id.split('"').next()
+        })
+        .collect();
+    let chosen = [ids[0], ids[ids.len() / 2], ids[ids.len() - 1]];
+    let mut ms = vec![Vec::new(); chosen.len()];
+    for _ in 0..11 {
+        for (k, id) in chosen.iter().enumerate() {
+            let start = Instant::now();
+            let read = diffdrive_model::path::file::load(file, id, None).expect("the road");
+            black_box(read);
+            ms[k].push(start.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    let name = std::path::Path::new(file).file_stem().and_then(|s| s.to_str()).unwrap_or(file);
+    println!(
+        "reading one road of {name} ({} bytes, {} roads), path_file + path_road, median of 11:",
+        text.len(),
+        ids.len()
+    );
+    for (k, id) in chosen.iter().enumerate() {
+        let mut v = ms[k].clone();
+        v.sort_by(f64::total_cmp);
+        println!("  road {id:>6}: {:.1} ms", v[v.len() / 2]);
+        println!("load file={name} road={id} ms={:.2}", v[v.len() / 2]);
+    }
+}

@@ -4,8 +4,8 @@
 //! Each known is perturbed at many operating points of many parameter sets, and an unknown
 //! depends on it where any of its values moves. The operating points are the start of a run
 //! and two points along it, for the start values and for random parameter draws, with every
-//! combination of the Boolean, Integer and String parameters (Strings: the start value and
-//! the model's resource files). The equations are pure, so an unknown that does not depend
+//! combination of the Boolean, Integer and String parameters (Strings: the start value, and
+//! for one that names a file the model's resource files). The equations are pure, so an unknown that does not depend
 //! on a known keeps every bit. How a known enters (the kind) follows from the factor
 //! d unknown / d known: linear (one central and two one-sided differences agree) with a
 //! factor that is the same at every operating point of a parameter set is `constant` when
@@ -117,10 +117,10 @@ fn choices(v: &Variable, resources: &[&str], have_resources: bool) -> Vec<Value>
             all.extend(others.into_iter().filter(|x| *x != s).map(Value::Integer));
             all
         }
-        VariableKind::String { start } => {
+        VariableKind::String { start, file } => {
             let s = start.unwrap_or("");
             let mut all = vec![Value::Text(s.to_string())];
-            if have_resources {
+            if have_resources && file {
                 all.extend(
                     resources.iter().filter(|r| **r != s).map(|r| Value::Text(r.to_string())),
                 );

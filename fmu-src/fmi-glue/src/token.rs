@@ -72,7 +72,7 @@ const fn variable(h: Hash, v: &Variable) -> Hash {
             Some(b) => h.raw(3).raw(1).flag(b),
             None => h.raw(3).raw(0),
         },
-        VariableKind::String { start } => h.raw(4).option(start),
+        VariableKind::String { start, .. } => h.raw(4).option(start),
     };
     match v.role {
         Role::Plain => h.raw(0),

@@ -43,9 +43,11 @@ pub enum VariableKind {
     Boolean {
         start: Option<bool>,
     },
-    /// UTF-8 text; the FMU keeps its own copy of what it is given
+    /// UTF-8 text; the FMU keeps its own copy of what it is given. `file`: it names a
+    /// file (the model's resource files are among its values).
     String {
         start: Option<&'static str>,
+        file: bool,
     },
 }
 
@@ -157,7 +159,16 @@ impl Variable {
         start: &'static str,
         description: &'static str,
     ) -> Self {
-        Self::fixed_parameter(name, VariableKind::String { start: Some(start) }, description)
+        let kind = VariableKind::String { start: Some(start), file: false };
+        Self::fixed_parameter(name, kind, description)
+    }
+
+    /// This String names a file: the structure's samples try the model's resource files.
+    pub const fn file_name(mut self) -> Self {
+        if let VariableKind::String { start, .. } = self.kind {
+            self.kind = VariableKind::String { start, file: true };
+        }
+        self
     }
 
     /// A fixed Boolean parameter.
@@ -288,7 +299,7 @@ impl Variable {
             VariableKind::Real { start: Some(s), .. } => values.reals_mut()[vr] = s.value(),
             VariableKind::Integer { start: Some(s), .. } => values.integers_mut()[vr] = s,
             VariableKind::Boolean { start: Some(s) } => values.booleans_mut()[vr] = s,
-            VariableKind::String { start: Some(s) } => {
+            VariableKind::String { start: Some(s), .. } => {
                 values.strings_mut()[string_position(table, vr)] = s.to_string()
             }
             _ => {}
@@ -305,7 +316,7 @@ impl Variable {
                 Type::Integer { start, min: Some(min), max: Some(max) }
             }
             VariableKind::Boolean { start } => Type::Boolean { start },
-            VariableKind::String { start } => Type::String { start },
+            VariableKind::String { start, .. } => Type::String { start },
         };
         ScalarVariable {
             name: self.name,

@@ -143,7 +143,8 @@ pub const PATH_FILE: Variable = Variable::string_parameter(
     "path_file",
     "",
     "With path_type 5: an OpenDRIVE road (.xodr: the planView of the road path_road names, of line, arc, spiral, poly3 and paramPoly3) or a segment table (.csv); an absolute path, a file: URI or a name in the FMU's resources folder; ignored for the other path types",
-);
+)
+.file_name();
 pub const PATH_ROAD: Variable = Variable::string_parameter(
     "path_road",
     "",
