@@ -465,6 +465,56 @@ def test_a_serialized_state_on_a_path_file_restores_into_a_fresh_instance_bit_id
         assert a.real(*names) == b.real(*names)
 
 
+def test_a_state_continues_only_on_the_road_file_it_was_taken_on(tmp_path):
+    """A serialized state carries the digest of its road file: rewritten, the file is no
+    longer the state's road, and deserializing is refused naming it (FMI 2.0.5 section 2.1.8:
+    the state restored is the state serialized); the original contents restore it exactly.
+    fmi2SetFMUstate in the same instance keeps the road it was taken on (the path read then
+    is part of the state), rewritten file or not."""
+    road = tmp_path / "road.xodr"
+    road.write_text(pr.xodr_text(pr.chicane()))
+    names = ["x", "y", "e_y", "s", "rho_hat"]
+    with Slave(ROBOT) as a, Slave(ROBOT) as b, Slave(ROBOT) as c:
+        a.fmu.setupExperiment(startTime=0.0)
+        a.fmu.setInteger([a.vr["path_type"]], [5])
+        a.fmu.setString([a.vr["path_file"]], [str(road)])
+        a.fmu.enterInitializationMode()
+        a.fmu.exitInitializationMode()
+        t = 0.0
+        for _ in range(40):
+            a.fmu.doStep(t, 0.01)
+            t += 0.01
+        state = a.fmu.getFMUstate()
+        saved = a.fmu.serializeFMUstate(state)
+        road.write_text(pr.xodr_text(pr.s_bend()))  # another road under the same name
+        with pytest.raises(FMICallException):
+            b.fmu.deSerializeFMUstate(saved)
+        message = b.recorder.messages[-1][4]
+        assert f"fmi2DeSerializeFMUstate: path_file {road} differs from what the state was" \
+               " taken on" in message, message
+        # in the same instance, the state restores its own road: as a run never interrupted
+        for _ in range(40):
+            a.fmu.doStep(t, 0.01)
+            t += 0.01
+        after = a.real(*names)
+        a.fmu.setFMUstate(state)
+        a.fmu.freeFMUstate(state)
+        t -= 0.4
+        for _ in range(40):
+            a.fmu.doStep(t, 0.01)
+            t += 0.01
+        assert a.real(*names) == after
+        road.write_text(pr.xodr_text(pr.chicane()))  # the state's road again
+        copy = c.fmu.deSerializeFMUstate(saved)
+        c.fmu.setFMUstate(copy)
+        c.fmu.freeFMUstate(copy)
+        t -= 0.4
+        for _ in range(40):
+            c.fmu.doStep(t, 0.01)
+            t += 0.01
+        assert c.real(*names) == after
+
+
 def test_a_path_file_named_by_a_file_uri_is_the_file_its_decoded_path_names(tmp_path):
     """`path_file` as a `file:` URI (percent-encoded, as `Path.as_uri()` writes it) names the
     same file as its absolute path: the runs agree bit for bit, in both standards."""

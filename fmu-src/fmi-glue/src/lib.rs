@@ -214,6 +214,14 @@ pub trait Model: Default + Clone + 'static {
         tangent: &mut [f64],
     ) -> Result<(), String>;
 
+    /// A digest of what the model read from outside its values (a file's contents), and
+    /// what that was, for the refusal: a serialized FMU state carries the digest, and one
+    /// deserialized where the model reads something else is refused (FMI 2.0.5 section
+    /// 2.1.8: the state restored is the state serialized).
+    fn external_data(&self) -> Option<(u64, String)> {
+        None
+    }
+
     /// What the model warns of once it is initialized (a path file's tolerated faults, say),
     /// taken at fmi2ExitInitializationMode (fmi3ExitInitializationMode): each message is
     /// logged as a warning and the call returns fmi2Warning (fmi3Warning). Taken, so that

@@ -9,6 +9,7 @@
 //! | n u32 + the n settable values (parameters and inputs, table order), each by its type:
 //!   Real f64, Integer i32, Boolean u8 (0 or 1), String u32 length + UTF-8 bytes
 //! | m u32 + m state values f64
+//! | digest u64 of the model's external data (Model::external_data; 0: none)
 //! | FNV-1a 64 checksum of everything before it
 //! ```
 //! Values are bit copies, so a restored instance continues bit-identically.
@@ -20,8 +21,9 @@ use super::variables::VariableKind;
 use super::Model;
 
 const MAGIC: &[u8; 8] = b"RSFMU2ST";
-/// 6: the experiment's start time; 5: values by type (4 and before: every value an f64)
-const VERSION: u32 = 6;
+/// 7: the digest of the model's external data; 6: the experiment's start time; 5: values by
+/// type (4 and before: every value an f64)
+const VERSION: u32 = 7;
 
 /// FNV-1a, 64 bits: the state's checksum, and (at compile time) the GUID bits of handles.
 pub(crate) const fn fnv1a(bytes: &[u8]) -> u64 {
@@ -120,6 +122,8 @@ impl<M: Model> FmuState<M> {
         for v in x {
             b.extend_from_slice(&v.to_le_bytes());
         }
+        let digest = self.model.external_data().map_or(0, |d| d.0);
+        b.extend_from_slice(&digest.to_le_bytes());
         let total = (b.len() + 8) as u64;
         b[12..20].copy_from_slice(&total.to_le_bytes());
         let sum = fnv1a(&b);
@@ -203,6 +207,7 @@ impl<M: Model> FmuState<M> {
             return Err(format!("{} state values, the model's state has {whole}", x.len()));
         }
         restored.model.set_continuous_state(&x)?;
+        let digest = r.u64()?;
         if r.at != body.len() {
             return Err(format!("{} bytes after the state's end", body.len() - r.at));
         }
@@ -227,6 +232,17 @@ impl<M: Model> FmuState<M> {
         if initialized && state != State::Error {
             restored.update().map_err(|e| format!("the state breaks a rule of the model: {e}"))?;
             restored.dirty = false;
+            let (now, what) = restored
+                .model
+                .external_data()
+                .unwrap_or_else(|| (0, "the model's external data".into()));
+            if now != digest {
+                return Err(format!(
+                    "{what} differs from what the state was taken on (its digest is \
+                     {now:016x}, the state's {digest:016x}): a state continues only on the data \
+                     it was taken on"
+                ));
+            }
         } else {
             restored.dirty = true;
         }

@@ -13,6 +13,8 @@ pub struct PathCache {
     resources: Option<std::path::PathBuf>,
     /// what reading the path file warned of, not yet told
     warnings: Vec<String>,
+    /// the digest of the file the path was read from, and the file
+    read_from: Option<(u64, String)>,
 }
 
 /// What a path is built from: the parameters, and for `path_type` 5 the file's name, the
@@ -42,7 +44,14 @@ impl PathCache {
     pub fn read(&mut self, keys: &PathKeys, v: &impl Store) -> Result<&Path, String> {
         let (parameters, file, road) = keys.read(v);
         let resources = self.resources.as_deref();
-        build(&mut self.built, &mut self.warnings, parameters, (file, road), resources)
+        let told = (&mut self.warnings, &mut self.read_from);
+        build(&mut self.built, told, parameters, (file, road), resources)
+    }
+
+    /// The digest of the file the path was read from, and the file
+    /// (`fmi_glue::Model::external_data`).
+    pub fn read_from(&self) -> Option<(u64, String)> {
+        self.read_from.clone()
     }
 
     /// What reading the path's file warned of since this was last asked
@@ -56,7 +65,7 @@ impl PathCache {
 /// relative to the FMU's `resources` folder unless absolute.
 fn build<'a>(
     built: &'a mut Option<(PathKey, Path)>,
-    warnings: &mut Vec<String>,
+    (warnings, read_from): (&mut Vec<String>, &mut Option<(u64, String)>),
     p: PathParameters,
     (file, road): (&str, &str),
     resources: Option<&std::path::Path>,
@@ -78,8 +87,10 @@ fn build<'a>(
             }
             let read = load(file, road, resources)?;
             *warnings = read.warnings.iter().map(|w| format!("path_file: {w}")).collect();
+            *read_from = Some((read.digest, format!("path_file {file}")));
             Path::Chain(std::sync::Arc::new(read.chain))
         } else {
+            *read_from = None;
             Path::from_parameters(&p).map_err(crate::catalogue::named)?
         };
         let resources = resources.map(Into::into);

@@ -90,10 +90,10 @@ fn truncated_corrupted_or_foreign_buffers_are_refused() {
     let mut version = bytes.clone();
     version[8] = 9;
     assert!(refused(&version).contains("version 9"));
-    // a state of the previous release (format 5, no start time) says so
-    version[8] = 5;
+    // a state of a previous release (format 6, no digest of external data) says so
+    version[8] = 6;
     let old = refused(&version);
-    assert!(old.contains("serialization version 5, this FMU reads 6"), "{old}");
+    assert!(old.contains("serialization version 6, this FMU reads 7"), "{old}");
     assert!(old.contains("another release of this FMU"), "{old}");
     assert!(refused(b"PK\x03\x04 not a state at all, just some bytes").contains("header"));
     // every single-byte truncation and corruption is refused, never accepted or panicking

@@ -247,6 +247,10 @@ impl Model for AdaptivePathController {
         self.paths.take_warnings()
     }
 
+    fn external_data(&self) -> Option<(u64, String)> {
+        self.paths.read_from()
+    }
+
     /// The control law (eq. 20, 22, 32, 33) in dual numbers at the measured inputs: in
     /// Initialization Mode with the estimates from the seeded initial parameters, after it
     /// at the estimates seeded by the states' directions. The tracked branch and arc length

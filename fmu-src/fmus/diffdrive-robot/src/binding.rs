@@ -253,6 +253,10 @@ impl Model for Robot {
         self.paths.take_warnings()
     }
 
+    fn external_data(&self) -> Option<(u64, String)> {
+        self.paths.read_from()
+    }
+
     /// The closed loop in dual numbers (eq. 12-33 as evaluated by [`Model::update`]): in
     /// Initialization Mode from the seeded parameters and inputs through the initial state,
     /// after it at the state seeded by the states' directions.

@@ -81,6 +81,15 @@ impl fmt::Display for FileError {
 pub struct PathFile {
     pub chain: Chain,
     pub warnings: Vec<String>,
+    /// FNV-1a (64 bits) of the file's bytes: what an FMU state taken on it is tied to
+    pub digest: u64,
+}
+
+/// FNV-1a, 64 bits, of `bytes`.
+pub fn digest(bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
 }
 
 /// The most tolerated joints listed before a summary line is added.
@@ -167,19 +176,21 @@ pub fn load(name: &str, road: &str, resources: Option<&Path>) -> Result<PathFile
         let rule = format!("holds more than the {MAX_FILE_BYTES} bytes a path file may have");
         return Err(fail(rule));
     };
+    let sum = digest(&bytes);
     let text = String::from_utf8(bytes).map_err(|e| fail(format!("is not UTF-8: {e}")))?;
     let kind = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    match kind.as_deref() {
+    let read = match kind.as_deref() {
         Some("xodr") => opendrive_road(&text, &file, road),
         Some("csv") if road.is_empty() => {
-            csv(&text, &file).map(|chain| PathFile { chain, warnings: Vec::new() })
+            csv(&text, &file).map(|chain| PathFile { chain, warnings: Vec::new(), digest: 0 })
         }
         Some("csv") => Err(fail(format!(
             "is a segment table, which has no roads: path_road = \"{road}\" names a road of \
              an OpenDRIVE file (leave it empty)"
         ))),
         _ => Err(fail("is neither OpenDRIVE (.xodr) nor a segment table (.csv)".into())),
-    }
+    };
+    read.map(|read| PathFile { digest: sum, ..read })
 }
 
 /// The bytes of `file`, or `None` once they pass [`MAX_FILE_BYTES`]: read in blocks of
@@ -530,7 +541,7 @@ pub fn opendrive_road(text: &str, file: &Path, road: &str) -> Result<PathFile, F
     let chain =
         Chain::from_geometries(&legs).map_err(|e| chain_error(file, e, |k| where_[k].clone()))?;
     let warnings = joint_warnings(&chain, file, &road_id, |k| where_[k].clone());
-    Ok(PathFile { chain, warnings })
+    Ok(PathFile { chain, warnings, digest: digest(text.as_bytes()) })
 }
 
 /// The most road ids a refusal lists.
