@@ -13,8 +13,11 @@ pub fn run(data: &[u8]) {
     let Some((kind, rest)) = data.split_first() else { return };
     let text = String::from_utf8_lossy(rest);
     let file = Path::new("fuzzed");
-    let parsed =
-        if kind % 2 == 0 { opendrive(&text, file).map(|read| read.chain) } else { csv(&text, file) };
+    let parsed = if kind % 2 == 0 {
+        opendrive(&text, file).map(|read| read.chain)
+    } else {
+        csv(&text, file)
+    };
     let chain = match parsed {
         Ok(chain) => chain,
         Err(e) => {
