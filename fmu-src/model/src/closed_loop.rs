@@ -561,7 +561,8 @@ mod tests {
     fn param_poly3() -> crate::path::Chain {
         use crate::path::chain::poly::Cubic;
         use crate::path::chain::{Geometry, Pose, Segment};
-        let bend = Cubic { u: [0.0, 1.0, 0.0, 0.0], v: [0.0, 0.0, 0.0, 0.004], p_end: 8.0 };
+        let bend =
+            Cubic { u: [0.0, 1.0, 0.0, 0.0], v: [0.0, 0.0, 0.0, 0.004], p_end: 8.0, arc: None };
         let mut legs = vec![(Pose::default(), Geometry::Segment(Segment::line(1.0)))];
         for k in 0..2 {
             let end = crate::path::Chain::from_geometries(&legs).unwrap();

@@ -459,16 +459,10 @@ pub fn opendrive_road(text: &str, file: &Path, road: &str) -> Result<PathFile, F
                 let (pose, length, _) = geometry.take().unwrap_or_default();
                 let kind = name.to_string();
                 let number = |key: &str| attribute(e, key).map_err(|r| fail(at(&kind), r));
+                // a poly3 is refused here only for its length (its end is found when cut)
                 let cubic = |c: Result<Cubic, CubicError>| {
-                    c.map(Geometry::Cubic).map_err(|why| {
-                        let rule = match why {
-                            CubicError::Range => format!("length {length} must be finite and > 0"),
-                            CubicError::Stops => {
-                                "the curve turns too sharply to be followed".into()
-                            }
-                        };
-                        fail(at(&kind), rule)
-                    })
+                    let rule = format!("length {length} must be finite and > 0");
+                    c.map(Geometry::Cubic).map_err(|_| fail(at(&kind), rule))
                 };
                 let geometry = match name {
                     "line" => Geometry::Segment(Segment::line(length)),
@@ -497,7 +491,7 @@ pub fn opendrive_road(text: &str, file: &Path, road: &str) -> Result<PathFile, F
                         let [au, bu, cu, du] = u;
                         let [av, bv, cv, dv] = v;
                         let (u, v) = ([au?, bu?, cu?, du?], [av?, bv?, cv?, dv?]);
-                        Geometry::Cubic(Cubic { u, v, p_end })
+                        Geometry::Cubic(Cubic { u, v, p_end, arc: None })
                     }
                 };
                 legs.push((pose, geometry));

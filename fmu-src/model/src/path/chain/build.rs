@@ -73,6 +73,12 @@ impl fmt::Display for ChainError {
                 "segment {segment}: the curve stops (its derivative vanishes, so it has no \
                  heading there) or turns too sharply to be followed"
             ),
+            ChainError::Cubic { segment, why: CubicError::TooMuch } => write!(
+                f,
+                "segment {segment}: the path's curves need more than the {} series a path may \
+                 take to be cut: they turn too sharply or too often to be followed",
+                super::poly::WORK
+            ),
             ChainError::TooLong { pieces } => write!(
                 f,
                 "the path turns too often: it needs {pieces} pieces of about a radian each, \
@@ -138,6 +144,8 @@ impl<P: Real> Chain<P> {
         let mut pieces_needed = 0usize;
         // each cubic's pieces, and each leg's start pose (a cubic's is its curve's start)
         let mut curves: Vec<Option<Vec<CurvePiece>>> = Vec::with_capacity(legs.len());
+        // what all the cubics may take to cut, in all
+        let mut work = super::poly::WORK;
         let starts_of: Vec<Option<Pose<P>>> =
             legs.iter().map(|(pose, g)| pose.as_ref().map(|p| g.start(p))).collect();
         for (k, (frame, geometry)) in legs.iter().enumerate() {
@@ -151,8 +159,9 @@ impl<P: Real> Chain<P> {
                     if !(p.x.is_finite() && p.y.is_finite() && p.heading.is_finite()) {
                         return Err(ChainError::Start { segment: k });
                     }
-                    let pieces =
-                        cubic.pieces().map_err(|why| ChainError::Cubic { segment: k, why })?;
+                    let pieces = cubic
+                        .pieces(&mut work)
+                        .map_err(|why| ChainError::Cubic { segment: k, why })?;
                     pieces_needed = pieces_needed.saturating_add(pieces.len());
                     let length = pieces.iter().map(|c| c.before + c.after).sum();
                     curves.push(Some(pieces));

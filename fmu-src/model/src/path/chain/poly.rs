@@ -16,9 +16,12 @@ type Series = [f64; ORDER];
 /// 2^-56, rounding of a unit quantity: a series' last terms over a piece must be below it.
 const ROUNDING: f64 = 1.0 / (1u64 << 56) as f64;
 
-/// The most pieces one curve may be cut into before it is refused (a cusp, where the
-/// speed vanishes and the heading turns in no length, is never short enough).
-const MAX_CURVE_PIECES: usize = 1 << 16;
+/// The series the cubics of one chain may evaluate in all, an arc-length series counting 1
+/// and a heading series [`HEADING_COST`] (their cost here): bounds the time a file of cubics
+/// takes to read, whatever they hold: 1.4 s here, for 2,000 nearly cusped paramPoly3 or
+/// some 40,000 of a road's.
+pub const WORK: usize = 1 << 22;
+const HEADING_COST: usize = 16;
 
 /// A cubic curve in a geometry's frame: `u(p) = u[0] + u[1] p + u[2] p^2 + u[3] p^3` along
 /// the pose's heading and `v(p)` to its left, for p in [0, `p_end`].
@@ -27,6 +30,8 @@ pub struct Cubic {
     pub u: [f64; 4],
     pub v: [f64; 4],
     pub p_end: f64,
+    /// a poly3's arc length: `p_end` is then its first guess, found when it is cut
+    pub arc: Option<f64>,
 }
 
 /// A piece's parameter at its centre, and its arc length before and after it.
@@ -50,6 +55,8 @@ pub enum CubicError {
     /// it stops somewhere (u' = v' = 0): no heading there, or so sharp a turn that no
     /// piece is short enough
     Stops,
+    /// the chain's cubics need more than [`WORK`] series to be cut
+    TooMuch,
 }
 
 fn mul(a: &Series, b: &Series, n: usize) -> Series {
@@ -91,27 +98,33 @@ fn tail(a: &Series, reach: f64, valid: usize) -> f64 {
 }
 
 impl Cubic {
-    /// `<poly3 a b c d>`: v = a + b u + c u^2 + d u^3 along u, for the `length` of arc.
+    /// `<poly3 a b c d>`: v = a + b u + c u^2 + d u^3 along u, for the `length` of arc (its
+    /// end u is found when it is cut, [`Cubic::resolved`]).
     pub fn poly3(a: f64, b: f64, c: f64, d: f64, length: f64) -> Result<Cubic, CubicError> {
-        let mut cubic = Cubic { u: [0.0, 1.0, 0.0, 0.0], v: [a, b, c, d], p_end: length };
         if !(length.is_finite() && length > 0.0) {
             return Err(CubicError::Range);
         }
-        // u_end with arc length `length`: Newton on the arc length, which grows at speed >= 1
-        let mut u_end = length;
-        for _ in 0..60 {
-            cubic.p_end = u_end;
-            let step = (cubic.length()? - length) / cubic.speed(u_end);
-            u_end -= step;
-            if !u_end.is_finite() || u_end <= 0.0 {
+        Ok(Cubic { u: [0.0, 1.0, 0.0, 0.0], v: [a, b, c, d], p_end: length, arc: Some(length) })
+    }
+
+    /// This curve with its parameter range known: a poly3's end u by Newton's method on the
+    /// arc length (which grows at speed >= 1 from u = length, beyond the end), at most twelve
+    /// steps, each cut charged to `work`.
+    pub fn resolved(&self, work: &mut usize) -> Result<Cubic, CubicError> {
+        let Some(length) = self.arc else { return Ok(*self) };
+        let mut cubic = Cubic { arc: None, ..*self };
+        for _ in 0..12 {
+            let arc: f64 = cubic.cut(work, false)?.iter().map(|(c, _)| c.1 + c.2).sum();
+            let step = (arc - length) / cubic.speed(cubic.p_end);
+            cubic.p_end -= step;
+            if !cubic.p_end.is_finite() || cubic.p_end <= 0.0 {
                 return Err(CubicError::Range);
             }
             if step.abs() <= 1e-15 * length {
-                break;
+                return Ok(cubic);
             }
         }
-        cubic.p_end = u_end;
-        Ok(cubic)
+        Err(CubicError::Stops)
     }
 
     /// (u', v') at p.
@@ -160,45 +173,60 @@ impl Cubic {
         Ok(arc)
     }
 
-    /// The curve's arc length, piece by piece in equal ranges of p until the arc series'
-    /// truncation is below rounding on every piece.
+    /// The curve's arc length.
     pub fn length(&self) -> Result<f64, CubicError> {
-        Ok(self.cut(1)?.1.iter().map(|(_, before, after)| before + after).sum())
+        let mut work = WORK;
+        let cubic = self.resolved(&mut work)?;
+        Ok(cubic.cut(&mut work, false)?.iter().map(|(c, _)| c.1 + c.2).sum())
     }
 
-    /// The number of pieces, at least `least`, and their cuts.
-    fn cut(&self, least: usize) -> Result<(usize, Vec<Cut>), CubicError> {
+    /// The curve in ranges of p, from p = 0 on, each halved until it is short enough: its arc
+    /// series' last terms below rounding, a turn of at most 0.2 rad (a clothoid's piece's),
+    /// and with `headings` the heading series' last terms below rounding too (the series
+    /// kept). Each series is charged to `work`.
+    fn cut(
+        &self,
+        work: &mut usize,
+        headings: bool,
+    ) -> Result<Vec<(Cut, Option<Series>)>, CubicError> {
         if !(self.p_end.is_finite() && self.p_end > 0.0) {
             return Err(CubicError::Range);
         }
-        let mut n = least;
-        while n <= MAX_CURVE_PIECES {
-            if let Some(cut) = self.cut_in(n)? {
-                return Ok((n, cut));
+        let mut charge = |cost: usize| {
+            *work = work.checked_sub(cost).ok_or(CubicError::TooMuch)?;
+            Ok(())
+        };
+        let (mut ranges, mut cut) = (vec![(0.0, self.p_end)], Vec::new());
+        while let Some((a, b)) = ranges.pop() {
+            charge(1)?;
+            let (p_c, half) = (0.5 * (a + b), 0.5 * (b - a));
+            if !(p_c > a && p_c < b) {
+                // no shorter range in f64: a cusp
+                return Err(CubicError::Stops);
             }
-            n *= 2;
-        }
-        Err(CubicError::Stops)
-    }
-
-    /// The curve in `n` equal ranges of p, if each is short enough: its arc series' last
-    /// terms below rounding, and a turn of at most 0.2 rad (a clothoid's piece's).
-    fn cut_in(&self, n: usize) -> Result<Option<Vec<Cut>>, CubicError> {
-        let half = 0.5 * self.p_end / n as f64;
-        let mut cut = Vec::with_capacity(n);
-        for j in 0..n {
-            let p_c = self.p_end * (2 * j + 1) as f64 / (2 * n) as f64;
             let arc = self.arc_series(p_c)?;
             let (left, scale) = (tail(&arc, half, ORDER), self.speed(p_c) * half);
             if !(left.is_finite() && scale.is_finite()) {
                 return Err(CubicError::Stops);
             }
-            if left > ROUNDING * scale || self.turn(p_c, half) > 0.2 {
-                return Ok(None);
+            let (before, after) = (-at(&arc, -half), at(&arc, half));
+            let mut fine = left <= ROUNDING * scale && self.turn(p_c, half) <= 0.2;
+            let mut heading = None;
+            if fine && headings {
+                charge(HEADING_COST)?;
+                let series = self.heading_series(p_c)?;
+                fine = tail(&series, before.max(after), ORDER) <= ROUNDING;
+                heading = Some(series);
             }
-            cut.push((p_c, -at(&arc, -half), at(&arc, half)));
+            if fine {
+                cut.push(((p_c, before, after), heading));
+            } else {
+                // the left half first: the ranges come out in order of p
+                ranges.push((p_c, b));
+                ranges.push((a, p_c));
+            }
         }
-        Ok(Some(cut))
+        Ok(cut)
     }
 
     /// How far the heading turns over p_c ± half, from the curvature's bound at the centre.
@@ -209,24 +237,14 @@ impl Cubic {
         ((x * yy - y * xx) / (x * x + y * y)).abs() * 2.0 * half
     }
 
-    /// The pieces, in order from p = 0.
-    pub fn pieces(&self) -> Result<Vec<CurvePiece>, CubicError> {
-        let mut least = 1;
-        while least <= MAX_CURVE_PIECES {
-            let (n, cut) = self.cut(least)?;
-            let pieces = cut
-                .into_iter()
-                .map(|(p_c, before, after)| {
-                    Ok(CurvePiece { before, after, heading: self.heading_series(p_c)? })
-                })
-                .collect::<Result<Vec<_>, CubicError>>()?;
-            // the heading's series too must reach rounding over each piece
-            if pieces.iter().all(|c| tail(&c.heading, c.before.max(c.after), ORDER) <= ROUNDING) {
-                return Ok(pieces);
-            }
-            least = 2 * n;
-        }
-        Err(CubicError::Stops)
+    /// The pieces, in order from p = 0, charged to `work` ([`WORK`] for a whole chain).
+    pub fn pieces(&self, work: &mut usize) -> Result<Vec<CurvePiece>, CubicError> {
+        let cubic = self.resolved(work)?;
+        let cut = cubic.cut(work, true)?;
+        let piece = |((_, before, after), heading): (Cut, Option<Series>)| {
+            heading.map(|heading| CurvePiece { before, after, heading }).ok_or(CubicError::Stops)
+        };
+        cut.into_iter().map(piece).collect()
     }
 
     /// The heading in the frame as a series in arc length about p_c.
@@ -297,14 +315,16 @@ mod tests {
     fn a_parabolas_length_and_heading_match_their_closed_forms() {
         let exact = |u: f64| 0.5 * (u * (1.0 + u * u).sqrt() + u.asinh());
         let u_end = 2.5;
-        let cubic = Cubic { u: [0.0, 1.0, 0.0, 0.0], v: [0.0, 0.0, 0.5, 0.0], p_end: u_end };
+        let cubic =
+            Cubic { u: [0.0, 1.0, 0.0, 0.0], v: [0.0, 0.0, 0.5, 0.0], p_end: u_end, arc: None };
         let length = cubic.length().unwrap();
         assert!((length - exact(u_end)).abs() <= 1e-15 * length, "{length} vs {}", exact(u_end));
         let poly3 = Cubic::poly3(0.0, 0.0, 0.5, 0.0, exact(u_end)).unwrap();
+        let poly3 = poly3.resolved(&mut WORK.clone()).unwrap();
         assert!((poly3.p_end - u_end).abs() < 1e-14, "{}", poly3.p_end);
         // at each piece's centre the heading series starts at atan(u_c), and its value at
         // the piece's ends is the heading there
-        let pieces = cubic.pieces().unwrap();
+        let pieces = cubic.pieces(&mut WORK.clone()).unwrap();
         let mut s = 0.0;
         for piece in &pieces {
             let s_c = s + piece.before;
@@ -332,9 +352,10 @@ mod tests {
 
     #[test]
     fn a_curve_that_stops_or_has_no_range_is_refused() {
-        let cusp = Cubic { u: [0.0, 0.0, 1.0, 0.0], v: [0.0, 0.0, 0.0, 1.0], p_end: 1.0 };
-        assert_eq!(cusp.pieces(), Err(CubicError::Stops));
-        let none = Cubic { u: [0.0, 1.0, 0.0, 0.0], v: [0.0; 4], p_end: 0.0 };
+        let cusp =
+            Cubic { u: [0.0, 0.0, 1.0, 0.0], v: [0.0, 0.0, 0.0, 1.0], p_end: 1.0, arc: None };
+        assert_eq!(cusp.pieces(&mut WORK.clone()), Err(CubicError::Stops));
+        let none = Cubic { u: [0.0, 1.0, 0.0, 0.0], v: [0.0; 4], p_end: 0.0, arc: None };
         assert_eq!(none.length(), Err(CubicError::Range));
     }
 }
