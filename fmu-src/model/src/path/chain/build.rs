@@ -348,7 +348,17 @@ impl<P: Real> Chain<P> {
     ) -> Vec<(f64, Piece<P>)> {
         let mut made = Vec::with_capacity(curve.len());
         for c in curve {
-            let mut series: Box<[P]> = c.heading.iter().map(|&b| P::from(b)).collect();
+            // the heading's terms up to the last above 2^-60 rad over the piece (Horner then
+            // runs over those alone)
+            let reach = c.before.max(c.after);
+            let (mut scale, mut kept) = (1.0, 1);
+            for (k, b) in c.heading.iter().enumerate() {
+                if b.abs() * scale >= 1.0 / (1u64 << 60) as f64 {
+                    kept = k + 1;
+                }
+                scale *= reach;
+            }
+            let mut series: Box<[P]> = c.heading[..kept].iter().map(|&b| P::from(b)).collect();
             series[0] += frame;
             let rates: Vec<P> =
                 (1..c.heading.len()).map(|k| P::from(k as f64 * c.heading[k])).collect();
