@@ -18,9 +18,9 @@ const ROUNDING: f64 = 1.0 / (1u64 << 56) as f64;
 
 /// The series the cubics of one chain may evaluate in all, an arc-length series counting 1
 /// and a heading series [`HEADING_COST`] (their cost here): bounds the time a file of cubics
-/// takes to read, whatever they hold: 1.4 s here, for 2,000 nearly cusped paramPoly3 or
-/// some 40,000 of a road's.
-pub const WORK: usize = 1 << 22;
+/// takes to read, whatever they hold: a file of 20,000 nearly cusped paramPoly3 (3 MB) is
+/// refused at the 981st in 1.3 s here; a road's take some 100 series each.
+pub const WORK: usize = 1 << 21;
 const HEADING_COST: usize = 16;
 
 /// A cubic curve in a geometry's frame: `u(p) = u[0] + u[1] p + u[2] p^2 + u[3] p^3` along
