@@ -109,7 +109,12 @@ def case_foreign_freed_and_other_instance_states_are_refused(lib):
     garbage = C.create_string_buffer(b"\xff" * 256)
     size = C.c_size_t()
     buf = C.create_string_buffer(4096)
-    cases = [(theirs, "an FMU state of another FMU"),
+    # A 32-bit handle keeps 6 bits of its FMU's salt (state_store.rs): another FMU's state
+    # shares them 1 time in 64 (the controller's and the robot's do since path_road) and is
+    # then refused as any handle this instance does not know, "... or is a foreign or
+    # corrupted pointer"; a 64-bit one keeps 16 and is told apart.
+    wide = os.environ.get("FMU_PLATFORM", "linux64") not in ("linux32", "win32")
+    cases = [(theirs, "an FMU state of another FMU" if wide else "a foreign or corrupted pointer"),
              (twins, "belongs to another instance"), (freed, "was freed"),
              (C.c_void_p(C.addressof(garbage)), "a foreign or corrupted pointer"),
              (C.c_void_p(0xDEADBEEF), "a foreign or corrupted pointer"),
