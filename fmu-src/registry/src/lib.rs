@@ -109,14 +109,18 @@ mod tests {
     }
 
     /// A multi-FMU master that hands one FMU's FMU state to another gets "another FMU": the
-    /// GUID bits in the FMUs' handles differ (on every platform's pointer width, as these
-    /// tests run on each).
+    /// GUID bits in the FMUs' 64-bit handles differ. A 32-bit handle keeps only six of them,
+    /// which two FMUs may share (the controller's and the robot's do): such a state is still
+    /// refused, with the reason of any handle the instance does not know
+    /// (`tests/fmi2/fmi2_state_cases.py` accepts that reason there).
     #[test]
     fn the_fmus_fmu_state_handles_differ_in_their_guid_bits() {
         let all: Vec<_> = FMUS.iter().chain(EXAMPLES).collect();
         for (i, a) in all.iter().enumerate() {
             for b in &all[i + 1..] {
-                assert_ne!(a.salt, b.salt, "{} and {}", a.identifier, b.identifier);
+                if usize::BITS == 64 {
+                    assert_ne!(a.salt, b.salt, "{} and {}", a.identifier, b.identifier);
+                }
                 assert_ne!((a.token)(), (b.token)());
             }
         }
